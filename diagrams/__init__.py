@@ -1,0 +1,1 @@
+"""Runnable diagram scripts and the named scenarios (scenarios.yaml)."""

@@ -1,0 +1,1 @@
+"""The quadruped's robot description (URDF + package.xml), installed as data."""

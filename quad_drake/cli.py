@@ -1,0 +1,67 @@
+"""The ``quad-drake`` command."""
+
+import argparse
+import sys
+from importlib.resources import files
+from pathlib import Path
+
+from quad_drake.scenario import ScenarioError, load_scenario
+
+DEFAULT_SCENARIO_FILE = str(files("quad_drake.diagrams").joinpath("scenarios.yaml"))
+DEFAULT_SCENARIO_NAME = "stand_push"
+
+
+def add_scenario_arguments(parser):
+    """--scenario_file, --scenario_name, --scenario_text, as hardware_sim.py."""
+    parser.add_argument(
+        "--scenario_file", default=DEFAULT_SCENARIO_FILE,
+        help="YAML file of named scenarios (default: the packaged "
+             "diagrams/scenarios.yaml)")
+    parser.add_argument(
+        "--scenario_name", default=DEFAULT_SCENARIO_NAME,
+        help=f"scenario in the file (default: {DEFAULT_SCENARIO_NAME})")
+    parser.add_argument(
+        "--scenario_text", default="{}",
+        help="YAML overriding scenario fields, e.g. '{duration: 1.0}'")
+
+
+def _simulate(args):
+    from quad_drake.simulation import run_scenario
+
+    scenario = load_scenario(args.scenario_file, args.scenario_name,
+                             args.scenario_text)
+    out_dir = Path(args.out) / args.scenario_name
+    summary = run_scenario(scenario, out_dir, args.scenario_name,
+                           recording=not args.no_recording)
+    print(f"status: {summary['status']}; simulated {summary['simulated_time']:.2f} s "
+          f"in {summary['wall_time']:.1f} s (real-time factor "
+          f"{summary['real_time_factor']:.2f})")
+    print(f"outputs in {out_dir.resolve()}/:")
+    for name in ("log.npz", "summary.json", "recording.html"):
+        if (out_dir / name).exists():
+            print(f"  {name}")
+    return 0 if summary["status"] == "completed" else 1
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(
+        prog="quad-drake",
+        description="Fuzzy adaptive quadruped control (Li, Xiao, Ge) on Drake.")
+    commands = parser.add_subparsers(dest="command", required=True)
+    simulate = commands.add_parser("simulate", help="run one scenario")
+    add_scenario_arguments(simulate)
+    simulate.add_argument("--out", default="out",
+                          help="output folder; the run goes to OUT/<scenario_name>/")
+    simulate.add_argument("--no-recording", action="store_true",
+                          help="skip the Meshcat recording")
+    simulate.set_defaults(run=_simulate)
+    args = parser.parse_args(argv)
+    try:
+        return args.run(args)
+    except ScenarioError as e:
+        print(f"quad-drake: scenario error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,109 @@
+"""The quad_drake diagram: plant (truth), push, sensors, controller, loggers.
+
+::
+
+    DisturbanceSource ──spatial_forces──▶ MultibodyPlant ──state, contacts──▶ QuadrupedSensors
+           │ f_ext_W                          ▲ actuation                       │ q, v, F_meas, ...
+           ▼                                  │                                 ▼
+        loggers / push arrow              controller ◀──────────────── measured signals + F_des
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.common import RandomDistribution
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, RandomSource
+
+from quad_drake.disturbance import DisturbanceSource
+from quad_drake.model import NUM_LEGS, TRUNK_BODY, add_quadruped, stance_joint_positions
+from quad_drake.pd_gravity import JointPdGravityController
+from quad_drake.scenario import Scenario
+from quad_drake.sensors import GroundTruth, QuadrupedSensors
+from quad_drake.visualization import add_visualization
+
+
+@dataclass
+class QuadrupedStation:
+    """A built diagram and handles to its parts."""
+
+    diagram: object
+    handles: object
+    disturbance: DisturbanceSource
+    sensors: QuadrupedSensors
+    truth: GroundTruth
+    controller: object
+    # log.npz key -> VectorLogSink, sampled at the scenario's log_rate.
+    loggers: dict
+
+
+def equal_load_share(nominal) -> np.ndarray:
+    """Foot forces (N, 12) that carry the nominal weight equally on four feet."""
+    share = nominal.total_mass() * nominal.gravity / NUM_LEGS
+    return np.tile([0.0, 0.0, share], NUM_LEGS)
+
+
+def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
+    """Builds the diagram of ``scenario``; with ``meshcat``, also its
+    visualization at the scenario's recording rate."""
+    builder = DiagramBuilder()
+    handles = add_quadruped(builder, scenario.plant_config, scenario.weld_trunk)
+    plant = handles.plant
+
+    d = scenario.disturbance
+    trunk = plant.GetBodyByName(TRUNK_BODY, handles.instance)
+    disturbance = builder.AddNamedSystem("disturbance", DisturbanceSource(
+        trunk.index(), amplitude=d.amplitude, frequency=d.frequency,
+        phase=d.phase, direction_W=d.direction_W, p_BQ=d.p_BQ))
+    builder.Connect(plant.get_body_poses_output_port(),
+                    disturbance.body_poses_input)
+    builder.Connect(disturbance.spatial_forces_output,
+                    plant.get_applied_spatial_force_input_port())
+
+    sensors = builder.AddNamedSystem(
+        "sensors", QuadrupedSensors(handles, scenario.sensor_noise))
+    builder.Connect(plant.get_state_output_port(), sensors.plant_state_input)
+    builder.Connect(plant.get_contact_results_output_port(),
+                    sensors.contact_results_input)
+    if scenario.sensor_noise.any():
+        noise = builder.AddNamedSystem("sensor_noise", RandomSource(
+            RandomDistribution.kGaussian, sensors.noise_input.size(),
+            scenario.plant_config.time_step or 1e-3))
+        builder.Connect(noise.get_output_port(), sensors.noise_input)
+
+    truth = builder.AddNamedSystem("ground_truth", GroundTruth(handles))
+    builder.Connect(plant.get_state_output_port(), truth.plant_state_input)
+
+    controller = builder.AddNamedSystem(
+        "controller", JointPdGravityController(
+            scenario.nominal_model, stance_joint_positions(
+                scenario.nominal_model.link_lengths),
+            scenario.pd_gravity))
+    foot_loads = builder.AddNamedSystem(
+        "foot_loads", ConstantVectorSource(
+            equal_load_share(scenario.nominal_model)))
+    builder.Connect(sensors.q_output, controller.q_input)
+    builder.Connect(sensors.v_output, controller.v_input)
+    builder.Connect(foot_loads.get_output_port(), controller.F_des_input)
+    builder.Connect(controller.tau_output, plant.get_actuation_input_port())
+
+    period = 1.0 / scenario.log_rate
+    signals = {
+        "q": sensors.q_output, "v": sensors.v_output,
+        "F_meas": sensors.F_meas_output, "x_foot": sensors.x_foot_output,
+        "contact": sensors.contact_output, "tau": controller.tau_output,
+        "f_ext": disturbance.f_ext_output, "p_WB": truth.p_WB_output,
+        "rpy_WB": truth.rpy_WB_output, "p_WF": truth.p_WF_output,
+    }
+    loggers = {key: LogVectorOutput(port, builder, period)
+               for key, port in signals.items()}
+
+    if meshcat is not None:
+        add_visualization(builder, handles, disturbance, meshcat,
+                          1.0 / scenario.recording_rate)
+
+    diagram = builder.Build()
+    diagram.set_name("quad_drake")
+    return QuadrupedStation(
+        diagram=diagram, handles=handles, disturbance=disturbance,
+        sensors=sensors, truth=truth, controller=controller, loggers=loggers)

@@ -1,0 +1,73 @@
+"""The external push f_ext(t) on the trunk (paper Sec. V)."""
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.multibody.math import SpatialForce
+from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+from pydrake.systems.framework import LeafSystem
+
+
+class DisturbanceSource(LeafSystem):
+    """f_ext(t) = A sin(2π f t + φ) d̂ (N), applied at a point Q of a body B.
+
+    The paper's push is 15 sin(2πt) N forward at the trunk's rear-middle
+    point, 1 m above the ground in the stance.
+
+    Input ports:
+      body_poses: the plant's ``body_poses`` output (X_WB of every body).
+    Output ports:
+      spatial_forces: list of one ``ExternallyAppliedSpatialForce`` for the
+        plant's ``applied_spatial_force`` input; depends on time only.
+      f_ext_W: 6-vector [f_W (N); p_WQ (m)], the force in the world frame
+        and its application point in the world, i.e. what a force sensor at
+        the push would measure; depends on time and the body poses.
+    """
+
+    def __init__(self, body_index, amplitude=15.0, frequency=1.0, phase=0.0,
+                 direction_W=(1.0, 0.0, 0.0), p_BQ=(-0.75, 0.0, 0.0)):
+        super().__init__()
+        direction_W = np.asarray(direction_W, dtype=float)
+        norm = np.linalg.norm(direction_W)
+        if direction_W.shape != (3,) or not np.isfinite(norm) or norm == 0:
+            raise ValueError(
+                f"direction_W must be a nonzero 3-vector, got {direction_W}")
+        if not (np.isfinite(amplitude) and np.isfinite(frequency)
+                and np.isfinite(phase)):
+            raise ValueError("amplitude, frequency and phase must be finite")
+        self._body_index = body_index
+        self._amplitude = float(amplitude)
+        self._omega = 2.0 * np.pi * float(frequency)
+        self._phase = float(phase)
+        self._direction_W = direction_W / norm
+        self._p_BQ = np.asarray(p_BQ, dtype=float).reshape(3)
+
+        self.body_poses_input = self.DeclareAbstractInputPort(
+            "body_poses", AbstractValue.Make([RigidTransform()]))
+        self.spatial_forces_output = self.DeclareAbstractOutputPort(
+            "spatial_forces",
+            lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
+            self._calc_spatial_forces,
+            prerequisites_of_calc={self.time_ticket()})
+        self.f_ext_output = self.DeclareVectorOutputPort(
+            "f_ext_W", 6, self._calc_f_ext,
+            prerequisites_of_calc={
+                self.time_ticket(),
+                self.body_poses_input.ticket()})
+
+    def force_W(self, t):
+        """f_ext at time t (s), in the world frame (N)."""
+        return (self._amplitude * np.sin(self._omega * t + self._phase)
+                * self._direction_W)
+
+    def _calc_spatial_forces(self, context, output):
+        force = ExternallyAppliedSpatialForce()
+        force.body_index = self._body_index
+        force.p_BoBq_B = self._p_BQ
+        force.F_Bq_W = SpatialForce(np.zeros(3), self.force_W(context.get_time()))
+        output.set_value([force])
+
+    def _calc_f_ext(self, context, output):
+        X_WB = self.body_poses_input.Eval(context)[int(self._body_index)]
+        output.SetFromVector(np.concatenate(
+            [self.force_W(context.get_time()), X_WB @ self._p_BQ]))

@@ -1,0 +1,34 @@
+"""The controller's belief about the robot: nominal parameters, never the plant's.
+
+Every controller and the force optimizer receive a ``NominalModel`` from the
+scenario. Its defaults equal the paper's values, as a designer's datasheet
+would; scenarios perturb them to model uncertainty.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from quad_drake.model import GRAVITY, NUM_LEGS
+
+
+@dataclass
+class NominalModel:
+    """Nominal robot parameters known to the controller."""
+
+    # Link lengths (L1 hip, L2 thigh, L3 shank) of every leg (m).
+    link_lengths: list[float] = field(default_factory=lambda: [0.4, 1.0, 1.0])
+    # Link masses (m1, m2, m3) of every leg (kg).
+    link_masses: list[float] = field(default_factory=lambda: [0.45, 1.74, 1.3])
+    # Trunk mass (kg).
+    trunk_mass: float = 16.0
+    # Gravitational acceleration (m/s²).
+    gravity: float = GRAVITY
+
+    def total_mass(self) -> float:
+        """Whole-robot mass (kg)."""
+        return self.trunk_mass + NUM_LEGS * float(np.sum(self.link_masses))
+
+    def theta(self) -> np.ndarray:
+        """Link lengths of all legs, shape (4, 3) (m)."""
+        return np.tile(np.asarray(self.link_lengths, dtype=float), (NUM_LEGS, 1))

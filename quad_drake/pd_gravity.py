@@ -1,0 +1,68 @@
+"""Baseline: joint PD around the stance + nominal gravity and foot-load feed-forward."""
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from quad_drake.kinematics import foot_jacobian, leg_gravity_torque
+from quad_drake.model import NUM_JOINTS, NUM_LEGS
+from quad_drake.nominal_model import NominalModel
+
+
+@dataclass
+class PdGains:
+    """Joint-space PD gains, the same for all 12 joints."""
+
+    # Proportional gain (N·m/rad).
+    kp: float = 3000.0
+    # Derivative gain (N·m·s/rad).
+    kd: float = 100.0
+
+
+class JointPdGravityController(LeafSystem):
+    """τ = Kp (q_ref − q) − Kd q̇ − τ_g(q; nominal) − Ĵ(q; θ_nom)ᵀ F_des.
+
+    The feed-forward holds the legs' own weight (``leg_gravity_torque``) and
+    makes each foot push so that the ground returns F_des on it, both from the
+    ``NominalModel`` the scenario gives; nothing is read from the plant. The
+    hip frames are taken as level (no trunk orientation is measured).
+
+    Input ports:
+      q (rad), v (rad/s): measured joint positions and velocities (12).
+      F_des (N): desired ground reaction force on each foot, leg-major
+        [f_o, f_t, f_n] (12).
+    Output ports:
+      tau (N·m): joint torques in actuator order (12).
+    """
+
+    def __init__(self, nominal: NominalModel, q_ref, gains: PdGains = PdGains()):
+        super().__init__()
+        q_ref = np.asarray(q_ref, dtype=float)
+        if q_ref.shape != (NUM_JOINTS,):
+            raise ValueError(f"q_ref must have {NUM_JOINTS} entries")
+        if gains.kp < 0 or gains.kd < 0:
+            raise ValueError(f"PD gains must be nonnegative, got {gains}")
+        self._q_ref = q_ref
+        self._gains = gains
+        self._theta = nominal.theta()
+        self._link_masses = np.asarray(nominal.link_masses, dtype=float)
+        self._g_H = np.array([0.0, 0.0, -nominal.gravity])
+        self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
+        self.v_input = self.DeclareVectorInputPort("v", NUM_JOINTS)
+        self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
+        self.tau_output = self.DeclareVectorOutputPort(
+            "tau", NUM_JOINTS, self._calc_tau)
+
+    def _calc_tau(self, context, output):
+        q = self.q_input.Eval(context)
+        v = self.v_input.Eval(context)
+        F_des = self.F_des_input.Eval(context).reshape(NUM_LEGS, 3)
+        q_legs = q.reshape(NUM_LEGS, 3)
+        J = foot_jacobian(q_legs, self._theta)
+        feed_forward = -(leg_gravity_torque(
+            q_legs, self._theta, self._link_masses, self._g_H)
+            + np.einsum("lij,li->lj", J, F_des))
+        output.SetFromVector(
+            self._gains.kp * (self._q_ref - q) - self._gains.kd * v
+            + feed_forward.ravel())

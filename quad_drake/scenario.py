@@ -1,0 +1,142 @@
+"""Scenarios: everything a run depends on, as typed YAML.
+
+``diagrams/scenarios.yaml`` holds named scenarios, each a map read into
+``Scenario`` with ``pydrake.common.yaml.yaml_load_typed`` on top of the
+defaults below; ``--scenario_text`` overrides fields afterwards, as in Drake's
+``examples/hardware_sim``.
+"""
+
+import dataclasses
+from dataclasses import dataclass, field
+
+from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
+from pydrake.multibody.plant import MultibodyPlantConfig
+from pydrake.systems.analysis import SimulatorConfig
+
+from quad_drake.model import P_B_REAR_MIDDLE
+from quad_drake.nominal_model import NominalModel
+from quad_drake.pd_gravity import PdGains
+from quad_drake.sensors import SensorNoise
+
+CONTROLLERS = ("pd_gravity",)
+
+
+class ScenarioError(ValueError):
+    """A scenario file, name or field that cannot be used."""
+
+
+@dataclass
+class DisturbanceConfig:
+    """The push f_ext(t) = amplitude · sin(2π frequency t + phase) · direction."""
+
+    # Peak force (N); 0 disables the push.
+    amplitude: float = 15.0
+    # Frequency (Hz).
+    frequency: float = 1.0
+    # Phase (rad).
+    phase: float = 0.0
+    # Direction in the world frame (unit-normalized; +x is forward).
+    direction_W: list[float] = field(default_factory=lambda: [1.0, 0.0, 0.0])
+    # Application point in the trunk frame (m); default the rear-middle point.
+    p_BQ: list[float] = field(default_factory=lambda: list(P_B_REAR_MIDDLE))
+
+
+@dataclass
+class Scenario:
+    """One simulation run."""
+
+    # Simulated time (s).
+    duration: float = 2.0
+    # Controller name, one of CONTROLLERS.
+    controller: str = "pd_gravity"
+    # Seed of the Context's random generator (sensor noise).
+    random_seed: int = 0
+    # Weld the trunk to the world at the stance height (single-leg test rig).
+    weld_trunk: bool = False
+    # The plant (truth): discrete SAP with point contact at 1 ms by default.
+    plant_config: MultibodyPlantConfig = field(
+        default_factory=lambda: MultibodyPlantConfig(
+            time_step=1e-3, discrete_contact_approximation="sap",
+            contact_model="point"))
+    # Drake's simulator and integrator for the continuous states.
+    simulator_config: SimulatorConfig = field(
+        default_factory=lambda: SimulatorConfig(
+            integration_scheme="runge_kutta3", accuracy=1e-3, max_step_size=1e-3,
+            target_realtime_rate=0.0, publish_every_time_step=False))
+    # The external push on the trunk.
+    disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
+    # Measurement noise of the sensors (all zero: noise-free).
+    sensor_noise: SensorNoise = field(default_factory=SensorNoise)
+    # The controller's belief about the robot (never read from the plant).
+    nominal_model: NominalModel = field(default_factory=NominalModel)
+    # Gains of the pd_gravity controller.
+    pd_gravity: PdGains = field(default_factory=PdGains)
+    # Rate of log.npz samples (Hz).
+    log_rate: float = 200.0
+    # Frame rate of the Meshcat recording (frames per simulated second).
+    recording_rate: float = 32.0
+    # The run stops early ("fell") when the trunk CoM drops below this (m).
+    fall_height: float = 0.5
+
+    def validate(self) -> "Scenario":
+        """Raises ScenarioError naming the first unusable field."""
+        if self.controller not in CONTROLLERS:
+            raise ScenarioError(
+                f"controller: unknown controller '{self.controller}'; "
+                f"choose one of {', '.join(CONTROLLERS)}")
+        for name in ("duration", "log_rate", "recording_rate"):
+            value = getattr(self, name)
+            if not value > 0:
+                raise ScenarioError(f"{name}: must be > 0, got {value}")
+        if len(self.disturbance.direction_W) != 3:
+            raise ScenarioError("disturbance.direction_W: must have 3 entries")
+        if len(self.disturbance.p_BQ) != 3:
+            raise ScenarioError("disturbance.p_BQ: must have 3 entries")
+        for name in ("link_lengths", "link_masses"):
+            if len(getattr(self.nominal_model, name)) != 3:
+                raise ScenarioError(f"nominal_model.{name}: must have 3 entries")
+        for f in dataclasses.fields(self.sensor_noise):
+            if getattr(self.sensor_noise, f.name) < 0:
+                raise ScenarioError(f"sensor_noise.{f.name}: must be >= 0")
+        return self
+
+
+def scenario_names(filename) -> list[str]:
+    """The names of the scenarios in a scenario file."""
+    try:
+        data = yaml_load(filename=str(filename))
+    except (RuntimeError, OSError) as e:
+        raise ScenarioError(f"cannot read scenario file {filename}: {e}") from e
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{filename}: expected a map of named scenarios")
+    return list(data)
+
+
+def load_scenario(filename, scenario_name: str,
+                  scenario_text: str = "{}") -> Scenario:
+    """Reads ``scenario_name`` from ``filename``, then applies the overrides
+    of ``scenario_text`` (YAML); raises ScenarioError on an unknown name, an
+    unknown key or a wrong type."""
+    names = scenario_names(filename)
+    if scenario_name not in names:
+        raise ScenarioError(
+            f"unknown scenario name '{scenario_name}' in {filename}; "
+            f"available: {', '.join(names)}")
+    try:
+        scenario = yaml_load_typed(
+            schema=Scenario, filename=str(filename), child_name=scenario_name,
+            defaults=Scenario())
+    except RuntimeError as e:
+        raise ScenarioError(
+            f"{filename}, scenario '{scenario_name}': {e}") from e
+    try:
+        scenario = yaml_load_typed(
+            schema=Scenario, data=scenario_text, defaults=scenario)
+    except RuntimeError as e:
+        raise ScenarioError(f"--scenario_text: {e}") from e
+    return scenario.validate()
+
+
+def scenario_to_yaml(scenario: Scenario) -> str:
+    """The resolved scenario as YAML (written to summary.json)."""
+    return yaml_dump_typed(scenario)

@@ -1,0 +1,254 @@
+"""Truth to measurement: what the robot's controller is allowed to see.
+
+``QuadrupedSensors`` turns the plant's state and contact results into the
+signals a real quadruped would measure (DESIGN.md §2). ``GroundTruth`` exposes
+the trunk pose and world foot positions, for logs and tests only; no
+controller may consume it.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.common.value import AbstractValue, Value
+from pydrake.math import RollPitchYaw
+from pydrake.multibody.plant import ContactResults
+from pydrake.multibody.tree import JacobianWrtVariable
+from pydrake.systems.framework import LeafSystem, ValueProducer
+
+from quad_drake.model import LEG_NAMES, NUM_JOINTS, NUM_LEGS, TRUNK_BODY
+
+
+@dataclass
+class SensorNoise:
+    """Standard deviations of additive Gaussian measurement noise."""
+
+    # Joint encoders (rad).
+    q_std: float = 0.0
+    # Joint velocity estimates (rad/s).
+    v_std: float = 0.0
+    # Each component of each foot force (N).
+    force_std: float = 0.0
+
+    def any(self) -> bool:
+        return self.q_std > 0 or self.v_std > 0 or self.force_std > 0
+
+    def stds(self) -> np.ndarray:
+        """Per-entry std of the ``noise`` input: [q (12), v (12), F (12)]."""
+        return np.repeat([self.q_std, self.v_std, self.force_std], NUM_JOINTS)
+
+
+class _PlantKinematics(LeafSystem):
+    """Keeps a plant context, updated from the ``plant_state`` input, in a
+    cache entry (never an attribute, so that one system serves any number of
+    contexts)."""
+
+    def __init__(self, handles):
+        super().__init__()
+        self._plant = handles.plant
+        self._handles = handles
+        plant = self._plant
+        self.plant_state_input = self.DeclareVectorInputPort(
+            "plant_state", plant.num_multibody_states())
+        self._plant_context_cache = self.DeclareCacheEntry(
+            "plant_context",
+            ValueProducer(
+                allocate=Value(plant.CreateDefaultContext()).Clone,
+                calc=self._calc_plant_context),
+            {self.plant_state_input.ticket()})
+        self._trunk_frame = plant.GetBodyByName(
+            TRUNK_BODY, handles.instance).body_frame()
+        self._foot_frames = [
+            plant.GetFrameByName(f"{leg}_foot", handles.instance)
+            for leg in LEG_NAMES]
+        self._hip_frames = [
+            plant.GetFrameByName(f"{leg}_hip_frame", handles.instance)
+            for leg in LEG_NAMES]
+
+    def _calc_plant_context(self, context, abstract_value):
+        self._plant.SetPositionsAndVelocities(
+            abstract_value.get_mutable_value(),
+            self.plant_state_input.Eval(context))
+
+    def plant_context(self, context):
+        return self._plant_context_cache.Eval(context)
+
+
+class QuadrupedSensors(_PlantKinematics):
+    """Measured signals from the plant (truth).
+
+    Input ports:
+      plant_state: the plant's state [q; v] (its ``state`` output).
+      contact_results: the plant's ``contact_results`` output.
+      noise (only with ``noise`` given): 36 standard-normal samples, e.g.
+        from a ``RandomSource``; scaled by ``SensorNoise.stds()``.
+    Output ports (12-vectors are leg-major, see ``quad_drake.model``):
+      q (rad), v (rad/s): leg joint positions and velocities.
+      F_meas (N): ground reaction force on each foot, [f_o, f_t, f_n] in the
+        world frame; zero for a foot off the ground.
+      contact: 4 flags, 1.0 for a foot touching the ground.
+      x_foot (m), xdot_foot (m/s): foot centre p_HF and its velocity relative
+        to the trunk, expressed in the leg's hip frame H (trunk-aligned).
+      tau_contact (N·m): the joint torques the contact forces produce,
+        J_trueᵀ F (a joint-torque-sensor reading, noise-free; eq. (31)).
+    """
+
+    def __init__(self, handles, noise: SensorNoise | None = None):
+        super().__init__(handles)
+        plant = self._plant
+        self._q_index = handles.q_index
+        self._v_index = handles.v_index
+        self._v_state_index = handles.v_index + plant.num_positions()
+        self.contact_results_input = self.DeclareAbstractInputPort(
+            "contact_results", AbstractValue.Make(ContactResults()))
+        state_tickets = {self.plant_state_input.ticket()}
+        self._noise_stds = None
+        if noise is not None and noise.any():
+            self._noise_stds = noise.stds()
+            self.noise_input = self.DeclareVectorInputPort(
+                "noise", 3 * NUM_JOINTS)
+            state_tickets.add(self.noise_input.ticket())
+        contact_tickets = state_tickets | {self.contact_results_input.ticket()}
+        kinematic_tickets = {self.plant_state_input.ticket()}
+
+        shank_index = {
+            int(plant.GetBodyByName(f"{leg}_shank", handles.instance).index()):
+            i for i, leg in enumerate(LEG_NAMES)}
+        self._leg_of_body = shank_index
+        self._foot_forces_cache = self.DeclareCacheEntry(
+            "foot_forces",
+            ValueProducer(allocate=Value(np.zeros((NUM_LEGS, 3))).Clone,
+                          calc=self._calc_foot_forces),
+            {self.contact_results_input.ticket()})
+        self._foot_kinematics_cache = self.DeclareCacheEntry(
+            "foot_kinematics",
+            ValueProducer(
+                allocate=Value((np.zeros((NUM_LEGS, 3)),
+                                np.zeros((NUM_LEGS, 3)),
+                                np.zeros((NUM_LEGS, 3, 3)))).Clone,
+                calc=self._calc_foot_kinematics),
+            kinematic_tickets)
+
+        self.q_output = self.DeclareVectorOutputPort(
+            "q", NUM_JOINTS, self._calc_q, prerequisites_of_calc=state_tickets)
+        self.v_output = self.DeclareVectorOutputPort(
+            "v", NUM_JOINTS, self._calc_v, prerequisites_of_calc=state_tickets)
+        self.F_meas_output = self.DeclareVectorOutputPort(
+            "F_meas", NUM_JOINTS, self._calc_F_meas,
+            prerequisites_of_calc=contact_tickets)
+        self.contact_output = self.DeclareVectorOutputPort(
+            "contact", NUM_LEGS, self._calc_contact,
+            prerequisites_of_calc={self.contact_results_input.ticket()})
+        self.x_foot_output = self.DeclareVectorOutputPort(
+            "x_foot", NUM_JOINTS, self._calc_x_foot,
+            prerequisites_of_calc=kinematic_tickets)
+        self.xdot_foot_output = self.DeclareVectorOutputPort(
+            "xdot_foot", NUM_JOINTS, self._calc_xdot_foot,
+            prerequisites_of_calc=kinematic_tickets)
+        self.tau_contact_output = self.DeclareVectorOutputPort(
+            "tau_contact", NUM_JOINTS, self._calc_tau_contact,
+            prerequisites_of_calc=kinematic_tickets
+            | {self.contact_results_input.ticket()})
+
+    def _noise(self, context, start):
+        if self._noise_stds is None:
+            return 0.0
+        sl = slice(start, start + NUM_JOINTS)
+        return self._noise_stds[sl] * self.noise_input.Eval(context)[sl]
+
+    def _calc_foot_forces(self, context, abstract_value):
+        results = self.contact_results_input.Eval(context)
+        forces = np.zeros((NUM_LEGS, 3))
+        for i in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(i)
+            # contact_force() acts on body B; the foot gets its reaction if A.
+            leg = self._leg_of_body.get(int(info.bodyB_index()))
+            if leg is not None:
+                forces[leg] += info.contact_force()
+            leg = self._leg_of_body.get(int(info.bodyA_index()))
+            if leg is not None:
+                forces[leg] -= info.contact_force()
+        abstract_value.set_value(forces)
+
+    def _calc_foot_kinematics(self, context, abstract_value):
+        plant = self._plant
+        plant_context = self.plant_context(context)
+        v = plant.GetVelocities(plant_context)
+        x = np.empty((NUM_LEGS, 3))
+        J = np.empty((NUM_LEGS, 3, 3))
+        xdot = np.empty((NUM_LEGS, 3))
+        for leg, (F, H) in enumerate(zip(self._foot_frames, self._hip_frames)):
+            x[leg] = plant.CalcPointsPositions(
+                plant_context, F, np.zeros(3), H).ravel()
+            J_HF = plant.CalcJacobianTranslationalVelocity(
+                plant_context, JacobianWrtVariable.kV, F, np.zeros(3), H, H)
+            xdot[leg] = J_HF @ v
+            J[leg] = J_HF[:, self._v_index[3 * leg:3 * leg + 3]]
+        abstract_value.set_value((x, xdot, J))
+
+    def _calc_q(self, context, output):
+        q = self.plant_state_input.Eval(context)[self._q_index]
+        output.SetFromVector(q + self._noise(context, 0))
+
+    def _calc_v(self, context, output):
+        v = self.plant_state_input.Eval(context)[self._v_state_index]
+        output.SetFromVector(v + self._noise(context, NUM_JOINTS))
+
+    def _calc_F_meas(self, context, output):
+        forces = self._foot_forces_cache.Eval(context).ravel()
+        output.SetFromVector(forces + self._noise(context, 2 * NUM_JOINTS))
+
+    def _calc_contact(self, context, output):
+        forces = self._foot_forces_cache.Eval(context)
+        output.SetFromVector((np.linalg.norm(forces, axis=1) > 0).astype(float))
+
+    def _calc_x_foot(self, context, output):
+        output.SetFromVector(self._foot_kinematics_cache.Eval(context)[0].ravel())
+
+    def _calc_xdot_foot(self, context, output):
+        output.SetFromVector(self._foot_kinematics_cache.Eval(context)[1].ravel())
+
+    def _calc_tau_contact(self, context, output):
+        # The hip frames are trunk-aligned; rotate world forces into them.
+        _, _, J_H = self._foot_kinematics_cache.Eval(context)
+        R_WB = self._plant.EvalBodyPoseInWorld(
+            self.plant_context(context), self._trunk_frame.body()).rotation()
+        F_H = self._foot_forces_cache.Eval(context) @ R_WB.matrix()
+        output.SetFromVector(np.einsum("lij,li->lj", J_H, F_H).ravel())
+
+
+class GroundTruth(_PlantKinematics):
+    """Trunk pose and world foot positions, for logs and tests only.
+
+    Output ports:
+      p_WB (m): trunk CoM position in the world.
+      rpy_WB (rad): trunk roll, pitch, yaw.
+      p_WF (m): 12, the four foot centres in the world, leg-major.
+    """
+
+    def __init__(self, handles):
+        super().__init__(handles)
+        tickets = {self.plant_state_input.ticket()}
+        self.p_WB_output = self.DeclareVectorOutputPort(
+            "p_WB", 3, self._calc_p_WB, prerequisites_of_calc=tickets)
+        self.rpy_WB_output = self.DeclareVectorOutputPort(
+            "rpy_WB", 3, self._calc_rpy_WB, prerequisites_of_calc=tickets)
+        self.p_WF_output = self.DeclareVectorOutputPort(
+            "p_WF", NUM_JOINTS, self._calc_p_WF, prerequisites_of_calc=tickets)
+
+    def _X_WB(self, context):
+        return self._plant.EvalBodyPoseInWorld(
+            self.plant_context(context), self._trunk_frame.body())
+
+    def _calc_p_WB(self, context, output):
+        output.SetFromVector(self._X_WB(context).translation())
+
+    def _calc_rpy_WB(self, context, output):
+        output.SetFromVector(
+            RollPitchYaw(self._X_WB(context).rotation()).vector())
+
+    def _calc_p_WF(self, context, output):
+        plant_context = self.plant_context(context)
+        output.SetFromVector(np.concatenate([
+            self._plant.CalcPointsPositions(
+                plant_context, F, np.zeros(3), self._plant.world_frame()).ravel()
+            for F in self._foot_frames]))

@@ -1,0 +1,146 @@
+"""Runs a scenario and writes its outputs: log.npz, summary.json, recording.html.
+
+Outputs of a run in ``out_dir`` (documented in the README):
+
+* ``log.npz``: sampled signals (``LOG_KEYS``), written even when the run
+  stops early, so nothing simulated is lost;
+* ``summary.json``: scenario name, resolved scenario, simulated and wall
+  time, real-time factor, status;
+* ``recording.html``: self-contained Meshcat recording (unless disabled).
+"""
+
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from pydrake.common import RandomGenerator
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from pydrake.systems.framework import EventStatus
+
+from quad_drake.diagram import build_station
+from quad_drake.scenario import Scenario, scenario_to_yaml
+from quad_drake.visualization import start_meshcat
+
+# Keys of log.npz and their units; arrays are (n, width), time-major.
+LOG_KEYS = {
+    "t": "s, sample times (n)",
+    "q": "rad, measured joint positions (n×12, leg-major)",
+    "v": "rad/s, measured joint velocities (n×12)",
+    "p_WB": "m, trunk CoM position in the world (n×3)",
+    "rpy_WB": "rad, trunk roll, pitch, yaw (n×3)",
+    "F_meas": "N, measured ground force on each foot, [f_o, f_t, f_n] per foot (n×12)",
+    "x_foot": "m, foot positions in the hip frames (n×12)",
+    "tau": "N·m, commanded joint torques (n×12)",
+    "f_ext": "N, push force in the world frame (n×3)",
+    "p_WQ": "m, push application point in the world (n×3)",
+    "p_WF": "m, foot centres in the world (n×12)",
+    "contact": "1 if the foot touches the ground (n×4)",
+}
+
+
+class _Progress:
+    """Prints percent done and real-time factor, at most a few times a second,
+    and ends the run if the trunk falls."""
+
+    def __init__(self, station, name, duration, stream, fall_height):
+        self._station = station
+        self._name = name
+        self._duration = duration
+        self._stream = stream
+        self._fall_height = fall_height
+        self._start = time.perf_counter()
+        self._next_print = self._start
+        self.fell_at = None
+
+    def __call__(self, root_context):
+        now = time.perf_counter()
+        if now < self._next_print:
+            return EventStatus.DidNothing()
+        self._next_print = now + 0.5
+        t = root_context.get_time()
+        truth = self._station.truth
+        p_WB = truth.p_WB_output.Eval(
+            truth.GetMyContextFromRoot(root_context))
+        if self._stream is not None:
+            rtf = t / max(now - self._start, 1e-9)
+            self._stream.write(
+                f"\r[{self._name}] {100 * t / self._duration:5.1f}%  "
+                f"t = {t:6.2f} / {self._duration:.2f} s  "
+                f"real-time factor {rtf:5.2f}")
+            self._stream.flush()
+        if p_WB[2] < self._fall_height:
+            self.fell_at = t
+            return EventStatus.ReachedTermination(
+                None, f"trunk fell below {self._fall_height} m")
+        return EventStatus.DidNothing()
+
+
+def collect_log(station, context) -> dict:
+    """The loggers' samples as arrays keyed as in ``LOG_KEYS``."""
+    logs = {}
+    for key, logger in station.loggers.items():
+        log = logger.FindLog(context)
+        logs["t"] = log.sample_times()
+        logs[key] = log.data().T.copy()
+    f_ext = logs.pop("f_ext")
+    logs["f_ext"], logs["p_WQ"] = f_ext[:, :3], f_ext[:, 3:]
+    return logs
+
+
+def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
+                 recording=True, progress_stream=sys.stderr) -> dict:
+    """Simulates ``scenario`` and writes its outputs to ``out_dir``.
+
+    Returns the summary (also written as summary.json). A run that fails or
+    is interrupted still writes what it simulated, with the reason in
+    ``status``.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    meshcat = start_meshcat() if recording else None
+    station = build_station(scenario, meshcat)
+    simulator = Simulator(station.diagram)
+    ApplySimulatorConfig(scenario.simulator_config, simulator)
+    context = simulator.get_mutable_context()
+    station.diagram.SetRandomContext(context, RandomGenerator(scenario.random_seed))
+    monitor = _Progress(station, scenario_name, scenario.duration,
+                        progress_stream, scenario.fall_height)
+    simulator.set_monitor(monitor)
+
+    if meshcat is not None:
+        meshcat.StartRecording(frames_per_second=scenario.recording_rate,
+                               set_visualizations_while_recording=False)
+    status = "completed"
+    wall_start = time.perf_counter()
+    try:
+        simulator.Initialize()
+        simulator.AdvanceTo(scenario.duration)
+        if monitor.fell_at is not None:
+            status = (f"stopped: trunk fell below {scenario.fall_height} m "
+                      f"at t = {monitor.fell_at:.3f} s")
+    except RuntimeError as e:
+        status = f"stopped: {e}"
+    except KeyboardInterrupt:
+        status = "stopped: interrupted by the user"
+    wall_time = time.perf_counter() - wall_start
+    if progress_stream is not None:
+        progress_stream.write("\n")
+    simulated_time = context.get_time()
+
+    np.savez_compressed(out_dir / "log.npz", **collect_log(station, context))
+    if meshcat is not None:
+        meshcat.StopRecording()
+        meshcat.PublishRecording()
+        (out_dir / "recording.html").write_text(meshcat.StaticHtml())
+    summary = {
+        "scenario_name": scenario_name,
+        "scenario": scenario_to_yaml(scenario),
+        "simulated_time": simulated_time,
+        "wall_time": wall_time,
+        "real_time_factor": simulated_time / wall_time if wall_time > 0 else None,
+        "status": status,
+    }
+    (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    return summary

@@ -1,0 +1,68 @@
+"""Meshcat visualization: robot, contact forces and the push, recorded offline."""
+
+import numpy as np
+from pydrake.geometry import Cylinder, Meshcat, MeshcatParams, MeshcatVisualizer, MeshcatVisualizerParams, Rgba, Sphere
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.meshcat import ContactVisualizer, ContactVisualizerParams
+from pydrake.systems.framework import EventStatus, LeafSystem
+
+
+def start_meshcat() -> Meshcat:
+    """A Meshcat server bound to localhost only (recordings are offline)."""
+    return Meshcat(MeshcatParams(host="localhost"))
+
+
+class PushArrowVisualizer(LeafSystem):
+    """Draws f_ext as a red arrow whose tip is at the application point.
+
+    Input ports:
+      f_ext_W: [f_W (N); p_WQ (m)], e.g. ``DisturbanceSource.f_ext_output``.
+    The arrow length is |f| / ``newtons_per_meter``; every publish is also
+    recorded when the Meshcat is recording.
+    """
+
+    def __init__(self, meshcat, publish_period, newtons_per_meter=30.0,
+                 path="/push"):
+        super().__init__()
+        self._meshcat = meshcat
+        self._path = path
+        self._newtons_per_meter = float(newtons_per_meter)
+        self.f_ext_input = self.DeclareVectorInputPort("f_ext_W", 6)
+        self.DeclarePeriodicPublishEvent(publish_period, 0.0, self._publish)
+        shaft = f"{path}/shaft"
+        meshcat.SetObject(shaft, Cylinder(0.015, 1.0), Rgba(0.9, 0.1, 0.1, 1))
+        meshcat.SetTransform(shaft, RigidTransform([0.0, 0.0, -0.5]))
+        meshcat.SetObject(f"{path}/tip", Sphere(0.03), Rgba(0.9, 0.1, 0.1, 1))
+
+    def _publish(self, context):
+        f_ext = self.f_ext_input.Eval(context)
+        f_W, p_WQ = f_ext[:3], f_ext[3:]
+        magnitude = np.linalg.norm(f_W)
+        t = context.get_time()
+        visible = magnitude > 1e-3
+        self._meshcat.SetProperty(self._path, "visible", bool(visible), t)
+        if visible:
+            R_WA = RotationMatrix.MakeFromOneVector(f_W, 2)
+            self._meshcat.SetTransform(
+                self._path, RigidTransform(R_WA, p_WQ), t)
+            length = magnitude / self._newtons_per_meter
+            self._meshcat.SetProperty(
+                f"{self._path}/shaft", "scale", [1.0, 1.0, length], t)
+            self._meshcat.SetTransform(
+                f"{self._path}/shaft",
+                RigidTransform([0.0, 0.0, -0.5 * length]), t)
+        return EventStatus.Succeeded()
+
+
+def add_visualization(builder, handles, disturbance, meshcat, publish_period):
+    """Robot geometry, contact-force arrows and the push arrow."""
+    MeshcatVisualizer.AddToBuilder(
+        builder, handles.scene_graph, meshcat,
+        MeshcatVisualizerParams(publish_period=publish_period))
+    ContactVisualizer.AddToBuilder(
+        builder, handles.plant, meshcat,
+        ContactVisualizerParams(publish_period=publish_period,
+                                newtons_per_meter=200.0, radius=0.01))
+    push = builder.AddNamedSystem(
+        "push_visualizer", PushArrowVisualizer(meshcat, publish_period))
+    builder.Connect(disturbance.f_ext_output, push.f_ext_input)

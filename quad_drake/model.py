@@ -117,6 +117,7 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
         time_step=1e-3, discrete_contact_approximation="sap",
         contact_model="point")
     plant, scene_graph = AddMultibodyPlant(plant_config, builder)
+    plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -GRAVITY])
     parser = Parser(plant)
     parser.package_map().AddPackageXml(package_xml_path())
     (instance,) = parser.AddModels(url=MODEL_URL)

@@ -7,9 +7,10 @@ defaults below; ``--scenario_text`` overrides fields afterwards, as in Drake's
 """
 
 import dataclasses
+import typing
 from dataclasses import dataclass, field
 
-from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
+from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
@@ -101,6 +102,57 @@ class Scenario:
         return self
 
 
+def _schema_fields(schema):
+    """Field name -> type of a dataclass or of a Drake config struct."""
+    if dataclasses.is_dataclass(schema):
+        return typing.get_type_hints(schema)
+    if hasattr(schema, "__fields__"):
+        return {f.name: f.type for f in schema.__fields__}
+    return None
+
+
+def _check_fields(data, schema, path=""):
+    """Checks YAML data against a scenario schema, naming the first key that
+    is unknown or of the wrong type (yaml_load_typed's own messages do not
+    always name it)."""
+    fields = _schema_fields(schema)
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{path or 'scenario'}: expected a map, got {data!r}")
+    for key, value in data.items():
+        name = f"{path}.{key}" if path else key
+        if key not in fields:
+            raise ScenarioError(
+                f"{name}: unknown key; known keys: {', '.join(fields)}")
+        expected = fields[key]
+        if _schema_fields(expected) is not None:
+            _check_fields(value, expected, name)
+        elif typing.get_origin(expected) is list:
+            (item,) = typing.get_args(expected)
+            if not isinstance(value, list) or not all(
+                    _is_instance(v, item) for v in value):
+                raise ScenarioError(
+                    f"{name}: expected a list of {item.__name__}, got {value!r}")
+        elif expected in (float, int, bool, str) and not _is_instance(value, expected):
+            raise ScenarioError(
+                f"{name}: expected {expected.__name__}, got {value!r}")
+
+
+def _is_instance(value, expected):
+    if expected is float:
+        return isinstance(value, (int, float)) and not isinstance(value, bool)
+    if expected is int:
+        return isinstance(value, int) and not isinstance(value, bool)
+    return isinstance(value, expected)
+
+
+def _parse(data, where, defaults):
+    """yaml_load_typed of already-checked YAML text onto ``defaults``."""
+    try:
+        return yaml_load_typed(schema=Scenario, data=data, defaults=defaults)
+    except (RuntimeError, ValueError, TypeError) as e:
+        raise ScenarioError(f"{where}: {e}") from e
+
+
 def scenario_names(filename) -> list[str]:
     """The names of the scenarios in a scenario file."""
     try:
@@ -122,18 +174,19 @@ def load_scenario(filename, scenario_name: str,
         raise ScenarioError(
             f"unknown scenario name '{scenario_name}' in {filename}; "
             f"available: {', '.join(names)}")
+    where = f"{filename}, scenario '{scenario_name}'"
+    entry = yaml_load(filename=str(filename))[scenario_name] or {}
     try:
-        scenario = yaml_load_typed(
-            schema=Scenario, filename=str(filename), child_name=scenario_name,
-            defaults=Scenario())
-    except RuntimeError as e:
-        raise ScenarioError(
-            f"{filename}, scenario '{scenario_name}': {e}") from e
+        _check_fields(entry, Scenario)
+    except ScenarioError as e:
+        raise ScenarioError(f"{where}: {e}") from e
+    scenario = _parse(yaml_dump(entry), where, Scenario())
     try:
-        scenario = yaml_load_typed(
-            schema=Scenario, data=scenario_text, defaults=scenario)
-    except RuntimeError as e:
+        overrides = yaml_load(data=scenario_text) or {}
+        _check_fields(overrides, Scenario)
+    except (RuntimeError, ScenarioError) as e:
         raise ScenarioError(f"--scenario_text: {e}") from e
+    scenario = _parse(scenario_text, "--scenario_text", scenario)
     return scenario.validate()
 
 

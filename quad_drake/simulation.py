@@ -12,6 +12,7 @@ Outputs of a run in ``out_dir`` (documented in the README):
 import json
 import sys
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -89,17 +90,24 @@ def collect_log(station, context) -> dict:
     return logs
 
 
-def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
-                 recording=True, progress_stream=sys.stderr) -> dict:
-    """Simulates ``scenario`` and writes its outputs to ``out_dir``.
+@dataclass
+class SimulationResult:
+    """What one simulated scenario produced."""
 
-    Returns the summary (also written as summary.json). A run that fails or
-    is interrupted still writes what it simulated, with the reason in
-    ``status``.
-    """
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    meshcat = start_meshcat() if recording else None
+    station: object
+    context: object
+    # log.npz content, keyed as LOG_KEYS.
+    logs: dict
+    # "completed", or "stopped: <why>".
+    status: str
+    simulated_time: float
+    wall_time: float
+
+
+def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
+             progress_stream=None) -> SimulationResult:
+    """Builds and simulates ``scenario``; never raises for a failed run:
+    the failure is in ``status`` and the logs hold what was simulated."""
     station = build_station(scenario, meshcat)
     simulator = Simulator(station.diagram)
     ApplySimulatorConfig(scenario.simulator_config, simulator)
@@ -108,10 +116,6 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
     monitor = _Progress(station, scenario_name, scenario.duration,
                         progress_stream, scenario.fall_height)
     simulator.set_monitor(monitor)
-
-    if meshcat is not None:
-        meshcat.StartRecording(frames_per_second=scenario.recording_rate,
-                               set_visualizations_while_recording=False)
     status = "completed"
     wall_start = time.perf_counter()
     try:
@@ -127,9 +131,28 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
     wall_time = time.perf_counter() - wall_start
     if progress_stream is not None:
         progress_stream.write("\n")
-    simulated_time = context.get_time()
+    return SimulationResult(
+        station=station, context=context, logs=collect_log(station, context),
+        status=status, simulated_time=context.get_time(), wall_time=wall_time)
 
-    np.savez_compressed(out_dir / "log.npz", **collect_log(station, context))
+
+def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
+                 recording=True, progress=True) -> dict:
+    """Simulates ``scenario`` and writes its outputs to ``out_dir``.
+
+    Returns the summary (also written as summary.json). A run that fails or
+    is interrupted still writes what it simulated, with the reason in
+    ``status``. With ``progress``, a progress line goes to standard error.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    meshcat = start_meshcat() if recording else None
+    if meshcat is not None:
+        meshcat.StartRecording(frames_per_second=scenario.recording_rate,
+                               set_visualizations_while_recording=False)
+    result = simulate(scenario, meshcat, scenario_name,
+                      sys.stderr if progress else None)
+    np.savez_compressed(out_dir / "log.npz", **result.logs)
     if meshcat is not None:
         meshcat.StopRecording()
         meshcat.PublishRecording()
@@ -137,10 +160,11 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
     summary = {
         "scenario_name": scenario_name,
         "scenario": scenario_to_yaml(scenario),
-        "simulated_time": simulated_time,
-        "wall_time": wall_time,
-        "real_time_factor": simulated_time / wall_time if wall_time > 0 else None,
-        "status": status,
+        "simulated_time": result.simulated_time,
+        "wall_time": result.wall_time,
+        "real_time_factor": (result.simulated_time / result.wall_time
+                             if result.wall_time > 0 else None),
+        "status": result.status,
     }
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary

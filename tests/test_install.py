@@ -1,0 +1,36 @@
+"""A non-editable install finds the robot model and the scenarios."""
+
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def test_non_editable_install_resolves_the_model_through_package_xml(tmp_path):
+    target = tmp_path / "site"
+    subprocess.run(
+        [sys.executable, "-m", "pip", "install", "--quiet", "--no-deps",
+         "--no-build-isolation", "--target", str(target), str(REPO)],
+        check=True, cwd=tmp_path)
+    probe = textwrap.dedent(f"""
+        from pathlib import Path
+        import quad_drake, quad_drake.cli
+        from pydrake.systems.framework import DiagramBuilder
+        from quad_drake.model import add_quadruped, package_xml_path
+        from quad_drake.scenario import load_scenario
+        assert Path(quad_drake.__file__).is_relative_to({str(target)!r}), quad_drake.__file__
+        assert Path(package_xml_path()).is_relative_to({str(target)!r})
+        handles = add_quadruped(DiagramBuilder())
+        assert handles.plant.num_actuators() == 12
+        load_scenario(quad_drake.cli.DEFAULT_SCENARIO_FILE, "stand_push")
+        print("ok")
+    """)
+    env = dict(os.environ, PYTHONPATH=str(target))
+    # Run from an unrelated folder so that the source tree is not importable.
+    result = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path,
+                            env=env, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "ok"

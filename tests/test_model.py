@@ -1,0 +1,137 @@
+"""The robot description against DESIGN.md §3 and the kinematics module."""
+
+import numpy as np
+import pytest
+from pydrake.multibody.tree import JacobianWrtVariable
+from pydrake.systems.framework import DiagramBuilder
+
+from quad_drake.kinematics import (
+    foot_jacobian, foot_position, kinematic_regressor, leg_gravity_torque)
+from quad_drake.model import (
+    FOOT_RADIUS, JOINT_NAMES, LEG_NAMES, P_BH, STANCE_HEIGHT, TRUNK_BODY,
+    add_quadruped, stance_joint_positions)
+
+PAPER_LINKS = {  # mass (kg), length (m) of the paper's Sec. V
+    "hip": (0.45, 0.4), "thigh": (1.74, 1.0), "shank": (1.3, 1.0)}
+TRUE_THETA = np.tile([0.4, 1.0, 1.0], (4, 1))
+
+
+def build(weld_trunk=False):
+    builder = DiagramBuilder()
+    handles = add_quadruped(builder, weld_trunk=weld_trunk)
+    return handles, handles.plant.CreateDefaultContext()
+
+
+def central_moments(plant, body_name):
+    """Moments of inertia about the body's CoM, in the body frame (kg·m²)."""
+    M_BBo = plant.GetBodyByName(body_name).default_spatial_inertia()
+    return M_BBo.Shift(M_BBo.get_com()).CalcRotationalInertia().get_moments()
+
+
+def test_model_parses_without_warnings(drake_warnings):
+    build()
+    assert [r.getMessage() for r in drake_warnings.records] == []
+
+
+def test_masses_inertias_and_actuators_match_the_paper():
+    handles, _ = build()
+    plant = handles.plant
+    for leg in LEG_NAMES:
+        for link, (mass, _) in PAPER_LINKS.items():
+            assert plant.GetBodyByName(f"{leg}_{link}").default_mass() == mass
+        # The paper's I2zz, I2xx (link 2) and I3zz, I3xx (link 3), with the
+        # pitch axis (our y) as the paper's z; see models/README.md.
+        np.testing.assert_allclose(
+            central_moments(plant, f"{leg}_thigh"), [0.735, 0.735, 0.435])
+        np.testing.assert_allclose(
+            central_moments(plant, f"{leg}_shank"), [0.549, 0.549, 0.325])
+        np.testing.assert_allclose(
+            central_moments(plant, f"{leg}_hip"), [0.018, 0.018, 0.018])
+    total = sum(plant.GetBodyByName(name).default_mass()
+                for name in [TRUNK_BODY] + [f"{leg}_{link}" for leg in LEG_NAMES
+                                             for link in PAPER_LINKS])
+    assert total == pytest.approx(29.96, abs=1e-12)
+    names = [plant.get_joint_actuator(i).joint().name()
+             for i in plant.GetJointActuatorIndices()]
+    assert names == list(JOINT_NAMES)
+    assert all(plant.get_joint_actuator(i).effort_limit() == 500.0
+               for i in plant.GetJointActuatorIndices())
+
+
+def test_link_lengths_match_the_paper():
+    handles, context = build()
+    plant = handles.plant
+    plant.SetPositions(context, handles.instance,
+                       np.r_[1, 0, 0, 0, 0, 0, 1.0, np.zeros(12)])
+    for leg, p_BH in zip(LEG_NAMES, P_BH):
+        hip = plant.GetFrameByName(f"{leg}_hip_frame")
+        knee = plant.GetJointByName(f"{leg}_knee").frame_on_parent()
+        pitch = plant.GetJointByName(f"{leg}_hip_pitch").frame_on_parent()
+        foot = plant.GetFrameByName(f"{leg}_foot")
+        trunk = plant.GetBodyByName(TRUNK_BODY).body_frame()
+        np.testing.assert_allclose(
+            plant.CalcPointsPositions(context, hip, [0, 0, 0], trunk).ravel(), p_BH)
+        p_HP = plant.CalcPointsPositions(context, pitch, [0, 0, 0], hip).ravel()
+        p_HK = plant.CalcPointsPositions(context, knee, [0, 0, 0], hip).ravel()
+        p_HF = plant.CalcPointsPositions(context, foot, [0, 0, 0], hip).ravel()
+        assert np.linalg.norm(p_HP) == pytest.approx(0.4)
+        assert np.linalg.norm(p_HK - p_HP) == pytest.approx(1.0)
+        assert np.linalg.norm(p_HF - p_HK) == pytest.approx(1.0)
+
+
+def test_stance_puts_the_trunk_at_one_meter_with_four_feet_on_the_ground():
+    handles, context = build()
+    plant = handles.plant
+    trunk = plant.GetBodyByName(TRUNK_BODY)
+    assert plant.EvalBodyPoseInWorld(context, trunk).translation() == \
+        pytest.approx([0, 0, STANCE_HEIGHT], abs=1e-12)
+    for leg, p_BH in zip(LEG_NAMES, P_BH):
+        p_WF = plant.CalcPointsPositions(
+            context, plant.GetFrameByName(f"{leg}_foot"), [0, 0, 0],
+            plant.world_frame()).ravel()
+        # Straight below the hip-link end, touching the ground.
+        np.testing.assert_allclose(
+            p_WF, [p_BH[0], p_BH[1] + 0.4 * np.sign(p_BH[1]), FOOT_RADIUS],
+            atol=1e-12)
+    q = stance_joint_positions().reshape(4, 3)
+    # DESIGN.md §3: thigh ≈ 60° from vertical, knee ≈ 120°.
+    np.testing.assert_allclose(np.degrees(np.abs(q[:, 1])), 60.99, atol=0.01)
+    np.testing.assert_allclose(np.degrees(np.abs(q[:, 2])), 121.98, atol=0.01)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_kinematics_module_matches_the_plant(seed):
+    handles, context = build()
+    plant = handles.plant
+    rng = np.random.default_rng(seed)
+    q = stance_joint_positions() + rng.uniform(-0.5, 0.5, 12)
+    qdot = rng.normal(size=12)
+    plant.SetPositions(context, handles.instance,
+                       np.r_[1, 0, 0, 0, 0, 0, 1.0, q])
+    plant.SetVelocities(context, handles.instance, np.r_[np.zeros(6), qdot])
+    x = foot_position(q.reshape(4, 3), TRUE_THETA)
+    J = foot_jacobian(q.reshape(4, 3), TRUE_THETA)
+    Z = kinematic_regressor(q.reshape(4, 3), qdot.reshape(4, 3))
+    for i, leg in enumerate(LEG_NAMES):
+        hip = plant.GetFrameByName(f"{leg}_hip_frame")
+        foot = plant.GetFrameByName(f"{leg}_foot")
+        np.testing.assert_allclose(
+            x[i], plant.CalcPointsPositions(context, foot, [0, 0, 0], hip).ravel(),
+            atol=1e-12)
+        J_full = plant.CalcJacobianTranslationalVelocity(
+            context, JacobianWrtVariable.kV, foot, [0, 0, 0], hip, hip)
+        np.testing.assert_allclose(
+            J[i], J_full[:, handles.v_index[3 * i:3 * i + 3]], atol=1e-12)
+        # Property IV.1: ẋ = J q̇ = Z θ.
+        np.testing.assert_allclose(Z[i] @ TRUE_THETA[i], J[i] @ qdot[3 * i:3 * i + 3],
+                                   atol=1e-12)
+
+
+def test_leg_gravity_torque_matches_the_plant_on_the_welded_rig():
+    handles, context = build(weld_trunk=True)
+    plant = handles.plant
+    q = stance_joint_positions() + np.random.default_rng(7).uniform(-0.4, 0.4, 12)
+    plant.SetPositions(context, q)
+    tau_g = plant.CalcGravityGeneralizedForces(context)[handles.v_index]
+    ours = leg_gravity_torque(q.reshape(4, 3), TRUE_THETA, (0.45, 1.74, 1.3))
+    np.testing.assert_allclose(ours.ravel(), tau_g, atol=1e-10)

@@ -1,0 +1,78 @@
+"""The quad-drake command's outputs: log.npz, summary.json, recording.html."""
+
+import base64
+import json
+import re
+
+import numpy as np
+
+from quad_drake.cli import main
+from quad_drake.simulation import LOG_KEYS
+
+WIDTHS = {"q": 12, "v": 12, "p_WB": 3, "rpy_WB": 3, "F_meas": 12, "x_foot": 12,
+          "tau": 12, "f_ext": 3, "p_WQ": 3, "p_WF": 12, "contact": 4}
+
+
+def test_simulate_writes_documented_outputs(tmp_path, capsys):
+    code = main(["simulate", "--scenario_name", "stand_push",
+                 "--scenario_text", "{duration: 0.3, log_rate: 100.0}",
+                 "--out", str(tmp_path)])
+    assert code == 0
+    out_dir = tmp_path / "stand_push"
+    captured = capsys.readouterr()
+    assert str(out_dir) in captured.out
+    assert "real-time factor" in captured.err  # the progress line
+
+    logs = np.load(out_dir / "log.npz")
+    assert set(logs.files) == set(LOG_KEYS)
+    n = len(logs["t"])
+    assert n == 31  # 0.3 s at 100 Hz, both ends included
+    np.testing.assert_allclose(np.diff(logs["t"]), 0.01)
+    for key, width in WIDTHS.items():
+        assert logs[key].shape == (n, width), key
+
+    summary = json.loads((out_dir / "summary.json").read_text())
+    assert summary["scenario_name"] == "stand_push"
+    assert summary["status"] == "completed"
+    assert summary["simulated_time"] == 0.3
+    assert summary["real_time_factor"] > 0
+    assert "duration: 0.3" in summary["scenario"]
+
+    html = (out_dir / "recording.html").read_text()
+    assert "<html" in html.lower()
+    # Self-contained: no script or style sheet is fetched from anywhere.
+    assert not re.search(r"<script[^>]*\bsrc=", html)
+    assert not re.search(r"<link[^>]*\bhref=", html)
+    # Its scene travels as base64 data URIs; it holds the robot, the contact
+    # forces, the push arrow, and an animation of them.
+    assert not re.search(r"fetch\(\"(?!data:)", html)
+    scene = b"".join(base64.b64decode(blob) for blob in
+                     re.findall(r'base64,([A-Za-z0-9+/=]+)"', html))
+    for path in (b"/drake/visualizer/quadruped/trunk",
+                 b"/drake/contact_forces/point/FL_shank", b"/push/shaft",
+                 b"set_animation"):
+        assert path in scene, path
+
+
+def test_a_failed_run_keeps_its_log_and_says_why(tmp_path):
+    # Without joint torque the robot collapses: the run stops early.
+    code = main(["simulate", "--scenario_name", "stand", "--no-recording",
+                 "--scenario_text",
+                 "{duration: 3.0, pd_gravity: {kp: 0.0, kd: 0.0},"
+                 " nominal_model: {link_masses: [0, 0, 0], trunk_mass: 0.0}}",
+                 "--out", str(tmp_path)])
+    assert code == 1
+    out_dir = tmp_path / "stand"
+    summary = json.loads((out_dir / "summary.json").read_text())
+    assert summary["status"].startswith("stopped: trunk fell")
+    assert summary["simulated_time"] < 3.0
+    logs = np.load(out_dir / "log.npz")
+    assert logs["t"][-1] > 0.1 and logs["p_WB"][-1, 2] < 0.6
+    assert not (out_dir / "recording.html").exists()
+
+
+def test_scenario_errors_exit_2_with_the_key(tmp_path, capsys):
+    code = main(["simulate", "--scenario_text", "{durationn: 1}",
+                 "--out", str(tmp_path)])
+    assert code == 2
+    assert "durationn" in capsys.readouterr().err

@@ -1,0 +1,154 @@
+"""QuadrupedSensors against the plant's own contact results and Jacobians."""
+
+import numpy as np
+import pytest
+from pydrake.common import RandomDistribution, RandomGenerator
+from pydrake.multibody.plant import MultibodyPlantConfig
+from pydrake.multibody.tree import JacobianWrtVariable
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import RandomSource
+
+from conftest import named_scenario
+from quad_drake.diagram import build_station
+from quad_drake.model import LEG_NAMES, add_quadruped, stance_joint_positions
+from quad_drake.sensors import QuadrupedSensors, SensorNoise
+
+
+def sensed_rig(weld_trunk, noise=None):
+    """Plant + sensors with zero actuation; contact results computed from
+    the current state (unsampled ports) so a test can pose the robot."""
+    builder = DiagramBuilder()
+    config = MultibodyPlantConfig(
+        time_step=1e-3, discrete_contact_approximation="sap",
+        contact_model="point", use_sampled_output_ports=False)
+    handles = add_quadruped(builder, config, weld_trunk=weld_trunk)
+    plant = handles.plant
+    sensors = builder.AddSystem(QuadrupedSensors(handles, noise))
+    builder.Connect(plant.get_state_output_port(), sensors.plant_state_input)
+    builder.Connect(plant.get_contact_results_output_port(),
+                    sensors.contact_results_input)
+    if noise is not None:
+        source = builder.AddSystem(RandomSource(
+            RandomDistribution.kGaussian, 36, 1e-3))
+        builder.Connect(source.get_output_port(), sensors.noise_input)
+    builder.ExportInput(plant.get_actuation_input_port(), "u")
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    diagram.get_input_port(0).FixValue(context, np.zeros(12))
+    return diagram, handles, sensors, context
+
+
+@pytest.fixture(scope="module")
+def standing():
+    """The stand scenario's diagram after 0.2 s: four feet loaded."""
+    station = build_station(named_scenario("stand"))
+    simulator = Simulator(station.diagram)
+    simulator.AdvanceTo(0.2)
+    return (station.diagram, station.handles, station.sensors,
+            simulator.get_context())
+
+
+def test_foot_forces_match_the_plant_contact_results_by_geometry_name(standing):
+    diagram, handles, sensors, context = standing
+    plant = handles.plant
+    plant_context = plant.GetMyContextFromRoot(context)
+    results = plant.get_contact_results_output_port().Eval(plant_context)
+    inspector = handles.scene_graph.model_inspector()
+    expected = np.zeros((4, 3))
+    for i in range(results.num_point_pair_contacts()):
+        info = results.point_pair_contact_info(i)
+        names = (inspector.GetName(info.point_pair().id_A),
+                 inspector.GetName(info.point_pair().id_B))
+        for sign, name in zip((-1.0, 1.0), names):
+            for leg, leg_name in enumerate(LEG_NAMES):
+                if name.endswith(f"{leg_name}_foot"):
+                    expected[leg] += sign * info.contact_force()
+    sensor_context = sensors.GetMyContextFromRoot(context)
+    F_meas = sensors.F_meas_output.Eval(sensor_context).reshape(4, 3)
+    assert results.num_point_pair_contacts() == 4
+    np.testing.assert_allclose(F_meas, expected, atol=1e-9)
+    assert np.all(F_meas[:, 2] > 0)  # the ground pushes up
+    np.testing.assert_array_equal(sensors.contact_output.Eval(sensor_context), 1.0)
+
+
+def test_tau_contact_is_the_world_jacobian_transpose_times_the_force(standing):
+    diagram, handles, sensors, context = standing
+    plant = handles.plant
+    plant_context = plant.GetMyContextFromRoot(context)
+    sensor_context = sensors.GetMyContextFromRoot(context)
+    F = sensors.F_meas_output.Eval(sensor_context).reshape(4, 3)
+    assert np.all(F[:, 2] > 50.0)  # each foot carries about 73 N
+    expected = np.zeros(12)
+    for leg, name in enumerate(LEG_NAMES):
+        J_WF = plant.CalcJacobianTranslationalVelocity(
+            plant_context, JacobianWrtVariable.kV,
+            plant.GetFrameByName(f"{name}_foot"), np.zeros(3),
+            plant.world_frame(), plant.world_frame())
+        cols = handles.v_index[3 * leg:3 * leg + 3]
+        expected[3 * leg:3 * leg + 3] = J_WF[:, cols].T @ F[leg]
+    np.testing.assert_allclose(
+        sensors.tau_contact_output.Eval(sensor_context), expected, atol=1e-9)
+
+
+def test_a_lifted_foot_reads_zero_force_and_no_contact():
+    diagram, handles, sensors, context = sensed_rig(weld_trunk=True)
+    plant = handles.plant
+    q = stance_joint_positions()
+    q[0] = 0.3  # FL hip ab/adduction swings the foot up and out
+    plant.SetPositions(plant.GetMyContextFromRoot(context), q)
+    Simulator(diagram, context).AdvanceTo(0.002)
+    sensor_context = sensors.GetMyContextFromRoot(context)
+    F = sensors.F_meas_output.Eval(sensor_context).reshape(4, 3)
+    np.testing.assert_array_equal(F[0], 0.0)
+    np.testing.assert_array_equal(sensors.contact_output.Eval(sensor_context),
+                                  [0.0, 1.0, 1.0, 1.0])
+
+
+def test_joint_and_foot_signals_equal_the_plant_state_without_noise():
+    diagram, handles, sensors, context = sensed_rig(weld_trunk=True)
+    plant = handles.plant
+    plant_context = plant.GetMyContextFromRoot(context)
+    rng = np.random.default_rng(3)
+    q, v = stance_joint_positions() + rng.normal(0, 0.1, 12), rng.normal(size=12)
+    plant.SetPositions(plant_context, q)
+    plant.SetVelocities(plant_context, v)
+    sensor_context = sensors.GetMyContextFromRoot(context)
+    np.testing.assert_array_equal(sensors.q_output.Eval(sensor_context), q)
+    np.testing.assert_array_equal(sensors.v_output.Eval(sensor_context), v)
+    x = sensors.x_foot_output.Eval(sensor_context).reshape(4, 3)
+    xdot = sensors.xdot_foot_output.Eval(sensor_context).reshape(4, 3)
+    for leg, name in enumerate(LEG_NAMES):
+        hip = plant.GetFrameByName(f"{name}_hip_frame")
+        foot = plant.GetFrameByName(f"{name}_foot")
+        np.testing.assert_allclose(
+            x[leg], plant.CalcPointsPositions(plant_context, foot, [0, 0, 0], hip).ravel(),
+            atol=1e-12)
+        J = plant.CalcJacobianTranslationalVelocity(
+            plant_context, JacobianWrtVariable.kV, foot, np.zeros(3), hip, hip)
+        np.testing.assert_allclose(xdot[leg], J @ v, atol=1e-12)
+
+
+def noise_samples(seed, noise, steps=100):
+    diagram, handles, sensors, context = sensed_rig(True, noise)
+    diagram.SetRandomContext(context, RandomGenerator(seed))
+    simulator = Simulator(diagram, context)
+    plant_context = handles.plant.GetMyContextFromRoot(context)
+    sensor_context = sensors.GetMyContextFromRoot(context)
+    errors = []
+    for k in range(1, steps + 1):
+        simulator.AdvanceTo(k * 1e-3)
+        errors.append(sensors.q_output.Eval(sensor_context)
+                      - handles.plant.GetPositions(plant_context))
+    return np.array(errors)
+
+
+def test_noise_is_seeded_by_the_context_and_has_the_configured_std():
+    noise = SensorNoise(q_std=0.01)
+    a, b, c = noise_samples(1, noise), noise_samples(1, noise), noise_samples(2, noise)
+    np.testing.assert_array_equal(a, b)
+    assert not np.allclose(a, c)
+    # 1200 samples: the std estimate is within 10 % with overwhelming odds
+    # (its relative standard error is 1/sqrt(2·1200) ≈ 2 %).
+    assert np.std(a) == pytest.approx(0.01, rel=0.1)
+    assert abs(np.mean(a)) < 4 * 0.01 / np.sqrt(a.size)

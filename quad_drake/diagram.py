@@ -10,13 +10,14 @@
 
 from dataclasses import dataclass
 
-import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, RandomSource
+from pydrake.systems.primitives import LogVectorOutput, RandomSource, ZeroOrderHold
 
+from quad_drake.desired_wrench import DesiredWrench
 from quad_drake.disturbance import DisturbanceSource
-from quad_drake.model import NUM_LEGS, TRUNK_BODY, add_quadruped, stance_joint_positions
+from quad_drake.force_optimizer import NeuralForceOptimizer
+from quad_drake.model import TRUNK_BODY, add_quadruped, stance_joint_positions
 from quad_drake.pd_gravity import JointPdGravityController
 from quad_drake.scenario import Scenario
 from quad_drake.sensors import GroundTruth, QuadrupedSensors
@@ -33,14 +34,9 @@ class QuadrupedStation:
     sensors: QuadrupedSensors
     truth: GroundTruth
     controller: object
+    optimizer: NeuralForceOptimizer
     # log.npz key -> VectorLogSink, sampled at the scenario's log_rate.
     loggers: dict
-
-
-def equal_load_share(nominal) -> np.ndarray:
-    """Foot forces (N, 12) that carry the nominal weight equally on four feet."""
-    share = nominal.total_mass() * nominal.gravity / NUM_LEGS
-    return np.tile([0.0, 0.0, share], NUM_LEGS)
 
 
 def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
@@ -79,12 +75,26 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
             scenario.nominal_model, stance_joint_positions(
                 scenario.nominal_model.link_lengths),
             scenario.pd_gravity))
-    foot_loads = builder.AddNamedSystem(
-        "foot_loads", ConstantVectorSource(
-            equal_load_share(scenario.nominal_model)))
+    wrench = builder.AddNamedSystem("desired_wrench", DesiredWrench(
+        scenario.nominal_model, scenario.disturbance.p_BQ))
+    builder.Connect(sensors.q_output, wrench.q_input)
+    builder.Connect(sensors.x_foot_output, wrench.x_foot_input)
+    # The push sensor is sampled with the plant, so W is piecewise constant
+    # between plant steps (and the network's integrator sees cached inputs).
+    push_sensor = builder.AddNamedSystem("push_sensor", ZeroOrderHold(
+        scenario.plant_config.time_step or 1e-3, 6))
+    builder.Connect(disturbance.f_ext_output, push_sensor.get_input_port())
+    builder.Connect(push_sensor.get_output_port(), wrench.f_ext_input)
+    optimizer = builder.AddNamedSystem(
+        "force_optimizer",
+        NeuralForceOptimizer.from_config(scenario.force_optimizer))
+    builder.Connect(wrench.W_output, optimizer.W_input)
+    builder.Connect(wrench.G_output, optimizer.G_input)
+    builder.Connect(sensors.contact_output, optimizer.contact_input)
+
     builder.Connect(sensors.q_output, controller.q_input)
     builder.Connect(sensors.v_output, controller.v_input)
-    builder.Connect(foot_loads.get_output_port(), controller.F_des_input)
+    builder.Connect(optimizer.F_des_output, controller.F_des_input)
     builder.Connect(controller.tau_output, plant.get_actuation_input_port())
 
     period = 1.0 / scenario.log_rate
@@ -94,6 +104,8 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
         "contact": sensors.contact_output, "tau": controller.tau_output,
         "f_ext": disturbance.f_ext_output, "p_WB": truth.p_WB_output,
         "rpy_WB": truth.rpy_WB_output, "p_WF": truth.p_WF_output,
+        "F_des": optimizer.F_des_output, "W": wrench.W_output,
+        "p_CF": wrench.p_CF_output,
     }
     loggers = {key: LogVectorOutput(port, builder, period)
                for key, port in signals.items()}
@@ -106,4 +118,5 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     diagram.set_name("quad_drake")
     return QuadrupedStation(
         diagram=diagram, handles=handles, disturbance=disturbance,
-        sensors=sensors, truth=truth, controller=controller, loggers=loggers)
+        sensors=sensors, truth=truth, controller=controller,
+        optimizer=optimizer, loggers=loggers)

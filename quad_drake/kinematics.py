@@ -20,40 +20,20 @@ import numpy as np
 from quad_drake.model import GRAVITY, LEG_SIDES
 
 
-def _rot_x(q1):
-    c, s = np.cos(q1), np.sin(q1)
-    zero, one = np.zeros_like(q1), np.ones_like(q1)
-    return np.stack([np.stack([one, zero, zero], -1),
-                     np.stack([zero, c, -s], -1),
-                     np.stack([zero, s, c], -1)], -2)
-
-
-def _d_rot_x(q1):
-    c, s = np.cos(q1), np.sin(q1)
-    zero = np.zeros_like(q1)
-    return np.stack([np.stack([zero, zero, zero], -1),
-                     np.stack([zero, -s, -c], -1),
-                     np.stack([zero, c, -s], -1)], -2)
-
-
-def _sagittal_columns(q, sides):
-    """Columns of A before R_x(q1): b1 = (0, s, 0), b2 = R_y(q2)(0,0,-1),
-    b3 = R_y(q2+q3)(0,0,-1), and their derivatives with respect to their
-    own angle; each of shape (4, 3)."""
-    q2, q23 = q[:, 1], q[:, 1] + q[:, 2]
-    zero = np.zeros_like(q2)
-    b1 = np.stack([zero, sides, zero], -1)
-    b2 = np.stack([-np.sin(q2), zero, -np.cos(q2)], -1)
-    b3 = np.stack([-np.sin(q23), zero, -np.cos(q23)], -1)
-    db2 = np.stack([-np.cos(q2), zero, np.sin(q2)], -1)
-    db3 = np.stack([-np.cos(q23), zero, np.sin(q23)], -1)
-    return b1, b2, b3, db2, db3
+def _angles(q):
+    """Sines and cosines of q1, q2 and q2 + q3, each of shape (4,)."""
+    q1, q2, q23 = q[:, 0], q[:, 1], q[:, 1] + q[:, 2]
+    return np.sin(q1), np.cos(q1), np.sin(q2), np.cos(q2), np.sin(q23), np.cos(q23)
 
 
 def kinematic_basis(q, sides=LEG_SIDES):
     """A(q) with x = A θ: shape (4, 3, 3), column j multiplies L_j."""
-    b1, b2, b3, _, _ = _sagittal_columns(q, sides)
-    return np.einsum("lij,lkj->lik", _rot_x(q[:, 0]), np.stack([b1, b2, b3], 1))
+    s1, c1, s2, c2, s23, c23 = _angles(q)
+    A = np.zeros((len(q), 3, 3))
+    A[:, 1, 0], A[:, 2, 0] = sides * c1, sides * s1
+    A[:, 0, 1], A[:, 1, 1], A[:, 2, 1] = -s2, s1 * c2, -c1 * c2
+    A[:, 0, 2], A[:, 1, 2], A[:, 2, 2] = -s23, s1 * c23, -c1 * c23
+    return A
 
 
 def foot_position(q, theta, sides=LEG_SIDES):
@@ -63,43 +43,59 @@ def foot_position(q, theta, sides=LEG_SIDES):
 
 def foot_jacobian(q, theta, sides=LEG_SIDES):
     """J_i = ∂x_i/∂q_i (m/rad), shape (4, 3, 3), eq. (23)."""
-    b1, b2, b3, db2, db3 = _sagittal_columns(q, sides)
-    L1, L2, L3 = theta[:, 0:1], theta[:, 1:2], theta[:, 2:3]
-    u = L1 * b1 + L2 * b2 + L3 * b3
-    R, dR = _rot_x(q[:, 0]), _d_rot_x(q[:, 0])
-    col1 = np.einsum("lij,lj->li", dR, u)
-    col3 = np.einsum("lij,lj->li", R, L3 * db3)
-    col2 = np.einsum("lij,lj->li", R, L2 * db2) + col3
-    return np.stack([col1, col2, col3], -1)
+    s1, c1, s2, c2, s23, c23 = _angles(q)
+    theta = np.asarray(theta, dtype=float)
+    L1, L2, L3 = theta[:, 0], theta[:, 1], theta[:, 2]
+    # The foot in the leg's sagittal plane before the ab/adduction R_x(q1).
+    u_x, u_y, u_z = -L2 * s2 - L3 * s23, sides * L1, -L2 * c2 - L3 * c23
+    J = np.empty((len(q), 3, 3))
+    J[:, 0, 0], J[:, 1, 0], J[:, 2, 0] = 0.0, -s1 * u_y - c1 * u_z, c1 * u_y - s1 * u_z
+    J[:, 0, 1], J[:, 1, 1], J[:, 2, 1] = u_z, s1 * u_x, -c1 * u_x
+    J[:, 0, 2], J[:, 1, 2], J[:, 2, 2] = -L3 * c23, -s1 * L3 * s23, c1 * L3 * s23
+    return J
 
 
 def kinematic_regressor(q, qdot, sides=LEG_SIDES):
-    """Z_i(q_i, q̇_i) with ẋ_i = Z_i θ_i (Property IV.1), shape (4, 3, 3)."""
-    b1, b2, b3, db2, db3 = _sagittal_columns(q, sides)
-    R, dR = _rot_x(q[:, 0]), _d_rot_x(q[:, 0])
-    w1 = qdot[:, 0:1, None]
-    B = np.stack([b1, b2, b3], -1)
-    dB = np.stack([np.zeros_like(b1), db2 * qdot[:, 1:2],
-                   db3 * (qdot[:, 1:2] + qdot[:, 2:3])], -1)
-    return w1 * (dR @ B) + R @ dB
+    """Z_i(q_i, q̇_i) = dA/dt with ẋ_i = Z_i θ_i (Property IV.1), (4, 3, 3)."""
+    s1, c1, s2, c2, s23, c23 = _angles(q)
+    w1, w2, w23 = qdot[:, 0], qdot[:, 1], qdot[:, 1] + qdot[:, 2]
+    Z = np.zeros((len(q), 3, 3))
+    Z[:, 1, 0], Z[:, 2, 0] = -sides * s1 * w1, sides * c1 * w1
+    Z[:, 0, 1] = -c2 * w2
+    Z[:, 1, 1] = c1 * c2 * w1 - s1 * s2 * w2
+    Z[:, 2, 1] = s1 * c2 * w1 + c1 * s2 * w2
+    Z[:, 0, 2] = -c23 * w23
+    Z[:, 1, 2] = c1 * c23 * w1 - s1 * s23 * w23
+    Z[:, 2, 2] = s1 * c23 * w1 + c1 * s23 * w23
+    return Z
+
+
+# Link k's CoM (belief: the link midpoint) is the foot position with these
+# multiples of (L1, L2, L3): the lengths beyond k are zero and L_k is halved.
+LINK_COM_SCALES = np.array([[0.5, 0.0, 0.0], [1.0, 0.5, 0.0], [1.0, 1.0, 0.5]])
+
+
+def link_com_positions(q, theta, sides=LEG_SIDES):
+    """CoM of links 1..3 of each leg in its hip frame (m), shape (4, 3, 3):
+    [leg, link, xyz]."""
+    theta = np.asarray(theta, dtype=float)
+    # x = A θ for the three scaled θ at once: [leg, link, xyz].
+    return np.einsum("lij,kj,lj->lki", kinematic_basis(q, sides),
+                     LINK_COM_SCALES, theta)
 
 
 def leg_gravity_torque(q, theta, link_masses, g_H=(0.0, 0.0, -GRAVITY),
                        sides=LEG_SIDES):
     """Generalized gravity force τ_g(q) of each leg's own links (N·m), (4, 3).
 
-    Uses the belief that each link's CoM is at its midpoint: the CoM of link
-    k is the foot position with the lengths beyond k set to zero and L_k
-    halved, so its Jacobian is ``foot_jacobian`` with those lengths.
+    Uses the belief that each link's CoM is at its midpoint. J is linear in
+    θ, so Σ_k m_k J(q; s_k θ) = J(q; Σ_k m_k s_k θ): one Jacobian with
+    mass-weighted lengths gives the whole leg's gravity torque.
     ``link_masses`` is (m1, m2, m3) in kg; ``g_H`` the gravity vector in the
     hip frame (the trunk is assumed level). Joint statics read
     u = -τ_g - Jᵀ F for a foot force F (on the foot, N).
     """
-    theta = np.asarray(theta, dtype=float)
-    halves = np.array([[0.5, 0.0, 0.0], [1.0, 0.5, 0.0], [1.0, 1.0, 0.5]])
-    g_H = np.asarray(g_H, dtype=float)
-    tau = np.zeros_like(theta)
-    for mass, scale in zip(link_masses, halves):
-        J_c = foot_jacobian(q, theta * scale, sides)
-        tau += mass * np.einsum("lij,i->lj", J_c, g_H)
-    return tau
+    weighted = np.asarray(theta, dtype=float) * (
+        np.asarray(link_masses, dtype=float) @ LINK_COM_SCALES)
+    return np.einsum("lij,i->lj", foot_jacobian(q, weighted, sides),
+                     np.asarray(g_H, dtype=float))

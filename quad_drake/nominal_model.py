@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from quad_drake.model import GRAVITY, NUM_LEGS
+from quad_drake.model import FOOT_RADIUS, GRAVITY, NUM_LEGS
 
 
 @dataclass
@@ -24,6 +24,8 @@ class NominalModel:
     trunk_mass: float = 16.0
     # Gravitational acceleration (m/s²).
     gravity: float = GRAVITY
+    # Foot sphere radius (m): the contact point is this far below the foot centre.
+    foot_radius: float = FOOT_RADIUS
 
     def total_mass(self) -> float:
         """Whole-robot mass (kg)."""

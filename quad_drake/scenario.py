@@ -14,6 +14,7 @@ from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
+from quad_drake.force_optimizer import ForceOptimizerConfig
 from quad_drake.model import P_B_REAR_MIDDLE
 from quad_drake.nominal_model import NominalModel
 from quad_drake.pd_gravity import PdGains
@@ -59,17 +60,22 @@ class Scenario:
         default_factory=lambda: MultibodyPlantConfig(
             time_step=1e-3, discrete_contact_approximation="sap",
             contact_model="point"))
-    # Drake's simulator and integrator for the continuous states.
+    # Drake's simulator and integrator for the continuous states (the force
+    # network's, stiff: fixed-step RK3 at Λ_rnn·h = 0.25, half its stability
+    # limit; measurements in the README).
     simulator_config: SimulatorConfig = field(
         default_factory=lambda: SimulatorConfig(
-            integration_scheme="runge_kutta3", accuracy=1e-3, max_step_size=1e-3,
-            target_realtime_rate=0.0, publish_every_time_step=False))
+            integration_scheme="runge_kutta3", max_step_size=5e-4,
+            use_error_control=False, target_realtime_rate=0.0,
+            publish_every_time_step=False))
     # The external push on the trunk.
     disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
     # Measurement noise of the sensors (all zero: noise-free).
     sensor_noise: SensorNoise = field(default_factory=SensorNoise)
     # The controller's belief about the robot (never read from the plant).
     nominal_model: NominalModel = field(default_factory=NominalModel)
+    # The foot-force distribution QP and its neural network (eq. (22)).
+    force_optimizer: ForceOptimizerConfig = field(default_factory=ForceOptimizerConfig)
     # Gains of the pd_gravity controller.
     pd_gravity: PdGains = field(default_factory=PdGains)
     # Rate of log.npz samples (Hz).
@@ -93,9 +99,15 @@ class Scenario:
             raise ScenarioError("disturbance.direction_W: must have 3 entries")
         if len(self.disturbance.p_BQ) != 3:
             raise ScenarioError("disturbance.p_BQ: must have 3 entries")
+        nominal = self.nominal_model
         for name in ("link_lengths", "link_masses"):
-            if len(getattr(self.nominal_model, name)) != 3:
+            if len(getattr(nominal, name)) != 3:
                 raise ScenarioError(f"nominal_model.{name}: must have 3 entries")
+        if not (nominal.trunk_mass > 0 and min(nominal.link_masses) >= 0
+                and min(nominal.link_lengths) > 0 and nominal.gravity > 0):
+            raise ScenarioError(
+                "nominal_model: trunk_mass, link_lengths and gravity must be "
+                "> 0 and link_masses >= 0")
         for f in dataclasses.fields(self.sensor_noise):
             if getattr(self.sensor_noise, f.name) < 0:
                 raise ScenarioError(f"sensor_noise.{f.name}: must be >= 0")

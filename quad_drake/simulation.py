@@ -21,6 +21,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import EventStatus
 
 from quad_drake.diagram import build_station
+from quad_drake.force_optimizer import reference_forces
 from quad_drake.scenario import Scenario, scenario_to_yaml
 from quad_drake.visualization import start_meshcat
 
@@ -38,6 +39,10 @@ LOG_KEYS = {
     "p_WQ": "m, push application point in the world (n×3)",
     "p_WF": "m, foot centres in the world (n×12)",
     "contact": "1 if the foot touches the ground (n×4)",
+    "F_des": "N, the force optimizer's output F_g^d, [f_o, f_t, f_n] per foot (n×12)",
+    "F_qp": "N, solve_reference for the same W and feet at each sample (n×12; NaN where none)",
+    "W": "N, N·m, wrench the feet must supply, about the nominal CoM (n×6)",
+    "p_CF": "m, foot contact points relative to the nominal CoM (n×12)",
 }
 
 
@@ -78,7 +83,7 @@ class _Progress:
         return EventStatus.DidNothing()
 
 
-def collect_log(station, context) -> dict:
+def collect_log(station, context, scenario: Scenario) -> dict:
     """The loggers' samples as arrays keyed as in ``LOG_KEYS``."""
     logs = {}
     for key, logger in station.loggers.items():
@@ -87,6 +92,8 @@ def collect_log(station, context) -> dict:
         logs[key] = log.data().T.copy()
     f_ext = logs.pop("f_ext")
     logs["f_ext"], logs["p_WQ"] = f_ext[:, :3], f_ext[:, 3:]
+    logs["F_qp"] = reference_forces(
+        scenario.force_optimizer, logs["W"], logs["p_CF"], logs["contact"])
     return logs
 
 
@@ -132,7 +139,7 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
     if progress_stream is not None:
         progress_stream.write("\n")
     return SimulationResult(
-        station=station, context=context, logs=collect_log(station, context),
+        station=station, context=context, logs=collect_log(station, context, scenario),
         status=status, simulated_time=context.get_time(), wall_time=wall_time)
 
 

@@ -55,11 +55,12 @@ def test_simulate_writes_documented_outputs(tmp_path, capsys):
 
 
 def test_a_failed_run_keeps_its_log_and_says_why(tmp_path):
-    # Without joint torque the robot collapses: the run stops early.
+    # With no feedback and a controller that believes the robot weighs
+    # 1 kg, the legs buckle: the run stops early.
     code = main(["simulate", "--scenario_name", "stand", "--no-recording",
                  "--scenario_text",
                  "{duration: 3.0, pd_gravity: {kp: 0.0, kd: 0.0},"
-                 " nominal_model: {link_masses: [0, 0, 0], trunk_mass: 0.0}}",
+                 " nominal_model: {link_masses: [0, 0, 0], trunk_mass: 1.0}}",
                  "--out", str(tmp_path)])
     assert code == 1
     out_dir = tmp_path / "stand"

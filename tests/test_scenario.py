@@ -33,6 +33,7 @@ def test_scenario_text_overrides_only_what_it_names():
     ("{disturbance: {amplitude: [1, 2]}}", "amplitude"),
     ("{controller: magic}", "controller"),
     ("{duration: -1.0}", "duration"),
+    ("{nominal_model: {trunk_mass: 0.0}}", "nominal_model"),
 ])
 def test_bad_fields_are_errors_that_name_the_key(text, key):
     with pytest.raises(ScenarioError, match=key):

@@ -1,0 +1,85 @@
+"""The wrench the feet must supply, and its balance matrix (paper Sec. III).
+
+Belief side: computed from measured joint angles and foot positions, the
+measured push, and the ``NominalModel``; the trunk is taken as level, as the
+controller measures no orientation.
+"""
+
+import numpy as np
+from pydrake.common.value import Value
+from pydrake.systems.framework import LeafSystem, ValueProducer
+
+from quad_drake.force_distribution import grasp_matrix
+from quad_drake.kinematics import link_com_positions
+from quad_drake.model import NUM_JOINTS, NUM_LEGS, P_BH
+from quad_drake.nominal_model import NominalModel
+
+
+def nominal_com(q, nominal: NominalModel) -> np.ndarray:
+    """p_BC: the robot's CoM in the trunk frame from the nominal masses (m).
+
+    The trunk's own CoM is believed at the trunk frame's origin."""
+    p_BL = P_BH[:, None, :] + link_com_positions(q.reshape(NUM_LEGS, 3), nominal.theta())
+    moments = np.einsum("k,lki->i", np.asarray(nominal.link_masses, float), p_BL)
+    return moments / nominal.total_mass()
+
+
+class DesiredWrench(LeafSystem):
+    """W = −(gravity wrench + measured push wrench) about the nominal CoM C.
+
+    Input ports:
+      q (rad): measured joint positions (12).
+      x_foot (m): measured foot centres in the hip frames (12).
+      f_ext_W: [f (N); p_WQ (m)], the measured push; only its force is used,
+        applied at the push sensor's mounting point ``p_BQ`` on the trunk.
+    Output ports:
+      W: [force (N); moment about C (N·m)], what the feet must supply (6).
+      G: the 6 × 12 balance matrix for these feet, row-major (72).
+      p_CF (m): the feet's contact points relative to C (12).
+    """
+
+    def __init__(self, nominal: NominalModel, p_BQ):
+        super().__init__()
+        self._nominal = nominal
+        self._p_BQ = np.asarray(p_BQ, dtype=float).reshape(3)
+        self._weight = np.array([0.0, 0.0, -nominal.total_mass() * nominal.gravity])
+        self._foot_bottom = np.array([0.0, 0.0, -nominal.foot_radius])
+        self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
+        self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
+        self.f_ext_input = self.DeclareVectorInputPort("f_ext_W", 6)
+        # The CoM changes with q only, not with the (time-varying) push.
+        self._com_cache = self.DeclareCacheEntry(
+            "p_BC", ValueProducer(allocate=Value(np.zeros(3)).Clone,
+                                  calc=self._calc_com),
+            {self.q_input.ticket()})
+        geometry = {self.q_input.ticket(), self.x_foot_input.ticket()}
+        self.W_output = self.DeclareVectorOutputPort(
+            "W", 6, self._calc_W,
+            prerequisites_of_calc={self.q_input.ticket(), self.f_ext_input.ticket()})
+        self.G_output = self.DeclareVectorOutputPort(
+            "G", 6 * NUM_JOINTS, self._calc_G, prerequisites_of_calc=geometry)
+        self.p_CF_output = self.DeclareVectorOutputPort(
+            "p_CF", NUM_JOINTS, self._calc_p_CF, prerequisites_of_calc=geometry)
+
+    def _calc_com(self, context, abstract_value):
+        abstract_value.set_value(nominal_com(self.q_input.Eval(context), self._nominal))
+
+    def _p_CF(self, context):
+        p_BC = self._com_cache.Eval(context)
+        x_foot = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
+        return P_BH + x_foot + self._foot_bottom - p_BC
+
+    def _calc_W(self, context, output):
+        p_BC = self._com_cache.Eval(context)
+        f_ext = self.f_ext_input.Eval(context)[:3]
+        r = self._p_BQ - p_BC
+        moment = np.array([r[1] * f_ext[2] - r[2] * f_ext[1],
+                           r[2] * f_ext[0] - r[0] * f_ext[2],
+                           r[0] * f_ext[1] - r[1] * f_ext[0]])
+        output.SetFromVector(-np.concatenate([self._weight + f_ext, moment]))
+
+    def _calc_G(self, context, output):
+        output.SetFromVector(grasp_matrix(self._p_CF(context)).ravel())
+
+    def _calc_p_CF(self, context, output):
+        output.SetFromVector(self._p_CF(context).ravel())

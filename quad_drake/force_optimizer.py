@@ -1,0 +1,223 @@
+"""The recurrent neural network of eq. (22) as a Drake LeafSystem.
+
+State x = [F (3k); μ (one per row of Φ); λ (r)], integrated with the plant:
+
+    Ḟ = Λ (−2 (Q F + b) − ∇Φ(F) μ + Gᵀ λ)
+    μ̇ = Λ (max(0, μ + Φ(F)) − μ)
+    λ̇ = Λ (W − G F)
+
+Departure from the printed (22), and why: the paper writes −2QF − b, the
+gradient of its Lagrangian (19), whose cost is FᵀQF + bᵀF rather than (15)'s
+½FᵀQF + bᵀF. We use −2(QF + b), twice the gradient of (15), so that the fixed
+point is (15)'s optimum for every b (with multipliers μ/2, λ/2); for the
+paper's b = 0 it is the printed equation. The parenthesis of the μ̇ line is
+also placed where the projection needs it (the paper's max(0, (μ + Φ) − μ)
+is a typo).
+
+Λ (``gain``, 1/s) is the network's own gain, not the sliding gain of Sec. IV.
+The ODE is stiff (its fastest modes are ≈ 14 Λ 1/s), so explicit integrators
+need steps below ≈ 1.45e-4 · 1e3/Λ s; see the README for the integrator
+measurements behind the default.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
+from pydrake.common.value import Value
+from pydrake.systems.framework import (
+    ContinuousStateIndex, DiagramBuilder, LeafSystem, ValueProducer)
+from pydrake.systems.primitives import ConstantVectorSource
+
+from quad_drake.force_distribution import (
+    PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, NotResistibleError,
+    ReferenceSolver, grasp_matrix)
+
+DEFAULT_GAIN = 500.0  # Λ_rnn (1/s); the README has the measurements behind it
+
+
+@dataclass
+class ForceOptimizerConfig:
+    """The closed-loop force distribution problem and its network."""
+
+    # Network gain Λ_rnn (1/s).
+    gain: float = DEFAULT_GAIN
+    # Friction coefficient the optimizer assumes (belief; the ground's is 0.6).
+    mu: float = 0.6
+    # Friction model: "pyramid" (eq. (10)) or "cone" (the paper's Φ).
+    friction: str = "pyramid"
+    # Apply the paper's per-foot bounds [-30, -30, -100] ≤ f ≤ [30, 30, 100] N.
+    paper_bounds: bool = True
+
+    def problem_fields(self, num_feet=4) -> dict:
+        """Keyword arguments of ForceDistributionProblem for this config."""
+        bounds = self.paper_bounds
+        return dict(
+            mu=self.mu, friction=self.friction,
+            f_min=np.tile(PAPER_F_MIN, num_feet) if bounds else None,
+            f_max=np.tile(PAPER_F_MAX, num_feet) if bounds else None)
+
+
+class NeuralForceOptimizer(LeafSystem):
+    """Tracks the optimum of (15)–(18) as W and G change, eq. (22).
+
+    The problem structure (number of feet k, μ, Q, b, bounds, friction
+    model) is fixed at construction; W, G and which feet are in stance are
+    inputs. A foot out of stance leaves the problem: its force decays to zero
+    at rate 2Λ, its rows' multipliers decay at rate Λ, and at touchdown the
+    network's own dynamics bring it back.
+
+    Input ports:
+      W: (r) wrench the feet must supply (N, N·m).
+      G: (r·3k) balance matrix, row-major (``grasp_matrix``).
+      contact: (k) 1 for a foot in stance, 0 for a swing foot.
+    Output ports:
+      F_des: (3k) the network's foot forces, [f_o, f_t, f_n] per foot (N);
+        depends on the state only.
+      network_state: [F; μ; λ], the whole continuous state.
+    """
+
+    def __init__(self, num_feet=4, mu=0.6, Q=None, b=None, f_min=None,
+                 f_max=None, friction="pyramid", gain=DEFAULT_GAIN,
+                 num_wrench_rows=6):
+        super().__init__()
+        n, r = 3 * num_feet, num_wrench_rows
+        # Validates every field the same way as the reference problem does.
+        template = ForceDistributionProblem(
+            G=np.zeros((r, n)), W=np.zeros(r), mu=mu, Q=Q, b=b,
+            f_min=f_min, f_max=f_max, friction=friction)
+        if not (np.isfinite(gain) and gain > 0):
+            raise ValueError(f"gain: must be a finite number > 0, got {gain}")
+        self._Q, self._b = template.Q, template.b
+        self._constraints = template.constraints()
+        self._gain = float(gain)
+        self._n, self._m, self._r = n, self._constraints.num_rows, r
+        self._num_feet = num_feet
+
+        self.DeclareContinuousState(n + self._m + r)
+        self.W_input = self.DeclareVectorInputPort("W", r)
+        self.G_input = self.DeclareVectorInputPort("G", r * n)
+        self.contact_input = self.DeclareVectorInputPort("contact", num_feet)
+        # G with swing-foot columns zeroed, and 0/1 masks of the stance feet's
+        # force entries and constraint rows: they change with the inputs
+        # only, not with the state the integrator varies.
+        self._active_problem = self.DeclareCacheEntry(
+            "active_problem",
+            ValueProducer(
+                allocate=Value((np.zeros((r, n)), np.zeros(n),
+                                np.zeros(self._m))).Clone,
+                calc=self._calc_active_problem),
+            {self.G_input.ticket(), self.contact_input.ticket()})
+        self.F_des_output = self.DeclareVectorOutputPort(
+            "F_des", n, self._calc_F_des, prerequisites_of_calc={self.xc_ticket()})
+        self.network_state_output = self.DeclareStateOutputPort(
+            "network_state", ContinuousStateIndex(0))
+
+    @classmethod
+    def from_config(cls, config: ForceOptimizerConfig, num_feet=4):
+        """The closed-loop network of a scenario."""
+        return cls(num_feet=num_feet, gain=config.gain,
+                   **config.problem_fields(num_feet))
+
+    @classmethod
+    def for_problem(cls, problem: ForceDistributionProblem, gain=DEFAULT_GAIN):
+        """A network with the structure of ``problem``."""
+        return cls(num_feet=problem.num_feet, mu=problem.mu, Q=problem.Q,
+                   b=problem.b, f_min=problem.f_min, f_max=problem.f_max,
+                   friction=problem.friction, gain=gain,
+                   num_wrench_rows=problem.G.shape[0])
+
+    @property
+    def gain(self) -> float:
+        return self._gain
+
+    def split_state(self, x):
+        """(F, μ, λ) views of a state vector."""
+        n, m = self._n, self._m
+        return x[:n], x[n:n + m], x[n + m:]
+
+    def _calc_F_des(self, context, output):
+        output.SetFromVector(
+            context.get_continuous_state_vector().CopyToVector()[:self._n])
+
+    def _calc_active_problem(self, context, abstract_value):
+        active = (self.contact_input.Eval(context) > 0.5).astype(float)
+        columns = np.repeat(active, 3)
+        G = self.G_input.Eval(context).reshape(self._r, self._n) * columns
+        abstract_value.set_value((G, columns, active[self._constraints.row_foot]))
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        x = context.get_continuous_state_vector().CopyToVector()
+        F, mu, lam = self.split_state(x)
+        W = self.W_input.Eval(context)
+        G, columns, rows = self._active_problem.Eval(context)
+        mu_active = rows * mu
+        F_dot = (columns * (-2.0 * (self._Q @ F + self._b)
+                            - self._constraints.gradient_times(F, mu_active)
+                            + G.T @ lam)
+                 - 2.0 * (1.0 - columns) * F)
+        mu_dot = rows * np.maximum(0.0, mu + self._constraints.phi(F)) - mu
+        lam_dot = W - G @ F
+        derivatives.get_mutable_vector().SetFromVector(
+            self._gain * np.concatenate([F_dot, mu_dot, lam_dot]))
+
+
+def default_simulator_config(max_step_size=1e-3) -> SimulatorConfig:
+    """The integrator for the network alone (see the README's measurements)."""
+    return SimulatorConfig(integration_scheme="radau3", accuracy=1e-6,
+                           max_step_size=max_step_size,
+                           use_error_control=True)
+
+
+def solve_rnn(problem: ForceDistributionProblem, gain=DEFAULT_GAIN,
+              duration=0.1, tolerance=1e-6, simulator_config=None) -> np.ndarray:
+    """Runs the network (22) for ``problem`` from a cold start (F, μ, λ = 0)
+    for ``duration`` s of network time and returns F (N, 3k).
+
+    Raises NotResistibleError when the network has not converged, i.e. when
+    the equality residual ‖G F − W‖ or the worst constraint violation max Φ
+    is above ``tolerance`` · max(1, ‖W‖): the infeasible case, where λ grows
+    without bound and no F is an answer.
+    """
+    builder = DiagramBuilder()
+    network = builder.AddSystem(NeuralForceOptimizer.for_problem(problem, gain))
+    for value, port in ((problem.W, network.W_input),
+                        (problem.G.ravel(), network.G_input),
+                        (np.ones(problem.num_feet), network.contact_input)):
+        source = builder.AddSystem(ConstantVectorSource(value))
+        builder.Connect(source.get_output_port(), port)
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    ApplySimulatorConfig(simulator_config or default_simulator_config(), simulator)
+    simulator.AdvanceTo(duration)
+    F = network.F_des_output.Eval(network.GetMyContextFromRoot(simulator.get_context()))
+    equality, violation = problem.residuals(F)
+    scale = max(1.0, float(np.linalg.norm(problem.W)))
+    if equality > tolerance * scale or violation > tolerance * scale:
+        raise NotResistibleError(
+            f"not resistible: the network did not converge in {duration} s "
+            f"(‖G F − W‖ = {equality:.3g}, max Φ(F) = {violation:.3g})")
+    return F
+
+
+def reference_forces(config: ForceOptimizerConfig, W, p_CF, contact) -> np.ndarray:
+    """``solve_reference`` for each sample of a log (n × 12, N): the QP of
+    the network's problem for the same W (n × 6), foot points p_CF (n × 12)
+    and contact flags (n × 4). Rows with no foot in contact, or a wrench the
+    stance feet cannot resist, are NaN."""
+    F_qp = np.full((len(W), 12), np.nan)
+    solvers = {}
+    for i, (W_i, p_i, c_i) in enumerate(zip(W, p_CF, contact)):
+        feet = np.flatnonzero(c_i > 0.5)
+        if not len(feet):
+            continue
+        G = grasp_matrix(p_i.reshape(4, 3)[feet])
+        if len(feet) not in solvers:
+            solvers[len(feet)] = ReferenceSolver(ForceDistributionProblem(
+                G=G, W=W_i, **config.problem_fields(len(feet))))
+        try:
+            F = solvers[len(feet)].solve(G, W_i)
+        except NotResistibleError:
+            continue
+        F_qp[i].reshape(4, 3)[feet] = F.reshape(-1, 3)
+    return F_qp

@@ -6,18 +6,28 @@ State x = [F (3k); μ (one per row of Φ); λ (r)], integrated with the plant:
     μ̇ = Λ (max(0, μ + Φ(F)) − μ)
     λ̇ = Λ (W − G F)
 
-Departure from the printed (22), and why: the paper writes −2QF − b, the
+Departures from the printed (22), and why:
+
+1. Preconditioned equality (``precondition=True``, the default): G and W
+   enter as G̃ = D G and W̃ = D W with D = (G Gᵀ)^(-1/2) on the range of G.
+   G F = W and G̃ F = W̃ have the same solutions, so the fixed point is
+   unchanged; but the printed network's slowest mode decays at
+   ≈ Λ σ_min(G)²/2, and for irregular foot layouts σ_min(G) ≈ 0.3–0.7 (short
+   moment arms), a 4–20× slowdown. With G̃ every singular value is 1 and
+   those modes decay at Λ. ``precondition=False`` runs the printed form
+   (compared in ``quad-drake bench force``).
+2. The paper writes −2QF − b, the
 gradient of its Lagrangian (19), whose cost is FᵀQF + bᵀF rather than (15)'s
 ½FᵀQF + bᵀF. We use −2(QF + b), twice the gradient of (15), so that the fixed
 point is (15)'s optimum for every b (with multipliers μ/2, λ/2); for the
 paper's b = 0 it is the printed equation. The parenthesis of the μ̇ line is
 also placed where the projection needs it (the paper's max(0, (μ + Φ) − μ)
-is a typo).
+is a typo). λ is the multiplier of the (preconditioned) equality.
 
 Λ (``gain``, 1/s) is the network's own gain, not the sliding gain of Sec. IV.
-The ODE is stiff (its fastest modes are ≈ 14 Λ 1/s), so explicit integrators
-need steps below ≈ 1.45e-4 · 1e3/Λ s; see the README for the integrator
-measurements behind the default.
+The ODE is stiff (eigenvalues up to ≈ 3 Λ, with large imaginary parts), so
+explicit integrators need h Λ well below 1; see the README for the
+integrator measurements behind the defaults.
 """
 
 from dataclasses import dataclass
@@ -33,7 +43,11 @@ from quad_drake.force_distribution import (
     PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, NotResistibleError,
     ReferenceSolver, grasp_matrix)
 
-DEFAULT_GAIN = 500.0  # Λ_rnn (1/s); the README has the measurements behind it
+# Λ_rnn (1/s). (22)'s slowest modes decay at Λ (1 − c)/2, where c → 1 as an
+# active friction or bound row nears the span of G's rows; on the tests'
+# random problems 1e-4 needs up to 0.31 s · 1e3/Λ, so 5e3 gives 62 ms. An
+# L-stable integrator makes the stiffness free (README).
+DEFAULT_GAIN = 5000.0
 
 
 @dataclass
@@ -48,6 +62,9 @@ class ForceOptimizerConfig:
     friction: str = "pyramid"
     # Apply the paper's per-foot bounds [-30, -30, -100] ≤ f ≤ [30, 30, 100] N.
     paper_bounds: bool = True
+    # Precondition the equality G F = W (see NeuralForceOptimizer); false
+    # runs the printed eq. (22).
+    precondition: bool = True
 
     def problem_fields(self, num_feet=4) -> dict:
         """Keyword arguments of ForceDistributionProblem for this config."""
@@ -56,6 +73,17 @@ class ForceOptimizerConfig:
             mu=self.mu, friction=self.friction,
             f_min=np.tile(PAPER_F_MIN, num_feet) if bounds else None,
             f_max=np.tile(PAPER_F_MAX, num_feet) if bounds else None)
+
+
+def equality_preconditioner(G, rtol=1e-9) -> np.ndarray:
+    """D = (G Gᵀ)^(-1/2) on the range of G, identity on its complement, so
+    that D G has unit singular values and rank-deficient G keeps W's
+    unreachable part (which then keeps the network from converging)."""
+    U, sigma, _ = np.linalg.svd(G, full_matrices=True)
+    scale = np.ones(len(U))
+    in_range = sigma > rtol * max(sigma.max(initial=0.0), 1e-300)
+    scale[:len(sigma)][in_range] = 1.0 / sigma[in_range]
+    return (U * scale) @ U.T
 
 
 class NeuralForceOptimizer(LeafSystem):
@@ -79,7 +107,7 @@ class NeuralForceOptimizer(LeafSystem):
 
     def __init__(self, num_feet=4, mu=0.6, Q=None, b=None, f_min=None,
                  f_max=None, friction="pyramid", gain=DEFAULT_GAIN,
-                 num_wrench_rows=6):
+                 num_wrench_rows=6, precondition=True):
         super().__init__()
         n, r = 3 * num_feet, num_wrench_rows
         # Validates every field the same way as the reference problem does.
@@ -91,6 +119,7 @@ class NeuralForceOptimizer(LeafSystem):
         self._Q, self._b = template.Q, template.b
         self._constraints = template.constraints()
         self._gain = float(gain)
+        self._precondition = bool(precondition)
         self._n, self._m, self._r = n, self._constraints.num_rows, r
         self._num_feet = num_feet
 
@@ -98,13 +127,13 @@ class NeuralForceOptimizer(LeafSystem):
         self.W_input = self.DeclareVectorInputPort("W", r)
         self.G_input = self.DeclareVectorInputPort("G", r * n)
         self.contact_input = self.DeclareVectorInputPort("contact", num_feet)
-        # G with swing-foot columns zeroed, and 0/1 masks of the stance feet's
-        # force entries and constraint rows: they change with the inputs
-        # only, not with the state the integrator varies.
+        # D, D·G with swing-foot columns zeroed, and 0/1 masks of the stance
+        # feet's force entries and constraint rows: they change with the
+        # inputs only, not with the state the integrator varies.
         self._active_problem = self.DeclareCacheEntry(
             "active_problem",
             ValueProducer(
-                allocate=Value((np.zeros((r, n)), np.zeros(n),
+                allocate=Value((np.eye(r), np.zeros((r, n)), np.zeros(n),
                                 np.zeros(self._m))).Clone,
                 calc=self._calc_active_problem),
             {self.G_input.ticket(), self.contact_input.ticket()})
@@ -117,15 +146,17 @@ class NeuralForceOptimizer(LeafSystem):
     def from_config(cls, config: ForceOptimizerConfig, num_feet=4):
         """The closed-loop network of a scenario."""
         return cls(num_feet=num_feet, gain=config.gain,
+                   precondition=config.precondition,
                    **config.problem_fields(num_feet))
 
     @classmethod
-    def for_problem(cls, problem: ForceDistributionProblem, gain=DEFAULT_GAIN):
+    def for_problem(cls, problem: ForceDistributionProblem, gain=DEFAULT_GAIN,
+                    precondition=True):
         """A network with the structure of ``problem``."""
         return cls(num_feet=problem.num_feet, mu=problem.mu, Q=problem.Q,
                    b=problem.b, f_min=problem.f_min, f_max=problem.f_max,
                    friction=problem.friction, gain=gain,
-                   num_wrench_rows=problem.G.shape[0])
+                   num_wrench_rows=problem.G.shape[0], precondition=precondition)
 
     @property
     def gain(self) -> float:
@@ -144,13 +175,15 @@ class NeuralForceOptimizer(LeafSystem):
         active = (self.contact_input.Eval(context) > 0.5).astype(float)
         columns = np.repeat(active, 3)
         G = self.G_input.Eval(context).reshape(self._r, self._n) * columns
-        abstract_value.set_value((G, columns, active[self._constraints.row_foot]))
+        D = equality_preconditioner(G) if self._precondition else np.eye(self._r)
+        abstract_value.set_value(
+            (D, D @ G, columns, active[self._constraints.row_foot]))
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         x = context.get_continuous_state_vector().CopyToVector()
         F, mu, lam = self.split_state(x)
-        W = self.W_input.Eval(context)
-        G, columns, rows = self._active_problem.Eval(context)
+        D, G, columns, rows = self._active_problem.Eval(context)
+        W = D @ self.W_input.Eval(context)
         mu_active = rows * mu
         F_dot = (columns * (-2.0 * (self._Q @ F + self._b)
                             - self._constraints.gradient_times(F, mu_active)
@@ -163,14 +196,17 @@ class NeuralForceOptimizer(LeafSystem):
 
 
 def default_simulator_config(max_step_size=1e-3) -> SimulatorConfig:
-    """The integrator for the network alone (see the README's measurements)."""
-    return SimulatorConfig(integration_scheme="radau3", accuracy=1e-6,
+    """The integrator for the network alone: 3rd-order, L-stable Radau IIA
+    at fixed steps, so the stiffness of a large Λ costs nothing and the
+    fixed point is exact."""
+    return SimulatorConfig(integration_scheme="radau3",
                            max_step_size=max_step_size,
-                           use_error_control=True)
+                           use_error_control=False)
 
 
 def solve_rnn(problem: ForceDistributionProblem, gain=DEFAULT_GAIN,
-              duration=0.1, tolerance=1e-6, simulator_config=None) -> np.ndarray:
+              duration=0.1, tolerance=1e-6, simulator_config=None,
+              precondition=True) -> np.ndarray:
     """Runs the network (22) for ``problem`` from a cold start (F, μ, λ = 0)
     for ``duration`` s of network time and returns F (N, 3k).
 
@@ -180,7 +216,8 @@ def solve_rnn(problem: ForceDistributionProblem, gain=DEFAULT_GAIN,
     without bound and no F is an answer.
     """
     builder = DiagramBuilder()
-    network = builder.AddSystem(NeuralForceOptimizer.for_problem(problem, gain))
+    network = builder.AddSystem(
+        NeuralForceOptimizer.for_problem(problem, gain, precondition))
     for value, port in ((problem.W, network.W_input),
                         (problem.G.ravel(), network.G_input),
                         (np.ones(problem.num_feet), network.contact_input)):

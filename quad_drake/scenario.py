@@ -60,12 +60,13 @@ class Scenario:
         default_factory=lambda: MultibodyPlantConfig(
             time_step=1e-3, discrete_contact_approximation="sap",
             contact_model="point"))
-    # Drake's simulator and integrator for the continuous states (the force
-    # network's, stiff: fixed-step RK3 at Λ_rnn·h = 0.25, half its stability
-    # limit; measurements in the README).
+    # Drake's simulator and integrator for the continuous states. The force
+    # network is stiff (eigenvalues to ≈ 3 Λ_rnn = 1.5e4 1/s): L-stable
+    # implicit Euler (Radau IIA, 1 stage) at the plant's 1 ms steps is the
+    # cheapest accurate choice measured (README).
     simulator_config: SimulatorConfig = field(
         default_factory=lambda: SimulatorConfig(
-            integration_scheme="runge_kutta3", max_step_size=5e-4,
+            integration_scheme="radau1", max_step_size=1e-3,
             use_error_control=False, target_realtime_rate=0.0,
             publish_every_time_step=False))
     # The external push on the trunk.

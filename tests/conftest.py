@@ -6,6 +6,7 @@ from pathlib import Path
 import pytest
 
 from quad_drake.scenario import load_scenario
+from quad_drake.simulation import simulate
 
 SCENARIO_FILE = Path(__file__).resolve().parents[1] / "diagrams" / "scenarios.yaml"
 
@@ -21,3 +22,21 @@ def drake_warnings(caplog):
     spdlog messages to the Python logger "drake")."""
     caplog.set_level(logging.WARNING, logger="drake")
     return caplog
+
+
+def _completed_logs(name):
+    result = simulate(named_scenario(name))
+    assert result.status == "completed", result.status
+    return result.logs
+
+
+@pytest.fixture(scope="session")
+def stand_logs():
+    """2 s of the stand scenario (no push), pd_gravity baseline."""
+    return _completed_logs("stand")
+
+
+@pytest.fixture(scope="session")
+def stand_push_logs():
+    """2 s of the paper's 15 N push, pd_gravity baseline."""
+    return _completed_logs("stand_push")

@@ -3,42 +3,25 @@
 import numpy as np
 import pytest
 
-from conftest import named_scenario
-from quad_drake.simulation import simulate
-
 TOTAL_MASS = 29.96  # kg, DESIGN.md §3
 GRAVITY = 9.8
 
 
-@pytest.fixture(scope="module")
-def stand():
-    result = simulate(named_scenario("stand"))
-    assert result.status == "completed"
-    return result.logs
-
-
-@pytest.fixture(scope="module")
-def stand_push():
-    result = simulate(named_scenario("stand_push"))
-    assert result.status == "completed"
-    return result.logs
-
-
-def test_stand_holds_the_trunk_within_1cm(stand):
-    drift = np.linalg.norm(stand["p_WB"] - [0.0, 0.0, 1.0], axis=1)
-    assert stand["t"][-1] == pytest.approx(2.0)
+def test_stand_holds_the_trunk_within_1cm(stand_logs):
+    drift = np.linalg.norm(stand_logs["p_WB"] - [0.0, 0.0, 1.0], axis=1)
+    assert stand_logs["t"][-1] == pytest.approx(2.0)
     assert drift.max() < 0.01
 
 
-def test_stand_ground_forces_carry_the_weight_within_1_percent(stand):
-    settled = stand["t"] > 0.5
-    F_n = stand["F_meas"].reshape(-1, 4, 3)[settled, :, 2].sum(axis=1)
+def test_stand_ground_forces_carry_the_weight_within_1_percent(stand_logs):
+    settled = stand_logs["t"] > 0.5
+    F_n = stand_logs["F_meas"].reshape(-1, 4, 3)[settled, :, 2].sum(axis=1)
     np.testing.assert_allclose(F_n, TOTAL_MASS * GRAVITY, rtol=0.01)
-    assert np.all(stand["contact"][settled] == 1.0)
+    assert np.all(stand_logs["contact"][settled] == 1.0)
 
 
-def test_stand_push_stays_up_without_slipping(stand_push):
-    logs = stand_push
+def test_stand_push_stays_up_without_slipping(stand_push_logs):
+    logs = stand_push_logs
     # The push really acted: 15 N peaks forward and backward.
     assert logs["f_ext"][:, 0].max() == pytest.approx(15.0, abs=0.05)
     assert logs["f_ext"][:, 0].min() == pytest.approx(-15.0, abs=0.05)

@@ -1,0 +1,157 @@
+"""NeuralForceOptimizer through its ports and CalcTimeDerivatives."""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
+
+from quad_drake.force_distribution import (
+    PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, grasp_matrix,
+    paper_problem, solve_reference)
+from quad_drake.force_optimizer import (
+    NeuralForceOptimizer, default_simulator_config)
+
+FEET = np.array([[0.8, 0.6, -1.0], [0.7, -0.65, -0.95],
+                 [-0.75, 0.7, -1.05], [-0.8, -0.6, -1.0]])
+W_STAND = np.array([-12.0, 4.0, 293.6, 3.0, -6.0, 2.0])
+
+
+def inverse_sqrt_gram(G):
+    eigenvalues, V = np.linalg.eigh(G @ G.T)
+    return V @ np.diag(eigenvalues ** -0.5) @ V.T
+
+
+def expected_derivatives(x, G, W, mu, Q, b, f_min, f_max, gain, precondition):
+    """Eq. (22) written out, as documented: −2(QF + b), pyramid then upper
+    then lower bound rows, and G̃ = (GGᵀ)^(-1/2) G when preconditioned."""
+    n = G.shape[1]
+    mu_p = mu / np.sqrt(2)
+    S_i = np.array([[1, 0, -mu_p], [-1, 0, -mu_p], [0, 1, -mu_p], [0, -1, -mu_p]])
+    A = np.vstack([np.kron(np.eye(n // 3), S_i), np.eye(n), -np.eye(n)])
+    c = np.concatenate([np.zeros(4 * n // 3), f_max, -f_min])
+    F, mult, lam = x[:n], x[n:n + len(c)], x[n + len(c):]
+    if precondition:
+        D = inverse_sqrt_gram(G)
+        G, W = D @ G, D @ W
+    F_dot = -2 * (Q @ F + b) - A.T @ mult + G.T @ lam
+    mult_dot = np.maximum(0.0, mult + A @ F - c) - mult
+    lam_dot = W - G @ F
+    return gain * np.concatenate([F_dot, mult_dot, lam_dot])
+
+
+@pytest.mark.parametrize("precondition", [True, False])
+@pytest.mark.parametrize("seed", range(4))
+def test_time_derivatives_are_eq_22(precondition, seed):
+    rng = np.random.default_rng(seed)
+    A = rng.normal(size=(12, 12))
+    Q = A @ A.T + 12 * np.eye(12)
+    b = rng.normal(size=12)
+    f_min, f_max = np.tile(PAPER_F_MIN, 4), np.tile(PAPER_F_MAX, 4)
+    system = NeuralForceOptimizer(mu=0.6, Q=Q, b=b, f_min=f_min, f_max=f_max,
+                                  gain=700.0, precondition=precondition)
+    context = system.CreateDefaultContext()
+    G = grasp_matrix(FEET + rng.normal(0, 0.05, FEET.shape))
+    W = W_STAND + rng.normal(0, 5, 6)
+    system.W_input.FixValue(context, W)
+    system.G_input.FixValue(context, G.ravel())
+    system.contact_input.FixValue(context, np.ones(4))
+    x = rng.normal(0, 30, system.num_continuous_states())
+    context.SetContinuousState(x)
+    derivatives = system.AllocateTimeDerivatives()
+    system.CalcTimeDerivatives(context, derivatives)
+    np.testing.assert_allclose(
+        derivatives.get_vector().CopyToVector(),
+        expected_derivatives(x, G, W, 0.6, Q, b, f_min, f_max, 700.0, precondition),
+        rtol=1e-10, atol=1e-8)
+    # The output is the state's F, with no feedthrough from any input.
+    np.testing.assert_array_equal(system.F_des_output.Eval(context), x[:12])
+    assert not system.HasAnyDirectFeedthrough()
+
+
+def test_cone_rows_use_the_papers_phi_gradient():
+    system = NeuralForceOptimizer(mu=0.6, friction="cone", precondition=False,
+                                  gain=1.0)
+    context = system.CreateDefaultContext()
+    G = grasp_matrix(FEET)
+    system.W_input.FixValue(context, W_STAND)
+    system.G_input.FixValue(context, G.ravel())
+    system.contact_input.FixValue(context, np.ones(4))
+    rng = np.random.default_rng(3)
+    x = rng.normal(0, 10, 12 + 4 + 6)
+    context.SetContinuousState(x)
+    derivatives = system.AllocateTimeDerivatives()
+    system.CalcTimeDerivatives(context, derivatives)
+    f, mult, lam = x[:12].reshape(4, 3), x[12:16], x[16:]
+    mu_p = 0.6 / np.sqrt(2)
+    rho = np.hypot(f[:, 0], f[:, 1])
+    phi = rho - mu_p * f[:, 2]
+    grad = np.column_stack([f[:, 0] / rho, f[:, 1] / rho, np.full(4, -mu_p)])
+    expected = np.concatenate([
+        -2 * x[:12] - (grad * mult[:, None]).ravel() + G.T @ lam,
+        np.maximum(0, mult + phi) - mult,
+        W_STAND - G @ x[:12]])
+    np.testing.assert_allclose(derivatives.get_vector().CopyToVector(), expected,
+                               rtol=1e-12, atol=1e-10)
+
+
+def network_diagram(G, W, contact):
+    builder = DiagramBuilder()
+    network = builder.AddSystem(NeuralForceOptimizer(
+        f_min=np.tile(PAPER_F_MIN, 4), f_max=np.tile(PAPER_F_MAX, 4)))
+    sources = {}
+    for name, value, port in (("W", W, network.W_input),
+                              ("G", G.ravel(), network.G_input),
+                              ("contact", contact, network.contact_input)):
+        sources[name] = builder.AddSystem(ConstantVectorSource(value))
+        builder.Connect(sources[name].get_output_port(), port)
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    ApplySimulatorConfig(default_simulator_config(), simulator)
+    return simulator, network, sources
+
+
+def test_a_swing_foot_goes_to_zero_and_touchdown_brings_it_back():
+    G = grasp_matrix(FEET)
+    # The rear-right foot lifts; the others carry a wrench they can resist.
+    W = np.array([0.0, 0.0, 200.0, 5.0, -3.0, 0.0])
+    simulator, network, sources = network_diagram(G, W, [1.0, 1.0, 1.0, 0.0])
+    simulator.AdvanceTo(0.1)
+    context = simulator.get_mutable_context()
+    F = network.F_des_output.Eval(network.GetMyContextFromRoot(context))
+    np.testing.assert_allclose(F[9:], 0.0, atol=1e-9)
+    F3 = solve_reference(paper_problem(grasp_matrix(FEET[:3]), W))
+    np.testing.assert_allclose(F[:9], F3, rtol=0, atol=1e-4 * np.linalg.norm(F3))
+
+    # Touchdown: the fourth foot rejoins through the network's dynamics.
+    sources["contact"].get_mutable_source_value(
+        sources["contact"].GetMyMutableContextFromRoot(context)).set_value(np.ones(4))
+    simulator.AdvanceTo(0.2)
+    F = network.F_des_output.Eval(network.GetMyContextFromRoot(context))
+    F4 = solve_reference(paper_problem(G, W))
+    assert F4[11] > 10.0
+    np.testing.assert_allclose(F, F4, rtol=0, atol=1e-4 * np.linalg.norm(F4))
+
+
+def test_bad_parameters_are_value_errors():
+    with pytest.raises(ValueError, match="gain"):
+        NeuralForceOptimizer(gain=0.0)
+    with pytest.raises(ValueError, match="Q"):
+        NeuralForceOptimizer(Q=-np.eye(12))
+    with pytest.raises(ValueError, match="mu"):
+        NeuralForceOptimizer(mu=-1.0)
+
+
+def test_closed_loop_network_tracks_the_qp_during_the_push(stand_push_logs):
+    logs = stand_push_logs
+    after = logs["t"] >= 0.1
+    F_des, F_qp = logs["F_des"][after], logs["F_qp"][after]
+    assert not np.isnan(F_qp).any()
+    rms_error = np.sqrt(np.mean((F_des - F_qp) ** 2))
+    rms_qp = np.sqrt(np.mean(F_qp ** 2))
+    assert rms_error <= 0.005 * rms_qp
+    # The push reaches the optimizer: the feet's summed f_o answers it, late
+    # by the push sensor's 1 ms hold plus the network's lag; at the push's
+    # peak rate 2π·15 N/s, 2 ms of lag is 0.19 N.
+    np.testing.assert_allclose(F_des[:, 0::3].sum(axis=1), -logs["f_ext"][after, 0],
+                               atol=0.2)

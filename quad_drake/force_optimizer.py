@@ -43,19 +43,22 @@ from quad_drake.force_distribution import (
     PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, NotResistibleError,
     ReferenceSolver, grasp_matrix)
 
-# Λ_rnn (1/s). (22)'s slowest modes decay at Λ (1 − c)/2, where c → 1 as an
+# Λ_rnn (1/s) of the network as a solver (solve_rnn). (22)'s slowest modes decay at Λ (1 − c)/2, where c → 1 as an
 # active friction or bound row nears the span of G's rows; on the tests'
-# random problems 1e-4 needs up to 0.31 s · 1e3/Λ, so 5e3 gives 62 ms. An
-# L-stable integrator makes the stiffness free (README).
+# random problems 1e-4 needs up to 0.31 s · 1e3/Λ, so 5e3 gives 62 ms; the
+# L-stable Radau integrator of solve_rnn makes the stiffness free.
 DEFAULT_GAIN = 5000.0
+CLOSED_LOOP_GAIN = 500.0
 
 
 @dataclass
 class ForceOptimizerConfig:
     """The closed-loop force distribution problem and its network."""
 
-    # Network gain Λ_rnn (1/s).
-    gain: float = DEFAULT_GAIN
+    # Network gain Λ_rnn (1/s). In closed loop the network tracks a slowly
+    # moving optimum from a warm state: 500 keeps RMS |F_des − F_qp| near
+    # 0.1 % and lets fixed-step RK3 at 0.5 ms integrate it (README).
+    gain: float = CLOSED_LOOP_GAIN
     # Friction coefficient the optimizer assumes (belief; the ground's is 0.6).
     mu: float = 0.6
     # Friction model: "pyramid" (eq. (10)) or "cone" (the paper's Φ).

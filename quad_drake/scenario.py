@@ -61,12 +61,13 @@ class Scenario:
             time_step=1e-3, discrete_contact_approximation="sap",
             contact_model="point"))
     # Drake's simulator and integrator for the continuous states. The force
-    # network is stiff (eigenvalues to ≈ 3 Λ_rnn = 1.5e4 1/s): L-stable
-    # implicit Euler (Radau IIA, 1 stage) at the plant's 1 ms steps is the
-    # cheapest accurate choice measured (README).
+    # network is stiff (eigenvalues to ≈ 3 Λ_rnn, complex): fixed-step RK3
+    # at h Λ_rnn = 0.25, half its stability limit. Implicit schemes cost 4–10×
+    # more at equilibrium, where Drake's Newton iteration keeps recomputing
+    # the finite-difference Jacobian (README).
     simulator_config: SimulatorConfig = field(
         default_factory=lambda: SimulatorConfig(
-            integration_scheme="radau1", max_step_size=1e-3,
+            integration_scheme="runge_kutta3", max_step_size=5e-4,
             use_error_control=False, target_realtime_rate=0.0,
             publish_every_time_step=False))
     # The external push on the trunk.
@@ -152,6 +153,13 @@ def _check_fields(data, schema, path=""):
 
 def _is_instance(value, expected):
     if expected is float:
+        if isinstance(value, str):
+            # YAML 1.1 reads 1e-6 (no dot) as a string; Drake parses it.
+            try:
+                float(value)
+            except ValueError:
+                return False
+            return True
         return isinstance(value, (int, float)) and not isinstance(value, bool)
     if expected is int:
         return isinstance(value, int) and not isinstance(value, bool)

@@ -10,7 +10,7 @@ from quad_drake.force_distribution import (
     PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, grasp_matrix,
     paper_problem, solve_reference)
 from quad_drake.force_optimizer import (
-    NeuralForceOptimizer, default_simulator_config)
+    CLOSED_LOOP_GAIN, NeuralForceOptimizer, default_simulator_config)
 
 FEET = np.array([[0.8, 0.6, -1.0], [0.7, -0.65, -0.95],
                  [-0.75, 0.7, -1.05], [-0.8, -0.6, -1.0]])
@@ -151,7 +151,9 @@ def test_closed_loop_network_tracks_the_qp_during_the_push(stand_push_logs):
     rms_qp = np.sqrt(np.mean(F_qp ** 2))
     assert rms_error <= 0.005 * rms_qp
     # The push reaches the optimizer: the feet's summed f_o answers it, late
-    # by the push sensor's 1 ms hold plus the network's lag; at the push's
-    # peak rate 2π·15 N/s, 2 ms of lag is 0.19 N.
+    # by the push sensor's 1 ms hold plus the network's ramp lag 2/Λ (its
+    # preconditioned equality modes are a double pole at −Λ); at the push's
+    # peak rate 2π·15 N/s that bounds the difference.
+    lag = 1e-3 + 2.0 / CLOSED_LOOP_GAIN
     np.testing.assert_allclose(F_des[:, 0::3].sum(axis=1), -logs["f_ext"][after, 0],
-                               atol=0.2)
+                               atol=2 * np.pi * 15.0 * lag)

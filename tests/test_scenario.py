@@ -40,6 +40,12 @@ def test_bad_fields_are_errors_that_name_the_key(text, key):
         named_scenario("stand", text)
 
 
+def test_numbers_in_exponent_notation_are_accepted():
+    s = named_scenario("stand", "{simulator_config: {accuracy: 1e-6}, log_rate: 1e2}")
+    assert s.simulator_config.accuracy == 1e-6
+    assert s.log_rate == 100.0
+
+
 def test_unknown_scenario_name_lists_the_available_ones():
     with pytest.raises(ScenarioError, match="no_such.*stand_push"):
         named_scenario("no_such")

@@ -43,6 +43,15 @@ def _simulate(args):
     return 0 if summary["status"] == "completed" else 1
 
 
+def _bench(args):
+    from quad_drake.bench import bench_force, format_force_report
+
+    report = bench_force(args.scenario_file, args.out, quick=args.quick)
+    print(format_force_report(report))
+    print(f"\nwritten: {Path(args.out).resolve() / 'bench_force.json'}")
+    return 0
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(
         prog="quad-drake",
@@ -55,6 +64,15 @@ def main(argv=None):
     simulate.add_argument("--no-recording", action="store_true",
                           help="skip the Meshcat recording")
     simulate.set_defaults(run=_simulate)
+    bench = commands.add_parser(
+        "bench", help="benchmarks: tables on the terminal, JSON in --out")
+    bench.add_argument("what", nargs="?", default="force", choices=["force"],
+                       help="which benchmark (default: force)")
+    bench.add_argument("--scenario_file", default=DEFAULT_SCENARIO_FILE)
+    bench.add_argument("--out", default="out/bench")
+    bench.add_argument("--quick", action="store_true",
+                       help="short runs, for a smoke test")
+    bench.set_defaults(run=_bench)
     args = parser.parse_args(argv)
     try:
         return args.run(args)

@@ -96,7 +96,7 @@ class InequalityConstraints:
             rows.append(friction_pyramid(mu, num_feet))
             offsets.append(np.zeros(4 * num_feet))
             feet.append(np.repeat(np.arange(num_feet), 4))
-        self._num_cone_rows = num_feet if friction == "cone" else 0
+        self.num_cone_rows = num_feet if friction == "cone" else 0
         if f_max is not None:
             rows.append(np.eye(n))
             offsets.append(np.asarray(f_max, dtype=float))
@@ -108,34 +108,39 @@ class InequalityConstraints:
         # Linear rows: A F - c ≤ 0.
         self.A = np.vstack(rows) if rows else np.zeros((0, n))
         self.c = np.concatenate(offsets) if offsets else np.zeros(0)
-        cone_feet = np.arange(self._num_cone_rows)
+        cone_feet = np.arange(self.num_cone_rows)
         self.row_foot = np.concatenate([cone_feet] + feet).astype(int)
-        self.num_rows = self._num_cone_rows + len(self.c)
+        self.num_rows = self.num_cone_rows + len(self.c)
+
+    def cone_phi(self, F) -> np.ndarray:
+        """The cone rows of Φ(F) (N), one per foot; empty for the pyramid."""
+        if not self.num_cone_rows:
+            return np.zeros(0)
+        f = F.reshape(-1, 3)
+        return np.hypot(f[:, 0], f[:, 1]) - self.mu_p * f[:, 2]
+
+    def cone_gradient_times(self, F, mu_cone) -> np.ndarray:
+        """Σ over cone rows of μ_row ∂Φ_row/∂F (3k)."""
+        if not self.num_cone_rows:
+            return np.zeros_like(F)
+        f = F.reshape(-1, 3)
+        rho = np.hypot(f[:, 0], f[:, 1])
+        # The cone is not differentiable at zero shear; take the subgradient
+        # whose tangential part is zero there.
+        safe = np.where(rho > 0, rho, 1.0)
+        grad = np.stack([np.where(rho > 0, f[:, 0] / safe, 0.0),
+                         np.where(rho > 0, f[:, 1] / safe, 0.0),
+                         np.full(len(f), -self.mu_p)], -1)
+        return (grad * mu_cone[:, None]).ravel()
 
     def phi(self, F) -> np.ndarray:
         """Φ(F), one entry per row (N)."""
-        linear = self.A @ F - self.c
-        if not self._num_cone_rows:
-            return linear
-        f = F.reshape(-1, 3)
-        cone = np.hypot(f[:, 0], f[:, 1]) - self.mu_p * f[:, 2]
-        return np.concatenate([cone, linear])
+        return np.concatenate([self.cone_phi(F), self.A @ F - self.c])
 
     def gradient_times(self, F, mu) -> np.ndarray:
         """∇Φ(F) μ = Σ_rows μ_row ∂Φ_row/∂F (3k)."""
-        m = self._num_cone_rows
-        out = self.A.T @ mu[m:]
-        if m:
-            f = F.reshape(-1, 3)
-            rho = np.hypot(f[:, 0], f[:, 1])
-            # The cone is not differentiable at zero shear; take the
-            # subgradient whose tangential part is zero there.
-            safe = np.where(rho > 0, rho, 1.0)
-            grad = np.stack([np.where(rho > 0, f[:, 0] / safe, 0.0),
-                             np.where(rho > 0, f[:, 1] / safe, 0.0),
-                             np.full(len(f), -self.mu_p)], -1)
-            out = out + (grad * mu[:m, None]).ravel()
-        return out
+        m = self.num_cone_rows
+        return self.cone_gradient_times(F, mu[:m]) + self.A.T @ mu[m:]
 
 
 def _as_array(name, value, shape=None):
@@ -303,6 +308,32 @@ def is_resistible(problem: ForceDistributionProblem) -> bool:
     except NotResistibleError:
         return False
     return True
+
+
+def random_feasible_problems(count, seed, friction="pyramid"):
+    """``count`` resistible problems with irregular 3- and 4-foot layouts
+    (feet 0.4–1.0 m fore/aft and 0.3–0.9 m sideways of the reference point,
+    0.8–1.1 m below it), random μ in [0.4, 1], wrenches with shear and
+    moments, half of them with the paper's bounds; for tests and benchmarks."""
+    rng = np.random.default_rng(seed)
+    problems = []
+    while len(problems) < count:
+        k = int(rng.choice([3, 4]))
+        signs = np.array([[1, 1], [1, -1], [-1, 1], [-1, -1]])[:k]
+        p = np.column_stack([signs[:, 0] * rng.uniform(0.4, 1.0, k),
+                             signs[:, 1] * rng.uniform(0.3, 0.9, k),
+                             rng.uniform(-1.1, -0.8, k)])
+        fz = rng.uniform(100.0, 280.0)
+        W = np.concatenate([rng.uniform(-0.25, 0.25, 2) * fz, [fz],
+                            rng.uniform(-25.0, 25.0, 3)])
+        fields = dict(G=grasp_matrix(p), W=W, mu=rng.uniform(0.4, 1.0),
+                      friction=friction)
+        if rng.integers(2):
+            fields.update(f_min=np.tile(PAPER_F_MIN, k), f_max=np.tile(PAPER_F_MAX, k))
+        problem = ForceDistributionProblem(**fields)
+        if is_resistible(problem):
+            problems.append(problem)
+    return problems
 
 
 def solve_rnn(problem: ForceDistributionProblem, **kwargs) -> np.ndarray:

@@ -33,11 +33,9 @@ integrator measurements behind the defaults.
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.common.value import Value
-from pydrake.systems.framework import (
-    ContinuousStateIndex, DiagramBuilder, LeafSystem, ValueProducer)
-from pydrake.systems.primitives import ConstantVectorSource
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
+from pydrake.systems.framework import ContinuousStateIndex, LeafSystem, ValueProducer
 
 from quad_drake.force_distribution import (
     PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, NotResistibleError,
@@ -76,6 +74,23 @@ class ForceOptimizerConfig:
             mu=self.mu, friction=self.friction,
             f_min=np.tile(PAPER_F_MIN, num_feet) if bounds else None,
             f_max=np.tile(PAPER_F_MAX, num_feet) if bounds else None)
+
+
+@dataclass
+class ActiveProblem:
+    """The network's problem for the current feet in stance."""
+
+    # Equality preconditioner (r × r), identity when disabled.
+    D: np.ndarray
+    # D G with the swing feet's columns zeroed (r × 3k).
+    G: np.ndarray
+    # 1 for the force entries (3k) and constraint rows (m) of stance feet.
+    columns: np.ndarray
+    rows: np.ndarray
+    # The linear part of (22): [Ḟ; μ + Φ(F); λ̇] = M x + offset, with the
+    # wrench rows of offset filled per W (state size square, state size).
+    M: np.ndarray
+    offset: np.ndarray
 
 
 def equality_preconditioner(G, rtol=1e-9) -> np.ndarray:
@@ -130,16 +145,24 @@ class NeuralForceOptimizer(LeafSystem):
         self.W_input = self.DeclareVectorInputPort("W", r)
         self.G_input = self.DeclareVectorInputPort("G", r * n)
         self.contact_input = self.DeclareVectorInputPort("contact", num_feet)
-        # D, D·G with swing-foot columns zeroed, and 0/1 masks of the stance
-        # feet's force entries and constraint rows: they change with the
-        # inputs only, not with the state the integrator varies.
+        # What changes with the inputs only, not with the state the
+        # integrator varies: see ActiveProblem.
         self._active_problem = self.DeclareCacheEntry(
             "active_problem",
             ValueProducer(
-                allocate=Value((np.eye(r), np.zeros((r, n)), np.zeros(n),
-                                np.zeros(self._m))).Clone,
+                allocate=Value(ActiveProblem(
+                    D=np.eye(r), G=np.zeros((r, n)), columns=np.zeros(n),
+                    rows=np.zeros(self._m),
+                    M=np.zeros((n + self._m + r, n + self._m + r)),
+                    offset=np.zeros(n + self._m + r))).Clone,
                 calc=self._calc_active_problem),
             {self.G_input.ticket(), self.contact_input.ticket()})
+        # ActiveProblem.offset with the preconditioned wrench D W in its λ rows.
+        self._offset = self.DeclareCacheEntry(
+            "offset",
+            ValueProducer(allocate=Value(np.zeros(n + self._m + r)).Clone,
+                          calc=self._calc_offset),
+            {self.W_input.ticket(), self.G_input.ticket(), self.contact_input.ticket()})
         self.F_des_output = self.DeclareVectorOutputPort(
             "F_des", n, self._calc_F_des, prerequisites_of_calc={self.xc_ticket()})
         self.network_state_output = self.DeclareStateOutputPort(
@@ -175,27 +198,51 @@ class NeuralForceOptimizer(LeafSystem):
             context.get_continuous_state_vector().CopyToVector()[:self._n])
 
     def _calc_active_problem(self, context, abstract_value):
+        n, m, r = self._n, self._m, self._r
+        constraints = self._constraints
+        k = constraints.num_cone_rows
         active = (self.contact_input.Eval(context) > 0.5).astype(float)
         columns = np.repeat(active, 3)
-        G = self.G_input.Eval(context).reshape(self._r, self._n) * columns
-        D = equality_preconditioner(G) if self._precondition else np.eye(self._r)
-        abstract_value.set_value(
-            (D, D @ G, columns, active[self._constraints.row_foot]))
+        rows = active[constraints.row_foot]
+        G = self.G_input.Eval(context).reshape(r, n) * columns
+        D = equality_preconditioner(G) if self._precondition else np.eye(r)
+        G = D @ G
+        # Every linear part of (22) as one matrix: stance entries of Ḟ are
+        # −2QF − Aᵀ(rows∘μ) + G̃ᵀλ, swing entries −2F; the μ rows hold the
+        # linear part of μ + Φ(F); the λ rows −G̃F.
+        M = np.zeros((n + m + r, n + m + r))
+        M[:n, :n] = -2.0 * (columns[:, None] * self._Q + np.diag(1.0 - columns))
+        M[:n, n + k:n + m] = -columns[:, None] * constraints.A.T * rows[k:]
+        M[:n, n + m:] = columns[:, None] * G.T
+        M[n + k:n + m, :n] = constraints.A
+        M[n:n + m, n:n + m] = np.eye(m)
+        M[n + m:, :n] = -G
+        offset = np.concatenate([-2.0 * columns * self._b, np.zeros(k),
+                                 -constraints.c, np.zeros(r)])
+        abstract_value.set_value(ActiveProblem(
+            D=D, G=G, columns=columns, rows=rows, M=M, offset=offset))
+
+    def _calc_offset(self, context, abstract_value):
+        p = self._active_problem.Eval(context)
+        offset = p.offset.copy()
+        offset[self._n + self._m:] = p.D @ self.W_input.Eval(context)
+        abstract_value.set_value(offset)
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         x = context.get_continuous_state_vector().CopyToVector()
-        F, mu, lam = self.split_state(x)
-        D, G, columns, rows = self._active_problem.Eval(context)
-        W = D @ self.W_input.Eval(context)
-        mu_active = rows * mu
-        F_dot = (columns * (-2.0 * (self._Q @ F + self._b)
-                            - self._constraints.gradient_times(F, mu_active)
-                            + G.T @ lam)
-                 - 2.0 * (1.0 - columns) * F)
-        mu_dot = rows * np.maximum(0.0, mu + self._constraints.phi(F)) - mu
-        lam_dot = W - G @ F
-        derivatives.get_mutable_vector().SetFromVector(
-            self._gain * np.concatenate([F_dot, mu_dot, lam_dot]))
+        n, m = self._n, self._m
+        p = self._active_problem.Eval(context)
+        y = p.M @ x + self._offset.Eval(context)
+        k = self._constraints.num_cone_rows
+        if k:
+            F, mu_cone = x[:n], x[n:n + k]
+            y[n:n + k] += self._constraints.cone_phi(F)
+            y[:n] -= p.columns * self._constraints.cone_gradient_times(
+                F, p.rows[:k] * mu_cone)
+        # μ̇ = max(0, μ + Φ(F)) − μ for stance rows, −μ for swing rows.
+        y[n:n + m] = p.rows * np.maximum(0.0, y[n:n + m]) - x[n:n + m]
+        y *= self._gain
+        derivatives.get_mutable_vector().SetFromVector(y)
 
 
 def default_simulator_config(max_step_size=1e-3) -> SimulatorConfig:
@@ -205,6 +252,21 @@ def default_simulator_config(max_step_size=1e-3) -> SimulatorConfig:
     return SimulatorConfig(integration_scheme="radau3",
                            max_step_size=max_step_size,
                            use_error_control=False)
+
+
+def network_simulator(problem: ForceDistributionProblem, gain=DEFAULT_GAIN,
+                      precondition=True, simulator_config=None):
+    """(Simulator, network): the network of ``problem`` alone from a cold
+    start (F, μ, λ = 0), its inputs fixed to the problem's W and G with every
+    foot in stance (re-fix them on ``simulator.get_mutable_context()``)."""
+    network = NeuralForceOptimizer.for_problem(problem, gain, precondition)
+    simulator = Simulator(network)
+    context = simulator.get_mutable_context()
+    network.W_input.FixValue(context, problem.W)
+    network.G_input.FixValue(context, problem.G.ravel())
+    network.contact_input.FixValue(context, np.ones(problem.num_feet))
+    ApplySimulatorConfig(simulator_config or default_simulator_config(), simulator)
+    return simulator, network
 
 
 def solve_rnn(problem: ForceDistributionProblem, gain=DEFAULT_GAIN,
@@ -218,19 +280,10 @@ def solve_rnn(problem: ForceDistributionProblem, gain=DEFAULT_GAIN,
     is above ``tolerance`` · max(1, ‖W‖): the infeasible case, where λ grows
     without bound and no F is an answer.
     """
-    builder = DiagramBuilder()
-    network = builder.AddSystem(
-        NeuralForceOptimizer.for_problem(problem, gain, precondition))
-    for value, port in ((problem.W, network.W_input),
-                        (problem.G.ravel(), network.G_input),
-                        (np.ones(problem.num_feet), network.contact_input)):
-        source = builder.AddSystem(ConstantVectorSource(value))
-        builder.Connect(source.get_output_port(), port)
-    diagram = builder.Build()
-    simulator = Simulator(diagram)
-    ApplySimulatorConfig(simulator_config or default_simulator_config(), simulator)
+    simulator, network = network_simulator(problem, gain, precondition,
+                                           simulator_config)
     simulator.AdvanceTo(duration)
-    F = network.F_des_output.Eval(network.GetMyContextFromRoot(simulator.get_context()))
+    F = network.F_des_output.Eval(simulator.get_context())
     equality, violation = problem.residuals(F)
     scale = max(1.0, float(np.linalg.norm(problem.W)))
     if equality > tolerance * scale or violation > tolerance * scale:

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from quad_drake.force_distribution import (
-    PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, NotResistibleError,
-    friction_pyramid, grasp_matrix, is_resistible, paper_problem,
+    ForceDistributionProblem, NotResistibleError, friction_pyramid,
+    grasp_matrix, is_resistible, paper_problem, random_feasible_problems,
     solve_reference, solve_rnn)
 
 STANCE_FEET = np.array([[0.75, 0.65, -1.0], [0.75, -0.65, -1.0],
@@ -41,35 +41,6 @@ def test_grasp_matrix_against_hand_computed_values():
     np.testing.assert_allclose(G_rot[3:, 0], np.cross([1.0, 0, 0], [0, 1, 0]))
 
 
-def random_problem(rng, num_feet, bounded, friction="pyramid"):
-    """Irregular foot layouts and wrenches with moments."""
-    signs = np.array([[1, 1], [1, -1], [-1, 1], [-1, -1]])[:num_feet]
-    p = np.column_stack([
-        signs[:, 0] * rng.uniform(0.4, 1.0, num_feet),
-        signs[:, 1] * rng.uniform(0.3, 0.9, num_feet),
-        rng.uniform(-1.1, -0.8, num_feet)])
-    fz = rng.uniform(100.0, 280.0)
-    W = np.concatenate([rng.uniform(-0.25, 0.25, 2) * fz, [fz],
-                        rng.uniform(-25.0, 25.0, 3)])
-    fields = dict(G=grasp_matrix(p), W=W, mu=rng.uniform(0.4, 1.0),
-                  friction=friction)
-    if bounded:
-        fields.update(f_min=np.tile(PAPER_F_MIN, num_feet),
-                      f_max=np.tile(PAPER_F_MAX, num_feet))
-    return ForceDistributionProblem(**fields)
-
-
-def feasible_problems(count, seed, friction="pyramid"):
-    rng = np.random.default_rng(seed)
-    problems = []
-    while len(problems) < count:
-        problem = random_problem(rng, num_feet=int(rng.choice([3, 4])),
-                                 bounded=bool(rng.integers(2)), friction=friction)
-        if is_resistible(problem):
-            problems.append(problem)
-    return problems
-
-
 def kkt_residual(problem, F, active_tol=1e-6):
     """Stationarity residual of (15)–(18) at F with the best multipliers of
     the active constraints, and the most negative inequality multiplier."""
@@ -85,7 +56,7 @@ def kkt_residual(problem, F, active_tol=1e-6):
     return residual, multipliers[:len(A_active)].min(initial=0.0)
 
 
-@pytest.mark.parametrize("problem", feasible_problems(20, seed=11))
+@pytest.mark.parametrize("problem", random_feasible_problems(20, seed=11))
 def test_solve_reference_is_feasible_and_optimal(problem):
     F = solve_reference(problem)
     equality, violation = problem.residuals(F)
@@ -96,7 +67,7 @@ def test_solve_reference_is_feasible_and_optimal(problem):
     assert min_multiplier > -1e-5
 
 
-RNN_PROBLEMS = feasible_problems(50, seed=5)
+RNN_PROBLEMS = random_feasible_problems(50, seed=5)
 
 
 def test_rnn_problem_set_covers_three_and_four_feet_and_moments():
@@ -113,7 +84,7 @@ def test_solve_rnn_matches_the_reference_within_0_1_s(index):
     assert np.linalg.norm(F - F_ref) <= 1e-4 * np.linalg.norm(F_ref)
 
 
-@pytest.mark.parametrize("problem", feasible_problems(5, seed=23, friction="cone"))
+@pytest.mark.parametrize("problem", random_feasible_problems(5, seed=23, friction="cone"))
 def test_cone_friction_both_solvers_agree(problem):
     F_ref = solve_reference(problem)
     f = F_ref.reshape(-1, 3)

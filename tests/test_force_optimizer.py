@@ -2,15 +2,10 @@
 
 import numpy as np
 import pytest
-from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource
-
 from quad_drake.force_distribution import (
-    PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, grasp_matrix,
-    paper_problem, solve_reference)
+    PAPER_F_MAX, PAPER_F_MIN, grasp_matrix, paper_problem, solve_reference)
 from quad_drake.force_optimizer import (
-    CLOSED_LOOP_GAIN, NeuralForceOptimizer, default_simulator_config)
+    CLOSED_LOOP_GAIN, NeuralForceOptimizer, network_simulator)
 
 FEET = np.array([[0.8, 0.6, -1.0], [0.7, -0.65, -0.95],
                  [-0.75, 0.7, -1.05], [-0.8, -0.6, -1.0]])
@@ -95,39 +90,23 @@ def test_cone_rows_use_the_papers_phi_gradient():
                                rtol=1e-12, atol=1e-10)
 
 
-def network_diagram(G, W, contact):
-    builder = DiagramBuilder()
-    network = builder.AddSystem(NeuralForceOptimizer(
-        f_min=np.tile(PAPER_F_MIN, 4), f_max=np.tile(PAPER_F_MAX, 4)))
-    sources = {}
-    for name, value, port in (("W", W, network.W_input),
-                              ("G", G.ravel(), network.G_input),
-                              ("contact", contact, network.contact_input)):
-        sources[name] = builder.AddSystem(ConstantVectorSource(value))
-        builder.Connect(sources[name].get_output_port(), port)
-    diagram = builder.Build()
-    simulator = Simulator(diagram)
-    ApplySimulatorConfig(default_simulator_config(), simulator)
-    return simulator, network, sources
-
-
 def test_a_swing_foot_goes_to_zero_and_touchdown_brings_it_back():
     G = grasp_matrix(FEET)
     # The rear-right foot lifts; the others carry a wrench they can resist.
     W = np.array([0.0, 0.0, 200.0, 5.0, -3.0, 0.0])
-    simulator, network, sources = network_diagram(G, W, [1.0, 1.0, 1.0, 0.0])
-    simulator.AdvanceTo(0.1)
+    simulator, network = network_simulator(paper_problem(G, W))
     context = simulator.get_mutable_context()
-    F = network.F_des_output.Eval(network.GetMyContextFromRoot(context))
+    network.contact_input.FixValue(context, [1.0, 1.0, 1.0, 0.0])
+    simulator.AdvanceTo(0.1)
+    F = network.F_des_output.Eval(context)
     np.testing.assert_allclose(F[9:], 0.0, atol=1e-9)
     F3 = solve_reference(paper_problem(grasp_matrix(FEET[:3]), W))
     np.testing.assert_allclose(F[:9], F3, rtol=0, atol=1e-4 * np.linalg.norm(F3))
 
     # Touchdown: the fourth foot rejoins through the network's dynamics.
-    sources["contact"].get_mutable_source_value(
-        sources["contact"].GetMyMutableContextFromRoot(context)).set_value(np.ones(4))
+    network.contact_input.FixValue(context, np.ones(4))
     simulator.AdvanceTo(0.2)
-    F = network.F_des_output.Eval(network.GetMyContextFromRoot(context))
+    F = network.F_des_output.Eval(context)
     F4 = solve_reference(paper_problem(G, W))
     assert F4[11] > 10.0
     np.testing.assert_allclose(F, F4, rtol=0, atol=1e-4 * np.linalg.norm(F4))

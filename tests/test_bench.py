@@ -1,0 +1,23 @@
+"""The benchmark command runs and reports what it promises (short runs)."""
+
+import json
+
+from conftest import SCENARIO_FILE
+from quad_drake.bench import INTEGRATORS, bench_force, format_force_report
+
+
+def test_bench_force_quick_writes_every_table(tmp_path, capsys):
+    report = bench_force(SCENARIO_FILE, tmp_path, quick=True)
+    saved = json.loads((tmp_path / "bench_force.json").read_text())
+    assert saved["solver_costs"]["ratio_derivative_to_reference"] > 0
+    assert {"preconditioned", "printed_eq22"} <= set(saved["convergence"])
+    assert [row["integrator"] for row in saved["integrators"]] == [
+        label for label, *_ in INTEGRATORS]
+    for row in saved["integrators"]:
+        for run in (row["stand_push"], row["stand"]):
+            assert run["status"] == "completed"
+            assert run["wall_per_simulated_s"] > 0
+    # Every integrator tracks the QP: the bench compares like with like.
+    assert all(row["stand_push"]["force_error_rel"] < 0.005 for row in saved["integrators"])
+    table = format_force_report(report)
+    assert "ratio derivative / reference" in table

@@ -16,3 +16,55 @@ stand_push:
   disturbance:
     amplitude: 15.0
     frequency: 1.0
+
+# The paper's simulation (Sec. V): four-leg stance, 10 s, the 15 sin(2πt) N
+# push, the fuzzy adaptive controller starting with Θ = 0 and link lengths
+# 10 % too long; the feet hold the stance. Gains are the paper's except two
+# that destabilize the robot here (measured, README "Controller"):
+# K_f = 10 on the force projection error falls at t = 0.59 s, and
+# Ω = 10 makes θ̂ diverge (falls at 0.79 s even with K_f = 0). The force
+# network runs at Λ_rnn = 250 with 1 ms RK3 steps (0.27 % force error) to
+# halve the cost of the controller's evaluations.
+paper:
+  duration: 10.0
+  controller: fuzzy_adaptive
+  kinematic_error: 0.1
+  disturbance:
+    amplitude: 15.0
+    frequency: 1.0
+  fuzzy_adaptive:
+    K_f: 1.0
+    omega: 0.003
+  force_optimizer:
+    gain: 250.0
+  simulator_config:
+    max_step_size: 1.0e-3
+
+# The same with the trunk swaying ±5 cm at 0.5 Hz, so the joints move.
+paper_sway:
+  duration: 10.0
+  controller: fuzzy_adaptive
+  kinematic_error: 0.1
+  disturbance:
+    amplitude: 15.0
+    frequency: 1.0
+  desired_feet:
+    sway_amplitude: 0.05
+    sway_frequency: 0.5
+  fuzzy_adaptive:
+    K_f: 1.0
+    omega: 0.003
+  force_optimizer:
+    gain: 250.0
+  simulator_config:
+    max_step_size: 1.0e-3
+
+# The paper's printed gains (Γ = 100, Ω = 10, K_f = 10, K_x = 150,
+# Λ = 100) unchanged: the robot falls within a second (kept to show it).
+paper_literal_gains:
+  duration: 2.0
+  controller: fuzzy_adaptive
+  kinematic_error: 0.1
+  disturbance:
+    amplitude: 15.0
+    frequency: 1.0

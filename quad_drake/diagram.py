@@ -12,15 +12,18 @@ from dataclasses import dataclass
 
 from pydrake.common import RandomDistribution
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, RandomSource, ZeroOrderHold
+from pydrake.systems.primitives import (
+    ConstantVectorSource, LogVectorOutput, RandomSource, ZeroOrderHold)
 
 from quad_drake.desired_wrench import DesiredWrench
 from quad_drake.disturbance import DisturbanceSource
 from quad_drake.force_optimizer import NeuralForceOptimizer
 from quad_drake.model import TRUNK_BODY, add_quadruped, stance_joint_positions
+from quad_drake.fuzzy_controller import FuzzyAdaptiveController
 from quad_drake.pd_gravity import JointPdGravityController
 from quad_drake.scenario import Scenario
 from quad_drake.sensors import GroundTruth, QuadrupedSensors
+from quad_drake.trajectory import DesiredFeet
 from quad_drake.visualization import add_visualization
 
 
@@ -70,11 +73,25 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     truth = builder.AddNamedSystem("ground_truth", GroundTruth(handles))
     builder.Connect(plant.get_state_output_port(), truth.plant_state_input)
 
-    controller = builder.AddNamedSystem(
-        "controller", JointPdGravityController(
-            scenario.nominal_model, stance_joint_positions(
-                scenario.nominal_model.link_lengths),
-            scenario.pd_gravity))
+    desired = builder.AddNamedSystem(
+        "desired_feet", DesiredFeet(scenario.desired_feet))
+    nominal = scenario.nominal_model
+    q_stance = stance_joint_positions(nominal.link_lengths)
+    if scenario.controller == "fuzzy_adaptive":
+        theta_hat0 = (1.0 + scenario.kinematic_error) * nominal.theta()
+        controller = builder.AddNamedSystem("controller", FuzzyAdaptiveController(
+            q_stance, theta_hat0, scenario.fuzzy_adaptive))
+        for port in ("x_foot", "xdot_foot", "F_meas", "tau_contact"):
+            builder.Connect(getattr(sensors, f"{port}_output"),
+                            getattr(controller, f"{port}_input"))
+        builder.Connect(desired.x_des_output, controller.x_des_input)
+        theta_hat = controller.theta_hat_output
+    else:
+        controller = builder.AddNamedSystem("controller", JointPdGravityController(
+            nominal, q_stance, scenario.pd_gravity))
+        theta_hat = builder.AddNamedSystem(
+            "nominal_lengths", ConstantVectorSource(nominal.theta().ravel())
+        ).get_output_port()
     wrench = builder.AddNamedSystem("desired_wrench", DesiredWrench(
         scenario.nominal_model, scenario.disturbance.p_BQ))
     builder.Connect(sensors.q_output, wrench.q_input)
@@ -105,7 +122,8 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
         "f_ext": disturbance.f_ext_output, "p_WB": truth.p_WB_output,
         "rpy_WB": truth.rpy_WB_output, "p_WF": truth.p_WF_output,
         "F_des": optimizer.F_des_output, "W": wrench.W_output,
-        "p_CF": wrench.p_CF_output,
+        "p_CF": wrench.p_CF_output, "x_des": desired.x_des_output,
+        "theta_hat": theta_hat, "tau_contact": sensors.tau_contact_output,
     }
     loggers = {key: LogVectorOutput(port, builder, period)
                for key, port in signals.items()}

@@ -15,12 +15,14 @@ from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
 from quad_drake.force_optimizer import ForceOptimizerConfig
+from quad_drake.fuzzy_controller import FuzzyAdaptiveGains
 from quad_drake.model import P_B_REAR_MIDDLE
 from quad_drake.nominal_model import NominalModel
 from quad_drake.pd_gravity import PdGains
 from quad_drake.sensors import SensorNoise
+from quad_drake.trajectory import DesiredFeetConfig
 
-CONTROLLERS = ("pd_gravity",)
+CONTROLLERS = ("pd_gravity", "fuzzy_adaptive")
 
 
 class ScenarioError(ValueError):
@@ -80,6 +82,13 @@ class Scenario:
     force_optimizer: ForceOptimizerConfig = field(default_factory=ForceOptimizerConfig)
     # Gains of the pd_gravity controller.
     pd_gravity: PdGains = field(default_factory=PdGains)
+    # Gains of the fuzzy_adaptive controller (the paper's Sec. V values).
+    fuzzy_adaptive: FuzzyAdaptiveGains = field(default_factory=FuzzyAdaptiveGains)
+    # Kinematic uncertainty: the adaptive controller starts from
+    # θ̂(0) = (1 + kinematic_error) · nominal link lengths.
+    kinematic_error: float = 0.1
+    # The desired foot trajectory (hold the stance, optional trunk sway).
+    desired_feet: DesiredFeetConfig = field(default_factory=DesiredFeetConfig)
     # Rate of log.npz samples (Hz).
     log_rate: float = 200.0
     # Frame rate of the Meshcat recording (frames per simulated second).
@@ -110,6 +119,12 @@ class Scenario:
             raise ScenarioError(
                 "nominal_model: trunk_mass, link_lengths and gravity must be "
                 "> 0 and link_masses >= 0")
+        try:
+            self.fuzzy_adaptive.validate()
+        except ValueError as e:
+            raise ScenarioError(str(e)) from e
+        if not self.kinematic_error > -1.0:
+            raise ScenarioError("kinematic_error: must be > -1")
         for f in dataclasses.fields(self.sensor_noise):
             if getattr(self.sensor_noise, f.name) < 0:
                 raise ScenarioError(f"sensor_noise.{f.name}: must be >= 0")

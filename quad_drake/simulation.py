@@ -22,6 +22,8 @@ from pydrake.systems.framework import EventStatus
 
 from quad_drake.diagram import build_station
 from quad_drake.force_optimizer import reference_forces
+from quad_drake.kinematics import foot_jacobian
+from quad_drake.model import LEG_SIDES
 from quad_drake.scenario import Scenario, scenario_to_yaml
 from quad_drake.visualization import start_meshcat
 
@@ -43,6 +45,10 @@ LOG_KEYS = {
     "F_qp": "N, solve_reference for the same W and feet at each sample (n×12; NaN where none)",
     "W": "N, N·m, wrench the feet must supply, about the nominal CoM (n×6)",
     "p_CF": "m, foot contact points relative to the nominal CoM (n×12)",
+    "x_des": "m, desired foot positions in the hip frames, same frames as x_foot (n×12)",
+    "theta_hat": "m, the controller's link-length estimate θ̂, leg-major (L1, L2, L3) (n×12)",
+    "tau_contact": "N·m, joint-torque-sensor reading Jᵀ F_meas (n×12)",
+    "e_J": "N·m, force projection error Ĵ(q; θ̂)ᵀ F_meas − Jᵀ F_meas, eq. (31) (n×12)",
 }
 
 
@@ -83,6 +89,15 @@ class _Progress:
         return EventStatus.DidNothing()
 
 
+def force_projection_error(q, theta_hat, F, tau_contact) -> np.ndarray:
+    """e_J = Ĵᵀ F − Jᵀ F of eq. (31) for logged samples (n × 12, N·m)."""
+    n = len(q)
+    J_hat = foot_jacobian(q.reshape(-1, 3), theta_hat.reshape(-1, 3),
+                          np.tile(LEG_SIDES, n))
+    projected = np.einsum("kji,kj->ki", J_hat, F.reshape(-1, 3))
+    return projected.reshape(n, 12) - tau_contact
+
+
 def collect_log(station, context, scenario: Scenario) -> dict:
     """The loggers' samples as arrays keyed as in ``LOG_KEYS``."""
     logs = {}
@@ -90,6 +105,9 @@ def collect_log(station, context, scenario: Scenario) -> dict:
         log = logger.FindLog(context)
         logs["t"] = log.sample_times()
         logs[key] = log.data().T.copy()
+    logs["x_des"] = logs["x_des"][:, :12]
+    logs["e_J"] = force_projection_error(
+        logs["q"], logs["theta_hat"], logs["F_meas"], logs["tau_contact"])
     f_ext = logs.pop("f_ext")
     logs["f_ext"], logs["p_WQ"] = f_ext[:, :3], f_ext[:, 3:]
     logs["F_qp"] = reference_forces(

@@ -40,3 +40,19 @@ def stand_logs():
 def stand_push_logs():
     """2 s of the paper's 15 N push, pd_gravity baseline."""
     return _completed_logs("stand_push")
+
+
+@pytest.fixture(scope="session")
+def paper_logs():
+    """2.5 s of the paper scenario (fuzzy adaptive controller, push)."""
+    result = simulate(named_scenario("paper", "{duration: 2.5}"))
+    assert result.status == "completed", result.status
+    return result.logs
+
+
+@pytest.fixture(scope="session")
+def paper_sway_logs():
+    """2.5 s of the paper scenario with the ±5 cm trunk sway."""
+    result = simulate(named_scenario("paper_sway", "{duration: 2.5}"))
+    assert result.status == "completed", result.status
+    return result.logs

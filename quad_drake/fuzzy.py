@@ -1,0 +1,111 @@
+"""Fuzzy logic systems of the paper's Sec. IV, eqs. (27)–(28).
+
+Each input has ν Gaussian membership functions; rules combine one membership
+per input by product inference; the fuzzy basis ξ is the rule firing
+normalized to sum to one. For joint j:
+
+* decomposed (the paper's rule reduction): Ξ̂_j = Θ¹_jᵀ ξ¹(q̈_r,j, q_j)
+  + Θ²_jᵀ ξ²(q̇_r,j, q_j), two rule bases of ν² rules, 2ν² in all;
+* full, for comparison: Ξ̂_j = Θ_jᵀ ξ(q̈_r,j, q̇_r,j, q_j), ν³ rules.
+
+Everything is vectorized over joints: inputs are (J,) arrays, centres
+(J, ν) arrays (each joint may span its own range), bases (J, rules).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class FuzzyConfig:
+    """Membership functions of the fuzzy approximator (the same ν for every
+    input; centres span each input's expected range evenly)."""
+
+    # Memberships per input (ν); the decomposed system has 2ν² rules per joint.
+    num_memberships: int = 3
+    # Half-range of the joint-angle centres about the stance angle (rad).
+    q_span: float = 0.5
+    # Half-range of the reference velocity q̇_r centres about 0 (rad/s).
+    qdot_span: float = 2.0
+    # Half-range of the reference acceleration q̈_r centres about 0 (rad/s²).
+    qddot_span: float = 20.0
+    # Gaussian width as a multiple of the spacing between centres.
+    width: float = 1.0
+
+    def validate(self):
+        if self.num_memberships < 2:
+            raise ValueError("num_memberships: must be at least 2")
+        for name in ("q_span", "qdot_span", "qddot_span", "width"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name}: must be > 0")
+        return self
+
+
+def centres(middle, span, count) -> np.ndarray:
+    """(J, count) evenly spaced centres, middle ± span, per joint."""
+    return (np.asarray(middle, dtype=float)[:, None]
+            + np.linspace(-span, span, count)[None, :])
+
+
+def memberships(u, c, sigma) -> np.ndarray:
+    """Gaussian grades exp(−(u − c)²/(2σ²)), (J, ν)."""
+    return np.exp(-0.5 * ((u[:, None] - c) / sigma) ** 2)
+
+
+def _normalize(firing) -> np.ndarray:
+    total = firing.sum(axis=1, keepdims=True)
+    return firing / np.maximum(total, 1e-300)
+
+
+def pair_basis(a, b) -> np.ndarray:
+    """ξ of a two-input rule base by product inference: (J, νa·νb)."""
+    return _normalize((a[:, :, None] * b[:, None, :]).reshape(len(a), -1))
+
+
+def triple_basis(a, b, c) -> np.ndarray:
+    """ξ of a three-input rule base (the full system): (J, νa·νb·νc)."""
+    firing = a[:, :, None, None] * b[:, None, :, None] * c[:, None, None, :]
+    return _normalize(firing.reshape(len(a), -1))
+
+
+class FuzzyApproximator:
+    """The membership functions of all joints for one ``FuzzyConfig``.
+
+    ``q_middle`` (J,) is the centre of each joint's angle range (rad)."""
+
+    def __init__(self, config: FuzzyConfig, q_middle):
+        config.validate()
+        nu = config.num_memberships
+        self.num_joints = len(q_middle)
+        self.nu = nu
+        self._c_q = centres(q_middle, config.q_span, nu)
+        zero = np.zeros(self.num_joints)
+        self._c_qd = centres(zero, config.qdot_span, nu)
+        self._c_qdd = centres(zero, config.qddot_span, nu)
+        spacing = 2.0 / (nu - 1)
+        self._s_q = config.width * config.q_span * spacing
+        self._s_qd = config.width * config.qdot_span * spacing
+        self._s_qdd = config.width * config.qddot_span * spacing
+
+    @property
+    def rules_decomposed(self) -> int:
+        """Rules per joint of (27)–(28): 2ν²."""
+        return 2 * self.nu ** 2
+
+    @property
+    def rules_full(self) -> int:
+        """Rules per joint of the undecomposed system: ν³."""
+        return self.nu ** 3
+
+    def decomposed_bases(self, q, qdot_r, qddot_r):
+        """(ξ¹(q̈_r, q), ξ²(q̇_r, q)), each (J, ν²)."""
+        mq = memberships(q, self._c_q, self._s_q)
+        return (pair_basis(memberships(qddot_r, self._c_qdd, self._s_qdd), mq),
+                pair_basis(memberships(qdot_r, self._c_qd, self._s_qd), mq))
+
+    def full_basis(self, q, qdot_r, qddot_r):
+        """ξ(q̈_r, q̇_r, q), (J, ν³)."""
+        return triple_basis(memberships(qddot_r, self._c_qdd, self._s_qdd),
+                            memberships(qdot_r, self._c_qd, self._s_qd),
+                            memberships(q, self._c_q, self._s_q))

@@ -1,0 +1,229 @@
+"""The paper's fuzzy-approximation adaptive hybrid motion/force controller (Sec. IV).
+
+Conventions: F is the ground reaction force *on* each foot (N, world ≈ hip
+frame, the trunk being level); the paper's F_g is the force on the ground,
+−F. The leg dynamics read M ṡ + C s = u − Ξ + Jᵀ F with s = q̇ − q̇_r and
+Ξ = M q̈_r + C q̇_r − τ_g (+ the trunk's coupling), the paper's (26).
+
+Per leg i, with Ĵ = J(q; θ̂) and e = x − x_d:
+
+    q̇_r = Ĵ⁻¹ (ẋ_d − Λ e)                        (24)
+    q̈_r = Ĵ⁻¹ (ẍ_d − Λ ė − dĴ/dt q̇_r)             (its derivative)
+    s = q̇ − q̇_r,  Ŝ = Ĵ s                         (25), (39)
+    Ξ̂_j = Θ¹_jᵀ ξ¹(q̈_r,j, q_j) + Θ²_jᵀ ξ²(q̇_r,j, q_j)   (27)–(28)
+    e_J = Ĵᵀ F − Jᵀ F  (Jᵀ F from the joint-torque sensor)   (31)
+    u = −Ĵᵀ K_x Ŝ + Ξ̂ − Ĵᵀ F_d − K_f e_J            (32), see below
+    Θ̇¹_j = −Γ¹ ξ¹_j s_j,  Θ̇²_j = −Γ² ξ²_j s_j       (29)–(30)
+    θ̂̇_i = Ω (1 + K_f) Z_i(q_i, s_i)ᵀ F_i            (41)
+
+With V = ½ sᵀ M s + ½ Σ Θ̃ᵀ Γ⁻¹ Θ̃ + ½ θ̃ᵀ Ω⁻¹ θ̃ (35) and Ξ = Θ*ᵀ ξ + ε, this
+gives, using J̃ s = Z(q, s) θ̃ (Property IV.1 with s for q̇),
+
+    V̇ = −Ŝᵀ K_x Ŝ − sᵀ ε − sᵀ Ĵᵀ (F_d − F).
+
+Departures from the printed equations, and why:
+
+1. "−sgn(s) Ξ̂" is replaced by "+Ξ̂": the term must cancel −Ξ in (26) for
+   any sign of s; sgn(s)Ξ̂ = (s/|s|)Ξ̂ has no such property, and the paper's
+   own step from (37) to (38) only works for +Ξ̂.
+2. Signs of (29)–(30): Θ̇ = −Γ ξ s (the printed +Γ ξ s makes sᵀ Θ̃ᵀ ξ grow);
+   (41) keeps the printed sign once F_g = −F is substituted.
+3. The printed "+Ĵᵀ F_g^d − Ĵᵀ e_f" equals Ĵᵀ F_g (e_f = F_g^d − F_g): F_g^d
+   cancels and would not enter the control at all. We keep the
+   feed-forward Ĵᵀ F_g^d (−Ĵᵀ F_d in our sign) and drop −Ĵᵀ e_f. The price
+   is the last term of V̇ above, which vanishes as F → F_d and is zero on a
+   leg in free space (F = F_d = 0), where the theorem's argument holds.
+4. K_f multiplies e_J in u, and (1 + K_f) appears in (41), as printed.
+
+Inputs never include the plant's parameters: only measured signals, the
+optimizer's F_d, the desired trajectory, and the controller's own state.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.common.value import Value
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+
+from quad_drake.fuzzy import FuzzyApproximator, FuzzyConfig
+from quad_drake.kinematics import foot_jacobian, kinematic_regressor
+from quad_drake.model import NUM_JOINTS, NUM_LEGS
+
+# Step of the forward difference for dĴ/dt q̇_r along q̇ (s).
+_JDOT_STEP = 1e-6
+
+
+@dataclass
+class FuzzyAdaptiveGains:
+    """Gains of Sec. V (the paper's values by default)."""
+
+    # Γ¹, adaptation gain of Θ¹ (29).
+    gamma1: float = 100.0
+    # Γ², adaptation gain of Θ² (30).
+    gamma2: float = 100.0
+    # Ω, adaptation gain of the link lengths θ̂ (41) (1/(N·s)).
+    omega: float = 10.0
+    # K_f, gain of the force projection error e_J (32).
+    K_f: float = 10.0
+    # K_x, task-space feedback gain (N·s/m), must exceed 1/2.
+    K_x: float = 150.0
+    # Λ, sliding-surface gain (1/s).
+    Lambda: float = 100.0
+    # The fuzzy approximator's membership functions.
+    fuzzy: FuzzyConfig = field(default_factory=FuzzyConfig)
+
+    def validate(self):
+        for name in ("gamma1", "gamma2", "omega", "Lambda"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"fuzzy_adaptive.{name}: must be > 0")
+        if not self.K_x > 0.5:
+            raise ValueError("fuzzy_adaptive.K_x: must exceed 1/2 (Sec. IV)")
+        if self.K_f < 0:
+            raise ValueError("fuzzy_adaptive.K_f: must be >= 0")
+        self.fuzzy.validate()
+        return self
+
+
+@dataclass
+class ControllerTerms:
+    """Everything eq. (32) and the adaptive laws need at one instant."""
+
+    J_hat: np.ndarray     # (4, 3, 3)
+    s: np.ndarray         # (12,) joint sliding variable (rad/s)
+    S_hat: np.ndarray     # (4, 3) task sliding variable (m/s)
+    xi1: np.ndarray       # (12, ν²)
+    xi2: np.ndarray       # (12, ν²)
+    Xi_hat: np.ndarray    # (12,) fuzzy dynamics estimate (N·m)
+    e_J: np.ndarray       # (4, 3) force projection error (N·m)
+    tau: np.ndarray       # (12,) joint torques (N·m)
+
+
+class FuzzyAdaptiveController(LeafSystem):
+    """Eq. (32) with adaptive laws (29), (30), (41); see the module docstring.
+
+    Continuous state: [Θ¹ (12·ν²); Θ² (12·ν²); θ̂ (12, m)], Θ row-major by
+    joint, θ̂ leg-major (L1, L2, L3).
+
+    Input ports (12-vectors leg-major):
+      q (rad), v (rad/s): measured joints.
+      x_foot (m), xdot_foot (m/s): measured feet in the hip frames.
+      F_meas (N): measured ground force on each foot.
+      tau_contact (N·m): joint-torque-sensor reading Jᵀ F.
+      F_des (N): the force optimizer's F_d.
+      x_des: [x_d; ẋ_d; ẍ_d] (36), e.g. from ``DesiredFeet``.
+    Output ports:
+      tau (N·m): joint torques (12).
+      theta_hat (m): the link-length estimate (12), a state output.
+      e_J (N·m): the force projection error (12).
+    """
+
+    def __init__(self, q_middle, theta_hat0, gains: FuzzyAdaptiveGains = None):
+        super().__init__()
+        gains = (gains or FuzzyAdaptiveGains()).validate()
+        self._gains = gains
+        self._fuzzy = FuzzyApproximator(gains.fuzzy, np.asarray(q_middle, float))
+        theta_hat0 = np.asarray(theta_hat0, dtype=float).reshape(NUM_LEGS, 3)
+        if not np.all(theta_hat0 > 0):
+            raise ValueError("theta_hat0: link lengths must be > 0")
+        rules = self._fuzzy.nu ** 2
+        self._num_theta = NUM_JOINTS * rules
+        # Θ(0) = 0 (no knowledge of the dynamics), θ̂(0) given.
+        state0 = np.concatenate([np.zeros(2 * self._num_theta), theta_hat0.ravel()])
+        self._theta_start = 2 * self._num_theta
+        self.DeclareContinuousState(BasicVector(state0))
+
+        self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
+        self.v_input = self.DeclareVectorInputPort("v", NUM_JOINTS)
+        self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
+        self.xdot_foot_input = self.DeclareVectorInputPort("xdot_foot", NUM_JOINTS)
+        self.F_meas_input = self.DeclareVectorInputPort("F_meas", NUM_JOINTS)
+        self.tau_contact_input = self.DeclareVectorInputPort("tau_contact", NUM_JOINTS)
+        self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
+        self.x_des_input = self.DeclareVectorInputPort("x_des", 3 * NUM_JOINTS)
+
+        self._terms = self.DeclareCacheEntry(
+            "terms", ValueProducer(allocate=Value(object()).Clone, calc=self._calc_terms),
+            {self.all_input_ports_ticket(), self.xc_ticket()})
+        self.tau_output = self.DeclareVectorOutputPort(
+            "tau", NUM_JOINTS, self._calc_tau,
+            prerequisites_of_calc={self.all_input_ports_ticket(), self.xc_ticket()})
+        self.theta_hat_output = self.DeclareVectorOutputPort(
+            "theta_hat", NUM_JOINTS, self._calc_theta_hat,
+            prerequisites_of_calc={self.xc_ticket()})
+        self.e_J_output = self.DeclareVectorOutputPort(
+            "e_J", NUM_JOINTS, self._calc_e_J,
+            prerequisites_of_calc={self.all_input_ports_ticket(), self.xc_ticket()})
+
+    @property
+    def fuzzy(self) -> FuzzyApproximator:
+        return self._fuzzy
+
+    def split_state(self, x):
+        """(Θ¹ (12, ν²), Θ² (12, ν²), θ̂ (4, 3)) views of a state vector."""
+        n = self._num_theta
+        return (x[:n].reshape(NUM_JOINTS, -1), x[n:2 * n].reshape(NUM_JOINTS, -1),
+                x[2 * n:].reshape(NUM_LEGS, 3))
+
+    def compute_terms(self, context) -> ControllerTerms:
+        """The control law's intermediate quantities at ``context``."""
+        return self._terms.Eval(context)
+
+    def _calc_terms(self, context, abstract_value):
+        g = self._gains
+        Theta1, Theta2, theta_hat = self.split_state(
+            context.get_continuous_state_vector().CopyToVector())
+        q = self.q_input.Eval(context).reshape(NUM_LEGS, 3)
+        qdot = self.v_input.Eval(context).reshape(NUM_LEGS, 3)
+        x = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
+        xdot = self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3)
+        F = self.F_meas_input.Eval(context).reshape(NUM_LEGS, 3)
+        tau_c = self.tau_contact_input.Eval(context).reshape(NUM_LEGS, 3)
+        F_d = self.F_des_input.Eval(context).reshape(NUM_LEGS, 3)
+        x_d, xdot_d, xddot_d = self.x_des_input.Eval(context).reshape(3, NUM_LEGS, 3)
+
+        J_hat = foot_jacobian(q, theta_hat)
+        J_hat_inv = np.linalg.inv(J_hat)
+        e = x - x_d
+        qdot_r = (J_hat_inv @ (xdot_d - g.Lambda * e)[..., None])[..., 0]
+        # dĴ/dt q̇_r by a forward difference of Ĵ along q̇.
+        J_next = foot_jacobian(q + _JDOT_STEP * qdot, theta_hat)
+        Jdot_qdot_r = ((J_next - J_hat) @ qdot_r[..., None])[..., 0] / _JDOT_STEP
+        rhs = xddot_d - g.Lambda * (xdot - xdot_d) - Jdot_qdot_r
+        qddot_r = (J_hat_inv @ rhs[..., None])[..., 0]
+
+        s = qdot - qdot_r
+        S_hat = (J_hat @ s[..., None])[..., 0]
+        xi1, xi2 = self._fuzzy.decomposed_bases(q.ravel(), qdot_r.ravel(), qddot_r.ravel())
+        Xi_hat = (Theta1 * xi1).sum(axis=1) + (Theta2 * xi2).sum(axis=1)
+        J_hat_T = np.swapaxes(J_hat, 1, 2)
+        e_J = (J_hat_T @ F[..., None])[..., 0] - tau_c
+        # −Ĵᵀ K_x Ŝ − Ĵᵀ F_d − K_f e_J, then + Ξ̂.
+        task = (J_hat_T @ (g.K_x * S_hat + F_d)[..., None])[..., 0]
+        tau = (-task - g.K_f * e_J).ravel() + Xi_hat
+        s = s.ravel()
+        abstract_value.set_value(ControllerTerms(
+            J_hat=J_hat, s=s, S_hat=S_hat, xi1=xi1, xi2=xi2, Xi_hat=Xi_hat,
+            e_J=e_J, tau=tau))
+
+    def _calc_tau(self, context, output):
+        output.SetFromVector(self.compute_terms(context).tau)
+
+    def _calc_theta_hat(self, context, output):
+        x = context.get_continuous_state_vector().CopyToVector()
+        output.SetFromVector(x[self._theta_start:])
+
+    def _calc_e_J(self, context, output):
+        output.SetFromVector(self.compute_terms(context).e_J.ravel())
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        g = self._gains
+        terms = self.compute_terms(context)
+        s = terms.s
+        q = self.q_input.Eval(context).reshape(NUM_LEGS, 3)
+        F = self.F_meas_input.Eval(context).reshape(NUM_LEGS, 3)
+        Z = kinematic_regressor(q, s.reshape(NUM_LEGS, 3))
+        theta_dot = g.omega * (1.0 + g.K_f) * np.einsum("lij,li->lj", Z, F)
+        derivatives.get_mutable_vector().SetFromVector(np.concatenate([
+            (-g.gamma1 * terms.xi1 * s[:, None]).ravel(),
+            (-g.gamma2 * terms.xi2 * s[:, None]).ravel(),
+            theta_dot.ravel()]))

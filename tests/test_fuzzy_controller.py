@@ -1,0 +1,128 @@
+"""FuzzyAdaptiveController: eq. (32) and the adaptive laws through its ports."""
+
+import numpy as np
+import pytest
+
+from quad_drake.fuzzy_controller import FuzzyAdaptiveController, FuzzyAdaptiveGains
+from quad_drake.kinematics import foot_jacobian
+from quad_drake.model import stance_joint_positions
+
+TRUE_THETA = np.tile([0.4, 1.0, 1.0], (4, 1))
+GAINS = FuzzyAdaptiveGains(gamma1=70.0, gamma2=40.0, omega=3.0, K_f=2.0,
+                           K_x=150.0, Lambda=100.0)
+
+
+def fixed_controller(seed, t_shift=None):
+    """A controller with random inputs and state; returns it, its context,
+    and the inputs as (4, 3) arrays."""
+    rng = np.random.default_rng(seed)
+    q_stance = stance_joint_positions()
+    controller = FuzzyAdaptiveController(q_stance, 1.1 * TRUE_THETA, GAINS)
+    context = controller.CreateDefaultContext()
+    inputs = {
+        "q": q_stance + rng.normal(0, 0.1, 12), "v": rng.normal(0, 0.5, 12),
+        "x_foot": rng.normal(0, 0.3, 12), "xdot_foot": rng.normal(0, 0.2, 12),
+        "F_meas": rng.normal(0, 30, 12), "tau_contact": rng.normal(0, 20, 12),
+        "F_des": rng.normal(0, 30, 12), "x_des": rng.normal(0, 0.3, 36)}
+    for name, value in inputs.items():
+        getattr(controller, f"{name}_input").FixValue(context, value)
+    x = context.get_continuous_state_vector().CopyToVector()
+    x[:-12] = rng.normal(0, 5, len(x) - 12)
+    x[-12:] = (TRUE_THETA * rng.uniform(0.9, 1.1, (4, 3))).ravel()
+    context.SetContinuousState(x)
+    return controller, context, inputs
+
+
+def reference_velocity(q, x, x_des, theta_hat):
+    """q̇_r of eq. (24), written out."""
+    x_d, xdot_d = x_des[:12].reshape(4, 3), x_des[12:24].reshape(4, 3)
+    J = foot_jacobian(q.reshape(4, 3), theta_hat)
+    e = x.reshape(4, 3) - x_d
+    return np.stack([np.linalg.solve(J[i], xdot_d[i] - GAINS.Lambda * e[i])
+                     for i in range(4)])
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_torque_is_the_documented_eq_32(seed):
+    controller, context, u = fixed_controller(seed)
+    Theta1, Theta2, theta_hat = controller.split_state(
+        context.get_continuous_state_vector().CopyToVector())
+    terms = controller.compute_terms(context)
+    J = foot_jacobian(u["q"].reshape(4, 3), theta_hat)
+    qdot_r = reference_velocity(u["q"], u["x_foot"], u["x_des"], theta_hat)
+    s = u["v"].reshape(4, 3) - qdot_r
+    np.testing.assert_allclose(terms.s, s.ravel(), rtol=1e-10, atol=1e-10)
+    S_hat = np.einsum("lij,lj->li", J, s)
+    Xi_hat = (Theta1 * terms.xi1).sum(1) + (Theta2 * terms.xi2).sum(1)
+    F, F_d = u["F_meas"].reshape(4, 3), u["F_des"].reshape(4, 3)
+    e_J = np.einsum("lji,lj->li", J, F) - u["tau_contact"].reshape(4, 3)
+    expected = (-np.einsum("lji,lj->li", J, GAINS.K_x * S_hat) + Xi_hat.reshape(4, 3)
+                - np.einsum("lji,lj->li", J, F_d) - GAINS.K_f * e_J)
+    np.testing.assert_allclose(controller.tau_output.Eval(context), expected.ravel(),
+                               rtol=1e-9, atol=1e-8)
+    np.testing.assert_allclose(controller.e_J_output.Eval(context), e_J.ravel(),
+                               rtol=1e-12, atol=1e-9)
+
+
+def test_reference_acceleration_is_the_derivative_of_the_reference_velocity():
+    controller, context, u = fixed_controller(5)
+    theta_hat = controller.split_state(
+        context.get_continuous_state_vector().CopyToVector())[2]
+    xdot_d, xddot_d = u["x_des"][12:24], u["x_des"][24:]
+    dt = 1e-6
+    # Move along the measured motion and the desired trajectory.
+    later = reference_velocity(u["q"] + dt * u["v"], u["x_foot"] + dt * u["xdot_foot"],
+                               np.concatenate([u["x_des"][:12] + dt * xdot_d,
+                                               xdot_d + dt * xddot_d, xddot_d]),
+                               theta_hat)
+    now = reference_velocity(u["q"], u["x_foot"], u["x_des"], theta_hat)
+    fls = controller.fuzzy
+    qddot_r = (later - now).ravel() / dt
+    # ξ¹ of the controller must be the basis of this q̈_r.
+    xi1, _ = fls.decomposed_bases(u["q"], now.ravel(), qddot_r)
+    np.testing.assert_allclose(controller.compute_terms(context).xi1, xi1, atol=1e-5)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_adaptive_laws_29_30_41(seed):
+    controller, context, u = fixed_controller(seed)
+    theta_hat = controller.split_state(
+        context.get_continuous_state_vector().CopyToVector())[2]
+    terms = controller.compute_terms(context)
+    derivatives = controller.AllocateTimeDerivatives()
+    controller.CalcTimeDerivatives(context, derivatives)
+    Theta1_dot, Theta2_dot, theta_dot = controller.split_state(
+        derivatives.get_vector().CopyToVector())
+    s = terms.s
+    np.testing.assert_allclose(Theta1_dot, -GAINS.gamma1 * terms.xi1 * s[:, None])
+    np.testing.assert_allclose(Theta2_dot, -GAINS.gamma2 * terms.xi2 * s[:, None])
+    # Z(q, s) θ = J(q; θ) s, so column k of Z is J(q; e_k) s.
+    q, F = u["q"].reshape(4, 3), u["F_meas"].reshape(4, 3)
+    expected = np.zeros((4, 3))
+    for k in range(3):
+        unit = np.zeros((4, 3))
+        unit[:, k] = 1.0
+        Zk = np.einsum("lij,lj->li", foot_jacobian(q, unit), s.reshape(4, 3))
+        expected[:, k] = GAINS.omega * (1 + GAINS.K_f) * np.sum(Zk * F, axis=1)
+    np.testing.assert_allclose(theta_dot, expected, rtol=1e-10, atol=1e-10)
+    assert theta_hat.shape == (4, 3)
+
+
+def test_theta_hat_is_a_state_output_and_starts_where_told():
+    controller = FuzzyAdaptiveController(stance_joint_positions(), 1.1 * TRUE_THETA)
+    context = controller.CreateDefaultContext()
+    np.testing.assert_allclose(controller.theta_hat_output.Eval(context),
+                               1.1 * TRUE_THETA.ravel())
+    x = context.get_continuous_state_vector().CopyToVector()
+    np.testing.assert_array_equal(x[:-12], 0.0)  # Θ(0) = 0
+    for port in range(controller.num_input_ports()):
+        assert not controller.HasDirectFeedthrough(
+            port, controller.theta_hat_output.get_index())
+
+
+def test_bad_gains_and_lengths_are_value_errors():
+    with pytest.raises(ValueError, match="K_x"):
+        FuzzyAdaptiveController(stance_joint_positions(), TRUE_THETA,
+                                FuzzyAdaptiveGains(K_x=0.4))
+    with pytest.raises(ValueError, match="theta_hat0"):
+        FuzzyAdaptiveController(stance_joint_positions(), -TRUE_THETA)

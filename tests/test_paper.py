@@ -1,0 +1,76 @@
+"""Theorem IV.1 checked in closed loop, on short horizons (README: 10 s)."""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+
+from conftest import named_scenario
+from quad_drake.diagram import build_station
+from quad_drake.simulation import simulate
+
+TRUE_THETA = np.tile([0.4, 1.0, 1.0], 4)
+
+
+def after(logs, t0):
+    return logs["t"] >= t0
+
+
+@pytest.mark.parametrize("name", ["paper_logs", "paper_sway_logs"])
+def test_the_robot_stands_through_the_push(name, request):
+    logs = request.getfixturevalue(name)
+    sway = 0.05 if name == "paper_sway_logs" else 0.0
+    assert np.abs(logs["p_WB"][:, 2] - 1.0).max() < 0.02 + sway
+    assert np.degrees(np.abs(logs["rpy_WB"][:, :2])).max() < 2.0
+    loaded = after(logs, 0.01)
+    assert np.all(logs["contact"][loaded] == 1.0)
+    p_WF = logs["p_WF"].reshape(-1, 4, 3)[loaded]
+    assert np.linalg.norm(p_WF[:, :, :2] - p_WF[0, :, :2], axis=2).max() < 0.005
+
+
+@pytest.mark.parametrize("name, bound", [("paper_logs", 0.002), ("paper_sway_logs", 0.005)])
+def test_foot_tracking_after_2s(name, bound, request):
+    logs = request.getfixturevalue(name)
+    late = after(logs, 2.0)
+    error = logs["x_foot"][late] - logs["x_des"][late]
+    assert np.sqrt(np.mean(error ** 2)) <= bound
+    if name == "paper_sway_logs":  # the feet really move 10 cm peak to peak
+        assert np.ptp(logs["x_des"][:, 2]) > 0.09
+
+
+def test_theta_hat_stays_bounded_and_moves_toward_the_truth(paper_sway_logs):
+    theta = paper_sway_logs["theta_hat"]
+    assert np.all(np.isfinite(theta))
+    assert np.all((theta > 0.5 * TRUE_THETA) & (theta < 1.5 * TRUE_THETA))
+    start = np.abs(theta[0] - TRUE_THETA).sum()
+    assert np.abs(theta[-1] - TRUE_THETA).sum() < start
+
+
+def test_force_projection_error_decreases(paper_sway_logs):
+    # e_J = (Ĵ − J)ᵀ F shrinks as θ̂ approaches θ.
+    logs = paper_sway_logs
+    e_J = logs["e_J"]
+    early, late = after(logs, 0.1) & (logs["t"] < 0.6), after(logs, 2.0)
+    assert np.sqrt(np.mean(e_J[late] ** 2)) < np.sqrt(np.mean(e_J[early] ** 2))
+
+
+def test_free_legs_on_the_welded_rig_converge():
+    # The theorem's setting: legs in free space (F = F_d = 0, so e_J = 0 and
+    # θ̂ is still), swaying 3 cm; only the fuzzy system adapts.
+    scenario = named_scenario("paper", (
+        "{duration: 2.5, weld_trunk: true, disturbance: {amplitude: 0.0},"
+        " desired_feet: {lift: 0.1, sway_amplitude: 0.03, sway_frequency: 1.0}}"))
+    result = simulate(scenario)
+    assert result.status == "completed"
+    logs = result.logs
+    assert np.all(logs["contact"][after(logs, 0.2)] == 0.0)
+    np.testing.assert_allclose(logs["theta_hat"], 1.1 * TRUE_THETA[None, :].repeat(
+        len(logs["t"]), 0), rtol=1e-9)
+    error = np.linalg.norm((logs["x_foot"] - logs["x_des"]).reshape(-1, 4, 3), axis=2)
+
+    def rms(t0):  # over one 1 s sway period
+        return np.sqrt(np.mean(error[after(logs, t0) & (logs["t"] < t0 + 1.0)] ** 2))
+
+    # The adaptation keeps shrinking the error period after period (measured
+    # 1.12 → 0.93 mm); a 5 % drop is far above the period-to-period noise.
+    assert rms(1.5) < 0.95 * rms(0.5)
+    assert rms(1.5) < 0.002

@@ -8,7 +8,7 @@ from pathlib import Path
 from quad_drake.scenario import ScenarioError, load_scenario
 
 DEFAULT_SCENARIO_FILE = str(files("quad_drake.diagrams").joinpath("scenarios.yaml"))
-DEFAULT_SCENARIO_NAME = "stand_push"
+DEFAULT_SCENARIO_NAME = "paper"
 
 
 def add_scenario_arguments(parser):
@@ -32,15 +32,32 @@ def _simulate(args):
                              args.scenario_text)
     out_dir = Path(args.out) / args.scenario_name
     summary = run_scenario(scenario, out_dir, args.scenario_name,
-                           recording=not args.no_recording)
+                           recording=not args.no_recording,
+                           figures=not args.no_figures)
     print(f"status: {summary['status']}; simulated {summary['simulated_time']:.2f} s "
           f"in {summary['wall_time']:.1f} s (real-time factor "
           f"{summary['real_time_factor']:.2f})")
     print(f"outputs in {out_dir.resolve()}/:")
-    for name in ("log.npz", "summary.json", "recording.html"):
+    for name in ("log.npz", "summary.json", "recording.html", "figures/"):
         if (out_dir / name).exists():
             print(f"  {name}")
     return 0 if summary["status"] == "completed" else 1
+
+
+def _plot(args):
+    import numpy as np
+
+    from quad_drake.figures import write_figures
+
+    log_path = Path(args.dir) / "log.npz"
+    if not log_path.exists():
+        print(f"quad-drake: no log.npz in {args.dir}", file=sys.stderr)
+        return 2
+    with np.load(log_path) as data:
+        log = dict(data)
+    for path in write_figures(log, Path(args.dir) / "figures"):
+        print(path)
+    return 0
 
 
 def _bench(args):
@@ -63,7 +80,12 @@ def main(argv=None):
                           help="output folder; the run goes to OUT/<scenario_name>/")
     simulate.add_argument("--no-recording", action="store_true",
                           help="skip the Meshcat recording")
+    simulate.add_argument("--no-figures", action="store_true",
+                          help="skip the PNG figures")
     simulate.set_defaults(run=_simulate)
+    plot = commands.add_parser("plot", help="figures from a saved run")
+    plot.add_argument("dir", help="a run's output folder (holding log.npz)")
+    plot.set_defaults(run=_plot)
     bench = commands.add_parser(
         "bench", help="benchmarks: tables on the terminal, JSON in --out")
     bench.add_argument("what", nargs="?", default="force", choices=["force"],

@@ -6,7 +6,8 @@ Outputs of a run in ``out_dir`` (documented in the README):
   stops early, so nothing simulated is lost;
 * ``summary.json``: scenario name, resolved scenario, simulated and wall
   time, real-time factor, status;
-* ``recording.html``: self-contained Meshcat recording (unless disabled).
+* ``recording.html``: self-contained Meshcat recording (unless disabled);
+* ``figures/``: the paper's Figs. 2–9 and more (``quad_drake.figures``).
 """
 
 import json
@@ -21,6 +22,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import EventStatus
 
 from quad_drake.diagram import build_station
+from quad_drake.figures import write_figures
 from quad_drake.force_optimizer import reference_forces
 from quad_drake.kinematics import foot_jacobian
 from quad_drake.model import LEG_SIDES
@@ -162,7 +164,7 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
 
 
 def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
-                 recording=True, progress=True) -> dict:
+                 recording=True, progress=True, figures=True) -> dict:
     """Simulates ``scenario`` and writes its outputs to ``out_dir``.
 
     Returns the summary (also written as summary.json). A run that fails or
@@ -178,6 +180,8 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
     result = simulate(scenario, meshcat, scenario_name,
                       sys.stderr if progress else None)
     np.savez_compressed(out_dir / "log.npz", **result.logs)
+    if figures and len(result.logs["t"]) > 1:
+        write_figures(result.logs, out_dir / "figures")
     if meshcat is not None:
         meshcat.StopRecording()
         meshcat.PublishRecording()

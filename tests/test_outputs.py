@@ -10,7 +10,14 @@ from quad_drake.cli import main
 from quad_drake.simulation import LOG_KEYS
 
 WIDTHS = {"q": 12, "v": 12, "p_WB": 3, "rpy_WB": 3, "F_meas": 12, "x_foot": 12,
-          "tau": 12, "f_ext": 3, "p_WQ": 3, "p_WF": 12, "contact": 4}
+          "tau": 12, "f_ext": 3, "p_WQ": 3, "p_WF": 12, "contact": 4,
+          "F_des": 12, "F_qp": 12, "W": 6, "p_CF": 12, "x_des": 12,
+          "theta_hat": 12, "tau_contact": 12, "e_J": 12}
+FIGURES = ["fig2_forces_legs12.png", "fig3_forces_legs34.png",
+           "fig4_joint_angles_legs12.png", "fig5_joint_angles_legs34.png",
+           "fig6_joint_velocities_legs12.png", "fig7_joint_velocities_legs34.png",
+           "fig8_torques_legs12.png", "fig9_torques_legs34.png",
+           "fig10_theta_hat.png", "fig11_network_vs_qp.png"]
 
 
 def test_simulate_writes_documented_outputs(tmp_path, capsys):
@@ -30,6 +37,11 @@ def test_simulate_writes_documented_outputs(tmp_path, capsys):
     np.testing.assert_allclose(np.diff(logs["t"]), 0.01)
     for key, width in WIDTHS.items():
         assert logs[key].shape == (n, width), key
+
+    assert sorted(p.name for p in (out_dir / "figures").iterdir()) == sorted(FIGURES)
+    for name in FIGURES:  # real PNGs with content
+        data = (out_dir / "figures" / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000
 
     summary = json.loads((out_dir / "summary.json").read_text())
     assert summary["scenario_name"] == "stand_push"
@@ -77,3 +89,14 @@ def test_scenario_errors_exit_2_with_the_key(tmp_path, capsys):
                  "--out", str(tmp_path)])
     assert code == 2
     assert "durationn" in capsys.readouterr().err
+
+
+def test_plot_rewrites_figures_from_a_saved_log(tmp_path, capsys):
+    assert main(["simulate", "--scenario_name", "stand", "--no-recording",
+                 "--no-figures", "--scenario_text", "{duration: 0.1}",
+                 "--out", str(tmp_path)]) == 0
+    out_dir = tmp_path / "stand"
+    assert not (out_dir / "figures").exists()
+    assert main(["plot", str(out_dir)]) == 0
+    assert sorted(p.name for p in (out_dir / "figures").iterdir()) == sorted(FIGURES)
+    assert main(["plot", str(tmp_path / "nothing")]) == 2

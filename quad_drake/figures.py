@@ -1,0 +1,144 @@
+"""The paper's Figs. 2–9 (and two more) from a run's log.npz, as PNG files.
+
+``write_figures(log, out_dir)`` writes, in ``out_dir``:
+
+* fig2_forces_legs12.png, fig3_forces_legs34.png: decomposed foot forces
+  f_o, f_t, f_n per leg, optimized (F_des, solid) and measured (dotted);
+* fig4_joint_angles_legs12.png, fig5_joint_angles_legs34.png: joint angles
+  with the desired (the angles that put the feet at x_d with the true
+  link lengths) and the tracking errors;
+* fig6_joint_velocities_legs12.png, fig7_joint_velocities_legs34.png;
+* fig8_torques_legs12.png, fig9_torques_legs34.png;
+* fig10_theta_hat.png: θ̂(t) against the paper's link lengths;
+* fig11_network_vs_qp.png: |F_des − F_qp| per leg.
+"""
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from quad_drake.model import JOINT_SUFFIXES, LEG_NAMES  # noqa: E402
+
+LEG_TITLES = {"FL": "leg 1 (front left)", "FR": "leg 2 (front right)",
+              "RL": "leg 3 (rear left)", "RR": "leg 4 (rear right)"}
+PAPER_LENGTHS = (0.4, 1.0, 1.0)
+COMPONENTS = ("f_o", "f_t", "f_n")
+
+
+def _leg_grid(legs, rows, title):
+    fig, axes = plt.subplots(rows, len(legs), figsize=(6 * len(legs), 2.4 * rows),
+                             sharex=True, squeeze=False)
+    fig.suptitle(title)
+    for column, leg in enumerate(legs):
+        axes[0, column].set_title(LEG_TITLES[LEG_NAMES[leg]])
+        axes[-1, column].set_xlabel("time (s)")
+    return fig, axes
+
+
+def _save(fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def forces_figure(log, legs, path, number):
+    t = log["t"]
+    fig, axes = _leg_grid(legs, 3, f"Fig. {number}: decomposed foot forces")
+    for column, leg in enumerate(legs):
+        for k, name in enumerate(COMPONENTS):
+            ax = axes[k, column]
+            ax.plot(t, log["F_des"][:, 3 * leg + k], "-", label="optimized F_des")
+            ax.plot(t, log["F_meas"][:, 3 * leg + k], ":", label="measured")
+            ax.set_ylabel(f"{name} (N)")
+            ax.legend(loc="best", fontsize="small")
+    return _save(fig, path)
+
+
+def _joint_figure(log, legs, path, title, key, unit, desired=None):
+    t = log["t"]
+    rows = 6 if desired is not None else 3
+    fig, axes = _leg_grid(legs, rows, title)
+    for column, leg in enumerate(legs):
+        for k, joint in enumerate(JOINT_SUFFIXES):
+            j = 3 * leg + k
+            ax = axes[k, column]
+            ax.plot(t, log[key][:, j], label="actual")
+            if desired is not None:
+                ax.plot(t, desired[:, j], "--", label="desired")
+                error_ax = axes[3 + k, column]
+                error_ax.plot(t, 1e3 * (log[key][:, j] - desired[:, j]), color="C3")
+                error_ax.set_ylabel(f"{joint} error (m{unit})")
+            ax.set_ylabel(f"{joint} ({unit})")
+            ax.legend(loc="best", fontsize="small")
+    return _save(fig, path)
+
+
+def desired_joint_angles(log) -> np.ndarray:
+    """Joint angles that put each foot at x_des with the paper's lengths,
+    by Newton's method from the measured angles (rad, n × 12)."""
+    from quad_drake.kinematics import foot_jacobian, foot_position
+
+    n = len(log["t"])
+    theta = np.tile(PAPER_LENGTHS, (4 * n, 1))
+    sides = np.tile([1.0, -1.0, 1.0, -1.0], n)
+    q = log["q"].reshape(-1, 3).copy()
+    x_des = log["x_des"].reshape(-1, 3)
+    for _ in range(8):
+        residual = foot_position(q, theta, sides) - x_des
+        q -= np.linalg.solve(foot_jacobian(q, theta, sides), residual[..., None])[..., 0]
+    return q.reshape(n, 12)
+
+
+def theta_figure(log, path):
+    t = log["t"]
+    fig, axes = plt.subplots(1, 3, figsize=(15, 3.5))
+    fig.suptitle("Link-length estimates θ̂(t) against the paper's values")
+    for k, ax in enumerate(axes):
+        for leg, name in enumerate(LEG_NAMES):
+            ax.plot(t, log["theta_hat"][:, 3 * leg + k], label=name)
+        ax.axhline(PAPER_LENGTHS[k], color="k", ls="--", label="true")
+        ax.set_title(f"L{k + 1}")
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("length (m)")
+        ax.legend(fontsize="small")
+    return _save(fig, path)
+
+
+def network_error_figure(log, path):
+    t = log["t"]
+    error = np.linalg.norm((log["F_des"] - log["F_qp"]).reshape(-1, 4, 3), axis=2)
+    fig, ax = plt.subplots(figsize=(9, 3.5))
+    for leg, name in enumerate(LEG_NAMES):
+        ax.semilogy(t, np.maximum(error[:, leg], 1e-9), label=name)
+    ax.set_title("Force network vs reference QP: |F_des − F_qp| per foot")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("error (N)")
+    ax.legend()
+    return _save(fig, path)
+
+
+def write_figures(log, out_dir) -> list:
+    """All figures of this module into ``out_dir``; returns their paths."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    q_des = desired_joint_angles(log)
+    written = []
+    for legs, suffix, first in (((0, 1), "legs12", 0), ((2, 3), "legs34", 1)):
+        written += [
+            forces_figure(log, legs, out_dir / f"fig{2 + first}_forces_{suffix}.png", 2 + first),
+            _joint_figure(log, legs, out_dir / f"fig{4 + first}_joint_angles_{suffix}.png",
+                          f"Fig. {4 + first}: joint angles and tracking errors",
+                          "q", "rad", q_des),
+            _joint_figure(log, legs, out_dir / f"fig{6 + first}_joint_velocities_{suffix}.png",
+                          f"Fig. {6 + first}: joint velocities", "v", "rad/s"),
+            _joint_figure(log, legs, out_dir / f"fig{8 + first}_torques_{suffix}.png",
+                          f"Fig. {8 + first}: joint torques", "tau", "N·m"),
+        ]
+    written.append(theta_figure(log, out_dir / "fig10_theta_hat.png"))
+    written.append(network_error_figure(log, out_dir / "fig11_network_vs_qp.png"))
+    return written

@@ -11,6 +11,18 @@ from quad_drake.simulation import simulate
 SCENARIO_FILE = Path(__file__).resolve().parents[1] / "diagrams" / "scenarios.yaml"
 
 
+def plant_foot_in_hip(plant, context, leg_name):
+    """The plant's own p_HF (3,) and J_HF (3 × nv) of a foot, hip frame."""
+    from pydrake.multibody.tree import JacobianWrtVariable
+
+    hip = plant.GetFrameByName(f"{leg_name}_hip_frame")
+    foot = plant.GetFrameByName(f"{leg_name}_foot")
+    p_HF = plant.CalcPointsPositions(context, foot, [0, 0, 0], hip).ravel()
+    J_HF = plant.CalcJacobianTranslationalVelocity(
+        context, JacobianWrtVariable.kV, foot, [0, 0, 0], hip, hip)
+    return p_HF, J_HF
+
+
 def named_scenario(name, text="{}"):
     """A scenario of diagrams/scenarios.yaml with YAML overrides."""
     return load_scenario(SCENARIO_FILE, name, text)

@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
-from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.framework import DiagramBuilder
 
+from conftest import plant_foot_in_hip
 from quad_drake.kinematics import (
     foot_jacobian, foot_position, kinematic_regressor, leg_gravity_torque)
 from quad_drake.model import (
@@ -113,13 +113,8 @@ def test_kinematics_module_matches_the_plant(seed):
     J = foot_jacobian(q.reshape(4, 3), TRUE_THETA)
     Z = kinematic_regressor(q.reshape(4, 3), qdot.reshape(4, 3))
     for i, leg in enumerate(LEG_NAMES):
-        hip = plant.GetFrameByName(f"{leg}_hip_frame")
-        foot = plant.GetFrameByName(f"{leg}_foot")
-        np.testing.assert_allclose(
-            x[i], plant.CalcPointsPositions(context, foot, [0, 0, 0], hip).ravel(),
-            atol=1e-12)
-        J_full = plant.CalcJacobianTranslationalVelocity(
-            context, JacobianWrtVariable.kV, foot, [0, 0, 0], hip, hip)
+        p_HF, J_full = plant_foot_in_hip(plant, context, leg)
+        np.testing.assert_allclose(x[i], p_HF, atol=1e-12)
         np.testing.assert_allclose(
             J[i], J_full[:, handles.v_index[3 * i:3 * i + 3]], atol=1e-12)
         # Property IV.1: ẋ = J q̇ = Z θ.

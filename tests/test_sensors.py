@@ -9,7 +9,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import RandomSource
 
-from conftest import named_scenario
+from conftest import named_scenario, plant_foot_in_hip
 from quad_drake.diagram import build_station
 from quad_drake.model import LEG_NAMES, add_quadruped, stance_joint_positions
 from quad_drake.sensors import QuadrupedSensors, SensorNoise
@@ -119,14 +119,9 @@ def test_joint_and_foot_signals_equal_the_plant_state_without_noise():
     x = sensors.x_foot_output.Eval(sensor_context).reshape(4, 3)
     xdot = sensors.xdot_foot_output.Eval(sensor_context).reshape(4, 3)
     for leg, name in enumerate(LEG_NAMES):
-        hip = plant.GetFrameByName(f"{name}_hip_frame")
-        foot = plant.GetFrameByName(f"{name}_foot")
-        np.testing.assert_allclose(
-            x[leg], plant.CalcPointsPositions(plant_context, foot, [0, 0, 0], hip).ravel(),
-            atol=1e-12)
-        J = plant.CalcJacobianTranslationalVelocity(
-            plant_context, JacobianWrtVariable.kV, foot, np.zeros(3), hip, hip)
-        np.testing.assert_allclose(xdot[leg], J @ v, atol=1e-12)
+        p_HF, J_HF = plant_foot_in_hip(plant, plant_context, name)
+        np.testing.assert_allclose(x[leg], p_HF, atol=1e-12)
+        np.testing.assert_allclose(xdot[leg], J_HF @ v, atol=1e-12)
 
 
 def noise_samples(seed, noise, steps=100):

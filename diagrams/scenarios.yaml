@@ -68,3 +68,42 @@ paper_literal_gains:
   disturbance:
     amplitude: 15.0
     frequency: 1.0
+
+# Not in the paper: `paper` plus integral force feedback (η̇ = k_I (F_d − F),
+# u ⊃ −Ĵᵀ η), which removes the feet's internal squeeze that the paper's law
+# leaves (README "Controller").
+paper_hybrid:
+  duration: 10.0
+  controller: fuzzy_adaptive
+  kinematic_error: 0.1
+  disturbance:
+    amplitude: 15.0
+    frequency: 1.0
+  fuzzy_adaptive:
+    K_f: 1.0
+    omega: 0.003
+    K_force_integral: 20.0
+  force_optimizer:
+    gain: 250.0
+  simulator_config:
+    max_step_size: 1.0e-3
+
+# `paper_sway` plus the same integral force feedback.
+paper_sway_hybrid:
+  duration: 10.0
+  controller: fuzzy_adaptive
+  kinematic_error: 0.1
+  disturbance:
+    amplitude: 15.0
+    frequency: 1.0
+  desired_feet:
+    sway_amplitude: 0.05
+    sway_frequency: 0.5
+  fuzzy_adaptive:
+    K_f: 1.0
+    omega: 0.003
+    K_force_integral: 20.0
+  force_optimizer:
+    gain: 250.0
+  simulator_config:
+    max_step_size: 1.0e-3

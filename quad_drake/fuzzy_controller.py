@@ -35,6 +35,11 @@ Departures from the printed equations, and why:
    leg in free space (F = F_d = 0), where the theorem's argument holds.
 4. K_f multiplies e_J in u, and (1 + K_f) appears in (41), as printed.
 
+Extension (off by default): with ``K_force_integral`` = k_I > 0 the
+controller also integrates the force error, η̇ = k_I (F_d − F), and adds
+−Ĵᵀ η to u, so that constant force errors, such as the feet squeezing the
+ground (internal forces that the position loop cannot see), are driven out.
+
 Inputs never include the plant's parameters: only measured signals, the
 optimizer's F_d, the desired trajectory, and the controller's own state.
 """
@@ -69,6 +74,9 @@ class FuzzyAdaptiveGains:
     K_x: float = 150.0
     # Λ, sliding-surface gain (1/s).
     Lambda: float = 100.0
+    # Not in the paper: integral force feedback k_I (1/s), η̇ = k_I (F_d − F),
+    # u ⊃ −Ĵᵀ η; 0 (the default) is the paper's law.
+    K_force_integral: float = 0.0
     # The fuzzy approximator's membership functions.
     fuzzy: FuzzyConfig = field(default_factory=FuzzyConfig)
 
@@ -80,6 +88,8 @@ class FuzzyAdaptiveGains:
             raise ValueError("fuzzy_adaptive.K_x: must exceed 1/2 (Sec. IV)")
         if self.K_f < 0:
             raise ValueError("fuzzy_adaptive.K_f: must be >= 0")
+        if self.K_force_integral < 0:
+            raise ValueError("fuzzy_adaptive.K_force_integral: must be >= 0")
         self.fuzzy.validate()
         return self
 
@@ -101,8 +111,9 @@ class ControllerTerms:
 class FuzzyAdaptiveController(LeafSystem):
     """Eq. (32) with adaptive laws (29), (30), (41); see the module docstring.
 
-    Continuous state: [Θ¹ (12·ν²); Θ² (12·ν²); θ̂ (12, m)], Θ row-major by
-    joint, θ̂ leg-major (L1, L2, L3).
+    Continuous state: [Θ¹ (12·ν²); Θ² (12·ν²); η (12, N); θ̂ (12, m)], Θ
+    row-major by joint, η the force integral of the extension (zero unless
+    enabled), θ̂ leg-major (L1, L2, L3).
 
     Input ports (12-vectors leg-major):
       q (rad), v (rad/s): measured joints.
@@ -127,9 +138,10 @@ class FuzzyAdaptiveController(LeafSystem):
             raise ValueError("theta_hat0: link lengths must be > 0")
         rules = self._fuzzy.nu ** 2
         self._num_theta = NUM_JOINTS * rules
-        # Θ(0) = 0 (no knowledge of the dynamics), θ̂(0) given.
-        state0 = np.concatenate([np.zeros(2 * self._num_theta), theta_hat0.ravel()])
-        self._theta_start = 2 * self._num_theta
+        # Θ(0) = 0 (no knowledge of the dynamics), η(0) = 0, θ̂(0) given.
+        state0 = np.concatenate([np.zeros(2 * self._num_theta + NUM_JOINTS),
+                                 theta_hat0.ravel()])
+        self._theta_start = 2 * self._num_theta + NUM_JOINTS
         self.DeclareContinuousState(BasicVector(state0))
 
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
@@ -159,10 +171,11 @@ class FuzzyAdaptiveController(LeafSystem):
         return self._fuzzy
 
     def split_state(self, x):
-        """(Θ¹ (12, ν²), Θ² (12, ν²), θ̂ (4, 3)) views of a state vector."""
+        """(Θ¹ (12, ν²), Θ² (12, ν²), η (4, 3), θ̂ (4, 3)) views of a state."""
         n = self._num_theta
         return (x[:n].reshape(NUM_JOINTS, -1), x[n:2 * n].reshape(NUM_JOINTS, -1),
-                x[2 * n:].reshape(NUM_LEGS, 3))
+                x[2 * n:2 * n + NUM_JOINTS].reshape(NUM_LEGS, 3),
+                x[2 * n + NUM_JOINTS:].reshape(NUM_LEGS, 3))
 
     def compute_terms(self, context) -> ControllerTerms:
         """The control law's intermediate quantities at ``context``."""
@@ -170,7 +183,7 @@ class FuzzyAdaptiveController(LeafSystem):
 
     def _calc_terms(self, context, abstract_value):
         g = self._gains
-        Theta1, Theta2, theta_hat = self.split_state(
+        Theta1, Theta2, eta, theta_hat = self.split_state(
             context.get_continuous_state_vector().CopyToVector())
         q = self.q_input.Eval(context).reshape(NUM_LEGS, 3)
         qdot = self.v_input.Eval(context).reshape(NUM_LEGS, 3)
@@ -197,8 +210,8 @@ class FuzzyAdaptiveController(LeafSystem):
         Xi_hat = (Theta1 * xi1).sum(axis=1) + (Theta2 * xi2).sum(axis=1)
         J_hat_T = np.swapaxes(J_hat, 1, 2)
         e_J = (J_hat_T @ F[..., None])[..., 0] - tau_c
-        # −Ĵᵀ K_x Ŝ − Ĵᵀ F_d − K_f e_J, then + Ξ̂.
-        task = (J_hat_T @ (g.K_x * S_hat + F_d)[..., None])[..., 0]
+        # −Ĵᵀ (K_x Ŝ + F_d + η) − K_f e_J, then + Ξ̂.
+        task = (J_hat_T @ (g.K_x * S_hat + F_d + eta)[..., None])[..., 0]
         tau = (-task - g.K_f * e_J).ravel() + Xi_hat
         s = s.ravel()
         abstract_value.set_value(ControllerTerms(
@@ -220,10 +233,12 @@ class FuzzyAdaptiveController(LeafSystem):
         terms = self.compute_terms(context)
         s = terms.s
         q = self.q_input.Eval(context).reshape(NUM_LEGS, 3)
-        F = self.F_meas_input.Eval(context).reshape(NUM_LEGS, 3)
+        F = self.F_meas_input.Eval(context)
         Z = kinematic_regressor(q, s.reshape(NUM_LEGS, 3))
-        theta_dot = g.omega * (1.0 + g.K_f) * np.einsum("lij,li->lj", Z, F)
+        theta_dot = g.omega * (1.0 + g.K_f) * np.einsum(
+            "lij,li->lj", Z, F.reshape(NUM_LEGS, 3))
+        eta_dot = g.K_force_integral * (self.F_des_input.Eval(context) - F)
         derivatives.get_mutable_vector().SetFromVector(np.concatenate([
             (-g.gamma1 * terms.xi1 * s[:, None]).ravel(),
             (-g.gamma2 * terms.xi2 * s[:, None]).ravel(),
-            theta_dot.ravel()]))
+            eta_dot, theta_dot.ravel()]))

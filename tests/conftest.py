@@ -36,35 +36,37 @@ def drake_warnings(caplog):
     return caplog
 
 
-def _completed_logs(name):
-    result = simulate(named_scenario(name))
-    assert result.status == "completed", result.status
-    return result.logs
-
-
 @pytest.fixture(scope="session")
 def stand_logs():
     """2 s of the stand scenario (no push), pd_gravity baseline."""
-    return _completed_logs("stand")
+    return _short_run("stand", 2.0)
 
 
 @pytest.fixture(scope="session")
 def stand_push_logs():
     """2 s of the paper's 15 N push, pd_gravity baseline."""
-    return _completed_logs("stand_push")
+    return _short_run("stand_push", 2.0)
+
+
+def _short_run(name, duration=2.5):
+    result = simulate(named_scenario(name, f"{{duration: {duration}}}"))
+    assert result.status == "completed", result.status
+    return result.logs
 
 
 @pytest.fixture(scope="session")
 def paper_logs():
     """2.5 s of the paper scenario (fuzzy adaptive controller, push)."""
-    result = simulate(named_scenario("paper", "{duration: 2.5}"))
-    assert result.status == "completed", result.status
-    return result.logs
+    return _short_run("paper")
 
 
 @pytest.fixture(scope="session")
 def paper_sway_logs():
     """2.5 s of the paper scenario with the ±5 cm trunk sway."""
-    result = simulate(named_scenario("paper_sway", "{duration: 2.5}"))
-    assert result.status == "completed", result.status
-    return result.logs
+    return _short_run("paper_sway")
+
+
+@pytest.fixture(scope="session")
+def paper_sway_hybrid_logs():
+    """2.5 s of paper_sway with integral force feedback (our extension)."""
+    return _short_run("paper_sway_hybrid")

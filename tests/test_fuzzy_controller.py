@@ -9,7 +9,7 @@ from quad_drake.model import stance_joint_positions
 
 TRUE_THETA = np.tile([0.4, 1.0, 1.0], (4, 1))
 GAINS = FuzzyAdaptiveGains(gamma1=70.0, gamma2=40.0, omega=3.0, K_f=2.0,
-                           K_x=150.0, Lambda=100.0)
+                           K_x=150.0, Lambda=100.0, K_force_integral=15.0)
 
 
 def fixed_controller(seed, t_shift=None):
@@ -45,7 +45,7 @@ def reference_velocity(q, x, x_des, theta_hat):
 @pytest.mark.parametrize("seed", range(3))
 def test_torque_is_the_documented_eq_32(seed):
     controller, context, u = fixed_controller(seed)
-    Theta1, Theta2, theta_hat = controller.split_state(
+    Theta1, Theta2, eta, theta_hat = controller.split_state(
         context.get_continuous_state_vector().CopyToVector())
     terms = controller.compute_terms(context)
     J = foot_jacobian(u["q"].reshape(4, 3), theta_hat)
@@ -56,8 +56,8 @@ def test_torque_is_the_documented_eq_32(seed):
     Xi_hat = (Theta1 * terms.xi1).sum(1) + (Theta2 * terms.xi2).sum(1)
     F, F_d = u["F_meas"].reshape(4, 3), u["F_des"].reshape(4, 3)
     e_J = np.einsum("lji,lj->li", J, F) - u["tau_contact"].reshape(4, 3)
-    expected = (-np.einsum("lji,lj->li", J, GAINS.K_x * S_hat) + Xi_hat.reshape(4, 3)
-                - np.einsum("lji,lj->li", J, F_d) - GAINS.K_f * e_J)
+    expected = (-np.einsum("lji,lj->li", J, GAINS.K_x * S_hat + F_d + eta)
+                + Xi_hat.reshape(4, 3) - GAINS.K_f * e_J)
     np.testing.assert_allclose(controller.tau_output.Eval(context), expected.ravel(),
                                rtol=1e-9, atol=1e-8)
     np.testing.assert_allclose(controller.e_J_output.Eval(context), e_J.ravel(),
@@ -67,7 +67,7 @@ def test_torque_is_the_documented_eq_32(seed):
 def test_reference_acceleration_is_the_derivative_of_the_reference_velocity():
     controller, context, u = fixed_controller(5)
     theta_hat = controller.split_state(
-        context.get_continuous_state_vector().CopyToVector())[2]
+        context.get_continuous_state_vector().CopyToVector())[3]
     xdot_d, xddot_d = u["x_des"][12:24], u["x_des"][24:]
     dt = 1e-6
     # Move along the measured motion and the desired trajectory.
@@ -87,15 +87,17 @@ def test_reference_acceleration_is_the_derivative_of_the_reference_velocity():
 def test_adaptive_laws_29_30_41(seed):
     controller, context, u = fixed_controller(seed)
     theta_hat = controller.split_state(
-        context.get_continuous_state_vector().CopyToVector())[2]
+        context.get_continuous_state_vector().CopyToVector())[3]
     terms = controller.compute_terms(context)
     derivatives = controller.AllocateTimeDerivatives()
     controller.CalcTimeDerivatives(context, derivatives)
-    Theta1_dot, Theta2_dot, theta_dot = controller.split_state(
+    Theta1_dot, Theta2_dot, eta_dot, theta_dot = controller.split_state(
         derivatives.get_vector().CopyToVector())
     s = terms.s
     np.testing.assert_allclose(Theta1_dot, -GAINS.gamma1 * terms.xi1 * s[:, None])
     np.testing.assert_allclose(Theta2_dot, -GAINS.gamma2 * terms.xi2 * s[:, None])
+    np.testing.assert_allclose(
+        eta_dot.ravel(), GAINS.K_force_integral * (u["F_des"] - u["F_meas"]))
     # Z(q, s) θ = J(q; θ) s, so column k of Z is J(q; e_k) s.
     q, F = u["q"].reshape(4, 3), u["F_meas"].reshape(4, 3)
     expected = np.zeros((4, 3))
@@ -114,7 +116,7 @@ def test_theta_hat_is_a_state_output_and_starts_where_told():
     np.testing.assert_allclose(controller.theta_hat_output.Eval(context),
                                1.1 * TRUE_THETA.ravel())
     x = context.get_continuous_state_vector().CopyToVector()
-    np.testing.assert_array_equal(x[:-12], 0.0)  # Θ(0) = 0
+    np.testing.assert_array_equal(x[:-12], 0.0)  # Θ(0) = 0, η(0) = 0
     for port in range(controller.num_input_ports()):
         assert not controller.HasDirectFeedthrough(
             port, controller.theta_hat_output.get_index())

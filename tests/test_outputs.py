@@ -70,7 +70,7 @@ def test_a_failed_run_keeps_its_log_and_says_why(tmp_path):
     # With no feedback and a controller that believes the robot weighs
     # 1 kg, the legs buckle: the run stops early.
     code = main(["simulate", "--scenario_name", "stand", "--no-recording",
-                 "--scenario_text",
+                 "--no-figures", "--scenario_text",
                  "{duration: 3.0, pd_gravity: {kp: 0.0, kd: 0.0},"
                  " nominal_model: {link_masses: [0, 0, 0], trunk_mass: 1.0}}",
                  "--out", str(tmp_path)])

@@ -53,6 +53,32 @@ def test_force_projection_error_decreases(paper_sway_logs):
     assert np.sqrt(np.mean(e_J[late] ** 2)) < np.sqrt(np.mean(e_J[early] ** 2))
 
 
+FOOT_SHARE = 29.96 * 9.8 / 4  # N
+
+
+def force_error_per_foot(logs, t0=2.0):
+    late = after(logs, t0)
+    error = (logs["F_meas"][late] - logs["F_des"][late]).reshape(-1, 4, 3)
+    return np.sqrt(np.mean(np.sum(error ** 2, axis=2), axis=0))
+
+
+def test_the_papers_law_tracks_normal_forces_but_not_tangential_ones(paper_logs):
+    # Documents the finding of the README: the normal components follow
+    # F_d within 1 N, the tangential ones carry the feet's internal squeeze.
+    late = after(paper_logs, 2.0)
+    error = (paper_logs["F_meas"][late] - paper_logs["F_des"][late]).reshape(-1, 4, 3)
+    assert np.sqrt(np.mean(error[:, :, 2] ** 2)) < 1.0
+    assert force_error_per_foot(paper_logs).max() > 0.05 * FOOT_SHARE
+
+
+def test_integral_force_feedback_meets_the_force_bound(paper_sway_hybrid_logs):
+    logs = paper_sway_hybrid_logs
+    assert force_error_per_foot(logs).max() <= 0.05 * FOOT_SHARE
+    late = after(logs, 2.0)
+    assert np.sqrt(np.mean((logs["x_foot"][late] - logs["x_des"][late]) ** 2)) <= 0.005
+    assert np.all(logs["contact"][after(logs, 0.01)] == 1.0)
+
+
 def test_free_legs_on_the_welded_rig_converge():
     # The theorem's setting: legs in free space (F = F_d = 0, so e_J = 0 and
     # θ̂ is still), swaying 3 cm; only the fuzzy system adapts.

@@ -162,6 +162,45 @@ def closed_loop_gains(scenario_file, duration=1.0, gains=(250.0, 500.0, 1000.0, 
     return rows
 
 
+def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
+    """Real-time factor of ``paper`` (no recording) and its wall time over
+    that of the same diagram with a zero-work controller, in one run."""
+    duration = 0.5 if quick else 10.0
+    runs = {}
+    for label, text in (("paper", "{}"),
+                        ("zero_work", "{controller: zero, fall_height: -1.0}")):
+        scenario = load_scenario(scenario_file, "paper", text)
+        scenario.duration = duration
+        result = simulate(scenario)
+        runs[label] = {"status": result.status, "simulated_time": result.simulated_time,
+                       "wall_time": result.wall_time,
+                       "real_time_factor": result.simulated_time / result.wall_time}
+        progress.write(f"  {label}: {runs[label]['real_time_factor']:.2f} × real time\n")
+    report = {
+        "date": time.strftime("%Y-%m-%d"), "quick": quick, "duration": duration,
+        "runs": runs,
+        "wall_ratio_paper_to_zero_work": (
+            (runs["paper"]["wall_time"] / runs["paper"]["simulated_time"])
+            / (runs["zero_work"]["wall_time"] / runs["zero_work"]["simulated_time"])),
+    }
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "bench_speed.json").write_text(json.dumps(report, indent=2) + "\n")
+    return report
+
+
+def format_speed_report(report) -> str:
+    """Markdown table of ``bench_speed``."""
+    lines = ["| diagram (paper scenario, no recording) | real-time factor | wall s per sim s |",
+             "|---|---|---|"]
+    for label, run in report["runs"].items():
+        lines.append(f"| {label} | {run['real_time_factor']:.2f} | "
+                     f"{run['wall_time'] / run['simulated_time']:.2f} |")
+    lines.append(f"| **wall time ratio paper / zero-work** | | "
+                 f"**{report['wall_ratio_paper_to_zero_work']:.2f}** |")
+    return "\n".join(lines)
+
+
 def bench_force(scenario_file, out_dir, quick=False, progress=sys.stderr):
     """The force-optimizer benchmark of the force-distribution issue."""
     duration = 0.2 if quick else 1.0

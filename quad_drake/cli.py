@@ -61,11 +61,15 @@ def _plot(args):
 
 
 def _bench(args):
-    from quad_drake.bench import bench_force, format_force_report
+    from quad_drake import bench
 
-    report = bench_force(args.scenario_file, args.out, quick=args.quick)
-    print(format_force_report(report))
-    print(f"\nwritten: {Path(args.out).resolve() / 'bench_force.json'}")
+    benches = {"speed": (bench.bench_speed, bench.format_speed_report),
+               "force": (bench.bench_force, bench.format_force_report)}
+    for name, (run, table) in benches.items():
+        if args.what in (name, "all"):
+            sys.stderr.write(f"bench {name} ...\n")
+            print(table(run(args.scenario_file, args.out, quick=args.quick)))
+            print(f"\nwritten: {Path(args.out).resolve() / f'bench_{name}.json'}\n")
     return 0
 
 
@@ -88,8 +92,9 @@ def main(argv=None):
     plot.set_defaults(run=_plot)
     bench = commands.add_parser(
         "bench", help="benchmarks: tables on the terminal, JSON in --out")
-    bench.add_argument("what", nargs="?", default="force", choices=["force"],
-                       help="which benchmark (default: force)")
+    bench.add_argument("what", nargs="?", default="all",
+                       choices=["all", "speed", "force"],
+                       help="which benchmark (default: all)")
     bench.add_argument("--scenario_file", default=DEFAULT_SCENARIO_FILE)
     bench.add_argument("--out", default="out/bench")
     bench.add_argument("--quick", action="store_true",

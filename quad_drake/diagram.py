@@ -18,12 +18,13 @@ from pydrake.systems.primitives import (
 from quad_drake.desired_wrench import DesiredWrench
 from quad_drake.disturbance import DisturbanceSource
 from quad_drake.force_optimizer import NeuralForceOptimizer
-from quad_drake.model import TRUNK_BODY, add_quadruped, stance_joint_positions
+from quad_drake.model import NUM_JOINTS, TRUNK_BODY, add_quadruped, stance_joint_positions
 from quad_drake.fuzzy_controller import FuzzyAdaptiveController
 from quad_drake.pd_gravity import JointPdGravityController
 from quad_drake.scenario import Scenario
 from quad_drake.sensors import GroundTruth, QuadrupedSensors
 from quad_drake.trajectory import DesiredFeet
+from quad_drake.zero_torque import ZeroTorqueController
 from quad_drake.visualization import add_visualization
 
 
@@ -86,9 +87,13 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
                             getattr(controller, f"{port}_input"))
         builder.Connect(desired.x_des_output, controller.x_des_input)
         theta_hat = controller.theta_hat_output
+    elif scenario.controller == "zero":
+        controller = builder.AddNamedSystem(
+            "controller", ZeroTorqueController(NUM_JOINTS))
     else:
         controller = builder.AddNamedSystem("controller", JointPdGravityController(
             nominal, q_stance, scenario.pd_gravity))
+    if scenario.controller != "fuzzy_adaptive":
         theta_hat = builder.AddNamedSystem(
             "nominal_lengths", ConstantVectorSource(nominal.theta().ravel())
         ).get_output_port()

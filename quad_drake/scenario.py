@@ -22,7 +22,8 @@ from quad_drake.pd_gravity import PdGains
 from quad_drake.sensors import SensorNoise
 from quad_drake.trajectory import DesiredFeetConfig
 
-CONTROLLERS = ("pd_gravity", "fuzzy_adaptive")
+# "zero" commands no torque: the zero-work baseline of the speed benchmark.
+CONTROLLERS = ("pd_gravity", "fuzzy_adaptive", "zero")
 
 
 class ScenarioError(ValueError):
@@ -51,7 +52,8 @@ class Scenario:
 
     # Simulated time (s).
     duration: float = 2.0
-    # Controller name, one of CONTROLLERS.
+    # Controller: pd_gravity (baseline), fuzzy_adaptive (the paper), or zero
+    # (no torque; the timing baseline).
     controller: str = "pd_gravity"
     # Seed of the Context's random generator (sensor noise).
     random_seed: int = 0

@@ -3,7 +3,8 @@
 import json
 
 from conftest import SCENARIO_FILE
-from quad_drake.bench import INTEGRATORS, bench_force, format_force_report
+from quad_drake.bench import (
+    INTEGRATORS, bench_force, bench_speed, format_force_report, format_speed_report)
 
 
 def test_bench_force_quick_writes_every_table(tmp_path, capsys):
@@ -21,3 +22,14 @@ def test_bench_force_quick_writes_every_table(tmp_path, capsys):
     assert all(row["stand_push"]["force_error_rel"] < 0.005 for row in saved["integrators"])
     table = format_force_report(report)
     assert "ratio derivative / reference" in table
+
+
+def test_bench_speed_quick_compares_with_the_zero_work_diagram(tmp_path):
+    report = bench_speed(SCENARIO_FILE, tmp_path, quick=True)
+    saved = json.loads((tmp_path / "bench_speed.json").read_text())
+    assert saved["runs"]["paper"]["status"] == "completed"
+    # The zero-work robot falls, but the timing run goes on to the end.
+    assert saved["runs"]["zero_work"]["simulated_time"] == saved["duration"]
+    # The adaptive controller costs something: the paper diagram is slower.
+    assert saved["wall_ratio_paper_to_zero_work"] > 1.0
+    assert "zero-work" in format_speed_report(report)

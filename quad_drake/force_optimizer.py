@@ -82,8 +82,6 @@ class ActiveProblem:
 
     # Equality preconditioner (r × r), identity when disabled.
     D: np.ndarray
-    # D G with the swing feet's columns zeroed (r × 3k).
-    G: np.ndarray
     # 1 for the force entries (3k) and constraint rows (m) of stance feet.
     columns: np.ndarray
     rows: np.ndarray
@@ -139,7 +137,6 @@ class NeuralForceOptimizer(LeafSystem):
         self._gain = float(gain)
         self._precondition = bool(precondition)
         self._n, self._m, self._r = n, self._constraints.num_rows, r
-        self._num_feet = num_feet
 
         self.DeclareContinuousState(n + self._m + r)
         self.W_input = self.DeclareVectorInputPort("W", r)
@@ -151,7 +148,7 @@ class NeuralForceOptimizer(LeafSystem):
             "active_problem",
             ValueProducer(
                 allocate=Value(ActiveProblem(
-                    D=np.eye(r), G=np.zeros((r, n)), columns=np.zeros(n),
+                    D=np.eye(r), columns=np.zeros(n),
                     rows=np.zeros(self._m),
                     M=np.zeros((n + self._m + r, n + self._m + r)),
                     offset=np.zeros(n + self._m + r))).Clone,
@@ -184,15 +181,6 @@ class NeuralForceOptimizer(LeafSystem):
                    friction=problem.friction, gain=gain,
                    num_wrench_rows=problem.G.shape[0], precondition=precondition)
 
-    @property
-    def gain(self) -> float:
-        return self._gain
-
-    def split_state(self, x):
-        """(F, μ, λ) views of a state vector."""
-        n, m = self._n, self._m
-        return x[:n], x[n:n + m], x[n + m:]
-
     def _calc_F_des(self, context, output):
         output.SetFromVector(
             context.get_continuous_state_vector().CopyToVector()[:self._n])
@@ -220,7 +208,7 @@ class NeuralForceOptimizer(LeafSystem):
         offset = np.concatenate([-2.0 * columns * self._b, np.zeros(k),
                                  -constraints.c, np.zeros(r)])
         abstract_value.set_value(ActiveProblem(
-            D=D, G=G, columns=columns, rows=rows, M=M, offset=offset))
+            D=D, columns=columns, rows=rows, M=M, offset=offset))
 
     def _calc_offset(self, context, abstract_value):
         p = self._active_problem.Eval(context)

@@ -5,6 +5,7 @@ same run, each the median of several repeats.
 """
 
 import json
+import resource
 import statistics
 import sys
 import time
@@ -164,7 +165,8 @@ def closed_loop_gains(scenario_file, duration=1.0, gains=(250.0, 500.0, 1000.0, 
 
 def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
     """Real-time factor of ``paper`` (no recording) and its wall time over
-    that of the same diagram with a zero-work controller, in one run."""
+    that of the same diagram with a zero-work controller, in one run; the
+    fuzzy rule-reduction costs; the process's peak memory."""
     duration = 0.5 if quick else 10.0
     runs = {}
     for label, text in (("paper", "{}"),
@@ -176,9 +178,14 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
                        "wall_time": result.wall_time,
                        "real_time_factor": result.simulated_time / result.wall_time}
         progress.write(f"  {label}: {runs[label]['real_time_factor']:.2f} × real time\n")
+    progress.write("  fuzzy rule bases ...\n")
     report = {
         "date": time.strftime("%Y-%m-%d"), "quick": quick, "duration": duration,
         "runs": runs,
+        "fuzzy_rules": fuzzy_rule_costs(repeats=3 if quick else 7,
+                                        number=20 if quick else 200),
+        # ru_maxrss is in KiB on Linux.
+        "peak_memory_MiB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         "wall_ratio_paper_to_zero_work": (
             (runs["paper"]["wall_time"] / runs["paper"]["simulated_time"])
             / (runs["zero_work"]["wall_time"] / runs["zero_work"]["simulated_time"])),
@@ -198,6 +205,13 @@ def format_speed_report(report) -> str:
                      f"{run['wall_time'] / run['simulated_time']:.2f} |")
     lines.append(f"| **wall time ratio paper / zero-work** | | "
                  f"**{report['wall_ratio_paper_to_zero_work']:.2f}** |")
+    lines += ["", "| ν | rules per joint, decomposed 2ν² | full ν³ | decomposed (µs) "
+              "| full (µs) | full / decomposed |", "|---|---|---|---|---|---|"]
+    for row in report["fuzzy_rules"]:
+        lines.append(f"| {row['nu']} | {row['rules_decomposed']} | {row['rules_full']} | "
+                     f"{1e6 * row['decomposed_s']:.1f} | {1e6 * row['full_s']:.1f} | "
+                     f"{row['ratio_full_to_decomposed']:.2f} |")
+    lines += ["", f"Peak memory (resident): {report['peak_memory_MiB']:.0f} MiB"]
     return "\n".join(lines)
 
 
@@ -257,3 +271,32 @@ def format_force_report(report) -> str:
         lines.append(f"| {row['integrator']} | {push['wall_per_simulated_s']:.2f} | "
                      f"{100 * push['force_error_rel']:.3f} % | {stand['wall_per_simulated_s']:.2f} |")
     return "\n".join(lines)
+
+
+def fuzzy_rule_costs(nus=(3, 5, 7), repeats=7, number=200):
+    """Cost of the fuzzy part of one controller evaluation, all 12 joints:
+    the decomposed system (2ν² rules per joint, eqs. (27)–(28)) against the
+    full one (ν³ rules), basis and consequents Θᵀξ together."""
+    from quad_drake.fuzzy import FuzzyApproximator, FuzzyConfig
+
+    rng = np.random.default_rng(0)
+    q, qd, qdd = rng.normal(0, 0.3, 12), rng.normal(size=12), rng.normal(0, 10, 12)
+    rows = []
+    for nu in nus:
+        fls = FuzzyApproximator(FuzzyConfig(num_memberships=nu), np.zeros(12))
+        theta1, theta2 = rng.normal(size=(12, nu ** 2)), rng.normal(size=(12, nu ** 2))
+        theta = rng.normal(size=(12, nu ** 3))
+
+        def decomposed():
+            xi1, xi2 = fls.decomposed_bases(q, qd, qdd)
+            return (theta1 * xi1).sum(1) + (theta2 * xi2).sum(1)
+
+        def full():
+            return (theta * fls.full_basis(q, qd, qdd)).sum(1)
+
+        t_dec = _median_time(decomposed, repeats, number)
+        t_full = _median_time(full, repeats, number)
+        rows.append({"nu": nu, "rules_decomposed": fls.rules_decomposed,
+                     "rules_full": fls.rules_full, "decomposed_s": t_dec,
+                     "full_s": t_full, "ratio_full_to_decomposed": t_full / t_dec})
+    return rows

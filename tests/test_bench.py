@@ -33,3 +33,7 @@ def test_bench_speed_quick_compares_with_the_zero_work_diagram(tmp_path):
     # The adaptive controller costs something: the paper diagram is slower.
     assert saved["wall_ratio_paper_to_zero_work"] > 1.0
     assert "zero-work" in format_speed_report(report)
+    rules = {row["nu"]: row for row in saved["fuzzy_rules"]}
+    assert [rules[nu]["rules_decomposed"] for nu in (3, 5, 7)] == [18, 50, 98]
+    assert [rules[nu]["rules_full"] for nu in (3, 5, 7)] == [27, 125, 343]
+    assert saved["peak_memory_MiB"] > 50

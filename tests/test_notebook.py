@@ -1,0 +1,30 @@
+"""The reproduction notebook runs top to bottom (short duration), as Drake's
+tutorials are tested; any error or deprecation warning fails it."""
+
+import os
+from pathlib import Path
+
+import nbformat
+from nbclient import NotebookClient
+
+NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "paper_reproduction.ipynb"
+
+
+def test_notebook_is_stored_without_outputs():
+    notebook = nbformat.read(NOTEBOOK, as_version=4)
+    for cell in notebook.cells:
+        if cell.cell_type == "code":
+            assert cell.outputs == [] and cell.execution_count is None
+
+
+def test_notebook_executes(monkeypatch, tmp_path):
+    monkeypatch.setenv("QUAD_DRAKE_NOTEBOOK_DURATION", "0.3")
+    notebook = nbformat.read(NOTEBOOK, as_version=4)
+    NotebookClient(notebook, timeout=600, kernel_name="python3",
+                   resources={"metadata": {"path": str(tmp_path)}}).execute()
+    outputs = [o for cell in notebook.cells if cell.cell_type == "code" for o in cell.outputs]
+    assert not [o for o in outputs if o.output_type == "error"]
+    printed = "".join(o.get("text", "") for o in outputs if o.output_type == "stream")
+    assert "foot tracking RMS" in printed
+    images = [o for o in outputs if "image/png" in o.get("data", {})]
+    assert len(images) == 10  # Figs. 2–9, θ̂, network vs QP

@@ -6,6 +6,7 @@
 stand:
   duration: 2.0
   controller: pd_gravity
+  kinematic_error: 0.0
   disturbance:
     amplitude: 0.0
 
@@ -13,6 +14,7 @@ stand:
 stand_push:
   duration: 2.0
   controller: pd_gravity
+  kinematic_error: 0.0
   disturbance:
     amplitude: 15.0
     frequency: 1.0

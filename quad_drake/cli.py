@@ -44,6 +44,19 @@ def _simulate(args):
     return 0 if summary["status"] == "completed" else 1
 
 
+def _compare(args):
+    from quad_drake.comparison import compare, format_comparison
+
+    scenario = load_scenario(args.scenario_file, args.scenario_name,
+                             args.scenario_text)
+    out_dir = Path(args.out) / args.scenario_name
+    report = compare(scenario, args.scenario_name, out_dir)
+    print(format_comparison(report))
+    print(f"\noutputs in {out_dir.resolve()}/: comparison.json, comparison.md, "
+          "comparison_tracking.png, comparison_forces.png")
+    return 0
+
+
 def _plot(args):
     import numpy as np
 
@@ -87,6 +100,12 @@ def main(argv=None):
     simulate.add_argument("--no-figures", action="store_true",
                           help="skip the PNG figures")
     simulate.set_defaults(run=_simulate)
+    compare = commands.add_parser(
+        "compare", help="every controller on the same scenario, side by side")
+    add_scenario_arguments(compare)
+    compare.add_argument("--out", default="out/compare",
+                         help="output folder; results go to OUT/<scenario_name>/")
+    compare.set_defaults(run=_compare)
     plot = commands.add_parser("plot", help="figures from a saved run")
     plot.add_argument("dir", help="a run's output folder (holding log.npz)")
     plot.set_defaults(run=_plot)

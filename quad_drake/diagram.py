@@ -8,13 +8,17 @@
         loggers / push arrow              controller ◀──────────────── measured signals + F_des
 """
 
+import dataclasses
 from dataclasses import dataclass
+
+import numpy as np
 
 from pydrake.common import RandomDistribution
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
     ConstantVectorSource, LogVectorOutput, RandomSource, ZeroOrderHold)
 
+from quad_drake.computed_torque import ComputedTorqueController
 from quad_drake.desired_wrench import DesiredWrench
 from quad_drake.disturbance import DisturbanceSource
 from quad_drake.force_optimizer import NeuralForceOptimizer
@@ -87,16 +91,32 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
                             getattr(controller, f"{port}_input"))
         builder.Connect(desired.x_des_output, controller.x_des_input)
         theta_hat = controller.theta_hat_output
+    elif scenario.controller.startswith("computed_torque"):
+        perturbed = scenario.controller == "computed_torque_perturbed"
+        controller = builder.AddNamedSystem("controller", ComputedTorqueController(
+            mass_scale=scenario.computed_torque.mass_scale if perturbed else 1.0,
+            length_scale=1.0 + scenario.kinematic_error if perturbed else 1.0,
+            gains=scenario.computed_torque))
+        for port in ("x_foot", "xdot_foot"):
+            builder.Connect(getattr(sensors, f"{port}_output"),
+                            getattr(controller, f"{port}_input"))
+        builder.Connect(desired.x_des_output, controller.x_des_input)
     elif scenario.controller == "zero":
         controller = builder.AddNamedSystem(
             "controller", ZeroTorqueController(NUM_JOINTS))
     else:
+        # The same wrong lengths as the adaptive controller's θ̂(0).
+        believed = dataclasses.replace(nominal, link_lengths=list(
+            (1.0 + scenario.kinematic_error) * np.asarray(nominal.link_lengths)))
         controller = builder.AddNamedSystem("controller", JointPdGravityController(
-            nominal, q_stance, scenario.pd_gravity))
+            believed, stance_joint_positions(believed.link_lengths),
+            scenario.pd_gravity))
     if scenario.controller != "fuzzy_adaptive":
+        lengths = (1.0 + scenario.kinematic_error) * nominal.theta()
+        if scenario.controller in ("computed_torque_true", "zero"):
+            lengths = nominal.theta()
         theta_hat = builder.AddNamedSystem(
-            "nominal_lengths", ConstantVectorSource(nominal.theta().ravel())
-        ).get_output_port()
+            "believed_lengths", ConstantVectorSource(lengths.ravel())).get_output_port()
     wrench = builder.AddNamedSystem("desired_wrench", DesiredWrench(
         scenario.nominal_model, scenario.disturbance.p_BQ))
     builder.Connect(sensors.q_output, wrench.q_input)

@@ -14,6 +14,7 @@ from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
+from quad_drake.computed_torque import ComputedTorqueGains
 from quad_drake.force_optimizer import ForceOptimizerConfig
 from quad_drake.fuzzy_controller import FuzzyAdaptiveGains
 from quad_drake.model import P_B_REAR_MIDDLE
@@ -23,7 +24,8 @@ from quad_drake.sensors import SensorNoise
 from quad_drake.trajectory import DesiredFeetConfig
 
 # "zero" commands no torque: the zero-work baseline of the speed benchmark.
-CONTROLLERS = ("pd_gravity", "fuzzy_adaptive", "zero")
+CONTROLLERS = ("pd_gravity", "fuzzy_adaptive", "computed_torque_true",
+               "computed_torque_perturbed", "zero")
 
 
 class ScenarioError(ValueError):
@@ -52,8 +54,9 @@ class Scenario:
 
     # Simulated time (s).
     duration: float = 2.0
-    # Controller: pd_gravity (baseline), fuzzy_adaptive (the paper), or zero
-    # (no torque; the timing baseline).
+    # Controller: fuzzy_adaptive (the paper); baselines pd_gravity,
+    # computed_torque_true (oracle model), computed_torque_perturbed (masses
+    # × 1.2, lengths × (1 + kinematic_error)); zero (no torque, for timing).
     controller: str = "pd_gravity"
     # Seed of the Context's random generator (sensor noise).
     random_seed: int = 0
@@ -86,8 +89,11 @@ class Scenario:
     pd_gravity: PdGains = field(default_factory=PdGains)
     # Gains of the fuzzy_adaptive controller (the paper's Sec. V values).
     fuzzy_adaptive: FuzzyAdaptiveGains = field(default_factory=FuzzyAdaptiveGains)
+    # Gains of the computed-torque baselines.
+    computed_torque: ComputedTorqueGains = field(default_factory=ComputedTorqueGains)
     # Kinematic uncertainty: the adaptive controller starts from
-    # θ̂(0) = (1 + kinematic_error) · nominal link lengths.
+    # θ̂(0) = (1 + kinematic_error) · nominal link lengths, and pd_gravity and
+    # computed_torque_perturbed believe those lengths.
     kinematic_error: float = 0.1
     # The desired foot trajectory (hold the stance, optional trunk sway).
     desired_feet: DesiredFeetConfig = field(default_factory=DesiredFeetConfig)

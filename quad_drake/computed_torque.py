@@ -1,0 +1,121 @@
+"""Baseline: task-space computed torque per leg from a model of the robot.
+
+With an exact model (``computed_torque_true``, the oracle) this is what a
+user with perfect identification would run; with a wrong one
+(``computed_torque_perturbed``: masses × 1.2, link lengths × (1 + error)) it
+is the honest competitor of the adaptive controller.
+
+Per leg, with the model's J, ẍ_cmd = ẍ_d + K_d (ẋ_d − ẋ) + K_p (x_d − x) and
+q̈_cmd = J⁻¹ (ẍ_cmd − J̇ q̇):
+
+    τ = M(q) q̈_cmd + C(q, q̇) q̇ − τ_g(q) − Jᵀ F_d
+
+evaluated by ``CalcInverseDynamics`` of a welded-trunk copy of the model
+(the legs as fixed-base arms; the trunk's load enters through F_d).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.common.value import Value
+from pydrake.math import RigidTransform
+from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
+from pydrake.systems.framework import DiagramBuilder, LeafSystem, ValueProducer
+
+from quad_drake.model import LEG_NAMES, NUM_JOINTS, NUM_LEGS, add_quadruped
+
+
+@dataclass
+class ComputedTorqueGains:
+    """Task-space PD gains of the computed-torque baselines."""
+
+    # Stiffness K_p (1/s²).
+    kp: float = 2500.0
+    # Damping K_d (1/s).
+    kd: float = 100.0
+    # Mass scale of the perturbed model.
+    mass_scale: float = 1.2
+
+
+def scaled_model(mass_scale=1.0, length_scale=1.0):
+    """A welded-trunk model of the robot with scaled link masses and
+    lengths, and a context holding those parameters: (plant, context)."""
+    handles = add_quadruped(DiagramBuilder(), weld_trunk=True)
+    plant = handles.plant
+    context = plant.CreateDefaultContext()
+    for leg in LEG_NAMES:
+        for link in ("hip", "thigh", "shank"):
+            body = plant.GetBodyByName(f"{leg}_{link}")
+            M = body.default_spatial_inertia()
+            body.SetMass(context, mass_scale * body.default_mass())
+            body.SetCenterOfMassInBodyFrame(context, length_scale * M.get_com())
+        for name in (f"{leg}_hip_pitch", f"{leg}_knee"):
+            frame = plant.GetJointByName(name).frame_on_parent()
+            X = frame.GetFixedPoseInBodyFrame()
+            frame.SetPoseInParentFrame(context, RigidTransform(
+                X.rotation(), length_scale * X.translation()))
+        foot = plant.GetFrameByName(f"{leg}_foot")
+        X = foot.GetFixedPoseInBodyFrame()
+        foot.SetPoseInParentFrame(context, RigidTransform(
+            X.rotation(), length_scale * X.translation()))
+    return handles, context
+
+
+class ComputedTorqueController(LeafSystem):
+    """The ports of ``FuzzyAdaptiveController``'s core, τ from a model.
+
+    Input ports: q, v, x_foot, xdot_foot, F_des (12 each), x_des (36).
+    Output port: tau (N·m, 12).
+    """
+
+    def __init__(self, mass_scale=1.0, length_scale=1.0,
+                 gains: ComputedTorqueGains = ComputedTorqueGains()):
+        super().__init__()
+        self._handles, model_context = scaled_model(mass_scale, length_scale)
+        self._gains = gains
+        plant = self._handles.plant
+        self._feet = [plant.GetFrameByName(f"{leg}_foot") for leg in LEG_NAMES]
+        self._hips = [plant.GetFrameByName(f"{leg}_hip_frame") for leg in LEG_NAMES]
+        self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
+        self.v_input = self.DeclareVectorInputPort("v", NUM_JOINTS)
+        self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
+        self.xdot_foot_input = self.DeclareVectorInputPort("xdot_foot", NUM_JOINTS)
+        self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
+        self.x_des_input = self.DeclareVectorInputPort("x_des", 3 * NUM_JOINTS)
+        self._model_context = self.DeclareCacheEntry(
+            "model_context",
+            ValueProducer(allocate=Value(model_context).Clone,
+                          calc=self._calc_model_context),
+            {self.q_input.ticket(), self.v_input.ticket()})
+        self.tau_output = self.DeclareVectorOutputPort(
+            "tau", NUM_JOINTS, self._calc_tau)
+
+    def _calc_model_context(self, context, abstract_value):
+        plant = self._handles.plant
+        model_context = abstract_value.get_mutable_value()
+        plant.SetPositions(model_context, self.q_input.Eval(context))
+        plant.SetVelocities(model_context, self.v_input.Eval(context))
+
+    def _calc_tau(self, context, output):
+        g = self._gains
+        plant = self._handles.plant
+        model_context = self._model_context.Eval(context)
+        x = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
+        xdot = self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3)
+        F_d = self.F_des_input.Eval(context).reshape(NUM_LEGS, 3)
+        x_d, xdot_d, xddot_d = self.x_des_input.Eval(context).reshape(3, NUM_LEGS, 3)
+        xddot_cmd = xddot_d + g.kd * (xdot_d - xdot) + g.kp * (x_d - x)
+        vdot = np.zeros(NUM_JOINTS)
+        load = np.zeros(NUM_JOINTS)
+        for leg, (foot, hip) in enumerate(zip(self._feet, self._hips)):
+            cols = slice(3 * leg, 3 * leg + 3)
+            J = plant.CalcJacobianTranslationalVelocity(
+                model_context, JacobianWrtVariable.kV, foot, np.zeros(3), hip, hip)[:, cols]
+            Jdot_v = plant.CalcBiasTranslationalAcceleration(
+                model_context, JacobianWrtVariable.kV, foot, np.zeros(3), hip, hip).ravel()
+            vdot[cols] = np.linalg.solve(J, xddot_cmd[leg] - Jdot_v)
+            load[cols] = J.T @ F_d[leg]
+        forces = MultibodyForces(plant)
+        plant.CalcForceElementsContribution(model_context, forces)
+        tau = plant.CalcInverseDynamics(model_context, vdot, forces)
+        output.SetFromVector(tau - load)

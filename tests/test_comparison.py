@@ -1,0 +1,42 @@
+"""quad-drake compare: same scenario for every controller, the documented keys."""
+
+import json
+
+import numpy as np
+
+from quad_drake.cli import main
+from quad_drake.comparison import COMPARED, METRICS, metrics
+
+
+def test_compare_writes_every_controller_with_exactly_the_metric_keys(tmp_path, capsys):
+    code = main(["compare", "--scenario_name", "paper",
+                 "--scenario_text", "{duration: 0.6}", "--out", str(tmp_path)])
+    assert code == 0
+    out_dir = tmp_path / "paper"
+    report = json.loads((out_dir / "comparison.json").read_text())
+    assert report["scenario"] == "paper"
+    assert set(report["controllers"]) == set(COMPARED)
+    for row in report["controllers"].values():
+        assert list(row) == list(METRICS)
+        assert all(np.isfinite(value) and value >= 0 for value in row.values())
+    # The same law with the true model tracks the feet better than with the
+    # wrong one: the comparison really changes only the controller.
+    rows = report["controllers"]
+    assert (rows["computed_torque_true"]["foot_rms_m"]
+            < rows["computed_torque_perturbed"]["foot_rms_m"])
+    for name in ("comparison.md", "comparison_tracking.png", "comparison_forces.png"):
+        assert (out_dir / name).stat().st_size > 0
+    assert "computed_torque_perturbed" in capsys.readouterr().out
+
+
+def test_metrics_on_a_hand_made_log():
+    t = np.linspace(0.0, 4.0, 401)
+    n = len(t)
+    logs = {"t": t, "x_foot": np.full((n, 12), 0.001), "x_des": np.zeros((n, 12)),
+            "F_meas": np.tile([3.0, 4.0, 70.0], (n, 4)), "F_des": np.tile([0.0, 0.0, 70.0], (n, 4)),
+            "rpy_WB": np.column_stack([np.full(n, np.radians(1.0)), np.zeros((n, 2))]),
+            "p_WF": np.zeros((n, 12)), "tau": np.full((n, 12), -7.0)}
+    logs["p_WF"][-1, 0] = 0.002
+    row = metrics(logs, 0.5)
+    assert row == {"foot_rms_m": 0.001, "force_rms_N": 5.0, "max_tilt_deg": 1.0,
+                   "max_slip_m": 0.002, "peak_torque_Nm": 7.0, "real_time_factor": 0.5}

@@ -88,7 +88,8 @@ class ComputedTorqueController(LeafSystem):
                           calc=self._calc_model_context),
             {self.q_input.ticket(), self.v_input.ticket()})
         self.tau_output = self.DeclareVectorOutputPort(
-            "tau", NUM_JOINTS, self._calc_tau)
+            "tau", NUM_JOINTS, self._calc_tau,
+            prerequisites_of_calc={self.all_input_ports_ticket()})
 
     def _calc_model_context(self, context, abstract_value):
         plant = self._handles.plant

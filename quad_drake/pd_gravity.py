@@ -52,7 +52,8 @@ class JointPdGravityController(LeafSystem):
         self.v_input = self.DeclareVectorInputPort("v", NUM_JOINTS)
         self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
         self.tau_output = self.DeclareVectorOutputPort(
-            "tau", NUM_JOINTS, self._calc_tau)
+            "tau", NUM_JOINTS, self._calc_tau,
+            prerequisites_of_calc={self.all_input_ports_ticket()})
 
     def _calc_tau(self, context, output):
         q = self.q_input.Eval(context)

@@ -69,9 +69,10 @@ class Scenario:
             contact_model="point"))
     # Drake's simulator and integrator for the continuous states. The force
     # network is stiff (eigenvalues to ≈ 3 Λ_rnn, complex): fixed-step RK3
-    # at h Λ_rnn = 0.25, half its stability limit. Implicit schemes cost 4–10×
-    # more at equilibrium, where Drake's Newton iteration keeps recomputing
-    # the finite-difference Jacobian (README).
+    # at h Λ_rnn = 0.25, half its stability limit. Implicit schemes cost 1.6×
+    # (Λ_rnn = 500) to 4.6× (Λ_rnn = 5000) more at equilibrium, where Drake's
+    # Newton iteration keeps recomputing the finite-difference Jacobian
+    # (README).
     simulator_config: SimulatorConfig = field(
         default_factory=lambda: SimulatorConfig(
             integration_scheme="runge_kutta3", max_step_size=5e-4,

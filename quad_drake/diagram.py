@@ -12,7 +12,6 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
-
 from pydrake.common import RandomDistribution
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
@@ -81,42 +80,42 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     desired = builder.AddNamedSystem(
         "desired_feet", DesiredFeet(scenario.desired_feet))
     nominal = scenario.nominal_model
-    q_stance = stance_joint_positions(nominal.link_lengths)
+    # The link lengths each controller believes: the oracle (and the
+    # torque-free baseline) the nominal ones, every other controller the same
+    # wrong ones, (1 + kinematic_error) × nominal (the adaptive one's θ̂(0)).
+    exact = scenario.controller in ("computed_torque_true", "zero")
+    length_scale = 1.0 if exact else 1.0 + scenario.kinematic_error
+    believed = dataclasses.replace(nominal, link_lengths=list(
+        length_scale * np.asarray(nominal.link_lengths)))
     if scenario.controller == "fuzzy_adaptive":
-        theta_hat0 = (1.0 + scenario.kinematic_error) * nominal.theta()
         controller = builder.AddNamedSystem("controller", FuzzyAdaptiveController(
-            q_stance, theta_hat0, scenario.fuzzy_adaptive))
+            stance_joint_positions(nominal.link_lengths), believed.theta(),
+            scenario.fuzzy_adaptive))
         for port in ("x_foot", "xdot_foot", "F_meas", "tau_contact"):
             builder.Connect(getattr(sensors, f"{port}_output"),
                             getattr(controller, f"{port}_input"))
         builder.Connect(desired.x_des_output, controller.x_des_input)
         theta_hat = controller.theta_hat_output
-    elif scenario.controller.startswith("computed_torque"):
-        perturbed = scenario.controller == "computed_torque_perturbed"
-        controller = builder.AddNamedSystem("controller", ComputedTorqueController(
-            mass_scale=scenario.computed_torque.mass_scale if perturbed else 1.0,
-            length_scale=1.0 + scenario.kinematic_error if perturbed else 1.0,
-            gains=scenario.computed_torque))
-        for port in ("x_foot", "xdot_foot"):
-            builder.Connect(getattr(sensors, f"{port}_output"),
-                            getattr(controller, f"{port}_input"))
-        builder.Connect(desired.x_des_output, controller.x_des_input)
-    elif scenario.controller == "zero":
-        controller = builder.AddNamedSystem(
-            "controller", ZeroTorqueController(NUM_JOINTS))
     else:
-        # The same wrong lengths as the adaptive controller's θ̂(0).
-        believed = dataclasses.replace(nominal, link_lengths=list(
-            (1.0 + scenario.kinematic_error) * np.asarray(nominal.link_lengths)))
-        controller = builder.AddNamedSystem("controller", JointPdGravityController(
-            believed, stance_joint_positions(believed.link_lengths),
-            scenario.pd_gravity))
-    if scenario.controller != "fuzzy_adaptive":
-        lengths = (1.0 + scenario.kinematic_error) * nominal.theta()
-        if scenario.controller in ("computed_torque_true", "zero"):
-            lengths = nominal.theta()
+        if scenario.controller.startswith("computed_torque"):
+            perturbed = scenario.controller == "computed_torque_perturbed"
+            controller = builder.AddNamedSystem("controller", ComputedTorqueController(
+                mass_scale=scenario.computed_torque.mass_scale if perturbed else 1.0,
+                length_scale=length_scale, gains=scenario.computed_torque))
+            for port in ("x_foot", "xdot_foot"):
+                builder.Connect(getattr(sensors, f"{port}_output"),
+                                getattr(controller, f"{port}_input"))
+            builder.Connect(desired.x_des_output, controller.x_des_input)
+        elif scenario.controller == "zero":
+            controller = builder.AddNamedSystem(
+                "controller", ZeroTorqueController(NUM_JOINTS))
+        else:
+            controller = builder.AddNamedSystem("controller", JointPdGravityController(
+                believed, stance_joint_positions(believed.link_lengths),
+                scenario.pd_gravity))
         theta_hat = builder.AddNamedSystem(
-            "believed_lengths", ConstantVectorSource(lengths.ravel())).get_output_port()
+            "believed_lengths", ConstantVectorSource(believed.theta().ravel())
+        ).get_output_port()
     wrench = builder.AddNamedSystem("desired_wrench", DesiredWrench(
         scenario.nominal_model, scenario.disturbance.p_BQ))
     builder.Connect(sensors.q_output, wrench.q_input)

@@ -87,6 +87,10 @@ class FuzzyApproximator:
         self._s_q = config.width * config.q_span * spacing
         self._s_qd = config.width * config.qdot_span * spacing
         self._s_qdd = config.width * config.qddot_span * spacing
+        # The two rate inputs (q̈_r for ξ¹, q̇_r for ξ²) stacked, so that one
+        # call grades both: (2, J, ν) centres and (2, 1, 1) widths.
+        self._c_rates = np.stack([self._c_qdd, self._c_qd])
+        self._s_rates = np.array([self._s_qdd, self._s_qd])[:, None, None]
 
     @property
     def rules_decomposed(self) -> int:
@@ -98,11 +102,23 @@ class FuzzyApproximator:
         """Rules per joint of the undecomposed system: ν³."""
         return self.nu ** 3
 
+    def q_memberships(self, q) -> np.ndarray:
+        """Grades of the joint angles q (J,), (J, ν)."""
+        return memberships(q, self._c_q, self._s_q)
+
     def decomposed_bases(self, q, qdot_r, qddot_r):
         """(ξ¹(q̈_r, q), ξ²(q̇_r, q)), each (J, ν²)."""
-        mq = memberships(q, self._c_q, self._s_q)
-        return (pair_basis(memberships(qddot_r, self._c_qdd, self._s_qdd), mq),
-                pair_basis(memberships(qdot_r, self._c_qd, self._s_qd), mq))
+        return self.decomposed_bases_given(self.q_memberships(q), qdot_r, qddot_r)
+
+    def decomposed_bases_given(self, q_grades, qdot_r, qddot_r):
+        """``decomposed_bases`` from the angle grades ``q_memberships(q)``,
+        for callers that reuse them while q̇_r and q̈_r change."""
+        rates = np.array([qddot_r, qdot_r])[:, :, None]
+        grades = np.exp(-0.5 * ((rates - self._c_rates) / self._s_rates) ** 2)
+        firing = (grades[:, :, :, None] * q_grades[:, None, :]).reshape(
+            2, len(q_grades), -1)
+        xi = firing / np.maximum(firing.sum(axis=2, keepdims=True), 1e-300)
+        return xi[0], xi[1]
 
     def full_basis(self, q, qdot_r, qddot_r):
         """ξ(q̈_r, q̇_r, q), (J, ν³)."""

@@ -51,11 +51,12 @@ from pydrake.common.value import Value
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from quad_drake.fuzzy import FuzzyApproximator, FuzzyConfig
-from quad_drake.kinematics import foot_jacobian, kinematic_regressor
-from quad_drake.model import NUM_JOINTS, NUM_LEGS
+from quad_drake.kinematics import jacobian_basis
+from quad_drake.model import LEG_SIDES, NUM_JOINTS, NUM_LEGS
 
 # Step of the forward difference for dĴ/dt q̇_r along q̇ (s).
 _JDOT_STEP = 1e-6
+_SIDES_TWICE = np.tile(LEG_SIDES, 2)
 
 
 @dataclass
@@ -92,6 +93,17 @@ class FuzzyAdaptiveGains:
             raise ValueError("fuzzy_adaptive.K_force_integral: must be >= 0")
         self.fuzzy.validate()
         return self
+
+
+@dataclass
+class LegGeometry:
+    """What the control law needs from the measured joints alone: it stays
+    valid while the integrator varies the controller's state within a plant
+    step."""
+
+    B: np.ndarray         # (4, 3, 3, 3) Ĵ = Σ_k θ̂_k B[..., k] (jacobian_basis)
+    B_dot: np.ndarray     # (4, 3, 3, 3) dB/dt along the measured q̇
+    q_grades: np.ndarray  # (12, ν) fuzzy memberships of q
 
 
 @dataclass
@@ -153,6 +165,10 @@ class FuzzyAdaptiveController(LeafSystem):
         self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
         self.x_des_input = self.DeclareVectorInputPort("x_des", 3 * NUM_JOINTS)
 
+        self._geometry = self.DeclareCacheEntry(
+            "leg_geometry",
+            ValueProducer(allocate=Value(object()).Clone, calc=self._calc_geometry),
+            {self.q_input.ticket(), self.v_input.ticket()})
         self._terms = self.DeclareCacheEntry(
             "terms", ValueProducer(allocate=Value(object()).Clone, calc=self._calc_terms),
             {self.all_input_ports_ticket(), self.xc_ticket()})
@@ -181,11 +197,21 @@ class FuzzyAdaptiveController(LeafSystem):
         """The control law's intermediate quantities at ``context``."""
         return self._terms.Eval(context)
 
+    def _calc_geometry(self, context, abstract_value):
+        q = self.q_input.Eval(context).reshape(NUM_LEGS, 3)
+        qdot = self.v_input.Eval(context).reshape(NUM_LEGS, 3)
+        # dB/dt by a forward difference along q̇, both bases in one call.
+        B, B_next = np.split(jacobian_basis(
+            np.concatenate([q, q + _JDOT_STEP * qdot]), _SIDES_TWICE), 2)
+        abstract_value.set_value(LegGeometry(
+            B=B, B_dot=(B_next - B) / _JDOT_STEP,
+            q_grades=self._fuzzy.q_memberships(q.ravel())))
+
     def _calc_terms(self, context, abstract_value):
         g = self._gains
+        geometry = self._geometry.Eval(context)
         Theta1, Theta2, eta, theta_hat = self.split_state(
             context.get_continuous_state_vector().CopyToVector())
-        q = self.q_input.Eval(context).reshape(NUM_LEGS, 3)
         qdot = self.v_input.Eval(context).reshape(NUM_LEGS, 3)
         x = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
         xdot = self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3)
@@ -194,19 +220,20 @@ class FuzzyAdaptiveController(LeafSystem):
         F_d = self.F_des_input.Eval(context).reshape(NUM_LEGS, 3)
         x_d, xdot_d, xddot_d = self.x_des_input.Eval(context).reshape(3, NUM_LEGS, 3)
 
-        J_hat = foot_jacobian(q, theta_hat)
+        theta_column = theta_hat[:, None, :, None]
+        J_hat = (geometry.B @ theta_column)[..., 0]
         J_hat_inv = np.linalg.inv(J_hat)
         e = x - x_d
         qdot_r = (J_hat_inv @ (xdot_d - g.Lambda * e)[..., None])[..., 0]
-        # dĴ/dt q̇_r by a forward difference of Ĵ along q̇.
-        J_next = foot_jacobian(q + _JDOT_STEP * qdot, theta_hat)
-        Jdot_qdot_r = ((J_next - J_hat) @ qdot_r[..., None])[..., 0] / _JDOT_STEP
+        Jdot_qdot_r = ((geometry.B_dot @ theta_column)[..., 0]
+                       @ qdot_r[..., None])[..., 0]
         rhs = xddot_d - g.Lambda * (xdot - xdot_d) - Jdot_qdot_r
         qddot_r = (J_hat_inv @ rhs[..., None])[..., 0]
 
         s = qdot - qdot_r
         S_hat = (J_hat @ s[..., None])[..., 0]
-        xi1, xi2 = self._fuzzy.decomposed_bases(q.ravel(), qdot_r.ravel(), qddot_r.ravel())
+        xi1, xi2 = self._fuzzy.decomposed_bases_given(
+            geometry.q_grades, qdot_r.ravel(), qddot_r.ravel())
         Xi_hat = (Theta1 * xi1).sum(axis=1) + (Theta2 * xi2).sum(axis=1)
         J_hat_T = np.swapaxes(J_hat, 1, 2)
         e_J = (J_hat_T @ F[..., None])[..., 0] - tau_c
@@ -232,9 +259,10 @@ class FuzzyAdaptiveController(LeafSystem):
         g = self._gains
         terms = self.compute_terms(context)
         s = terms.s
-        q = self.q_input.Eval(context).reshape(NUM_LEGS, 3)
         F = self.F_meas_input.Eval(context)
-        Z = kinematic_regressor(q, s.reshape(NUM_LEGS, 3))
+        # Z(q, s) of Property IV.1 (with s for q̇): Z[:, :, k] = B[..., k] s.
+        Z = np.einsum("lijk,lj->lik", self._geometry.Eval(context).B,
+                      s.reshape(NUM_LEGS, 3))
         theta_dot = g.omega * (1.0 + g.K_f) * np.einsum(
             "lij,li->lj", Z, F.reshape(NUM_LEGS, 3))
         eta_dot = g.K_force_integral * (self.F_des_input.Eval(context) - F)

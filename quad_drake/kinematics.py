@@ -22,8 +22,10 @@ from quad_drake.model import GRAVITY, LEG_SIDES
 
 def _angles(q):
     """Sines and cosines of q1, q2 and q2 + q3, each of shape (4,)."""
-    q1, q2, q23 = q[:, 0], q[:, 1], q[:, 1] + q[:, 2]
-    return np.sin(q1), np.cos(q1), np.sin(q2), np.cos(q2), np.sin(q23), np.cos(q23)
+    angles = np.array(q, dtype=float).T
+    angles[2] += angles[1]
+    (s1, s2, s23), (c1, c2, c23) = np.sin(angles), np.cos(angles)
+    return s1, c1, s2, c2, s23, c23
 
 
 def kinematic_basis(q, sides=LEG_SIDES):
@@ -41,18 +43,32 @@ def foot_position(q, theta, sides=LEG_SIDES):
     return np.einsum("lij,lj->li", kinematic_basis(q, sides), theta)
 
 
+def jacobian_basis(q, sides=LEG_SIDES):
+    """B (4, 3, 3, 3) with J(q; θ) = Σ_k θ_k B[..., k]: J is linear in θ.
+
+    It also gives the regressor of Property IV.1 without trigonometry:
+    Z(q, q̇)[:, :, k] = B[..., k] q̇."""
+    angles = np.array(q, dtype=float)
+    angles[:, 2] += angles[:, 1]
+    sin, cos = np.sin(angles), np.cos(angles)
+    s1, c1 = sin[:, :1], cos[:, :1]
+    B = np.zeros((len(angles), 3, 3, 3))
+    # L1 moves the foot only through the ab/adduction q1.
+    B[:, 1, 0, 0], B[:, 2, 0, 0] = -sides * sin[:, 0], sides * cos[:, 0]
+    # L2 and L3 enter alike, through the angles q2 and q2 + q3; only L3
+    # moves with the knee, whose column is then q2's.
+    S, C = sin[:, 1:], cos[:, 1:]
+    B[:, 1, 0, 1:], B[:, 2, 0, 1:] = c1 * C, s1 * C
+    B[:, 0, 1, 1:] = -C
+    B[:, 1, 1, 1:], B[:, 2, 1, 1:] = -s1 * S, c1 * S
+    B[:, :, 2, 2] = B[:, :, 1, 2]
+    return B
+
+
 def foot_jacobian(q, theta, sides=LEG_SIDES):
     """J_i = ∂x_i/∂q_i (m/rad), shape (4, 3, 3), eq. (23)."""
-    s1, c1, s2, c2, s23, c23 = _angles(q)
-    theta = np.asarray(theta, dtype=float)
-    L1, L2, L3 = theta[:, 0], theta[:, 1], theta[:, 2]
-    # The foot in the leg's sagittal plane before the ab/adduction R_x(q1).
-    u_x, u_y, u_z = -L2 * s2 - L3 * s23, sides * L1, -L2 * c2 - L3 * c23
-    J = np.empty((len(q), 3, 3))
-    J[:, 0, 0], J[:, 1, 0], J[:, 2, 0] = 0.0, -s1 * u_y - c1 * u_z, c1 * u_y - s1 * u_z
-    J[:, 0, 1], J[:, 1, 1], J[:, 2, 1] = u_z, s1 * u_x, -c1 * u_x
-    J[:, 0, 2], J[:, 1, 2], J[:, 2, 2] = -L3 * c23, -s1 * L3 * s23, c1 * L3 * s23
-    return J
+    return np.einsum("lijk,lk->lij", jacobian_basis(q, sides),
+                     np.asarray(theta, dtype=float))
 
 
 def kinematic_regressor(q, qdot, sides=LEG_SIDES):

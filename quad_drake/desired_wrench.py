@@ -10,18 +10,28 @@ from pydrake.common.value import Value
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from quad_drake.force_distribution import grasp_matrix
-from quad_drake.kinematics import link_com_positions
+from quad_drake.kinematics import LINK_COM_SCALES, foot_position
 from quad_drake.model import NUM_JOINTS, NUM_LEGS, P_BH
 from quad_drake.nominal_model import NominalModel
 
 
-def nominal_com(q, nominal: NominalModel) -> np.ndarray:
-    """p_BC: the robot's CoM in the trunk frame from the nominal masses (m).
+class NominalCom:
+    """p_BC(q): the robot's CoM in the trunk frame from the nominal masses (m).
 
-    The trunk's own CoM is believed at the trunk frame's origin."""
-    p_BL = P_BH[:, None, :] + link_com_positions(q.reshape(NUM_LEGS, 3), nominal.theta())
-    moments = np.einsum("k,lki->i", np.asarray(nominal.link_masses, float), p_BL)
-    return moments / nominal.total_mass()
+    The trunk's own CoM is believed at the trunk frame's origin, each link's
+    at its midpoint. Link positions are linear in the lengths, so each leg's
+    first moment is m_leg p_BH + A(q) w with the mass-weighted lengths
+    w = (Σ_k m_k s_k) ∘ θ (``LINK_COM_SCALES`` s_k): one kinematic pass."""
+
+    def __init__(self, nominal: NominalModel):
+        masses = np.asarray(nominal.link_masses, dtype=float)
+        self._weighted = nominal.theta() * (masses @ LINK_COM_SCALES)
+        self._fixed_moment = masses.sum() * P_BH.sum(axis=0)
+        self._total_mass = nominal.total_mass()
+
+    def __call__(self, q) -> np.ndarray:
+        legs = foot_position(np.reshape(q, (NUM_LEGS, 3)), self._weighted)
+        return (self._fixed_moment + legs.sum(axis=0)) / self._total_mass
 
 
 class DesiredWrench(LeafSystem):
@@ -30,8 +40,8 @@ class DesiredWrench(LeafSystem):
     Input ports:
       q (rad): measured joint positions (12).
       x_foot (m): measured foot centres in the hip frames (12).
-      f_ext_W: [f (N); p_WQ (m)], the measured push; only its force is used,
-        applied at the push sensor's mounting point ``p_BQ`` on the trunk.
+      f_ext_W (N): the measured push force, applied at the push sensor's
+        mounting point ``p_BQ`` on the trunk.
     Output ports:
       W: [force (N); moment about C (N·m)], what the feet must supply (6).
       G: the 6 × 12 balance matrix for these feet, row-major (72).
@@ -40,19 +50,25 @@ class DesiredWrench(LeafSystem):
 
     def __init__(self, nominal: NominalModel, p_BQ):
         super().__init__()
-        self._nominal = nominal
+        self._com = NominalCom(nominal)
         self._p_BQ = np.asarray(p_BQ, dtype=float).reshape(3)
         self._weight = np.array([0.0, 0.0, -nominal.total_mass() * nominal.gravity])
         self._foot_bottom = np.array([0.0, 0.0, -nominal.foot_radius])
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
         self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
-        self.f_ext_input = self.DeclareVectorInputPort("f_ext_W", 6)
+        self.f_ext_input = self.DeclareVectorInputPort("f_ext_W", 3)
         # The CoM changes with q only, not with the (time-varying) push.
         self._com_cache = self.DeclareCacheEntry(
             "p_BC", ValueProducer(allocate=Value(np.zeros(3)).Clone,
                                   calc=self._calc_com),
             {self.q_input.ticket()})
         geometry = {self.q_input.ticket(), self.x_foot_input.ticket()}
+        # p_CF (4, 3) and G (6, 12), which the G and p_CF outputs share.
+        self._geometry_cache = self.DeclareCacheEntry(
+            "feet", ValueProducer(
+                allocate=Value((np.zeros((NUM_LEGS, 3)), np.zeros((6, NUM_JOINTS)))).Clone,
+                calc=self._calc_geometry),
+            geometry)
         self.W_output = self.DeclareVectorOutputPort(
             "W", 6, self._calc_W,
             prerequisites_of_calc={self.q_input.ticket(), self.f_ext_input.ticket()})
@@ -62,16 +78,17 @@ class DesiredWrench(LeafSystem):
             "p_CF", NUM_JOINTS, self._calc_p_CF, prerequisites_of_calc=geometry)
 
     def _calc_com(self, context, abstract_value):
-        abstract_value.set_value(nominal_com(self.q_input.Eval(context), self._nominal))
+        abstract_value.set_value(self._com(self.q_input.Eval(context)))
 
-    def _p_CF(self, context):
+    def _calc_geometry(self, context, abstract_value):
         p_BC = self._com_cache.Eval(context)
         x_foot = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
-        return P_BH + x_foot + self._foot_bottom - p_BC
+        p_CF = P_BH + x_foot + self._foot_bottom - p_BC
+        abstract_value.set_value((p_CF, grasp_matrix(p_CF)))
 
     def _calc_W(self, context, output):
         p_BC = self._com_cache.Eval(context)
-        f_ext = self.f_ext_input.Eval(context)[:3]
+        f_ext = self.f_ext_input.Eval(context)
         r = self._p_BQ - p_BC
         moment = np.array([r[1] * f_ext[2] - r[2] * f_ext[1],
                            r[2] * f_ext[0] - r[0] * f_ext[2],
@@ -79,7 +96,7 @@ class DesiredWrench(LeafSystem):
         output.SetFromVector(-np.concatenate([self._weight + f_ext, moment]))
 
     def _calc_G(self, context, output):
-        output.SetFromVector(grasp_matrix(self._p_CF(context)).ravel())
+        output.SetFromVector(self._geometry_cache.Eval(context)[1].ravel())
 
     def _calc_p_CF(self, context, output):
-        output.SetFromVector(self._p_CF(context).ravel())
+        output.SetFromVector(self._geometry_cache.Eval(context)[0].ravel())

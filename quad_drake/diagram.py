@@ -120,18 +120,27 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
         scenario.nominal_model, scenario.disturbance.p_BQ))
     builder.Connect(sensors.q_output, wrench.q_input)
     builder.Connect(sensors.x_foot_output, wrench.x_foot_input)
-    # The push sensor is sampled with the plant, so W is piecewise constant
-    # between plant steps (and the network's integrator sees cached inputs).
-    push_sensor = builder.AddNamedSystem("push_sensor", ZeroOrderHold(
-        scenario.plant_config.time_step or 1e-3, 6))
-    builder.Connect(disturbance.f_ext_output, push_sensor.get_input_port())
-    builder.Connect(push_sensor.get_output_port(), wrench.f_ext_input)
+    builder.Connect(disturbance.f_ext_output, wrench.f_ext_input)
     optimizer = builder.AddNamedSystem(
         "force_optimizer",
         NeuralForceOptimizer.from_config(scenario.force_optimizer))
-    builder.Connect(wrench.W_output, optimizer.W_input)
-    builder.Connect(wrench.G_output, optimizer.G_input)
-    builder.Connect(sensors.contact_output, optimizer.contact_input)
+    # The network's problem is sampled and held (at the plant step unless
+    # the scenario says otherwise): the network's integrator then sees
+    # inputs that stay cached, and W, G are computed once per sample.
+    problem_period = (scenario.force_optimizer.sample_period
+                      or scenario.plant_config.time_step or 1e-3)
+    problem = {}
+    for name, source, sink in (
+            ("W", wrench.W_output, optimizer.W_input),
+            ("G", wrench.G_output, optimizer.G_input),
+            ("p_CF", wrench.p_CF_output, None),
+            ("contact", sensors.contact_output, optimizer.contact_input)):
+        hold = builder.AddNamedSystem(f"sampled_{name}", ZeroOrderHold(
+            problem_period, source.size()))
+        builder.Connect(source, hold.get_input_port())
+        if sink is not None:
+            builder.Connect(hold.get_output_port(), sink)
+        problem[name] = hold.get_output_port()
 
     builder.Connect(sensors.q_output, controller.q_input)
     builder.Connect(sensors.v_output, controller.v_input)
@@ -143,10 +152,12 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
         "q": sensors.q_output, "v": sensors.v_output,
         "F_meas": sensors.F_meas_output, "x_foot": sensors.x_foot_output,
         "contact": sensors.contact_output, "tau": controller.tau_output,
-        "f_ext": disturbance.f_ext_output, "p_WB": truth.p_WB_output,
+        "f_ext": disturbance.f_ext_output, "p_WQ": disturbance.p_WQ_output,
+        "p_WB": truth.p_WB_output,
         "rpy_WB": truth.rpy_WB_output, "p_WF": truth.p_WF_output,
-        "F_des": optimizer.F_des_output, "W": wrench.W_output,
-        "p_CF": wrench.p_CF_output, "x_des": desired.x_des_output,
+        "F_des": optimizer.F_des_output, "W": problem["W"],
+        "p_CF": problem["p_CF"], "x_des": desired.x_des_output,
+        "stance": problem["contact"],
         "theta_hat": theta_hat, "tau_contact": sensors.tau_contact_output,
     }
     loggers = {key: LogVectorOutput(port, builder, period)

@@ -19,9 +19,10 @@ class DisturbanceSource(LeafSystem):
     Output ports:
       spatial_forces: list of one ``ExternallyAppliedSpatialForce`` for the
         plant's ``applied_spatial_force`` input; depends on time only.
-      f_ext_W: 6-vector [f_W (N); p_WQ (m)], the force in the world frame
-        and its application point in the world, i.e. what a force sensor at
-        the push would measure; depends on time and the body poses.
+      f_ext_W (N): the force in the world frame, what a force sensor at the
+        push would measure; depends on time only.
+      p_WQ (m): the application point in the world; depends on the body
+        poses only (kept apart so the force's samplers never pull poses).
     """
 
     def __init__(self, body_index, amplitude=15.0, frequency=1.0, phase=0.0,
@@ -50,10 +51,11 @@ class DisturbanceSource(LeafSystem):
             self._calc_spatial_forces,
             prerequisites_of_calc={self.time_ticket()})
         self.f_ext_output = self.DeclareVectorOutputPort(
-            "f_ext_W", 6, self._calc_f_ext,
-            prerequisites_of_calc={
-                self.time_ticket(),
-                self.body_poses_input.ticket()})
+            "f_ext_W", 3, self._calc_f_ext,
+            prerequisites_of_calc={self.time_ticket()})
+        self.p_WQ_output = self.DeclareVectorOutputPort(
+            "p_WQ", 3, self._calc_p_WQ,
+            prerequisites_of_calc={self.body_poses_input.ticket()})
 
     def force_W(self, t):
         """f_ext at time t (s), in the world frame (N)."""
@@ -68,6 +70,8 @@ class DisturbanceSource(LeafSystem):
         output.set_value([force])
 
     def _calc_f_ext(self, context, output):
+        output.SetFromVector(self.force_W(context.get_time()))
+
+    def _calc_p_WQ(self, context, output):
         X_WB = self.body_poses_input.Eval(context)[int(self._body_index)]
-        output.SetFromVector(np.concatenate(
-            [self.force_W(context.get_time()), X_WB @ self._p_BQ]))
+        output.SetFromVector(X_WB @ self._p_BQ)

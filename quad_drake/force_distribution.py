@@ -50,13 +50,18 @@ def friction_pyramid(mu, num_feet) -> np.ndarray:
     return np.kron(np.eye(num_feet), S_i)
 
 
+# Entries of [p]× (row-major 3 × 3) and the components of p that fill them.
+_SKEW_ENTRIES = np.array([1, 2, 3, 5, 6, 7])
+_SKEW_COMPONENTS = np.array([2, 1, 2, 0, 1, 0])
+_SKEW_SIGNS = np.array([-1.0, 1.0, 1.0, -1.0, -1.0, 1.0])
+
+
 def skew(p) -> np.ndarray:
     """[p]× for each row of p (k × 3) → (k × 3 × 3)."""
-    p = np.atleast_2d(p)
-    zero = np.zeros(len(p))
-    return np.stack([np.stack([zero, -p[:, 2], p[:, 1]], -1),
-                     np.stack([p[:, 2], zero, -p[:, 0]], -1),
-                     np.stack([-p[:, 1], p[:, 0], zero], -1)], -2)
+    p = np.atleast_2d(np.asarray(p, dtype=float))
+    S = np.zeros((len(p), 9))
+    S[:, _SKEW_ENTRIES] = p[:, _SKEW_COMPONENTS] * _SKEW_SIGNS
+    return S.reshape(-1, 3, 3)
 
 
 def grasp_matrix(p_RF, R_WC=None) -> np.ndarray:
@@ -70,11 +75,17 @@ def grasp_matrix(p_RF, R_WC=None) -> np.ndarray:
     if p_RF.ndim != 2 or p_RF.shape[1] != 3:
         raise ValueError(f"p_RF: expected shape (k, 3), got {p_RF.shape}")
     k = len(p_RF)
-    R = np.broadcast_to(np.eye(3), (k, 3, 3)) if R_WC is None else np.asarray(R_WC, float)
+    if R_WC is None:
+        # Flat ground: G = [I I …; [p_1]× [p_2]× …], built without products.
+        G = np.empty((6, k, 3))
+        G[:3] = np.eye(3)[:, None, :]
+        G[3:] = skew(p_RF).transpose(1, 0, 2)
+        return G.reshape(6, 3 * k)
+    R = np.asarray(R_WC, dtype=float)
     if R.shape != (k, 3, 3):
         raise ValueError(f"R_WC: expected shape ({k}, 3, 3), got {R.shape}")
     blocks = np.concatenate([R, skew(p_RF) @ R], axis=1)  # (k, 6, 3)
-    return np.concatenate(list(blocks), axis=1)
+    return blocks.transpose(1, 0, 2).reshape(6, 3 * k)
 
 
 class InequalityConstraints:

@@ -61,6 +61,10 @@ class ForceOptimizerConfig:
     mu: float = 0.6
     # Friction model: "pyramid" (eq. (10)) or "cone" (the paper's Φ).
     friction: str = "pyramid"
+    # Period (s) at which the network's problem (W, G and the stance feet)
+    # is sampled and held; the network integrates continuously in between.
+    # 0 samples it at every plant step.
+    sample_period: float = 0.0
     # Apply the paper's per-foot bounds [-30, -30, -100] ≤ f ≤ [30, 30, 100] N.
     paper_bounds: bool = True
     # Precondition the equality G F = W (see NeuralForceOptimizer); false
@@ -96,9 +100,10 @@ def equality_preconditioner(G, rtol=1e-9) -> np.ndarray:
     that D G has unit singular values and rank-deficient G keeps W's
     unreachable part (which then keeps the network from converging)."""
     U, sigma, _ = np.linalg.svd(G, full_matrices=True)
+    # σ is sorted in decreasing order: the range is spanned by the first k.
+    k = np.count_nonzero(sigma > rtol * sigma[0]) if len(sigma) else 0
     scale = np.ones(len(U))
-    in_range = sigma > rtol * max(sigma.max(initial=0.0), 1e-300)
-    scale[:len(sigma)][in_range] = 1.0 / sigma[in_range]
+    scale[:k] = 1.0 / sigma[:k]
     return (U * scale) @ U.T
 
 
@@ -137,6 +142,8 @@ class NeuralForceOptimizer(LeafSystem):
         self._gain = float(gain)
         self._precondition = bool(precondition)
         self._n, self._m, self._r = n, self._constraints.num_rows, r
+        # Contact pattern -> _contact_structure's result.
+        self._structures = {}
 
         self.DeclareContinuousState(n + self._m + r)
         self.W_input = self.DeclareVectorInputPort("W", r)
@@ -185,28 +192,42 @@ class NeuralForceOptimizer(LeafSystem):
         output.SetFromVector(
             context.get_continuous_state_vector().CopyToVector()[:self._n])
 
+    def _contact_structure(self, active):
+        """The parts of ActiveProblem fixed by which feet are in stance: the
+        stance masks, M without its G blocks, and the offset without W.
+        Memoized per contact pattern (at most 2^k), as they depend on
+        nothing else."""
+        key = active.tobytes()
+        if key not in self._structures:
+            n, m, r = self._n, self._m, self._r
+            constraints = self._constraints
+            k = constraints.num_cone_rows
+            columns = np.repeat(active, 3)
+            rows = active[constraints.row_foot]
+            # Every linear part of (22) as one matrix: stance entries of Ḟ
+            # are −2QF − Aᵀ(rows∘μ) + G̃ᵀλ, swing entries −2F; the μ rows
+            # hold the linear part of μ + Φ(F); the λ rows −G̃F (the G̃
+            # blocks are filled per G in _calc_active_problem).
+            M = np.zeros((n + m + r, n + m + r))
+            M[:n, :n] = -2.0 * (columns[:, None] * self._Q + np.diag(1.0 - columns))
+            M[:n, n + k:n + m] = -columns[:, None] * constraints.A.T * rows[k:]
+            M[n + k:n + m, :n] = constraints.A
+            M[n:n + m, n:n + m] = np.eye(m)
+            offset = np.concatenate([-2.0 * columns * self._b, np.zeros(k),
+                                     -constraints.c, np.zeros(r)])
+            self._structures[key] = (columns, rows, M, offset)
+        return self._structures[key]
+
     def _calc_active_problem(self, context, abstract_value):
         n, m, r = self._n, self._m, self._r
-        constraints = self._constraints
-        k = constraints.num_cone_rows
         active = (self.contact_input.Eval(context) > 0.5).astype(float)
-        columns = np.repeat(active, 3)
-        rows = active[constraints.row_foot]
+        columns, rows, M, offset = self._contact_structure(active)
         G = self.G_input.Eval(context).reshape(r, n) * columns
         D = equality_preconditioner(G) if self._precondition else np.eye(r)
         G = D @ G
-        # Every linear part of (22) as one matrix: stance entries of Ḟ are
-        # −2QF − Aᵀ(rows∘μ) + G̃ᵀλ, swing entries −2F; the μ rows hold the
-        # linear part of μ + Φ(F); the λ rows −G̃F.
-        M = np.zeros((n + m + r, n + m + r))
-        M[:n, :n] = -2.0 * (columns[:, None] * self._Q + np.diag(1.0 - columns))
-        M[:n, n + k:n + m] = -columns[:, None] * constraints.A.T * rows[k:]
+        M = M.copy()
         M[:n, n + m:] = columns[:, None] * G.T
-        M[n + k:n + m, :n] = constraints.A
-        M[n:n + m, n:n + m] = np.eye(m)
         M[n + m:, :n] = -G
-        offset = np.concatenate([-2.0 * columns * self._b, np.zeros(k),
-                                 -constraints.c, np.zeros(r)])
         abstract_value.set_value(ActiveProblem(
             D=D, columns=columns, rows=rows, M=M, offset=offset))
 

@@ -102,23 +102,27 @@ class FuzzyApproximator:
         """Rules per joint of the undecomposed system: ν³."""
         return self.nu ** 3
 
-    def q_memberships(self, q) -> np.ndarray:
-        """Grades of the joint angles q (J,), (J, ν)."""
-        return memberships(q, self._c_q, self._s_q)
+    def angle_grades(self, q) -> np.ndarray:
+        """Normalized memberships of the joint angles q (J,), (J, ν)."""
+        return _normalize(memberships(q, self._c_q, self._s_q))
 
     def decomposed_bases(self, q, qdot_r, qddot_r):
         """(ξ¹(q̈_r, q), ξ²(q̇_r, q)), each (J, ν²)."""
-        return self.decomposed_bases_given(self.q_memberships(q), qdot_r, qddot_r)
+        xi = self.rate_bases(self.angle_grades(q), qdot_r, qddot_r)
+        return xi[0], xi[1]
 
-    def decomposed_bases_given(self, q_grades, qdot_r, qddot_r):
-        """``decomposed_bases`` from the angle grades ``q_memberships(q)``,
-        for callers that reuse them while q̇_r and q̈_r change."""
+    def rate_bases(self, angle_grades, qdot_r, qddot_r) -> np.ndarray:
+        """[ξ¹; ξ²] stacked, (2, J, ν²), from ``angle_grades(q)``, for callers
+        that reuse the angle grades while q̇_r and q̈_r change.
+
+        A rule base over every pair of memberships normalizes separably,
+        Σ_ij a_i b_j = (Σ_i a_i)(Σ_j b_j), so ξ is the outer product of the
+        normalized grades of its two inputs."""
         rates = np.array([qddot_r, qdot_r])[:, :, None]
         grades = np.exp(-0.5 * ((rates - self._c_rates) / self._s_rates) ** 2)
-        firing = (grades[:, :, :, None] * q_grades[:, None, :]).reshape(
-            2, len(q_grades), -1)
-        xi = firing / np.maximum(firing.sum(axis=2, keepdims=True), 1e-300)
-        return xi[0], xi[1]
+        grades /= np.maximum(grades.sum(axis=2, keepdims=True), 1e-300)
+        return (grades[:, :, :, None] * angle_grades[:, None, :]).reshape(
+            2, len(angle_grades), -1)
 
     def full_basis(self, q, qdot_r, qddot_r):
         """ξ(q̈_r, q̇_r, q), (J, ν³)."""

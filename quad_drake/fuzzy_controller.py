@@ -96,14 +96,19 @@ class FuzzyAdaptiveGains:
 
 
 @dataclass
-class LegGeometry:
-    """What the control law needs from the measured joints alone: it stays
-    valid while the integrator varies the controller's state within a plant
-    step."""
+class Measured:
+    """What the control law needs from the measured signals alone, shaped
+    for it: it stays valid while the integrator varies the controller's
+    state within a plant step. Vectors are (4, 3, 1) columns per leg."""
 
     B: np.ndarray         # (4, 3, 3, 3) Ĵ = Σ_k θ̂_k B[..., k] (jacobian_basis)
     B_dot: np.ndarray     # (4, 3, 3, 3) dB/dt along the measured q̇
-    q_grades: np.ndarray  # (12, ν) fuzzy memberships of q
+    q_grades: np.ndarray  # (12, ν) normalized fuzzy memberships of q
+    qdot: np.ndarray      # q̇ (rad/s)
+    Lambda_x: np.ndarray  # Λ x (m/s)
+    Lambda_xdot: np.ndarray  # Λ ẋ (m/s²)
+    F: np.ndarray         # measured foot force (N)
+    tau_contact: np.ndarray  # Jᵀ F from the torque sensors (N·m)
 
 
 @dataclass
@@ -113,11 +118,20 @@ class ControllerTerms:
     J_hat: np.ndarray     # (4, 3, 3)
     s: np.ndarray         # (12,) joint sliding variable (rad/s)
     S_hat: np.ndarray     # (4, 3) task sliding variable (m/s)
-    xi1: np.ndarray       # (12, ν²)
-    xi2: np.ndarray       # (12, ν²)
+    xi: np.ndarray        # (2, 12, ν²) the bases [ξ¹; ξ²] of (27)–(28)
     Xi_hat: np.ndarray    # (12,) fuzzy dynamics estimate (N·m)
     e_J: np.ndarray       # (4, 3) force projection error (N·m)
     tau: np.ndarray       # (12,) joint torques (N·m)
+
+    @property
+    def xi1(self) -> np.ndarray:
+        """ξ¹(q̈_r, q), (12, ν²)."""
+        return self.xi[0]
+
+    @property
+    def xi2(self) -> np.ndarray:
+        """ξ²(q̇_r, q), (12, ν²)."""
+        return self.xi[1]
 
 
 class FuzzyAdaptiveController(LeafSystem):
@@ -144,6 +158,8 @@ class FuzzyAdaptiveController(LeafSystem):
         super().__init__()
         gains = (gains or FuzzyAdaptiveGains()).validate()
         self._gains = gains
+        # Γ¹, Γ² shaped to scale the stacked [Θ̇¹; Θ̇²].
+        self._gammas = np.array([gains.gamma1, gains.gamma2])[:, None, None]
         self._fuzzy = FuzzyApproximator(gains.fuzzy, np.asarray(q_middle, float))
         theta_hat0 = np.asarray(theta_hat0, dtype=float).reshape(NUM_LEGS, 3)
         if not np.all(theta_hat0 > 0):
@@ -165,13 +181,13 @@ class FuzzyAdaptiveController(LeafSystem):
         self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
         self.x_des_input = self.DeclareVectorInputPort("x_des", 3 * NUM_JOINTS)
 
-        self._geometry = self.DeclareCacheEntry(
-            "leg_geometry",
-            ValueProducer(allocate=Value(object()).Clone, calc=self._calc_geometry),
-            {self.q_input.ticket(), self.v_input.ticket()})
-        self._terms = self.DeclareCacheEntry(
-            "terms", ValueProducer(allocate=Value(object()).Clone, calc=self._calc_terms),
-            {self.all_input_ports_ticket(), self.xc_ticket()})
+        measured_ports = (self.q_input, self.v_input, self.x_foot_input,
+                          self.xdot_foot_input, self.F_meas_input,
+                          self.tau_contact_input)
+        self._measured = self.DeclareCacheEntry(
+            "measured",
+            ValueProducer(allocate=Value(object()).Clone, calc=self._calc_measured),
+            {port.ticket() for port in measured_ports})
         self.tau_output = self.DeclareVectorOutputPort(
             "tau", NUM_JOINTS, self._calc_tau,
             prerequisites_of_calc={self.all_input_ports_ticket(), self.xc_ticket()})
@@ -194,56 +210,62 @@ class FuzzyAdaptiveController(LeafSystem):
                 x[2 * n + NUM_JOINTS:].reshape(NUM_LEGS, 3))
 
     def compute_terms(self, context) -> ControllerTerms:
-        """The control law's intermediate quantities at ``context``."""
-        return self._terms.Eval(context)
+        """The control law's intermediate quantities at ``context``.
 
-    def _calc_geometry(self, context, abstract_value):
+        Not cached: in simulation the plant samples τ and the integrator
+        asks for derivatives at different controller states (and, with the
+        plant's update in between, different measurements), so a cache
+        would never be hit."""
+
+        g = self._gains
+        m = self._measured.Eval(context)
+        x = context.get_continuous_state_vector().CopyToVector()
+        n = 2 * self._num_theta
+        Theta = x[:n].reshape(2, NUM_JOINTS, -1)
+        eta = x[n:self._theta_start].reshape(NUM_LEGS, 3, 1)
+        theta_hat = x[self._theta_start:].reshape(NUM_LEGS, 1, 3, 1)
+        F_d = self.F_des_input.Eval(context).reshape(NUM_LEGS, 3, 1)
+        x_d, xdot_d, xddot_d = self.x_des_input.Eval(context).reshape(3, NUM_LEGS, 3, 1)
+
+        J_hat = (m.B @ theta_hat)[..., 0]
+        J_hat_inv = np.linalg.inv(J_hat)
+        # q̇_r = Ĵ⁻¹ (ẋ_d − Λ e), q̈_r = Ĵ⁻¹ (ẍ_d − Λ ė − dĴ/dt q̇_r).
+        qdot_r = J_hat_inv @ (xdot_d + g.Lambda * x_d - m.Lambda_x)
+        qddot_r = J_hat_inv @ (xddot_d + g.Lambda * xdot_d - m.Lambda_xdot
+                               - (m.B_dot @ theta_hat)[..., 0] @ qdot_r)
+        s = m.qdot - qdot_r
+        xi = self._fuzzy.rate_bases(m.q_grades, qdot_r.ravel(), qddot_r.ravel())
+        Xi_hat = (Theta * xi).sum(axis=(0, 2))
+        J_hat_T = np.swapaxes(J_hat, 1, 2)
+        S_hat = J_hat @ s
+        e_J = J_hat_T @ m.F - m.tau_contact
+        # −Ĵᵀ (K_x Ŝ + F_d + η) − K_f e_J, then + Ξ̂.
+        task = J_hat_T @ (g.K_x * S_hat + F_d + eta)
+        tau = Xi_hat - (task + g.K_f * e_J).ravel()
+        return ControllerTerms(
+            J_hat=J_hat, s=s.ravel(), S_hat=S_hat[..., 0], xi=xi, Xi_hat=Xi_hat,
+            e_J=e_J[..., 0], tau=tau)
+
+
+    def _calc_measured(self, context, abstract_value):
+        g = self._gains
         q = self.q_input.Eval(context).reshape(NUM_LEGS, 3)
         qdot = self.v_input.Eval(context).reshape(NUM_LEGS, 3)
         # dB/dt by a forward difference along q̇, both bases in one call.
         B, B_next = np.split(jacobian_basis(
             np.concatenate([q, q + _JDOT_STEP * qdot]), _SIDES_TWICE), 2)
-        abstract_value.set_value(LegGeometry(
+
+        def column(port, scale=1.0):
+            return scale * port.Eval(context).reshape(NUM_LEGS, 3, 1)
+
+        abstract_value.set_value(Measured(
             B=B, B_dot=(B_next - B) / _JDOT_STEP,
-            q_grades=self._fuzzy.q_memberships(q.ravel())))
-
-    def _calc_terms(self, context, abstract_value):
-        g = self._gains
-        geometry = self._geometry.Eval(context)
-        Theta1, Theta2, eta, theta_hat = self.split_state(
-            context.get_continuous_state_vector().CopyToVector())
-        qdot = self.v_input.Eval(context).reshape(NUM_LEGS, 3)
-        x = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
-        xdot = self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3)
-        F = self.F_meas_input.Eval(context).reshape(NUM_LEGS, 3)
-        tau_c = self.tau_contact_input.Eval(context).reshape(NUM_LEGS, 3)
-        F_d = self.F_des_input.Eval(context).reshape(NUM_LEGS, 3)
-        x_d, xdot_d, xddot_d = self.x_des_input.Eval(context).reshape(3, NUM_LEGS, 3)
-
-        theta_column = theta_hat[:, None, :, None]
-        J_hat = (geometry.B @ theta_column)[..., 0]
-        J_hat_inv = np.linalg.inv(J_hat)
-        e = x - x_d
-        qdot_r = (J_hat_inv @ (xdot_d - g.Lambda * e)[..., None])[..., 0]
-        Jdot_qdot_r = ((geometry.B_dot @ theta_column)[..., 0]
-                       @ qdot_r[..., None])[..., 0]
-        rhs = xddot_d - g.Lambda * (xdot - xdot_d) - Jdot_qdot_r
-        qddot_r = (J_hat_inv @ rhs[..., None])[..., 0]
-
-        s = qdot - qdot_r
-        S_hat = (J_hat @ s[..., None])[..., 0]
-        xi1, xi2 = self._fuzzy.decomposed_bases_given(
-            geometry.q_grades, qdot_r.ravel(), qddot_r.ravel())
-        Xi_hat = (Theta1 * xi1).sum(axis=1) + (Theta2 * xi2).sum(axis=1)
-        J_hat_T = np.swapaxes(J_hat, 1, 2)
-        e_J = (J_hat_T @ F[..., None])[..., 0] - tau_c
-        # −Ĵᵀ (K_x Ŝ + F_d + η) − K_f e_J, then + Ξ̂.
-        task = (J_hat_T @ (g.K_x * S_hat + F_d + eta)[..., None])[..., 0]
-        tau = (-task - g.K_f * e_J).ravel() + Xi_hat
-        s = s.ravel()
-        abstract_value.set_value(ControllerTerms(
-            J_hat=J_hat, s=s, S_hat=S_hat, xi1=xi1, xi2=xi2, Xi_hat=Xi_hat,
-            e_J=e_J, tau=tau))
+            q_grades=self._fuzzy.angle_grades(q.ravel()),
+            qdot=qdot[..., None],
+            Lambda_x=column(self.x_foot_input, g.Lambda),
+            Lambda_xdot=column(self.xdot_foot_input, g.Lambda),
+            F=column(self.F_meas_input),
+            tau_contact=column(self.tau_contact_input)))
 
     def _calc_tau(self, context, output):
         output.SetFromVector(self.compute_terms(context).tau)
@@ -258,15 +280,15 @@ class FuzzyAdaptiveController(LeafSystem):
     def DoCalcTimeDerivatives(self, context, derivatives):
         g = self._gains
         terms = self.compute_terms(context)
+        m = self._measured.Eval(context)
         s = terms.s
-        F = self.F_meas_input.Eval(context)
-        # Z(q, s) of Property IV.1 (with s for q̇): Z[:, :, k] = B[..., k] s.
-        Z = np.einsum("lijk,lj->lik", self._geometry.Eval(context).B,
-                      s.reshape(NUM_LEGS, 3))
-        theta_dot = g.omega * (1.0 + g.K_f) * np.einsum(
-            "lij,li->lj", Z, F.reshape(NUM_LEGS, 3))
-        eta_dot = g.K_force_integral * (self.F_des_input.Eval(context) - F)
+        # θ̂̇_i = Ω (1 + K_f) Z_iᵀ F_i with Z(q, s) of Property IV.1 (s for q̇):
+        # Z[:, :, k] = B[..., k] s, so Z_iᵀ F_i = Σ_j s_j (F_iᵀ B_i)[j, k].
+        FB = (m.F.reshape(NUM_LEGS, 1, 3) @ m.B.reshape(NUM_LEGS, 3, 9)).reshape(
+            NUM_LEGS, 3, 3)
+        theta_dot = g.omega * (1.0 + g.K_f) * (s.reshape(NUM_LEGS, 1, 3) @ FB)
+        eta_dot = g.K_force_integral * (
+            self.F_des_input.Eval(context) - m.F.ravel())
         derivatives.get_mutable_vector().SetFromVector(np.concatenate([
-            (-g.gamma1 * terms.xi1 * s[:, None]).ravel(),
-            (-g.gamma2 * terms.xi2 * s[:, None]).ravel(),
+            (-self._gammas * terms.xi * s[:, None]).ravel(),
             eta_dot, theta_dot.ravel()]))

@@ -20,21 +20,21 @@ import numpy as np
 from quad_drake.model import GRAVITY, LEG_SIDES
 
 
-def _angles(q):
-    """Sines and cosines of q1, q2 and q2 + q3, each of shape (4,)."""
-    angles = np.array(q, dtype=float).T
-    angles[2] += angles[1]
-    (s1, s2, s23), (c1, c2, c23) = np.sin(angles), np.cos(angles)
-    return s1, c1, s2, c2, s23, c23
+def _trig(q):
+    """(sin, cos) of the angles q1, q2 and q2 + q3, each of shape (4, 3)."""
+    angles = np.array(q, dtype=float)
+    angles[:, 2] += angles[:, 1]
+    return np.sin(angles), np.cos(angles)
 
 
 def kinematic_basis(q, sides=LEG_SIDES):
     """A(q) with x = A θ: shape (4, 3, 3), column j multiplies L_j."""
-    s1, c1, s2, c2, s23, c23 = _angles(q)
-    A = np.zeros((len(q), 3, 3))
-    A[:, 1, 0], A[:, 2, 0] = sides * c1, sides * s1
-    A[:, 0, 1], A[:, 1, 1], A[:, 2, 1] = -s2, s1 * c2, -c1 * c2
-    A[:, 0, 2], A[:, 1, 2], A[:, 2, 2] = -s23, s1 * c23, -c1 * c23
+    sin, cos = _trig(q)
+    A = np.zeros((len(sin), 3, 3))
+    A[:, 1, 0], A[:, 2, 0] = sides * cos[:, 0], sides * sin[:, 0]
+    # L2 and L3 enter alike, through the angles q2 and q2 + q3.
+    A[:, 0, 1:] = -sin[:, 1:]
+    A[:, 1, 1:], A[:, 2, 1:] = sin[:, :1] * cos[:, 1:], -cos[:, :1] * cos[:, 1:]
     return A
 
 
@@ -48,11 +48,9 @@ def jacobian_basis(q, sides=LEG_SIDES):
 
     It also gives the regressor of Property IV.1 without trigonometry:
     Z(q, q̇)[:, :, k] = B[..., k] q̇."""
-    angles = np.array(q, dtype=float)
-    angles[:, 2] += angles[:, 1]
-    sin, cos = np.sin(angles), np.cos(angles)
+    sin, cos = _trig(q)
     s1, c1 = sin[:, :1], cos[:, :1]
-    B = np.zeros((len(angles), 3, 3, 3))
+    B = np.zeros((len(sin), 3, 3, 3))
     # L1 moves the foot only through the ab/adduction q1.
     B[:, 1, 0, 0], B[:, 2, 0, 0] = -sides * sin[:, 0], sides * cos[:, 0]
     # L2 and L3 enter alike, through the angles q2 and q2 + q3; only L3
@@ -73,7 +71,7 @@ def foot_jacobian(q, theta, sides=LEG_SIDES):
 
 def kinematic_regressor(q, qdot, sides=LEG_SIDES):
     """Z_i(q_i, q̇_i) = dA/dt with ẋ_i = Z_i θ_i (Property IV.1), (4, 3, 3)."""
-    s1, c1, s2, c2, s23, c23 = _angles(q)
+    (s1, s2, s23), (c1, c2, c23) = (a.T for a in _trig(q))
     w1, w2, w23 = qdot[:, 0], qdot[:, 1], qdot[:, 1] + qdot[:, 2]
     Z = np.zeros((len(q), 3, 3))
     Z[:, 1, 0], Z[:, 2, 0] = -sides * s1 * w1, sides * c1 * w1

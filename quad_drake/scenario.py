@@ -134,6 +134,8 @@ class Scenario:
             raise ScenarioError(str(e)) from e
         if not self.kinematic_error > -1.0:
             raise ScenarioError("kinematic_error: must be > -1")
+        if self.force_optimizer.sample_period < 0:
+            raise ScenarioError("force_optimizer.sample_period: must be >= 0")
         for f in dataclasses.fields(self.sensor_noise):
             if getattr(self.sensor_noise, f.name) < 0:
                 raise ScenarioError(f"sensor_noise.{f.name}: must be >= 0")

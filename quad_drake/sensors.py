@@ -37,6 +37,10 @@ class SensorNoise:
         return np.repeat([self.q_std, self.v_std, self.force_std], NUM_JOINTS)
 
 
+_ORIGIN = np.zeros(3)
+_LEGS = np.arange(NUM_LEGS)
+
+
 class _PlantKinematics(LeafSystem):
     """Keeps a plant context, updated from the ``plant_state`` input, in a
     cache entry (never an attribute, so that one system serves any number of
@@ -73,6 +77,12 @@ class _PlantKinematics(LeafSystem):
         return self._plant_context_cache.Eval(context)
 
 
+# QuadrupedSensors' outputs, in the order of its measurements cache.
+MEASUREMENTS = (("q", NUM_JOINTS), ("v", NUM_JOINTS), ("F_meas", NUM_JOINTS),
+                ("x_foot", NUM_JOINTS), ("xdot_foot", NUM_JOINTS),
+                ("tau_contact", NUM_JOINTS), ("contact", NUM_LEGS))
+
+
 class QuadrupedSensors(_PlantKinematics):
     """Measured signals from the plant (truth).
 
@@ -90,6 +100,10 @@ class QuadrupedSensors(_PlantKinematics):
         to the trunk, expressed in the leg's hip frame H (trunk-aligned).
       tau_contact (N·m): the joint torques the contact forces produce,
         J_trueᵀ F (a joint-torque-sensor reading, noise-free; eq. (31)).
+
+    The signals change together, once per plant step, and share one
+    plant-context update, so one cache entry computes them all and each
+    output port reads its slice.
     """
 
     def __init__(self, handles, noise: SensorNoise | None = None):
@@ -100,120 +114,76 @@ class QuadrupedSensors(_PlantKinematics):
         self._v_state_index = handles.v_index + plant.num_positions()
         self.contact_results_input = self.DeclareAbstractInputPort(
             "contact_results", AbstractValue.Make(ContactResults()))
-        state_tickets = {self.plant_state_input.ticket()}
+        tickets = {self.plant_state_input.ticket(),
+                   self.contact_results_input.ticket()}
+        # Additive noise on [q; v; F]: the first 36 measurements.
         self._noise_stds = None
         if noise is not None and noise.any():
             self._noise_stds = noise.stds()
             self.noise_input = self.DeclareVectorInputPort(
                 "noise", 3 * NUM_JOINTS)
-            state_tickets.add(self.noise_input.ticket())
-        contact_tickets = state_tickets | {self.contact_results_input.ticket()}
-        kinematic_tickets = {self.plant_state_input.ticket()}
+            tickets.add(self.noise_input.ticket())
+        self._leg_of_body = {
+            plant.GetBodyByName(f"{leg}_shank", handles.instance).index(): i
+            for i, leg in enumerate(LEG_NAMES)}
+        self._measurements = self.DeclareCacheEntry(
+            "measurements",
+            ValueProducer(allocate=Value(np.zeros(sum(n for _, n in MEASUREMENTS))).Clone,
+                          calc=self._calc_measurements),
+            tickets)
+        start = 0
+        for name, size in MEASUREMENTS:
+            setattr(self, f"{name}_output", self.DeclareVectorOutputPort(
+                name, size, self._slice_of(start, start + size),
+                prerequisites_of_calc={self._measurements.ticket()}))
+            start += size
 
-        shank_index = {
-            int(plant.GetBodyByName(f"{leg}_shank", handles.instance).index()):
-            i for i, leg in enumerate(LEG_NAMES)}
-        self._leg_of_body = shank_index
-        self._foot_forces_cache = self.DeclareCacheEntry(
-            "foot_forces",
-            ValueProducer(allocate=Value(np.zeros((NUM_LEGS, 3))).Clone,
-                          calc=self._calc_foot_forces),
-            {self.contact_results_input.ticket()})
-        self._foot_kinematics_cache = self.DeclareCacheEntry(
-            "foot_kinematics",
-            ValueProducer(
-                allocate=Value((np.zeros((NUM_LEGS, 3)),
-                                np.zeros((NUM_LEGS, 3)),
-                                np.zeros((NUM_LEGS, 3, 3)))).Clone,
-                calc=self._calc_foot_kinematics),
-            kinematic_tickets)
+    def _slice_of(self, start, stop):
+        def calc(context, output):
+            output.SetFromVector(self._measurements.Eval(context)[start:stop])
+        return calc
 
-        self.q_output = self.DeclareVectorOutputPort(
-            "q", NUM_JOINTS, self._calc_q, prerequisites_of_calc=state_tickets)
-        self.v_output = self.DeclareVectorOutputPort(
-            "v", NUM_JOINTS, self._calc_v, prerequisites_of_calc=state_tickets)
-        self.F_meas_output = self.DeclareVectorOutputPort(
-            "F_meas", NUM_JOINTS, self._calc_F_meas,
-            prerequisites_of_calc=contact_tickets)
-        self.contact_output = self.DeclareVectorOutputPort(
-            "contact", NUM_LEGS, self._calc_contact,
-            prerequisites_of_calc={self.contact_results_input.ticket()})
-        self.x_foot_output = self.DeclareVectorOutputPort(
-            "x_foot", NUM_JOINTS, self._calc_x_foot,
-            prerequisites_of_calc=kinematic_tickets)
-        self.xdot_foot_output = self.DeclareVectorOutputPort(
-            "xdot_foot", NUM_JOINTS, self._calc_xdot_foot,
-            prerequisites_of_calc=kinematic_tickets)
-        self.tau_contact_output = self.DeclareVectorOutputPort(
-            "tau_contact", NUM_JOINTS, self._calc_tau_contact,
-            prerequisites_of_calc=kinematic_tickets
-            | {self.contact_results_input.ticket()})
-
-    def _noise(self, context, start):
-        if self._noise_stds is None:
-            return 0.0
-        sl = slice(start, start + NUM_JOINTS)
-        return self._noise_stds[sl] * self.noise_input.Eval(context)[sl]
-
-    def _calc_foot_forces(self, context, abstract_value):
+    def _foot_forces(self, context) -> np.ndarray:
+        """Ground reaction force on each foot, world frame (4, 3) (N)."""
         results = self.contact_results_input.Eval(context)
         forces = np.zeros((NUM_LEGS, 3))
+        leg_of_body = self._leg_of_body
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
             # contact_force() acts on body B; the foot gets its reaction if A.
-            leg = self._leg_of_body.get(int(info.bodyB_index()))
+            leg = leg_of_body.get(info.bodyB_index())
             if leg is not None:
                 forces[leg] += info.contact_force()
-            leg = self._leg_of_body.get(int(info.bodyA_index()))
+            leg = leg_of_body.get(info.bodyA_index())
             if leg is not None:
                 forces[leg] -= info.contact_force()
-        abstract_value.set_value(forces)
+        return forces
 
-    def _calc_foot_kinematics(self, context, abstract_value):
+    def _calc_measurements(self, context, abstract_value):
         plant = self._plant
         plant_context = self.plant_context(context)
-        v = plant.GetVelocities(plant_context)
+        state = self.plant_state_input.Eval(context)
         x = np.empty((NUM_LEGS, 3))
-        J = np.empty((NUM_LEGS, 3, 3))
-        xdot = np.empty((NUM_LEGS, 3))
+        J = np.empty((NUM_LEGS, 3, plant.num_velocities()))
         for leg, (F, H) in enumerate(zip(self._foot_frames, self._hip_frames)):
-            x[leg] = plant.CalcPointsPositions(
-                plant_context, F, np.zeros(3), H).ravel()
-            J_HF = plant.CalcJacobianTranslationalVelocity(
-                plant_context, JacobianWrtVariable.kV, F, np.zeros(3), H, H)
-            xdot[leg] = J_HF @ v
-            J[leg] = J_HF[:, self._v_index[3 * leg:3 * leg + 3]]
-        abstract_value.set_value((x, xdot, J))
-
-    def _calc_q(self, context, output):
-        q = self.plant_state_input.Eval(context)[self._q_index]
-        output.SetFromVector(q + self._noise(context, 0))
-
-    def _calc_v(self, context, output):
-        v = self.plant_state_input.Eval(context)[self._v_state_index]
-        output.SetFromVector(v + self._noise(context, NUM_JOINTS))
-
-    def _calc_F_meas(self, context, output):
-        forces = self._foot_forces_cache.Eval(context).ravel()
-        output.SetFromVector(forces + self._noise(context, 2 * NUM_JOINTS))
-
-    def _calc_contact(self, context, output):
-        forces = self._foot_forces_cache.Eval(context)
-        output.SetFromVector((np.linalg.norm(forces, axis=1) > 0).astype(float))
-
-    def _calc_x_foot(self, context, output):
-        output.SetFromVector(self._foot_kinematics_cache.Eval(context)[0].ravel())
-
-    def _calc_xdot_foot(self, context, output):
-        output.SetFromVector(self._foot_kinematics_cache.Eval(context)[1].ravel())
-
-    def _calc_tau_contact(self, context, output):
+            x[leg] = plant.CalcPointsPositions(plant_context, F, _ORIGIN, H)[:, 0]
+            J[leg] = plant.CalcJacobianTranslationalVelocity(
+                plant_context, JacobianWrtVariable.kV, F, _ORIGIN, H, H)
+        forces = self._foot_forces(context)
         # The hip frames are trunk-aligned; rotate world forces into them.
-        _, _, J_H = self._foot_kinematics_cache.Eval(context)
-        R_WB = self._plant.EvalBodyPoseInWorld(
-            self.plant_context(context), self._trunk_frame.body()).rotation()
-        F_H = self._foot_forces_cache.Eval(context) @ R_WB.matrix()
-        output.SetFromVector(np.einsum("lij,li->lj", J_H, F_H).ravel())
+        R_WB = plant.EvalBodyPoseInWorld(
+            plant_context, self._trunk_frame.body()).rotation().matrix()
+        # Each leg's 3 × 3 block of its foot Jacobian.
+        J_legs = J[:, :, self._v_index].reshape(NUM_LEGS, 3, NUM_LEGS, 3)[
+            _LEGS, :, _LEGS]
+        tau_contact = (forces @ R_WB)[:, None, :] @ J_legs
+        y = np.concatenate([
+            state[self._q_index], state[self._v_state_index], forces.ravel(),
+            x.ravel(), (J @ state[plant.num_positions():]).ravel(),
+            tau_contact.ravel(), (np.abs(forces).sum(axis=1) > 0).astype(float)])
+        if self._noise_stds is not None:
+            y[:3 * NUM_JOINTS] += self._noise_stds * self.noise_input.Eval(context)
+        abstract_value.set_value(y)
 
 
 class GroundTruth(_PlantKinematics):

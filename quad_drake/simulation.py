@@ -44,9 +44,10 @@ LOG_KEYS = {
     "p_WF": "m, foot centres in the world (n×12)",
     "contact": "1 if the foot touches the ground (n×4)",
     "F_des": "N, the force optimizer's output F_g^d, [f_o, f_t, f_n] per foot (n×12)",
-    "F_qp": "N, solve_reference for the same W and feet at each sample (n×12; NaN where none)",
-    "W": "N, N·m, wrench the feet must supply, about the nominal CoM (n×6)",
-    "p_CF": "m, foot contact points relative to the nominal CoM (n×12)",
+    "F_qp": "N, solve_reference for the network's W, p_CF and stance at each sample (n×12; NaN where none)",
+    "W": "N, N·m, wrench the feet must supply, about the nominal CoM, as sampled for the network (n×6)",
+    "p_CF": "m, foot contact points relative to the nominal CoM, as sampled for the network (n×12)",
+    "stance": "1 for a foot in the network's problem: the contact flags as sampled for it (n×4)",
     "x_des": "m, desired foot positions in the hip frames, same frames as x_foot (n×12)",
     "theta_hat": "m, the controller's link-length estimate θ̂, leg-major (L1, L2, L3) (n×12)",
     "tau_contact": "N·m, joint-torque-sensor reading Jᵀ F_meas (n×12)",
@@ -110,10 +111,8 @@ def collect_log(station, context, scenario: Scenario) -> dict:
     logs["x_des"] = logs["x_des"][:, :12]
     logs["e_J"] = force_projection_error(
         logs["q"], logs["theta_hat"], logs["F_meas"], logs["tau_contact"])
-    f_ext = logs.pop("f_ext")
-    logs["f_ext"], logs["p_WQ"] = f_ext[:, :3], f_ext[:, 3:]
     logs["F_qp"] = reference_forces(
-        scenario.force_optimizer, logs["W"], logs["p_CF"], logs["contact"])
+        scenario.force_optimizer, logs["W"], logs["p_CF"], logs["stance"])
     return logs
 
 

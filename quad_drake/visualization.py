@@ -16,7 +16,9 @@ class PushArrowVisualizer(LeafSystem):
     """Draws f_ext as a red arrow whose tip is at the application point.
 
     Input ports:
-      f_ext_W: [f_W (N); p_WQ (m)], e.g. ``DisturbanceSource.f_ext_output``.
+      f_ext_W (N): the push force in the world, e.g.
+        ``DisturbanceSource.f_ext_output``.
+      p_WQ (m): its application point in the world.
     The arrow length is |f| / ``newtons_per_meter``; every publish is also
     recorded when the Meshcat is recording.
     """
@@ -27,7 +29,8 @@ class PushArrowVisualizer(LeafSystem):
         self._meshcat = meshcat
         self._path = path
         self._newtons_per_meter = float(newtons_per_meter)
-        self.f_ext_input = self.DeclareVectorInputPort("f_ext_W", 6)
+        self.f_ext_input = self.DeclareVectorInputPort("f_ext_W", 3)
+        self.p_WQ_input = self.DeclareVectorInputPort("p_WQ", 3)
         self.DeclarePeriodicPublishEvent(publish_period, 0.0, self._publish)
         shaft = f"{path}/shaft"
         meshcat.SetObject(shaft, Cylinder(0.015, 1.0), Rgba(0.9, 0.1, 0.1, 1))
@@ -35,8 +38,7 @@ class PushArrowVisualizer(LeafSystem):
         meshcat.SetObject(f"{path}/tip", Sphere(0.03), Rgba(0.9, 0.1, 0.1, 1))
 
     def _publish(self, context):
-        f_ext = self.f_ext_input.Eval(context)
-        f_W, p_WQ = f_ext[:3], f_ext[3:]
+        f_W = self.f_ext_input.Eval(context)
         magnitude = np.linalg.norm(f_W)
         t = context.get_time()
         visible = magnitude > 1e-3
@@ -44,7 +46,7 @@ class PushArrowVisualizer(LeafSystem):
         if visible:
             R_WA = RotationMatrix.MakeFromOneVector(f_W, 2)
             self._meshcat.SetTransform(
-                self._path, RigidTransform(R_WA, p_WQ), t)
+                self._path, RigidTransform(R_WA, self.p_WQ_input.Eval(context)), t)
             length = magnitude / self._newtons_per_meter
             self._meshcat.SetProperty(
                 f"{self._path}/shaft", "scale", [1.0, 1.0, length], t)
@@ -66,3 +68,4 @@ def add_visualization(builder, handles, disturbance, meshcat, publish_period):
     push = builder.AddNamedSystem(
         "push_visualizer", PushArrowVisualizer(meshcat, publish_period))
     builder.Connect(disturbance.f_ext_output, push.f_ext_input)
+    builder.Connect(disturbance.p_WQ_output, push.p_WQ_input)

@@ -32,9 +32,8 @@ def test_force_equals_its_formula(t):
     np.testing.assert_allclose(force.F_Bq_W.translational(), expected, atol=1e-12)
     np.testing.assert_allclose(force.F_Bq_W.rotational(), np.zeros(3))
 
-    f_ext = system.f_ext_output.Eval(context)
-    np.testing.assert_allclose(f_ext[:3], expected, atol=1e-12)
-    np.testing.assert_allclose(f_ext[3:], X_WB @ p_BQ, atol=1e-12)
+    np.testing.assert_allclose(system.f_ext_output.Eval(context), expected, atol=1e-12)
+    np.testing.assert_allclose(system.p_WQ_output.Eval(context), X_WB @ p_BQ, atol=1e-12)
 
 
 def test_paper_default_is_15N_forward_at_the_rear_middle():

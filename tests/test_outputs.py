@@ -10,7 +10,7 @@ from quad_drake.cli import main
 from quad_drake.simulation import LOG_KEYS
 
 WIDTHS = {"q": 12, "v": 12, "p_WB": 3, "rpy_WB": 3, "F_meas": 12, "x_foot": 12,
-          "tau": 12, "f_ext": 3, "p_WQ": 3, "p_WF": 12, "contact": 4,
+          "tau": 12, "f_ext": 3, "p_WQ": 3, "p_WF": 12, "contact": 4, "stance": 4,
           "F_des": 12, "F_qp": 12, "W": 6, "p_CF": 12, "x_des": 12,
           "theta_hat": 12, "tau_contact": 12, "e_J": 12}
 FIGURES = ["fig2_forces_legs12.png", "fig3_forces_legs34.png",

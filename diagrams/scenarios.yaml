@@ -24,9 +24,12 @@ stand_push:
 # 10 % too long; the feet hold the stance. Gains are the paper's except two
 # that destabilize the robot here (measured, README "Controller"):
 # K_f = 10 on the force projection error falls at t = 0.59 s, and
-# Ω = 10 makes θ̂ diverge (falls at 0.79 s even with K_f = 0). The force
-# network runs at Λ_rnn = 250 with 1 ms RK3 steps (0.27 % force error) to
-# halve the cost of the controller's evaluations.
+# Ω = 10 makes θ̂ diverge (falls at 0.79 s even with K_f = 0). For speed,
+# the continuous states take one explicit Euler step per 1 ms plant step
+# (one evaluation of the controller's derivatives instead of RK3's three),
+# and the network's problem (W, G, stance) is sampled every 5 ms; the
+# network (Λ_rnn = 500, h Λ_rnn = 0.5) stays within 0.05 % of the QP
+# (README "Speed").
 paper:
   duration: 10.0
   controller: fuzzy_adaptive
@@ -38,8 +41,9 @@ paper:
     K_f: 1.0
     omega: 0.003
   force_optimizer:
-    gain: 250.0
+    sample_period: 5.0e-3
   simulator_config:
+    integration_scheme: explicit_euler
     max_step_size: 1.0e-3
 
 # The same with the trunk swaying ±5 cm at 0.5 Hz, so the joints move.
@@ -57,8 +61,9 @@ paper_sway:
     K_f: 1.0
     omega: 0.003
   force_optimizer:
-    gain: 250.0
+    sample_period: 5.0e-3
   simulator_config:
+    integration_scheme: explicit_euler
     max_step_size: 1.0e-3
 
 # The paper's printed gains (Γ = 100, Ω = 10, K_f = 10, K_x = 150,
@@ -70,6 +75,11 @@ paper_literal_gains:
   disturbance:
     amplitude: 15.0
     frequency: 1.0
+  force_optimizer:
+    sample_period: 5.0e-3
+  simulator_config:
+    integration_scheme: explicit_euler
+    max_step_size: 1.0e-3
 
 # Not in the paper: `paper` plus integral force feedback (η̇ = k_I (F_d − F),
 # u ⊃ −Ĵᵀ η), which removes the feet's internal squeeze that the paper's law
@@ -86,8 +96,9 @@ paper_hybrid:
     omega: 0.003
     K_force_integral: 20.0
   force_optimizer:
-    gain: 250.0
+    sample_period: 5.0e-3
   simulator_config:
+    integration_scheme: explicit_euler
     max_step_size: 1.0e-3
 
 # `paper_sway` plus the same integral force feedback.
@@ -106,6 +117,7 @@ paper_sway_hybrid:
     omega: 0.003
     K_force_integral: 20.0
   force_optimizer:
-    gain: 250.0
+    sample_period: 5.0e-3
   simulator_config:
+    integration_scheme: explicit_euler
     max_step_size: 1.0e-3

@@ -4,6 +4,8 @@ The machine is noisy, so every comparison is a ratio of timings taken in the
 same run, each the median of several repeats.
 """
 
+import collections
+import contextlib
 import json
 import resource
 import statistics
@@ -163,6 +165,77 @@ def closed_loop_gains(scenario_file, duration=1.0, gains=(250.0, 500.0, 1000.0, 
     return rows
 
 
+@contextlib.contextmanager
+def _timed_callbacks(classes):
+    """Wraps every ``_calc*`` method and ``DoCalcTimeDerivatives`` of
+    ``classes`` (before the systems are built, as Drake keeps the bound
+    methods it is given) and yields {name: [calls, exclusive seconds]}:
+    time spent in a callback minus that of the wrapped callbacks it
+    triggers."""
+    totals = collections.defaultdict(lambda: [0, 0.0])
+    children = []
+    originals = []
+
+    def wrap(cls, name, method):
+        label = f"{cls.__name__}.{name}"
+
+        def timed(*args, **kwargs):
+            start = time.perf_counter()
+            children.append(0.0)
+            try:
+                return method(*args, **kwargs)
+            finally:
+                elapsed = time.perf_counter() - start
+                entry = totals[label]
+                entry[0] += 1
+                entry[1] += elapsed - children.pop()
+                if children:
+                    children[-1] += elapsed
+        return timed
+
+    for cls in classes:
+        for name, method in list(vars(cls).items()):
+            if callable(method) and (name.startswith("_calc")
+                                     or name == "DoCalcTimeDerivatives"):
+                originals.append((cls, name, method))
+                setattr(cls, name, wrap(cls, name, method))
+    try:
+        yield totals
+    finally:
+        for cls, name, method in originals:
+            setattr(cls, name, method)
+
+
+def callback_costs(scenario_file, duration=1.0):
+    """Where a plant step of ``paper`` goes: each Python callback's calls and
+    exclusive wall time per step (µs), and the rest (the plant, Drake's
+    framework, and the C++ ↔ Python crossings), from one run with every
+    callback timed (the timing adds a little to each)."""
+    from quad_drake.desired_wrench import DesiredWrench
+    from quad_drake.disturbance import DisturbanceSource
+    from quad_drake.force_optimizer import NeuralForceOptimizer
+    from quad_drake.fuzzy_controller import FuzzyAdaptiveController
+    from quad_drake.sensors import GroundTruth, QuadrupedSensors, _PlantKinematics
+    from quad_drake.trajectory import DesiredFeet
+
+    scenario = load_scenario(scenario_file, "paper", "{}")
+    scenario.duration = duration
+    classes = (QuadrupedSensors, _PlantKinematics, GroundTruth, DesiredWrench,
+               NeuralForceOptimizer, FuzzyAdaptiveController, DisturbanceSource,
+               DesiredFeet)
+    with _timed_callbacks(classes) as totals:
+        result = simulate(scenario)
+    steps = result.simulated_time / scenario.plant_config.time_step
+    rows = sorted(({"callback": name, "calls_per_step": calls / steps,
+                    "us_per_step": 1e6 * seconds / steps}
+                   for name, (calls, seconds) in totals.items()),
+                  key=lambda row: -row["us_per_step"])
+    python = sum(row["us_per_step"] for row in rows)
+    return {"callbacks": rows, "python_us_per_step": python,
+            "wall_us_per_step": 1e6 * result.wall_time / steps,
+            "rest_us_per_step": 1e6 * result.wall_time / steps - python}
+
+
 def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
     """Real-time factor of ``paper`` (no recording) and its wall time over
     that of the same diagram with a zero-work controller, in one run; the
@@ -182,6 +255,7 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
     report = {
         "date": time.strftime("%Y-%m-%d"), "quick": quick, "duration": duration,
         "runs": runs,
+        "callback_costs": callback_costs(scenario_file, 0.2 if quick else 1.0),
         "fuzzy_rules": fuzzy_rule_costs(repeats=3 if quick else 7,
                                         number=20 if quick else 200),
         # ru_maxrss is in KiB on Linux.
@@ -211,6 +285,17 @@ def format_speed_report(report) -> str:
         lines.append(f"| {row['nu']} | {row['rules_decomposed']} | {row['rules_full']} | "
                      f"{1e6 * row['decomposed_s']:.1f} | {1e6 * row['full_s']:.1f} | "
                      f"{row['ratio_full_to_decomposed']:.2f} |")
+    costs = report["callback_costs"]
+    lines += ["", "| Python callback (paper, timed run) | calls per plant step "
+              "| µs per plant step |", "|---|---|---|"]
+    for row in costs["callbacks"]:
+        if row["us_per_step"] >= 1.0:
+            lines.append(f"| {row['callback']} | {row['calls_per_step']:.2f} "
+                         f"| {row['us_per_step']:.0f} |")
+    lines += [f"| all Python callbacks | | {costs['python_us_per_step']:.0f} |",
+              f"| the rest: plant, Drake's framework, C++ ↔ Python crossings | "
+              f"| {costs['rest_us_per_step']:.0f} |",
+              f"| **wall time per plant step** | | **{costs['wall_us_per_step']:.0f}** |"]
     lines += ["", f"Peak memory (resident): {report['peak_memory_MiB']:.0f} MiB"]
     return "\n".join(lines)
 

@@ -105,9 +105,9 @@ class Measured:
     B_dot: np.ndarray     # (4, 3, 3, 3) dB/dt along the measured q̇
     q_grades: np.ndarray  # (12, ν) normalized fuzzy memberships of q
     qdot: np.ndarray      # q̇ (rad/s)
-    Lambda_x: np.ndarray  # Λ x (m/s)
-    Lambda_xdot: np.ndarray  # Λ ẋ (m/s²)
+    Lambda_x: np.ndarray  # Λ [x; ẋ] (2, 4, 3, 1) (m/s, m/s²)
     F: np.ndarray         # measured foot force (N)
+    F_B: np.ndarray       # (4, 3, 3) Fᵀ B: Ĵᵀ F = F_B θ̂ and Z(q, s)ᵀ F = sᵀ F_B
     tau_contact: np.ndarray  # Jᵀ F from the torque sensors (N·m)
 
 
@@ -117,11 +117,12 @@ class ControllerTerms:
 
     J_hat: np.ndarray     # (4, 3, 3)
     s: np.ndarray         # (12,) joint sliding variable (rad/s)
-    S_hat: np.ndarray     # (4, 3) task sliding variable (m/s)
     xi: np.ndarray        # (2, 12, ν²) the bases [ξ¹; ξ²] of (27)–(28)
-    Xi_hat: np.ndarray    # (12,) fuzzy dynamics estimate (N·m)
-    e_J: np.ndarray       # (4, 3) force projection error (N·m)
-    tau: np.ndarray       # (12,) joint torques (N·m)
+    # Filled only for the torque (compute_terms), not for the derivatives:
+    S_hat: np.ndarray = None   # (4, 3) task sliding variable (m/s)
+    Xi_hat: np.ndarray = None  # (12,) fuzzy dynamics estimate (N·m)
+    e_J: np.ndarray = None     # (4, 3) force projection error (N·m)
+    tau: np.ndarray = None     # (12,) joint torques (N·m)
 
     @property
     def xi1(self) -> np.ndarray:
@@ -216,36 +217,39 @@ class FuzzyAdaptiveController(LeafSystem):
         asks for derivatives at different controller states (and, with the
         plant's update in between, different measurements), so a cache
         would never be hit."""
-
         g = self._gains
         m = self._measured.Eval(context)
         x = context.get_continuous_state_vector().CopyToVector()
-        n = 2 * self._num_theta
-        Theta = x[:n].reshape(2, NUM_JOINTS, -1)
-        eta = x[n:self._theta_start].reshape(NUM_LEGS, 3, 1)
-        theta_hat = x[self._theta_start:].reshape(NUM_LEGS, 1, 3, 1)
+        terms = self._sliding_terms(context, m, x)
+        theta_hat = x[self._theta_start:].reshape(NUM_LEGS, 3, 1)
+        eta = x[2 * self._num_theta:self._theta_start].reshape(NUM_LEGS, 3, 1)
         F_d = self.F_des_input.Eval(context).reshape(NUM_LEGS, 3, 1)
-        x_d, xdot_d, xddot_d = self.x_des_input.Eval(context).reshape(3, NUM_LEGS, 3, 1)
+        J_hat = terms.J_hat
+        S_hat = J_hat @ terms.s.reshape(NUM_LEGS, 3, 1)
+        Xi_hat = (x[:2 * self._num_theta].reshape(terms.xi.shape) * terms.xi).sum(
+            axis=(0, 2))
+        e_J = m.F_B @ theta_hat - m.tau_contact
+        # −Ĵᵀ (K_x Ŝ + F_d + η) − K_f e_J, then + Ξ̂.
+        task = np.swapaxes(J_hat, 1, 2) @ (g.K_x * S_hat + F_d + eta)
+        terms.S_hat, terms.Xi_hat, terms.e_J = S_hat[..., 0], Xi_hat, e_J[..., 0]
+        terms.tau = Xi_hat - (task + g.K_f * e_J).ravel()
+        return terms
 
+    def _sliding_terms(self, context, m: Measured, x) -> ControllerTerms:
+        """Ĵ, s and ξ, what both τ and the adaptive laws need, from the
+        measurements ``m`` and the controller state ``x``."""
+        Lambda = self._gains.Lambda
+        theta_hat = x[self._theta_start:].reshape(NUM_LEGS, 1, 3, 1)
+        # [x_d; ẋ_d; ẍ_d] → [ẋ_d + Λ x_d; ẍ_d + Λ ẋ_d].
+        x_des = self.x_des_input.Eval(context).reshape(3, NUM_LEGS, 3, 1)
+        targets = x_des[1:] + Lambda * x_des[:2] - m.Lambda_x
         J_hat = (m.B @ theta_hat)[..., 0]
         J_hat_inv = np.linalg.inv(J_hat)
         # q̇_r = Ĵ⁻¹ (ẋ_d − Λ e), q̈_r = Ĵ⁻¹ (ẍ_d − Λ ė − dĴ/dt q̇_r).
-        qdot_r = J_hat_inv @ (xdot_d + g.Lambda * x_d - m.Lambda_x)
-        qddot_r = J_hat_inv @ (xddot_d + g.Lambda * xdot_d - m.Lambda_xdot
-                               - (m.B_dot @ theta_hat)[..., 0] @ qdot_r)
-        s = m.qdot - qdot_r
+        qdot_r = J_hat_inv @ targets[0]
+        qddot_r = J_hat_inv @ (targets[1] - (m.B_dot @ theta_hat)[..., 0] @ qdot_r)
         xi = self._fuzzy.rate_bases(m.q_grades, qdot_r.ravel(), qddot_r.ravel())
-        Xi_hat = (Theta * xi).sum(axis=(0, 2))
-        J_hat_T = np.swapaxes(J_hat, 1, 2)
-        S_hat = J_hat @ s
-        e_J = J_hat_T @ m.F - m.tau_contact
-        # −Ĵᵀ (K_x Ŝ + F_d + η) − K_f e_J, then + Ξ̂.
-        task = J_hat_T @ (g.K_x * S_hat + F_d + eta)
-        tau = Xi_hat - (task + g.K_f * e_J).ravel()
-        return ControllerTerms(
-            J_hat=J_hat, s=s.ravel(), S_hat=S_hat[..., 0], xi=xi, Xi_hat=Xi_hat,
-            e_J=e_J[..., 0], tau=tau)
-
+        return ControllerTerms(J_hat=J_hat, s=(m.qdot - qdot_r).ravel(), xi=xi)
 
     def _calc_measured(self, context, abstract_value):
         g = self._gains
@@ -254,18 +258,18 @@ class FuzzyAdaptiveController(LeafSystem):
         # dB/dt by a forward difference along q̇, both bases in one call.
         B, B_next = np.split(jacobian_basis(
             np.concatenate([q, q + _JDOT_STEP * qdot]), _SIDES_TWICE), 2)
-
-        def column(port, scale=1.0):
-            return scale * port.Eval(context).reshape(NUM_LEGS, 3, 1)
-
+        F = self.F_meas_input.Eval(context).reshape(NUM_LEGS, 3, 1)
         abstract_value.set_value(Measured(
             B=B, B_dot=(B_next - B) / _JDOT_STEP,
             q_grades=self._fuzzy.angle_grades(q.ravel()),
             qdot=qdot[..., None],
-            Lambda_x=column(self.x_foot_input, g.Lambda),
-            Lambda_xdot=column(self.xdot_foot_input, g.Lambda),
-            F=column(self.F_meas_input),
-            tau_contact=column(self.tau_contact_input)))
+            Lambda_x=g.Lambda * np.concatenate([
+                self.x_foot_input.Eval(context),
+                self.xdot_foot_input.Eval(context)]).reshape(2, NUM_LEGS, 3, 1),
+            F=F,
+            F_B=(np.swapaxes(F, 1, 2) @ B.reshape(NUM_LEGS, 3, 9)).reshape(
+                NUM_LEGS, 3, 3),
+            tau_contact=self.tau_contact_input.Eval(context).reshape(NUM_LEGS, 3, 1)))
 
     def _calc_tau(self, context, output):
         output.SetFromVector(self.compute_terms(context).tau)
@@ -279,14 +283,13 @@ class FuzzyAdaptiveController(LeafSystem):
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         g = self._gains
-        terms = self.compute_terms(context)
         m = self._measured.Eval(context)
+        terms = self._sliding_terms(
+            context, m, context.get_continuous_state_vector().CopyToVector())
         s = terms.s
-        # θ̂̇_i = Ω (1 + K_f) Z_iᵀ F_i with Z(q, s) of Property IV.1 (s for q̇):
-        # Z[:, :, k] = B[..., k] s, so Z_iᵀ F_i = Σ_j s_j (F_iᵀ B_i)[j, k].
-        FB = (m.F.reshape(NUM_LEGS, 1, 3) @ m.B.reshape(NUM_LEGS, 3, 9)).reshape(
-            NUM_LEGS, 3, 3)
-        theta_dot = g.omega * (1.0 + g.K_f) * (s.reshape(NUM_LEGS, 1, 3) @ FB)
+        # θ̂̇_i = Ω (1 + K_f) Z_i(q, s)ᵀ F_i (Z of Property IV.1 with s for q̇).
+        theta_dot = g.omega * (1.0 + g.K_f) * (
+            s.reshape(NUM_LEGS, 1, 3) @ m.F_B)
         eta_dot = g.K_force_integral * (
             self.F_des_input.Eval(context) - m.F.ravel())
         derivatives.get_mutable_vector().SetFromVector(np.concatenate([

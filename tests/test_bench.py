@@ -37,3 +37,10 @@ def test_bench_speed_quick_compares_with_the_zero_work_diagram(tmp_path):
     assert [rules[nu]["rules_decomposed"] for nu in (3, 5, 7)] == [18, 50, 98]
     assert [rules[nu]["rules_full"] for nu in (3, 5, 7)] == [27, 125, 343]
     assert saved["peak_memory_MiB"] > 50
+    # The cost breakdown accounts for the wall time and names the systems.
+    costs = saved["callback_costs"]
+    names = {row["callback"] for row in costs["callbacks"]}
+    assert {"QuadrupedSensors._calc_measurements",
+            "FuzzyAdaptiveController.DoCalcTimeDerivatives"} <= names
+    assert 0 < costs["python_us_per_step"] < costs["wall_us_per_step"]
+    assert "wall time per plant step" in format_speed_report(report)

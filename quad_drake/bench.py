@@ -243,7 +243,10 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
     duration = 0.5 if quick else 10.0
     runs = {}
     for label, text in (("paper", "{}"),
-                        ("zero_work", "{controller: zero, fall_height: -1.0}")):
+                        # Without torque the legs fold and, as only the feet
+                        # collide, the trunk sinks through the ground; the
+                        # timing run goes on to the end regardless.
+                        ("zero_work", "{controller: zero, fall_height: -1.0e9}")):
         scenario = load_scenario(scenario_file, "paper", text)
         scenario.duration = duration
         result = simulate(scenario)

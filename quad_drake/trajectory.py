@@ -48,9 +48,12 @@ class DesiredFeet(LeafSystem):
         self._omega = 2 * np.pi * config.sway_frequency
         self._z = np.zeros(NUM_JOINTS)
         self._z[2::3] = 1.0
+        # Without sway the feet hold still: x_des depends on nothing, so it is
+        # computed once instead of at every time step.
         self.x_des_output = self.DeclareVectorOutputPort(
             "x_des", 3 * NUM_JOINTS, self._calc,
-            prerequisites_of_calc={self.time_ticket()})
+            prerequisites_of_calc={self.time_ticket() if self._amplitude > 0
+                                   else self.nothing_ticket()})
 
     def evaluate(self, t):
         """(x_d, ẋ_d, ẍ_d) at time t (s)."""

@@ -106,6 +106,7 @@ def convergence_times(count=50, seed=5, gain=DEFAULT_GAIN, horizon=0.5, tol=1e-4
 INTEGRATORS = [
     # (label, integration_scheme, max_step_size, use_error_control)
     ("explicit_euler h=0.25ms", "explicit_euler", 2.5e-4, False),
+    ("explicit_euler h=1ms (the paper scenarios)", "explicit_euler", 1e-3, False),
     ("runge_kutta2 h=0.5ms", "runge_kutta2", 5e-4, False),
     ("runge_kutta3 h=0.5ms", "runge_kutta3", 5e-4, False),
     ("runge_kutta3 error-controlled 1e-3", "runge_kutta3", 1e-3, True),

@@ -2,6 +2,9 @@
 
 import numpy as np
 import pytest
+
+from conftest import named_scenario
+from quad_drake.simulation import simulate
 from quad_drake.force_distribution import (
     PAPER_F_MAX, PAPER_F_MIN, grasp_matrix, paper_problem, solve_reference)
 from quad_drake.force_optimizer import (
@@ -130,9 +133,29 @@ def test_closed_loop_network_tracks_the_qp_during_the_push(stand_push_logs):
     rms_qp = np.sqrt(np.mean(F_qp ** 2))
     assert rms_error <= 0.005 * rms_qp
     # The push reaches the optimizer: the feet's summed f_o answers it, late
-    # by the push sensor's 1 ms hold plus the network's ramp lag 2/Λ (its
+    # by the problem's 1 ms sample-and-hold plus the network's ramp lag 2/Λ (its
     # preconditioned equality modes are a double pole at −Λ); at the push's
     # peak rate 2π·15 N/s that bounds the difference.
     lag = 1e-3 + 2.0 / CLOSED_LOOP_GAIN
     np.testing.assert_allclose(F_des[:, 0::3].sum(axis=1), -logs["f_ext"][after, 0],
                                atol=2 * np.pi * 15.0 * lag)
+
+
+def test_paper_network_tracks_its_problem_sampled_every_5_ms(paper_logs):
+    logs = paper_logs
+    after = logs["t"] >= 0.5
+    F_des, F_qp = logs["F_des"][after], logs["F_qp"][after]
+    # Euler at h Λ_rnn = 0.5 (the paper scenarios) keeps the 0.5 % of the
+    # force-distribution issue, measured against the QP of the held problem.
+    assert np.sqrt(np.mean((F_des - F_qp) ** 2)) <= 0.005 * np.sqrt(np.mean(F_qp ** 2))
+
+
+def test_the_networks_problem_is_held_between_samples():
+    scenario = named_scenario("paper", "{duration: 0.03, log_rate: 1000.0}")
+    logs = simulate(scenario).logs
+    W = logs["W"]
+    period = round(scenario.force_optimizer.sample_period / 1e-3)
+    changes = np.flatnonzero(np.any(np.diff(W, axis=0) != 0, axis=1)) + 1
+    # W moves (the push grows), but only once per sample period.
+    assert len(changes) >= 4
+    np.testing.assert_array_equal(np.diff(changes), period)

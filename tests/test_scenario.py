@@ -34,6 +34,7 @@ def test_scenario_text_overrides_only_what_it_names():
     ("{controller: magic}", "controller"),
     ("{duration: -1.0}", "duration"),
     ("{nominal_model: {trunk_mass: 0.0}}", "nominal_model"),
+    ("{force_optimizer: {sample_period: -1.0e-3}}", "sample_period"),
 ])
 def test_bad_fields_are_errors_that_name_the_key(text, key):
     with pytest.raises(ScenarioError, match=key):

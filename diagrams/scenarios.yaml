@@ -29,7 +29,7 @@ stand_push:
 # (one evaluation of the controller's derivatives instead of RK3's three),
 # and the network's problem (W, G, stance) is sampled every 5 ms; the
 # network (Λ_rnn = 500, h Λ_rnn = 0.5) stays within 0.05 % of the QP
-# (README "Speed").
+# (README, "Not faster than real time").
 paper:
   duration: 10.0
   controller: fuzzy_adaptive

@@ -58,11 +58,6 @@ def _normalize(firing) -> np.ndarray:
     return firing / np.maximum(total, 1e-300)
 
 
-def pair_basis(a, b) -> np.ndarray:
-    """ξ of a two-input rule base by product inference: (J, νa·νb)."""
-    return _normalize((a[:, :, None] * b[:, None, :]).reshape(len(a), -1))
-
-
 def triple_basis(a, b, c) -> np.ndarray:
     """ξ of a three-input rule base (the full system): (J, νa·νb·νc)."""
     firing = a[:, :, None, None] * b[:, None, :, None] * c[:, None, None, :]

@@ -3,18 +3,22 @@
 import numpy as np
 import pytest
 
-from quad_drake.fuzzy import (
-    FuzzyApproximator, FuzzyConfig, memberships, pair_basis, triple_basis)
+from quad_drake.fuzzy import FuzzyApproximator, FuzzyConfig, memberships
 
 
 def test_gaussian_memberships_and_product_inference_by_hand():
     c = np.array([[-1.0, 0.0, 1.0]])
     mu = memberships(np.array([0.5]), c, 1.0)
     np.testing.assert_allclose(mu, np.exp(-0.5 * np.array([[1.5, 0.5, 0.5]]) ** 2))
-    a, b = np.array([[0.2, 0.8]]), np.array([[0.5, 0.25, 0.25]])
-    xi = pair_basis(a, b)
-    firing = np.array([0.1, 0.05, 0.05, 0.4, 0.2, 0.2])
-    np.testing.assert_allclose(xi, [firing / firing.sum()])
+    # One joint, ν = 3: ξ¹ is the normalized product of the grades of q̈_r
+    # (centres 0, ±20, width 20) and q (0, ±0.5, width 0.5), q̈_r-major.
+    fls = FuzzyApproximator(FuzzyConfig(), np.zeros(1))
+    q, qdd = np.array([0.2]), np.array([-7.0])
+    grade_q = np.exp(-0.5 * ((0.2 - np.array([-0.5, 0.0, 0.5])) / 0.5) ** 2)
+    grade_qdd = np.exp(-0.5 * ((-7.0 - np.array([-20.0, 0.0, 20.0])) / 20.0) ** 2)
+    firing = np.outer(grade_qdd, grade_q).ravel()
+    xi1, _ = fls.decomposed_bases(q, np.zeros(1), qdd)
+    np.testing.assert_allclose(xi1, [firing / firing.sum()], rtol=1e-12)
 
 
 @pytest.mark.parametrize("nu", [2, 3, 5])

@@ -49,12 +49,14 @@ def centres(middle, span, count) -> np.ndarray:
 
 
 def memberships(u, c, sigma) -> np.ndarray:
-    """Gaussian grades exp(−(u − c)²/(2σ²)), (J, ν)."""
-    return np.exp(-0.5 * ((u[:, None] - c) / sigma) ** 2)
+    """Gaussian grades exp(−(u − c)²/(2σ²)): inputs u (..., J), centres
+    (..., J, ν) → (..., J, ν)."""
+    return np.exp(-0.5 * ((u[..., None] - c) / sigma) ** 2)
 
 
 def _normalize(firing) -> np.ndarray:
-    total = firing.sum(axis=1, keepdims=True)
+    """Firing strengths scaled to sum to one over the last axis."""
+    total = firing.sum(axis=-1, keepdims=True)
     return firing / np.maximum(total, 1e-300)
 
 
@@ -113,9 +115,8 @@ class FuzzyApproximator:
         A rule base over every pair of memberships normalizes separably,
         Σ_ij a_i b_j = (Σ_i a_i)(Σ_j b_j), so ξ is the outer product of the
         normalized grades of its two inputs."""
-        rates = np.array([qddot_r, qdot_r])[:, :, None]
-        grades = np.exp(-0.5 * ((rates - self._c_rates) / self._s_rates) ** 2)
-        grades /= np.maximum(grades.sum(axis=2, keepdims=True), 1e-300)
+        grades = _normalize(memberships(
+            np.array([qddot_r, qdot_r]), self._c_rates, self._s_rates))
         return (grades[:, :, :, None] * angle_grades[:, None, :]).reshape(
             2, len(angle_grades), -1)
 

@@ -52,6 +52,9 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     builder = DiagramBuilder()
     handles = add_quadruped(builder, scenario.plant_config, scenario.weld_trunk)
     plant = handles.plant
+    # The plant's update period, which the samplers share (1 ms for a
+    # continuous plant, whose steps have no period of their own).
+    plant_step = scenario.plant_config.time_step or 1e-3
 
     d = scenario.disturbance
     trunk = plant.GetBodyByName(TRUNK_BODY, handles.instance)
@@ -70,8 +73,7 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
                     sensors.contact_results_input)
     if scenario.sensor_noise.any():
         noise = builder.AddNamedSystem("sensor_noise", RandomSource(
-            RandomDistribution.kGaussian, sensors.noise_input.size(),
-            scenario.plant_config.time_step or 1e-3))
+            RandomDistribution.kGaussian, sensors.noise_input.size(), plant_step))
         builder.Connect(noise.get_output_port(), sensors.noise_input)
 
     truth = builder.AddNamedSystem("ground_truth", GroundTruth(handles))
@@ -127,8 +129,7 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     # The network's problem is sampled and held (at the plant step unless
     # the scenario says otherwise): the network's integrator then sees
     # inputs that stay cached, and W, G are computed once per sample.
-    problem_period = (scenario.force_optimizer.sample_period
-                      or scenario.plant_config.time_step or 1e-3)
+    problem_period = scenario.force_optimizer.sample_period or plant_step
     problem = {}
     for name, source, sink in (
             ("W", wrench.W_output, optimizer.W_input),

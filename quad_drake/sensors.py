@@ -220,5 +220,5 @@ class GroundTruth(_PlantKinematics):
         plant_context = self.plant_context(context)
         output.SetFromVector(np.concatenate([
             self._plant.CalcPointsPositions(
-                plant_context, F, np.zeros(3), self._plant.world_frame()).ravel()
+                plant_context, F, _ORIGIN, self._plant.world_frame()).ravel()
             for F in self._foot_frames]))

@@ -13,7 +13,9 @@ from pydrake.common.value import AbstractValue, Value
 from pydrake.math import RollPitchYaw
 from pydrake.multibody.plant import ContactResults
 from pydrake.multibody.tree import JacobianWrtVariable
-from pydrake.systems.framework import LeafSystem, ValueProducer
+from pydrake.systems.framework import (
+    Diagram, DiagramBuilder, LeafSystem, ValueProducer)
+from pydrake.systems.primitives import Selector, SelectorParams
 
 from quad_drake.model import LEG_NAMES, NUM_JOINTS, NUM_LEGS, TRUNK_BODY
 
@@ -77,36 +79,19 @@ class _PlantKinematics(LeafSystem):
         return self._plant_context_cache.Eval(context)
 
 
-# QuadrupedSensors' outputs, in the order of its measurements cache.
+# QuadrupedSensors' outputs, in the order of the measurements vector.
 MEASUREMENTS = (("q", NUM_JOINTS), ("v", NUM_JOINTS), ("F_meas", NUM_JOINTS),
                 ("x_foot", NUM_JOINTS), ("xdot_foot", NUM_JOINTS),
                 ("tau_contact", NUM_JOINTS), ("contact", NUM_LEGS))
 
 
-class QuadrupedSensors(_PlantKinematics):
-    """Measured signals from the plant (truth).
-
-    Input ports:
-      plant_state: the plant's state [q; v] (its ``state`` output).
-      contact_results: the plant's ``contact_results`` output.
-      noise (only with ``noise`` given): 36 standard-normal samples, e.g.
-        from a ``RandomSource``; scaled by ``SensorNoise.stds()``.
-    Output ports (12-vectors are leg-major, see ``quad_drake.model``):
-      q (rad), v (rad/s): leg joint positions and velocities.
-      F_meas (N): ground reaction force on each foot, [f_o, f_t, f_n] in the
-        world frame; zero for a foot off the ground.
-      contact: 4 flags, 1.0 for a foot touching the ground.
-      x_foot (m), xdot_foot (m/s): foot centre p_HF and its velocity relative
-        to the trunk, expressed in the leg's hip frame H (trunk-aligned).
-      tau_contact (N·m): the joint torques the contact forces produce,
-        J_trueᵀ F (a joint-torque-sensor reading, noise-free; eq. (31)).
+class Measurements(_PlantKinematics):
+    """Every measured signal in one vector, in the order of MEASUREMENTS.
 
     The signals change together, once per plant step, and share one
-    plant-context update, so one cache entry computes them all and each
-    output port reads its slice.
-    """
+    plant-context update, so one output computes them all."""
 
-    def __init__(self, handles, noise: SensorNoise | None = None):
+    def __init__(self, handles, noise: SensorNoise | None):
         super().__init__(handles)
         plant = self._plant
         self._q_index = handles.q_index
@@ -126,22 +111,9 @@ class QuadrupedSensors(_PlantKinematics):
         self._leg_of_body = {
             plant.GetBodyByName(f"{leg}_shank", handles.instance).index(): i
             for i, leg in enumerate(LEG_NAMES)}
-        self._measurements = self.DeclareCacheEntry(
-            "measurements",
-            ValueProducer(allocate=Value(np.zeros(sum(n for _, n in MEASUREMENTS))).Clone,
-                          calc=self._calc_measurements),
-            tickets)
-        start = 0
-        for name, size in MEASUREMENTS:
-            setattr(self, f"{name}_output", self.DeclareVectorOutputPort(
-                name, size, self._slice_of(start, start + size),
-                prerequisites_of_calc={self._measurements.ticket()}))
-            start += size
-
-    def _slice_of(self, start, stop):
-        def calc(context, output):
-            output.SetFromVector(self._measurements.Eval(context)[start:stop])
-        return calc
+        self.measurements_output = self.DeclareVectorOutputPort(
+            "measurements", sum(n for _, n in MEASUREMENTS),
+            self._calc_measurements, prerequisites_of_calc=tickets)
 
     def _foot_forces(self, context) -> np.ndarray:
         """Ground reaction force on each foot, world frame (4, 3) (N)."""
@@ -159,7 +131,7 @@ class QuadrupedSensors(_PlantKinematics):
                 forces[leg] -= info.contact_force()
         return forces
 
-    def _calc_measurements(self, context, abstract_value):
+    def _calc_measurements(self, context, output):
         plant = self._plant
         plant_context = self.plant_context(context)
         state = self.plant_state_input.Eval(context)
@@ -183,7 +155,60 @@ class QuadrupedSensors(_PlantKinematics):
             tau_contact.ravel(), (np.abs(forces).sum(axis=1) > 0).astype(float)])
         if self._noise_stds is not None:
             y[:3 * NUM_JOINTS] += self._noise_stds * self.noise_input.Eval(context)
-        abstract_value.set_value(y)
+        output.SetFromVector(y)
+
+
+class QuadrupedSensors(Diagram):
+    """Measured signals from the plant (truth).
+
+    Input ports:
+      plant_state: the plant's state [q; v] (its ``state`` output).
+      contact_results: the plant's ``contact_results`` output.
+      noise (only with ``noise`` given): 36 standard-normal samples, e.g.
+        from a ``RandomSource``; scaled by ``SensorNoise.stds()``.
+    Output ports (12-vectors are leg-major, see ``quad_drake.model``):
+      q (rad), v (rad/s): leg joint positions and velocities.
+      F_meas (N): ground reaction force on each foot, [f_o, f_t, f_n] in the
+        world frame; zero for a foot off the ground.
+      contact: 4 flags, 1.0 for a foot touching the ground.
+      x_foot (m), xdot_foot (m/s): foot centre p_HF and its velocity relative
+        to the trunk, expressed in the leg's hip frame H (trunk-aligned).
+      tau_contact (N·m): the joint torques the contact forces produce,
+        J_trueᵀ F (a joint-torque-sensor reading, noise-free; eq. (31)).
+
+    A diagram of two systems: ``measure`` computes every signal in one
+    vector (one plant-context update per plant step) and a Drake
+    ``Selector``, ``split``, serves each port its slice, so that reading a
+    signal costs no Python call.
+    """
+
+    def __init__(self, handles, noise: SensorNoise | None = None):
+        super().__init__()
+        builder = DiagramBuilder()
+        measure = builder.AddNamedSystem("measure", Measurements(handles, noise))
+        params = SelectorParams
+        outputs, start = [], 0
+        for name, size in MEASUREMENTS:
+            outputs.append(params.OutputPortParams(name=name, selections=[
+                params.OutputSelection(input_port_index=0, input_offset=i)
+                for i in range(start, start + size)]))
+            start += size
+        split = builder.AddNamedSystem("split", Selector(params(
+            inputs=[params.InputPortParams(name="measurements", size=start)],
+            outputs=outputs)))
+        builder.Connect(measure.measurements_output, split.get_input_port())
+        inputs = ["plant_state", "contact_results"]
+        if measure.HasInputPort("noise"):
+            inputs.append("noise")
+        for name in inputs:
+            builder.ExportInput(measure.GetInputPort(name), name)
+        for name, _ in MEASUREMENTS:
+            builder.ExportOutput(split.GetOutputPort(name), name)
+        builder.BuildInto(self)
+        for name in inputs:
+            setattr(self, f"{name}_input", self.GetInputPort(name))
+        for name, _ in MEASUREMENTS:
+            setattr(self, f"{name}_output", self.GetOutputPort(name))
 
 
 class GroundTruth(_PlantKinematics):

@@ -40,7 +40,7 @@ def test_bench_speed_quick_compares_with_the_zero_work_diagram(tmp_path):
     # The cost breakdown accounts for the wall time and names the systems.
     costs = saved["callback_costs"]
     names = {row["callback"] for row in costs["callbacks"]}
-    assert {"QuadrupedSensors._calc_measurements",
+    assert {"Measurements._calc_measurements",
             "FuzzyAdaptiveController.DoCalcTimeDerivatives"} <= names
     assert 0 < costs["python_us_per_step"] < costs["wall_us_per_step"]
     assert "wall time per plant step" in format_speed_report(report)

@@ -105,18 +105,18 @@ class FuzzyApproximator:
 
     def decomposed_bases(self, q, qdot_r, qddot_r):
         """(ξ¹(q̈_r, q), ξ²(q̇_r, q)), each (J, ν²)."""
-        xi = self.rate_bases(self.angle_grades(q), qdot_r, qddot_r)
+        xi = self.rate_bases(self.angle_grades(q), np.array([qddot_r, qdot_r]))
         return xi[0], xi[1]
 
-    def rate_bases(self, angle_grades, qdot_r, qddot_r) -> np.ndarray:
-        """[ξ¹; ξ²] stacked, (2, J, ν²), from ``angle_grades(q)``, for callers
-        that reuse the angle grades while q̇_r and q̈_r change.
+    def rate_bases(self, angle_grades, rates) -> np.ndarray:
+        """[ξ¹; ξ²] stacked, (2, J, ν²), from ``angle_grades(q)`` and the
+        stacked rates [q̈_r; q̇_r] (2, J), for callers that reuse the angle
+        grades while q̇_r and q̈_r change.
 
         A rule base over every pair of memberships normalizes separably,
         Σ_ij a_i b_j = (Σ_i a_i)(Σ_j b_j), so ξ is the outer product of the
         normalized grades of its two inputs."""
-        grades = _normalize(memberships(
-            np.array([qddot_r, qdot_r]), self._c_rates, self._s_rates))
+        grades = _normalize(memberships(rates, self._c_rates, self._s_rates))
         return (grades[:, :, :, None] * angle_grades[:, None, :]).reshape(
             2, len(angle_grades), -1)
 

@@ -101,12 +101,11 @@ class Measured:
     for it: it stays valid while the integrator varies the controller's
     state within a plant step. Vectors are (4, 3, 1) columns per leg."""
 
-    B: np.ndarray         # (4, 3, 3, 3) Ĵ = Σ_k θ̂_k B[..., k] (jacobian_basis)
-    B_dot: np.ndarray     # (4, 3, 3, 3) dB/dt along the measured q̇
+    B: np.ndarray         # (2, 4, 3, 3, 3) [B; dB/dt], Ĵ = Σ_k θ̂_k B[0, ..., k]
     q_grades: np.ndarray  # (12, ν) normalized fuzzy memberships of q
     qdot: np.ndarray      # q̇ (rad/s)
     Lambda_x: np.ndarray  # Λ [x; ẋ] (2, 4, 3, 1) (m/s, m/s²)
-    F: np.ndarray         # measured foot force (N)
+    F: np.ndarray         # (12,) measured foot force (N)
     F_B: np.ndarray       # (4, 3, 3) Fᵀ B: Ĵᵀ F = F_B θ̂ and Z(q, s)ᵀ F = sᵀ F_B
     tau_contact: np.ndarray  # Jᵀ F from the torque sensors (N·m)
 
@@ -159,8 +158,12 @@ class FuzzyAdaptiveController(LeafSystem):
         super().__init__()
         gains = (gains or FuzzyAdaptiveGains()).validate()
         self._gains = gains
-        # Γ¹, Γ² shaped to scale the stacked [Θ̇¹; Θ̇²].
-        self._gammas = np.array([gains.gamma1, gains.gamma2])[:, None, None]
+        # −Γ¹, −Γ² shaped to scale the stacked [Θ̇¹; Θ̇²] (29)–(30).
+        self._gammas = -np.array([gains.gamma1, gains.gamma2])[:, None, None]
+        # Ω (1 + K_f) of (41).
+        self._theta_rate = gains.omega * (1.0 + gains.K_f)
+        # η̇ without the extension.
+        self._zero_eta = np.zeros(NUM_JOINTS)
         self._fuzzy = FuzzyApproximator(gains.fuzzy, np.asarray(q_middle, float))
         theta_hat0 = np.asarray(theta_hat0, dtype=float).reshape(NUM_LEGS, 3)
         if not np.all(theta_hat0 > 0):
@@ -220,8 +223,8 @@ class FuzzyAdaptiveController(LeafSystem):
         g = self._gains
         m = self._measured.Eval(context)
         x = context.get_continuous_state_vector().CopyToVector()
-        terms = self._sliding_terms(context, m, x)
         theta_hat = x[self._theta_start:].reshape(NUM_LEGS, 3, 1)
+        terms = self._sliding_terms(context, m, theta_hat)
         eta = x[2 * self._num_theta:self._theta_start].reshape(NUM_LEGS, 3, 1)
         F_d = self.F_des_input.Eval(context).reshape(NUM_LEGS, 3, 1)
         J_hat = terms.J_hat
@@ -235,39 +238,41 @@ class FuzzyAdaptiveController(LeafSystem):
         terms.tau = Xi_hat - (task + g.K_f * e_J).ravel()
         return terms
 
-    def _sliding_terms(self, context, m: Measured, x) -> ControllerTerms:
+    def _sliding_terms(self, context, m: Measured, theta_hat) -> ControllerTerms:
         """Ĵ, s and ξ, what both τ and the adaptive laws need, from the
-        measurements ``m`` and the controller state ``x``."""
+        measurements ``m`` and the estimate θ̂ (4, 3, 1)."""
         Lambda = self._gains.Lambda
-        theta_hat = x[self._theta_start:].reshape(NUM_LEGS, 1, 3, 1)
         # [x_d; ẋ_d; ẍ_d] → [ẋ_d + Λ x_d; ẍ_d + Λ ẋ_d].
         x_des = self.x_des_input.Eval(context).reshape(3, NUM_LEGS, 3, 1)
         targets = x_des[1:] + Lambda * x_des[:2] - m.Lambda_x
-        J_hat = (m.B @ theta_hat)[..., 0]
+        J_hat, J_hat_dot = (m.B @ theta_hat[:, None])[..., 0]
         J_hat_inv = np.linalg.inv(J_hat)
-        # q̇_r = Ĵ⁻¹ (ẋ_d − Λ e), q̈_r = Ĵ⁻¹ (ẍ_d − Λ ė − dĴ/dt q̇_r).
-        qdot_r = J_hat_inv @ targets[0]
-        qddot_r = J_hat_inv @ (targets[1] - (m.B_dot @ theta_hat)[..., 0] @ qdot_r)
-        xi = self._fuzzy.rate_bases(m.q_grades, qdot_r.ravel(), qddot_r.ravel())
-        return ControllerTerms(J_hat=J_hat, s=(m.qdot - qdot_r).ravel(), xi=xi)
+        # [q̈_r; q̇_r] with q̇_r = Ĵ⁻¹ (ẋ_d − Λ e) and
+        # q̈_r = Ĵ⁻¹ (ẍ_d − Λ ė − dĴ/dt q̇_r).
+        rates = np.empty((2, NUM_LEGS, 3, 1))
+        np.matmul(J_hat_inv, targets[0], out=rates[1])
+        np.matmul(J_hat_inv, targets[1] - J_hat_dot @ rates[1], out=rates[0])
+        xi = self._fuzzy.rate_bases(m.q_grades, rates.reshape(2, NUM_JOINTS))
+        return ControllerTerms(J_hat=J_hat, s=(m.qdot - rates[1]).ravel(), xi=xi)
 
     def _calc_measured(self, context, abstract_value):
-        g = self._gains
-        q = self.q_input.Eval(context).reshape(NUM_LEGS, 3)
-        qdot = self.v_input.Eval(context).reshape(NUM_LEGS, 3)
+        q = self.q_input.Eval(context)
+        qdot = self.v_input.Eval(context)
         # dB/dt by a forward difference along q̇, both bases in one call.
-        B, B_next = np.split(jacobian_basis(
-            np.concatenate([q, q + _JDOT_STEP * qdot]), _SIDES_TWICE), 2)
-        F = self.F_meas_input.Eval(context).reshape(NUM_LEGS, 3, 1)
+        B = jacobian_basis(np.concatenate([q, q + _JDOT_STEP * qdot]).reshape(
+            2 * NUM_LEGS, 3), _SIDES_TWICE).reshape(2, NUM_LEGS, 3, 3, 3)
+        B[1] -= B[0]
+        B[1] /= _JDOT_STEP
+        F = self.F_meas_input.Eval(context)
         abstract_value.set_value(Measured(
-            B=B, B_dot=(B_next - B) / _JDOT_STEP,
-            q_grades=self._fuzzy.angle_grades(q.ravel()),
-            qdot=qdot[..., None],
-            Lambda_x=g.Lambda * np.concatenate([
+            B=B,
+            q_grades=self._fuzzy.angle_grades(q),
+            qdot=qdot.reshape(NUM_LEGS, 3, 1),
+            Lambda_x=self._gains.Lambda * np.concatenate([
                 self.x_foot_input.Eval(context),
                 self.xdot_foot_input.Eval(context)]).reshape(2, NUM_LEGS, 3, 1),
             F=F,
-            F_B=(np.swapaxes(F, 1, 2) @ B.reshape(NUM_LEGS, 3, 9)).reshape(
+            F_B=(F.reshape(NUM_LEGS, 1, 3) @ B[0].reshape(NUM_LEGS, 3, 9)).reshape(
                 NUM_LEGS, 3, 3),
             tau_contact=self.tau_contact_input.Eval(context).reshape(NUM_LEGS, 3, 1)))
 
@@ -284,14 +289,14 @@ class FuzzyAdaptiveController(LeafSystem):
     def DoCalcTimeDerivatives(self, context, derivatives):
         g = self._gains
         m = self._measured.Eval(context)
+        x = context.get_continuous_state_vector().CopyToVector()
         terms = self._sliding_terms(
-            context, m, context.get_continuous_state_vector().CopyToVector())
+            context, m, x[self._theta_start:].reshape(NUM_LEGS, 3, 1))
         s = terms.s
         # θ̂̇_i = Ω (1 + K_f) Z_i(q, s)ᵀ F_i (Z of Property IV.1 with s for q̇).
-        theta_dot = g.omega * (1.0 + g.K_f) * (
-            s.reshape(NUM_LEGS, 1, 3) @ m.F_B)
-        eta_dot = g.K_force_integral * (
-            self.F_des_input.Eval(context) - m.F.ravel())
+        theta_dot = self._theta_rate * (s.reshape(NUM_LEGS, 1, 3) @ m.F_B)
+        eta_dot = (g.K_force_integral * (self.F_des_input.Eval(context) - m.F)
+                   if g.K_force_integral > 0 else self._zero_eta)
         derivatives.get_mutable_vector().SetFromVector(np.concatenate([
-            (-self._gammas * terms.xi * s[:, None]).ravel(),
+            (self._gammas * terms.xi * s[:, None]).ravel(),
             eta_dot, theta_dot.ravel()]))

@@ -43,23 +43,51 @@ def foot_position(q, theta, sides=LEG_SIDES):
     return np.einsum("lij,lj->li", kinematic_basis(q, sides), theta)
 
 
+# jacobian_basis as a linear map of trigonometric products. Every entry of
+# B is ± f1 f2 with f1 ∈ (1, sin q1, cos q1) and f2 ∈ (1, sin q2, cos q2,
+# sin q23, cos q23), q23 = q2 + q3; L1's column also carries the side sign.
+# _TRIG_ANGLES, _TRIG_PHASES: the seven factors as sin(q @ _TRIG_ANGLES +
+# _TRIG_PHASES) = (1, s1, s2, s23, c1, c2, c23), cos x being sin(x + π/2).
+_TRIG_ANGLES = np.array([[0, 1, 0, 0, 1, 0, 0],
+                         [0, 0, 1, 1, 0, 1, 1],
+                         [0, 0, 0, 1, 0, 0, 1]], dtype=float)
+_TRIG_PHASES = np.array([np.pi / 2, 0, 0, 0, np.pi / 2, np.pi / 2, np.pi / 2])
+_F1 = np.array([0, 1, 4])        # 1, s1, c1
+_F2 = np.array([0, 2, 5, 3, 6])  # 1, s2, c2, s23, c23
+
+
+def _jacobian_table() -> np.ndarray:
+    """(15, 27): B (flattened [row, joint, length]) = (f1 ⊗ f2) @ table,
+    for a left leg (side +1)."""
+    one, s1, c1 = 0, 1, 2
+    sin = {1: 1, 2: 3}  # f2 index of sin q2 (L2) and sin q23 (L3)
+    cos = {1: 2, 2: 4}
+    table = np.zeros((3, 5, 3, 3, 3))
+    # L1 moves the foot only through the ab/adduction q1.
+    table[s1, one, 1, 0, 0], table[c1, one, 2, 0, 0] = -1.0, 1.0
+    # L2 and L3 enter alike, through q2 and q2 + q3; only L3 moves with the
+    # knee, whose column is then q2's.
+    for k in (1, 2):
+        table[c1, cos[k], 1, 0, k] = table[s1, cos[k], 2, 0, k] = 1.0
+        for joint in range(1, k + 1):
+            table[one, cos[k], 0, joint, k] = -1.0
+            table[s1, sin[k], 1, joint, k] = -1.0
+            table[c1, sin[k], 2, joint, k] = 1.0
+    return table.reshape(15, 27)
+
+
+_JACOBIAN_TABLE = _jacobian_table()
+
+
 def jacobian_basis(q, sides=LEG_SIDES):
-    """B (4, 3, 3, 3) with J(q; θ) = Σ_k θ_k B[..., k]: J is linear in θ.
+    """B (n, 3, 3, 3) with J(q; θ) = Σ_k θ_k B[..., k]: J is linear in θ.
 
     It also gives the regressor of Property IV.1 without trigonometry:
-    Z(q, q̇)[:, :, k] = B[..., k] q̇."""
-    sin, cos = _trig(q)
-    s1, c1 = sin[:, :1], cos[:, :1]
-    B = np.zeros((len(sin), 3, 3, 3))
-    # L1 moves the foot only through the ab/adduction q1.
-    B[:, 1, 0, 0], B[:, 2, 0, 0] = -sides * sin[:, 0], sides * cos[:, 0]
-    # L2 and L3 enter alike, through the angles q2 and q2 + q3; only L3
-    # moves with the knee, whose column is then q2's.
-    S, C = sin[:, 1:], cos[:, 1:]
-    B[:, 1, 0, 1:], B[:, 2, 0, 1:] = c1 * C, s1 * C
-    B[:, 0, 1, 1:] = -C
-    B[:, 1, 1, 1:], B[:, 2, 1, 1:] = -s1 * S, c1 * S
-    B[:, :, 2, 2] = B[:, :, 1, 2]
+    Z(q, q̇)[:, :, k] = B[..., k] q̇. ``q`` is (n, 3), ``sides`` (n,)."""
+    trig = np.sin(q @ _TRIG_ANGLES + _TRIG_PHASES)
+    products = trig.take(_F1, axis=1)[:, :, None] * trig.take(_F2, axis=1)[:, None, :]
+    B = (products.reshape(len(trig), 15) @ _JACOBIAN_TABLE).reshape(-1, 3, 3, 3)
+    B[:, :, 0, 0] *= np.asarray(sides, dtype=float)[:, None]
     return B
 
 

@@ -108,6 +108,9 @@ class Measurements(_PlantKinematics):
             self.noise_input = self.DeclareVectorInputPort(
                 "noise", 3 * NUM_JOINTS)
             tickets.add(self.noise_input.ticket())
+        # (foot frame, hip frame, the leg's velocity indices) per leg.
+        self._legs = list(zip(self._foot_frames, self._hip_frames,
+                              handles.v_index.reshape(NUM_LEGS, 3)))
         self._leg_of_body = {
             plant.GetBodyByName(f"{leg}_shank", handles.instance).index(): i
             for i, leg in enumerate(LEG_NAMES)}
@@ -136,23 +139,22 @@ class Measurements(_PlantKinematics):
         plant_context = self.plant_context(context)
         state = self.plant_state_input.Eval(context)
         x = np.empty((NUM_LEGS, 3))
-        J = np.empty((NUM_LEGS, 3, plant.num_velocities()))
-        for leg, (F, H) in enumerate(zip(self._foot_frames, self._hip_frames)):
+        # Each leg's 3 × 3 block of its foot Jacobian (the others are zero:
+        # the foot moves relative to its hip frame with its own joints only).
+        J = np.empty((NUM_LEGS, 3, 3))
+        for leg, (F, H, columns) in enumerate(self._legs):
             x[leg] = plant.CalcPointsPositions(plant_context, F, _ORIGIN, H)[:, 0]
             J[leg] = plant.CalcJacobianTranslationalVelocity(
-                plant_context, JacobianWrtVariable.kV, F, _ORIGIN, H, H)
+                plant_context, JacobianWrtVariable.kV, F, _ORIGIN, H, H)[:, columns]
         forces = self._foot_forces(context)
         # The hip frames are trunk-aligned; rotate world forces into them.
         R_WB = plant.EvalBodyPoseInWorld(
             plant_context, self._trunk_frame.body()).rotation().matrix()
-        # Each leg's 3 × 3 block of its foot Jacobian.
-        J_legs = J[:, :, self._v_index].reshape(NUM_LEGS, 3, NUM_LEGS, 3)[
-            _LEGS, :, _LEGS]
-        tau_contact = (forces @ R_WB)[:, None, :] @ J_legs
+        v = state[self._v_state_index]
         y = np.concatenate([
-            state[self._q_index], state[self._v_state_index], forces.ravel(),
-            x.ravel(), (J @ state[plant.num_positions():]).ravel(),
-            tau_contact.ravel(), (np.abs(forces).sum(axis=1) > 0).astype(float)])
+            state[self._q_index], v, forces.ravel(), x.ravel(),
+            (J @ v.reshape(NUM_LEGS, 3, 1)).ravel(),
+            ((forces @ R_WB)[:, None, :] @ J).ravel(), forces.any(axis=1)])
         if self._noise_stds is not None:
             y[:3 * NUM_JOINTS] += self._noise_stds * self.noise_input.Eval(context)
         output.SetFromVector(y)

@@ -1,11 +1,15 @@
 """The external push f_ext(t) on the trunk (paper Sec. V)."""
 
+import math
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.framework import LeafSystem
+
+_ZERO_TORQUE = np.zeros(3)
 
 
 class DisturbanceSource(LeafSystem):
@@ -42,6 +46,9 @@ class DisturbanceSource(LeafSystem):
         self._phase = float(phase)
         self._direction_W = direction_W / norm
         self._p_BQ = np.asarray(p_BQ, dtype=float).reshape(3)
+        self._applied_force = ExternallyAppliedSpatialForce()
+        self._applied_force.body_index = body_index
+        self._applied_force.p_BoBq_B = self._p_BQ
 
         self.body_poses_input = self.DeclareAbstractInputPort(
             "body_poses", AbstractValue.Make([RigidTransform()]))
@@ -59,14 +66,13 @@ class DisturbanceSource(LeafSystem):
 
     def force_W(self, t):
         """f_ext at time t (s), in the world frame (N)."""
-        return (self._amplitude * np.sin(self._omega * t + self._phase)
+        return (self._amplitude * math.sin(self._omega * t + self._phase)
                 * self._direction_W)
 
     def _calc_spatial_forces(self, context, output):
-        force = ExternallyAppliedSpatialForce()
-        force.body_index = self._body_index
-        force.p_BoBq_B = self._p_BQ
-        force.F_Bq_W = SpatialForce(np.zeros(3), self.force_W(context.get_time()))
+        # set_value copies the template, so its force can be overwritten.
+        force = self._applied_force
+        force.F_Bq_W = SpatialForce(_ZERO_TORQUE, self.force_W(context.get_time()))
         output.set_value([force])
 
     def _calc_f_ext(self, context, output):

@@ -9,9 +9,10 @@ the foot centre in the hip frame H (trunk-aligned, origin at the hip joint) is
 linear in θ_i (the paper's Property IV.1), so ẋ_i = J_i(q_i; θ_i) q̇_i =
 Z_i(q_i, q̇_i) θ_i with the regressor Z_i = dA/dt.
 
-Every function is vectorized over legs: ``q`` and ``qdot`` have shape (4, 3)
-(leg-major, joints hip ab/ad, hip pitch, knee; rad and rad/s), ``theta`` has
-shape (4, 3) (m), ``sides`` has shape (4,). No function reads the plant: the
+Every function is vectorized over legs: ``q`` and ``qdot`` have shape (n, 3),
+a row per leg (joints hip ab/ad, hip pitch, knee; rad and rad/s), ``theta``
+has shape (n, 3) (m), ``sides`` has shape (n,); the defaults are the robot's
+four legs, leg-major. No function reads the plant: the
 controller evaluates them with its estimate θ̂, tests with the true lengths.
 """
 
@@ -20,63 +21,65 @@ import numpy as np
 from quad_drake.model import GRAVITY, LEG_SIDES
 
 
-def _trig(q):
-    """(sin, cos) of the angles q1, q2 and q2 + q3, each of shape (4, 3)."""
-    angles = np.array(q, dtype=float)
-    angles[:, 2] += angles[:, 1]
-    return np.sin(angles), np.cos(angles)
-
-
-def kinematic_basis(q, sides=LEG_SIDES):
-    """A(q) with x = A θ: shape (4, 3, 3), column j multiplies L_j."""
-    sin, cos = _trig(q)
-    A = np.zeros((len(sin), 3, 3))
-    A[:, 1, 0], A[:, 2, 0] = sides * cos[:, 0], sides * sin[:, 0]
-    # L2 and L3 enter alike, through the angles q2 and q2 + q3.
-    A[:, 0, 1:] = -sin[:, 1:]
-    A[:, 1, 1:], A[:, 2, 1:] = sin[:, :1] * cos[:, 1:], -cos[:, :1] * cos[:, 1:]
-    return A
-
-
-def foot_position(q, theta, sides=LEG_SIDES):
-    """x_i = p_HF expressed in H (m), shape (4, 3)."""
-    return np.einsum("lij,lj->li", kinematic_basis(q, sides), theta)
-
-
-# jacobian_basis as a linear map of trigonometric products. Every entry of
-# B is ± f1 f2 with f1 ∈ (1, sin q1, cos q1) and f2 ∈ (1, sin q2, cos q2,
-# sin q23, cos q23), q23 = q2 + q3; L1's column also carries the side sign.
-# _TRIG_ANGLES, _TRIG_PHASES: the seven factors as sin(q @ _TRIG_ANGLES +
-# _TRIG_PHASES) = (1, s1, s2, s23, c1, c2, c23), cos x being sin(x + π/2).
+# A(q) and the Jacobian basis B(q) below are linear maps of 15 trigonometric
+# products f1 f2, f1 ∈ (1, sin q1, cos q1), f2 ∈ (1, sin q2, cos q2,
+# sin q23, cos q23) with q23 = q2 + q3; L1's entries also carry the side
+# sign. The seven factors are sin(q @ _TRIG_ANGLES + _TRIG_PHASES) =
+# (1, s1, s2, s23, c1, c2, c23), cos x being sin(x + π/2).
 _TRIG_ANGLES = np.array([[0, 1, 0, 0, 1, 0, 0],
                          [0, 0, 1, 1, 0, 1, 1],
                          [0, 0, 0, 1, 0, 0, 1]], dtype=float)
 _TRIG_PHASES = np.array([np.pi / 2, 0, 0, 0, np.pi / 2, np.pi / 2, np.pi / 2])
 _F1 = np.array([0, 1, 4])        # 1, s1, c1
 _F2 = np.array([0, 2, 5, 3, 6])  # 1, s2, c2, s23, c23
+_ONE, _S1, _C1 = 0, 1, 2
+# f2 index of (1, sin, cos) of the angle of L_k: q2 for L2, q23 for L3.
+_SIN = {1: 1, 2: 3}
+_COS = {1: 2, 2: 4}
 
 
-def _jacobian_table() -> np.ndarray:
-    """(15, 27): B (flattened [row, joint, length]) = (f1 ⊗ f2) @ table,
-    for a left leg (side +1)."""
-    one, s1, c1 = 0, 1, 2
-    sin = {1: 1, 2: 3}  # f2 index of sin q2 (L2) and sin q23 (L3)
-    cos = {1: 2, 2: 4}
-    table = np.zeros((3, 5, 3, 3, 3))
-    # L1 moves the foot only through the ab/adduction q1.
-    table[s1, one, 1, 0, 0], table[c1, one, 2, 0, 0] = -1.0, 1.0
-    # L2 and L3 enter alike, through q2 and q2 + q3; only L3 moves with the
-    # knee, whose column is then q2's.
-    for k in (1, 2):
-        table[c1, cos[k], 1, 0, k] = table[s1, cos[k], 2, 0, k] = 1.0
-        for joint in range(1, k + 1):
-            table[one, cos[k], 0, joint, k] = -1.0
-            table[s1, sin[k], 1, joint, k] = -1.0
-            table[c1, sin[k], 2, joint, k] = 1.0
-    return table.reshape(15, 27)
+def _table(shape, entries) -> np.ndarray:
+    """(15, prod(shape)): entries (index, f1, f2, coefficient) of a left
+    leg's (side +1) array as multiples of the products f1 f2."""
+    table = np.zeros((3, 5) + shape)
+    for index, f1, f2, coefficient in entries:
+        table[(f1, f2) + index] = coefficient
+    return table.reshape(15, -1)
 
 
-_JACOBIAN_TABLE = _jacobian_table()
+# A[row, length]: L1 lateral, L2 and L3 along the leg through q2 and q23.
+_POSITION_TABLE = _table((3, 3), [((1, 0), _C1, _ONE, 1.0), ((2, 0), _S1, _ONE, 1.0)] + [
+    entry for k in (1, 2) for entry in (
+        ((0, k), _ONE, _SIN[k], -1.0), ((1, k), _S1, _COS[k], 1.0),
+        ((2, k), _C1, _COS[k], -1.0))])
+# B[row, joint, length] = ∂A[row, length]/∂q_joint: L1 moves with q1 only,
+# L2 and L3 with q1 and q2, L3 also with the knee (the same column as q2's).
+_JACOBIAN_TABLE = _table((3, 3, 3), [
+    ((1, 0, 0), _S1, _ONE, -1.0), ((2, 0, 0), _C1, _ONE, 1.0)] + [
+    entry for k in (1, 2) for entry in (
+        ((1, 0, k), _C1, _COS[k], 1.0), ((2, 0, k), _S1, _COS[k], 1.0))] + [
+    entry for k in (1, 2) for joint in range(1, k + 1) for entry in (
+        ((0, joint, k), _ONE, _COS[k], -1.0), ((1, joint, k), _S1, _SIN[k], -1.0),
+        ((2, joint, k), _C1, _SIN[k], 1.0))])
+
+
+def _trig_products(q) -> np.ndarray:
+    """The 15 products f1 f2 of each row of ``q`` (n, 3): (n, 15)."""
+    trig = np.sin(np.asarray(q, dtype=float) @ _TRIG_ANGLES + _TRIG_PHASES)
+    return (trig.take(_F1, axis=1)[:, :, None]
+            * trig.take(_F2, axis=1)[:, None, :]).reshape(len(trig), 15)
+
+
+def kinematic_basis(q, sides=LEG_SIDES):
+    """A(q) with x = A θ: shape (n, 3, 3), column j multiplies L_j."""
+    A = (_trig_products(q) @ _POSITION_TABLE).reshape(-1, 3, 3)
+    A[:, :, 0] *= np.asarray(sides, dtype=float)[:, None]
+    return A
+
+
+def foot_position(q, theta, sides=LEG_SIDES):
+    """x_i = p_HF expressed in H (m), shape (n, 3)."""
+    return np.einsum("lij,lj->li", kinematic_basis(q, sides), theta)
 
 
 def jacobian_basis(q, sides=LEG_SIDES):
@@ -84,9 +87,7 @@ def jacobian_basis(q, sides=LEG_SIDES):
 
     It also gives the regressor of Property IV.1 without trigonometry:
     Z(q, q̇)[:, :, k] = B[..., k] q̇. ``q`` is (n, 3), ``sides`` (n,)."""
-    trig = np.sin(q @ _TRIG_ANGLES + _TRIG_PHASES)
-    products = trig.take(_F1, axis=1)[:, :, None] * trig.take(_F2, axis=1)[:, None, :]
-    B = (products.reshape(len(trig), 15) @ _JACOBIAN_TABLE).reshape(-1, 3, 3, 3)
+    B = (_trig_products(q) @ _JACOBIAN_TABLE).reshape(-1, 3, 3, 3)
     B[:, :, 0, 0] *= np.asarray(sides, dtype=float)[:, None]
     return B
 
@@ -98,18 +99,8 @@ def foot_jacobian(q, theta, sides=LEG_SIDES):
 
 
 def kinematic_regressor(q, qdot, sides=LEG_SIDES):
-    """Z_i(q_i, q̇_i) = dA/dt with ẋ_i = Z_i θ_i (Property IV.1), (4, 3, 3)."""
-    (s1, s2, s23), (c1, c2, c23) = (a.T for a in _trig(q))
-    w1, w2, w23 = qdot[:, 0], qdot[:, 1], qdot[:, 1] + qdot[:, 2]
-    Z = np.zeros((len(q), 3, 3))
-    Z[:, 1, 0], Z[:, 2, 0] = -sides * s1 * w1, sides * c1 * w1
-    Z[:, 0, 1] = -c2 * w2
-    Z[:, 1, 1] = c1 * c2 * w1 - s1 * s2 * w2
-    Z[:, 2, 1] = s1 * c2 * w1 + c1 * s2 * w2
-    Z[:, 0, 2] = -c23 * w23
-    Z[:, 1, 2] = c1 * c23 * w1 - s1 * s23 * w23
-    Z[:, 2, 2] = s1 * c23 * w1 + c1 * s23 * w23
-    return Z
+    """Z_i(q_i, q̇_i) = dA/dt with ẋ_i = Z_i θ_i (Property IV.1), (n, 3, 3)."""
+    return np.einsum("lijk,lj->lik", jacobian_basis(q, sides), qdot)
 
 
 # Link k's CoM (belief: the link midpoint) is the foot position with these

@@ -239,11 +239,17 @@ def callback_costs(scenario_file, duration=1.0):
 
 def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
     """Real-time factor of ``paper`` (no recording) and its wall time over
-    that of the same diagram with a zero-work controller, in one run; the
-    fuzzy rule-reduction costs; the process's peak memory."""
+    that of the same diagram with a zero-work controller, in one run, with
+    the joint-PD baseline's diagram between them; the fuzzy rule-reduction
+    costs; the process's peak memory."""
     duration = 0.5 if quick else 10.0
     runs = {}
     for label, text in (("paper", "{}"),
+                        # A controller that keeps the robot standing (so the
+                        # plant's contact solve costs what it costs under
+                        # `paper`) for little work of its own: the floor that
+                        # the adaptive law adds its cost to.
+                        ("joint_pd", "{controller: pd_gravity}"),
                         # Without torque the legs fold and, as only the feet
                         # collide, the trunk sinks through the ground; the
                         # timing run goes on to the end regardless.
@@ -255,6 +261,8 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
                        "wall_time": result.wall_time,
                        "real_time_factor": result.simulated_time / result.wall_time}
         progress.write(f"  {label}: {runs[label]['real_time_factor']:.2f} × real time\n")
+    wall_per_s = {label: run["wall_time"] / run["simulated_time"]
+                  for label, run in runs.items()}
     progress.write("  fuzzy rule bases ...\n")
     report = {
         "date": time.strftime("%Y-%m-%d"), "quick": quick, "duration": duration,
@@ -264,9 +272,8 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
                                         number=20 if quick else 200),
         # ru_maxrss is in KiB on Linux.
         "peak_memory_MiB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-        "wall_ratio_paper_to_zero_work": (
-            (runs["paper"]["wall_time"] / runs["paper"]["simulated_time"])
-            / (runs["zero_work"]["wall_time"] / runs["zero_work"]["simulated_time"])),
+        "wall_ratio_paper_to_zero_work": wall_per_s["paper"] / wall_per_s["zero_work"],
+        "wall_ratio_paper_to_joint_pd": wall_per_s["paper"] / wall_per_s["joint_pd"],
     }
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -283,6 +290,8 @@ def format_speed_report(report) -> str:
                      f"{run['wall_time'] / run['simulated_time']:.2f} |")
     lines.append(f"| **wall time ratio paper / zero-work** | | "
                  f"**{report['wall_ratio_paper_to_zero_work']:.2f}** |")
+    lines.append(f"| wall time ratio paper / joint PD | | "
+                 f"{report['wall_ratio_paper_to_joint_pd']:.2f} |")
     lines += ["", "| ν | rules per joint, decomposed 2ν² | full ν³ | decomposed (µs) "
               "| full (µs) | full / decomposed |", "|---|---|---|---|---|---|"]
     for row in report["fuzzy_rules"]:

@@ -30,8 +30,11 @@ def test_bench_speed_quick_compares_with_the_zero_work_diagram(tmp_path):
     assert saved["runs"]["paper"]["status"] == "completed"
     # The zero-work robot falls, but the timing run goes on to the end.
     assert saved["runs"]["zero_work"]["simulated_time"] == saved["duration"]
-    # The adaptive controller costs something: the paper diagram is slower.
+    # The adaptive controller costs something: the paper diagram is slower,
+    # also than the one whose joint PD keeps the robot standing.
     assert saved["wall_ratio_paper_to_zero_work"] > 1.0
+    assert saved["runs"]["joint_pd"]["status"] == "completed"
+    assert saved["wall_ratio_paper_to_joint_pd"] > 1.0
     assert "zero-work" in format_speed_report(report)
     rules = {row["nu"]: row for row in saved["fuzzy_rules"]}
     assert [rules[nu]["rules_decomposed"] for nu in (3, 5, 7)] == [18, 50, 98]

@@ -117,11 +117,22 @@ class ControllerTerms:
     J_hat: np.ndarray     # (4, 3, 3)
     s: np.ndarray         # (12,) joint sliding variable (rad/s)
     xi: np.ndarray        # (2, 12, ν²) the bases [ξ¹; ξ²] of (27)–(28)
+    rates: np.ndarray     # (2, 12) [q̈_r (rad/s²); q̇_r (rad/s)], (24) and its derivative
     # Filled only for the torque (compute_terms), not for the derivatives:
     S_hat: np.ndarray = None   # (4, 3) task sliding variable (m/s)
     Xi_hat: np.ndarray = None  # (12,) fuzzy dynamics estimate (N·m)
     e_J: np.ndarray = None     # (4, 3) force projection error (N·m)
     tau: np.ndarray = None     # (12,) joint torques (N·m)
+
+    @property
+    def qdot_r(self) -> np.ndarray:
+        """q̇_r of (24), (12,) (rad/s)."""
+        return self.rates[1]
+
+    @property
+    def qddot_r(self) -> np.ndarray:
+        """q̈_r, (12,) (rad/s²)."""
+        return self.rates[0]
 
     @property
     def xi1(self) -> np.ndarray:
@@ -252,8 +263,10 @@ class FuzzyAdaptiveController(LeafSystem):
         rates = np.empty((2, NUM_LEGS, 3, 1))
         np.matmul(J_hat_inv, targets[0], out=rates[1])
         np.matmul(J_hat_inv, targets[1] - J_hat_dot @ rates[1], out=rates[0])
-        xi = self._fuzzy.rate_bases(m.q_grades, rates.reshape(2, NUM_JOINTS))
-        return ControllerTerms(J_hat=J_hat, s=(m.qdot - rates[1]).ravel(), xi=xi)
+        rates = rates.reshape(2, NUM_JOINTS)
+        return ControllerTerms(J_hat=J_hat, s=m.qdot.ravel() - rates[1],
+                               xi=self._fuzzy.rate_bases(m.q_grades, rates),
+                               rates=rates)
 
     def _calc_measured(self, context, abstract_value):
         q = self.q_input.Eval(context)

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from pydrake.systems.analysis import Simulator
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
 from conftest import named_scenario
 from quad_drake.diagram import build_station
@@ -100,3 +100,83 @@ def test_free_legs_on_the_welded_rig_converge():
     # 1.12 → 0.93 mm); a 5 % drop is far above the period-to-period noise.
     assert rms(1.5) < 0.95 * rms(0.5)
     assert rms(1.5) < 0.002
+
+
+RIG = ("{weld_trunk: true, disturbance: {amplitude: 0.0},"
+       " desired_feet: {lift: 0.1, sway_amplitude: 0.03, sway_frequency: 1.0}}")
+
+
+def rig_samples(duration, dt=1e-3):
+    """The free-leg rig, sampled every ``dt``: the controller's terms and
+    state with the plant's true M(q) and Ξ = M q̈_r + C(q, q̇) q̇_r − τ_g of
+    (26) (truth, for the test only), all in the controller's joint order."""
+    scenario = named_scenario("paper", RIG)
+    station = build_station(scenario)
+    simulator = Simulator(station.diagram)
+    ApplySimulatorConfig(scenario.simulator_config, simulator)
+    root = simulator.get_mutable_context()
+    controller, plant = station.controller, station.handles.plant
+    controller_context = controller.GetMyContextFromRoot(root)
+    plant_context = plant.GetMyContextFromRoot(root)
+    scratch = plant.CreateDefaultContext()
+    joints = station.handles.v_index
+    samples = []
+    simulator.Initialize()
+    for k in range(1, int(round(duration / dt)) + 1):
+        simulator.AdvanceTo(k * dt)
+        terms = controller.compute_terms(controller_context)
+        q, v = plant.GetPositions(plant_context), plant.GetVelocities(plant_context)
+        M = plant.CalcMassMatrix(plant_context)
+        # C(q, v) w by polarization of the bias term c(q, v) = C(q, v) v,
+        # which is quadratic in v: C(q, v) w = (c(v + w) − c(v − w)) / 4.
+        w = np.zeros_like(v)
+        w[joints] = terms.qdot_r
+        plant.SetPositions(scratch, q)
+        bias = []
+        for sign in (1.0, -1.0):
+            plant.SetVelocities(scratch, v + sign * w)
+            bias.append(plant.CalcBiasTerm(scratch))
+        Xi = (M[:, joints] @ terms.qddot_r + 0.25 * (bias[0] - bias[1])
+              - plant.CalcGravityGeneralizedForces(plant_context))
+        samples.append({
+            "t": k * dt, "s": terms.s, "S_hat": terms.S_hat.ravel(),
+            "features": terms.xi.transpose(1, 0, 2).reshape(12, -1),
+            "Theta": controller.split_state(
+                controller_context.get_continuous_state_vector().CopyToVector())[:2],
+            "M": M[np.ix_(joints, joints)], "Xi": Xi[joints]})
+    return scenario, {key: np.array([sample[key] for sample in samples])
+                      for key in samples[0]}
+
+
+def test_lyapunov_function_of_eq_35_decreases_on_the_rig():
+    # Theorem IV.1's setting: legs in free space, F = F_d = 0, θ̂ still.
+    # V = ½ sᵀ M s + ½ Σ_j Θ̃_jᵀ Γ⁻¹ Θ̃_j (35) with Θ̃ = Θ − Θ* for a constant
+    # Θ*, and the implemented law gives V̇ = −Ŝᵀ K_x Ŝ − sᵀ ε with
+    # ε = Ξ − Θ*ᵀ ξ (module docstring). Any constant Θ* makes this an
+    # identity; the theorem's is the best approximant, here a ridge
+    # least-squares fit of Ξ on the visited states (the bases are nearly
+    # collinear there, so the plain fit has enormous, meaningless entries).
+    scenario, r = rig_samples(1.3)
+    gains = scenario.fuzzy_adaptive
+    window = r["t"] >= 0.3  # after lift-off
+    A, b = r["features"][window], r["Xi"][window]
+    Theta_star = np.stack([np.linalg.solve(A[:, j].T @ A[:, j] + np.eye(A.shape[2]),
+                                           A[:, j].T @ b[:, j]) for j in range(12)])
+    eps = r["Xi"] - np.einsum("njr,jr->nj", r["features"], Theta_star)
+    Theta = np.concatenate([r["Theta"][:, 0], r["Theta"][:, 1]], axis=2)
+    Gamma = np.repeat([gains.gamma1, gains.gamma2], Theta.shape[2] // 2)
+    V = (0.5 * np.einsum("ni,nij,nj->n", r["s"], r["M"], r["s"])
+         + 0.5 * np.sum((Theta - Theta_star) ** 2 / Gamma, axis=(1, 2)))
+    V_dot = -gains.K_x * np.sum(r["S_hat"] ** 2, axis=1) - np.sum(r["s"] * eps, axis=1)
+    dt = np.diff(r["t"])
+    dV = np.diff(V)[window[1:]]
+    predicted = (0.5 * (V_dot[1:] + V_dot[:-1]) * dt)[window[1:]]
+    # Non-increasing at every 1 ms sample: measured, every step decreases V
+    # by at least 6.5e-3 (V: 29.1 → 21.2 over the second); with the printed
+    # sign of (29)–(30) every step increases it.
+    assert np.all(dV < 0.0)
+    # And the derivation holds: the decrease is the predicted one (ε is 5 %
+    # of Ξ here). A sign error in (29)–(30) would add ±2 Σ Θ̃ᵀ ξ s and miss
+    # by far; the discrete plant and Euler steps leave 0.3 % (measured).
+    np.testing.assert_allclose(dV.sum(), predicted.sum(), rtol=0.03)
+    assert V[-1] < 0.85 * V[window][0]

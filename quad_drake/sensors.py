@@ -40,7 +40,6 @@ class SensorNoise:
 
 
 _ORIGIN = np.zeros(3)
-_LEGS = np.arange(NUM_LEGS)
 
 
 class _PlantKinematics(LeafSystem):
@@ -95,7 +94,6 @@ class Measurements(_PlantKinematics):
         super().__init__(handles)
         plant = self._plant
         self._q_index = handles.q_index
-        self._v_index = handles.v_index
         self._v_state_index = handles.v_index + plant.num_positions()
         self.contact_results_input = self.DeclareAbstractInputPort(
             "contact_results", AbstractValue.Make(ContactResults()))

@@ -152,6 +152,10 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
                       f"at t = {monitor.fell_at:.3f} s")
     except RuntimeError as e:
         status = f"stopped: {e}"
+    except Exception as e:
+        # An error raised inside a Python system reaches here with its own
+        # type; the run still ends with its log saved.
+        status = f"stopped: {type(e).__name__}: {e}"
     except KeyboardInterrupt:
         status = "stopped: interrupted by the user"
     wall_time = time.perf_counter() - wall_start

@@ -6,8 +6,10 @@ import re
 
 import numpy as np
 
+from conftest import named_scenario
 from quad_drake.cli import main
-from quad_drake.simulation import LOG_KEYS
+from quad_drake.fuzzy_controller import FuzzyAdaptiveController
+from quad_drake.simulation import LOG_KEYS, simulate
 
 WIDTHS = {"q": 12, "v": 12, "p_WB": 3, "rpy_WB": 3, "F_meas": 12, "x_foot": 12,
           "tau": 12, "f_ext": 3, "p_WQ": 3, "p_WF": 12, "contact": 4, "stance": 4,
@@ -82,6 +84,25 @@ def test_a_failed_run_keeps_its_log_and_says_why(tmp_path):
     logs = np.load(out_dir / "log.npz")
     assert logs["t"][-1] > 0.1 and logs["p_WB"][-1, 2] < 0.6
     assert not (out_dir / "recording.html").exists()
+
+
+def test_an_error_inside_a_system_keeps_the_log_and_says_why(monkeypatch):
+    # A Python system that raises mid-run (here numpy's singular-matrix
+    # error from the controller's derivatives at t ≥ 0.05 s) ends the run
+    # like a fall: with its reason and what was simulated up to then.
+    calc = FuzzyAdaptiveController.DoCalcTimeDerivatives
+
+    def singular_after(self, context, derivatives):
+        if context.get_time() >= 0.05:
+            raise np.linalg.LinAlgError("Singular matrix")
+        calc(self, context, derivatives)
+
+    monkeypatch.setattr(FuzzyAdaptiveController, "DoCalcTimeDerivatives",
+                        singular_after)
+    result = simulate(named_scenario("paper", "{duration: 0.2}"))
+    assert result.status == "stopped: LinAlgError: Singular matrix"
+    assert 0.04 < result.simulated_time < 0.06
+    assert 0.04 < result.logs["t"][-1] <= result.simulated_time
 
 
 def test_scenario_errors_exit_2_with_the_key(tmp_path, capsys):

@@ -15,7 +15,7 @@ import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
-    ConstantVectorSource, LogVectorOutput, RandomSource, ZeroOrderHold)
+    ConstantVectorSource, LogVectorOutput, Multiplexer, RandomSource, ZeroOrderHold)
 
 from quad_drake.computed_torque import ComputedTorqueController
 from quad_drake.desired_wrench import DesiredWrench
@@ -42,8 +42,11 @@ class QuadrupedStation:
     truth: GroundTruth
     controller: object
     optimizer: NeuralForceOptimizer
-    # log.npz key -> VectorLogSink, sampled at the scenario's log_rate.
-    loggers: dict
+    # One VectorLogSink of every logged signal stacked, sampled at the
+    # scenario's log_rate (one periodic event instead of one per signal).
+    logger: object
+    # log.npz key -> its columns in the logger's data.
+    log_columns: dict
 
 
 def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
@@ -161,8 +164,14 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
         "stance": problem["contact"],
         "theta_hat": theta_hat, "tau_contact": sensors.tau_contact_output,
     }
-    loggers = {key: LogVectorOutput(port, builder, period)
-               for key, port in signals.items()}
+    stack = builder.AddNamedSystem("logged_signals", Multiplexer(
+        [port.size() for port in signals.values()]))
+    log_columns, start = {}, 0
+    for i, (key, port) in enumerate(signals.items()):
+        builder.Connect(port, stack.get_input_port(i))
+        log_columns[key] = slice(start, start + port.size())
+        start += port.size()
+    logger = LogVectorOutput(stack.get_output_port(), builder, period)
 
     if meshcat is not None:
         add_visualization(builder, handles, disturbance, meshcat,
@@ -173,4 +182,4 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     return QuadrupedStation(
         diagram=diagram, handles=handles, disturbance=disturbance,
         sensors=sensors, truth=truth, controller=controller,
-        optimizer=optimizer, loggers=loggers)
+        optimizer=optimizer, logger=logger, log_columns=log_columns)

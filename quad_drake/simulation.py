@@ -102,12 +102,12 @@ def force_projection_error(q, theta_hat, F, tau_contact) -> np.ndarray:
 
 
 def collect_log(station, context, scenario: Scenario) -> dict:
-    """The loggers' samples as arrays keyed as in ``LOG_KEYS``."""
-    logs = {}
-    for key, logger in station.loggers.items():
-        log = logger.FindLog(context)
-        logs["t"] = log.sample_times()
-        logs[key] = log.data().T.copy()
+    """The logger's samples as arrays keyed as in ``LOG_KEYS``."""
+    log = station.logger.FindLog(context)
+    data = log.data().T
+    logs = {"t": log.sample_times().copy()}
+    for key, columns in station.log_columns.items():
+        logs[key] = data[:, columns].copy()
     logs["x_des"] = logs["x_des"][:, :12]
     logs["e_J"] = force_projection_error(
         logs["q"], logs["theta_hat"], logs["F_meas"], logs["tau_contact"])

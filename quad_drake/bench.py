@@ -216,12 +216,12 @@ def callback_costs(scenario_file, duration=1.0):
     from quad_drake.disturbance import DisturbanceSource
     from quad_drake.force_optimizer import NeuralForceOptimizer
     from quad_drake.fuzzy_controller import FuzzyAdaptiveController
-    from quad_drake.sensors import GroundTruth, Measurements, _PlantKinematics
+    from quad_drake.sensors import Measurements, TrueKinematics, _PlantKinematics
     from quad_drake.trajectory import DesiredFeet
 
     scenario = load_scenario(scenario_file, "paper", "{}")
     scenario.duration = duration
-    classes = (Measurements, _PlantKinematics, GroundTruth, DesiredWrench,
+    classes = (Measurements, _PlantKinematics, TrueKinematics, DesiredWrench,
                NeuralForceOptimizer, FuzzyAdaptiveController, DisturbanceSource,
                DesiredFeet)
     with _timed_callbacks(classes) as totals:

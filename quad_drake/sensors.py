@@ -158,7 +158,43 @@ class Measurements(_PlantKinematics):
         output.SetFromVector(y)
 
 
-class QuadrupedSensors(Diagram):
+class _Split(Diagram):
+    """A diagram of ``source``, a system whose one output is a vector of the
+    named slices ``layout`` ((name, size), ...), and a Drake ``Selector``,
+    ``split``, that serves each slice as its own output port without a Python
+    call. ``source``'s input ports and the slices are exported under their
+    names, and reachable as the ``<name>_input`` and ``<name>_output``
+    attributes."""
+
+    def __init__(self, source, layout):
+        super().__init__()
+        builder = DiagramBuilder()
+        builder.AddNamedSystem("compute", source)
+        params = SelectorParams
+        outputs, start = [], 0
+        for name, size in layout:
+            outputs.append(params.OutputPortParams(name=name, selections=[
+                params.OutputSelection(input_port_index=0, input_offset=i)
+                for i in range(start, start + size)]))
+            start += size
+        split = builder.AddNamedSystem("split", Selector(params(
+            inputs=[params.InputPortParams(name="all", size=start)],
+            outputs=outputs)))
+        builder.Connect(source.get_output_port(), split.get_input_port())
+        inputs = [source.get_input_port(i).get_name()
+                  for i in range(source.num_input_ports())]
+        for name in inputs:
+            builder.ExportInput(source.GetInputPort(name), name)
+        for name, _ in layout:
+            builder.ExportOutput(split.GetOutputPort(name), name)
+        builder.BuildInto(self)
+        for name in inputs:
+            setattr(self, f"{name}_input", self.GetInputPort(name))
+        for name, _ in layout:
+            setattr(self, f"{name}_output", self.GetOutputPort(name))
+
+
+class QuadrupedSensors(_Split):
     """Measured signals from the plant (truth).
 
     Input ports:
@@ -176,44 +212,44 @@ class QuadrupedSensors(Diagram):
       tau_contact (N·m): the joint torques the contact forces produce,
         J_trueᵀ F (a joint-torque-sensor reading, noise-free; eq. (31)).
 
-    A diagram of two systems: ``measure`` computes every signal in one
-    vector (one plant-context update per plant step) and a Drake
-    ``Selector``, ``split``, serves each port its slice, so that reading a
-    signal costs no Python call.
+    A diagram of ``Measurements``, which computes every signal in one
+    vector (one plant-context update per plant step), and the ``Selector``
+    that splits it.
     """
 
     def __init__(self, handles, noise: SensorNoise | None = None):
-        super().__init__()
-        builder = DiagramBuilder()
-        measure = builder.AddNamedSystem("measure", Measurements(handles, noise))
-        params = SelectorParams
-        outputs, start = [], 0
-        for name, size in MEASUREMENTS:
-            outputs.append(params.OutputPortParams(name=name, selections=[
-                params.OutputSelection(input_port_index=0, input_offset=i)
-                for i in range(start, start + size)]))
-            start += size
-        split = builder.AddNamedSystem("split", Selector(params(
-            inputs=[params.InputPortParams(name="measurements", size=start)],
-            outputs=outputs)))
-        builder.Connect(measure.measurements_output, split.get_input_port())
-        inputs = ["plant_state", "contact_results"]
-        if measure.HasInputPort("noise"):
-            inputs.append("noise")
-        for name in inputs:
-            builder.ExportInput(measure.GetInputPort(name), name)
-        for name, _ in MEASUREMENTS:
-            builder.ExportOutput(split.GetOutputPort(name), name)
-        builder.BuildInto(self)
-        for name in inputs:
-            setattr(self, f"{name}_input", self.GetInputPort(name))
-        for name, _ in MEASUREMENTS:
-            setattr(self, f"{name}_output", self.GetOutputPort(name))
+        super().__init__(Measurements(handles, noise), MEASUREMENTS)
 
 
-class GroundTruth(_PlantKinematics):
+# GroundTruth's outputs, in the order of TrueKinematics' vector.
+TRUTH = (("p_WB", 3), ("rpy_WB", 3), ("p_WF", NUM_JOINTS))
+
+
+class TrueKinematics(_PlantKinematics):
+    """GroundTruth's signals in one vector, in the order of TRUTH."""
+
+    def __init__(self, handles):
+        super().__init__(handles)
+        self.truth_output = self.DeclareVectorOutputPort(
+            "truth", sum(n for _, n in TRUTH), self._calc_truth,
+            prerequisites_of_calc={self.plant_state_input.ticket()})
+
+    def _calc_truth(self, context, output):
+        plant = self._plant
+        plant_context = self.plant_context(context)
+        X_WB = plant.EvalBodyPoseInWorld(plant_context, self._trunk_frame.body())
+        output.SetFromVector(np.concatenate(
+            [X_WB.translation(), RollPitchYaw(X_WB.rotation()).vector()]
+            + [plant.CalcPointsPositions(plant_context, F, _ORIGIN,
+                                         plant.world_frame()).ravel()
+               for F in self._foot_frames]))
+
+
+class GroundTruth(_Split):
     """Trunk pose and world foot positions, for logs and tests only.
 
+    Input port:
+      plant_state: the plant's state [q; v].
     Output ports:
       p_WB (m): trunk CoM position in the world.
       rpy_WB (rad): trunk roll, pitch, yaw.
@@ -221,29 +257,4 @@ class GroundTruth(_PlantKinematics):
     """
 
     def __init__(self, handles):
-        super().__init__(handles)
-        tickets = {self.plant_state_input.ticket()}
-        self.p_WB_output = self.DeclareVectorOutputPort(
-            "p_WB", 3, self._calc_p_WB, prerequisites_of_calc=tickets)
-        self.rpy_WB_output = self.DeclareVectorOutputPort(
-            "rpy_WB", 3, self._calc_rpy_WB, prerequisites_of_calc=tickets)
-        self.p_WF_output = self.DeclareVectorOutputPort(
-            "p_WF", NUM_JOINTS, self._calc_p_WF, prerequisites_of_calc=tickets)
-
-    def _X_WB(self, context):
-        return self._plant.EvalBodyPoseInWorld(
-            self.plant_context(context), self._trunk_frame.body())
-
-    def _calc_p_WB(self, context, output):
-        output.SetFromVector(self._X_WB(context).translation())
-
-    def _calc_rpy_WB(self, context, output):
-        output.SetFromVector(
-            RollPitchYaw(self._X_WB(context).rotation()).vector())
-
-    def _calc_p_WF(self, context, output):
-        plant_context = self.plant_context(context)
-        output.SetFromVector(np.concatenate([
-            self._plant.CalcPointsPositions(
-                plant_context, F, _ORIGIN, self._plant.world_frame()).ravel()
-            for F in self._foot_frames]))
+        super().__init__(TrueKinematics(handles), TRUTH)

@@ -23,13 +23,15 @@ stand_push:
 # push, the fuzzy adaptive controller starting with Θ = 0 and link lengths
 # 10 % too long; the feet hold the stance. Gains are the paper's except two
 # that destabilize the robot here (measured, README "Controller"):
-# K_f = 10 on the force projection error falls at t = 0.59 s, and
-# Ω = 10 makes θ̂ diverge (falls at 0.79 s even with K_f = 0). For speed,
-# the continuous states take one explicit Euler step per 1 ms plant step
-# (one evaluation of the controller's derivatives instead of RK3's three),
-# and the network's problem (W, G, stance) is sampled every 5 ms; the
-# network (Λ_rnn = 500, h Λ_rnn = 0.5) stays within 0.05 % of the QP
-# (README, "Not faster than real time").
+# K_f = 10 on the force projection error makes the feet slip (the trunk
+# falls at ≈ 10 s), and Ω = 10 makes θ̂ diverge (falls at 0.68 s even with
+# K_f = 0). For speed
+# (README, "Speed"): the plant, and with it the sensors and the controller,
+# steps every 1.5 ms (667 Hz; 1.75 ms is as calm, 2 ms oscillates from the
+# start); the continuous states take one explicit Euler step per plant step
+# (one evaluation of the controller's derivatives instead of RK3's three);
+# the network's problem (W, G, stance) is sampled every 4th step (6 ms), and
+# the network (Λ_rnn = 500, h Λ_rnn = 0.75) stays within 0.02 % of the QP.
 paper:
   duration: 10.0
   controller: fuzzy_adaptive
@@ -40,11 +42,15 @@ paper:
   fuzzy_adaptive:
     K_f: 1.0
     omega: 0.003
+  plant_config:
+    time_step: 1.5e-3
   force_optimizer:
-    sample_period: 5.0e-3
+    sample_period: 6.0e-3
   simulator_config:
     integration_scheme: explicit_euler
-    max_step_size: 1.0e-3
+    max_step_size: 1.5e-3
+  # Every 4th plant step (6 ms), as the network's problem.
+  log_rate: 166.66666666666666
 
 # The same with the trunk swaying ±5 cm at 0.5 Hz, so the joints move.
 paper_sway:
@@ -60,14 +66,18 @@ paper_sway:
   fuzzy_adaptive:
     K_f: 1.0
     omega: 0.003
+  plant_config:
+    time_step: 1.5e-3
   force_optimizer:
-    sample_period: 5.0e-3
+    sample_period: 6.0e-3
   simulator_config:
     integration_scheme: explicit_euler
-    max_step_size: 1.0e-3
+    max_step_size: 1.5e-3
+  # Every 4th plant step (6 ms), as the network's problem.
+  log_rate: 166.66666666666666
 
 # The paper's printed gains (Γ = 100, Ω = 10, K_f = 10, K_x = 150,
-# Λ = 100) unchanged: the robot falls within a second (kept to show it).
+# Λ = 100) unchanged: the robot falls within 1.5 s (kept to show it).
 paper_literal_gains:
   duration: 2.0
   controller: fuzzy_adaptive
@@ -75,11 +85,15 @@ paper_literal_gains:
   disturbance:
     amplitude: 15.0
     frequency: 1.0
+  plant_config:
+    time_step: 1.5e-3
   force_optimizer:
-    sample_period: 5.0e-3
+    sample_period: 6.0e-3
   simulator_config:
     integration_scheme: explicit_euler
-    max_step_size: 1.0e-3
+    max_step_size: 1.5e-3
+  # Every 4th plant step (6 ms), as the network's problem.
+  log_rate: 166.66666666666666
 
 # Not in the paper: `paper` plus integral force feedback (η̇ = k_I (F_d − F),
 # u ⊃ −Ĵᵀ η), which removes the feet's internal squeeze that the paper's law
@@ -95,11 +109,15 @@ paper_hybrid:
     K_f: 1.0
     omega: 0.003
     K_force_integral: 20.0
+  plant_config:
+    time_step: 1.5e-3
   force_optimizer:
-    sample_period: 5.0e-3
+    sample_period: 6.0e-3
   simulator_config:
     integration_scheme: explicit_euler
-    max_step_size: 1.0e-3
+    max_step_size: 1.5e-3
+  # Every 4th plant step (6 ms), as the network's problem.
+  log_rate: 166.66666666666666
 
 # `paper_sway` plus the same integral force feedback.
 paper_sway_hybrid:
@@ -116,8 +134,12 @@ paper_sway_hybrid:
     K_f: 1.0
     omega: 0.003
     K_force_integral: 20.0
+  plant_config:
+    time_step: 1.5e-3
   force_optimizer:
-    sample_period: 5.0e-3
+    sample_period: 6.0e-3
   simulator_config:
     integration_scheme: explicit_euler
-    max_step_size: 1.0e-3
+    max_step_size: 1.5e-3
+  # Every 4th plant step (6 ms), as the network's problem.
+  log_rate: 166.66666666666666

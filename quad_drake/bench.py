@@ -104,23 +104,28 @@ def convergence_times(count=50, seed=5, gain=DEFAULT_GAIN, horizon=0.5, tol=1e-4
 
 
 INTEGRATORS = [
-    # (label, integration_scheme, max_step_size, use_error_control)
-    ("explicit_euler h=0.25ms", "explicit_euler", 2.5e-4, False),
-    ("explicit_euler h=1ms (the paper scenarios)", "explicit_euler", 1e-3, False),
-    ("runge_kutta2 h=0.5ms", "runge_kutta2", 5e-4, False),
-    ("runge_kutta3 h=0.5ms", "runge_kutta3", 5e-4, False),
-    ("runge_kutta3 error-controlled 1e-3", "runge_kutta3", 1e-3, True),
-    ("radau1 h=1ms", "radau1", 1e-3, False),
-    ("radau3 h=1ms", "radau3", 1e-3, False),
-    ("implicit_euler h=1ms", "implicit_euler", 1e-3, False),
+    # (label, integration_scheme, max_step_size, use_error_control, plant
+    # time step: the scenario's 1 ms unless given)
+    ("explicit_euler h=0.25ms", "explicit_euler", 2.5e-4, False, None),
+    ("explicit_euler h=1ms", "explicit_euler", 1e-3, False, None),
+    ("explicit_euler h=1.5ms, plant 1.5ms (the paper scenarios)",
+     "explicit_euler", 1.5e-3, False, 1.5e-3),
+    ("runge_kutta2 h=0.5ms", "runge_kutta2", 5e-4, False, None),
+    ("runge_kutta3 h=0.5ms", "runge_kutta3", 5e-4, False, None),
+    ("runge_kutta3 error-controlled 1e-3", "runge_kutta3", 1e-3, True, None),
+    ("radau1 h=1ms", "radau1", 1e-3, False, None),
+    ("radau3 h=1ms", "radau3", 1e-3, False, None),
+    ("implicit_euler h=1ms", "implicit_euler", 1e-3, False, None),
 ]
 
 
-def _closed_loop(scenario_file, name, duration, gain, scheme, h, error_control):
+def _closed_loop(scenario_file, name, duration, gain, scheme, h, error_control,
+                 plant_step=None):
+    plant = f", plant_config: {{time_step: {plant_step}}}" if plant_step else ""
     text = (f"{{duration: {duration}, force_optimizer: {{gain: {gain}}}, "
             f"simulator_config: {{integration_scheme: {scheme}, "
             f"max_step_size: {h}, use_error_control: {str(error_control).lower()}, "
-            f"accuracy: 1.0e-3}}}}")
+            f"accuracy: 1.0e-3}}{plant}}}")
     result = simulate(load_scenario(scenario_file, name, text))
     logs = result.logs
     after = logs["t"] >= min(0.1, duration / 2)
@@ -138,11 +143,11 @@ def closed_loop_integrators(scenario_file, duration=1.0, gain=500.0,
     """Wall time per simulated second and force tracking per integrator, on
     the push (moving optimum) and the plain stand (equilibrium)."""
     rows = []
-    for label, scheme, h, error_control in INTEGRATORS:
+    for label, scheme, h, error_control, plant_step in INTEGRATORS:
         row = {"integrator": label, "gain": gain}
         for name in ("stand_push", "stand"):
             row[name] = _closed_loop(scenario_file, name, duration, gain,
-                                     scheme, h, error_control)
+                                     scheme, h, error_control, plant_step)
         rows.append(row)
         if progress:
             progress.write(f"  {label}: {row['stand_push']['wall_per_simulated_s']:.2f} s/s "
@@ -256,7 +261,12 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
                         ("zero_work", "{controller: zero, fall_height: -1.0e9}")):
         scenario = load_scenario(scenario_file, "paper", text)
         scenario.duration = duration
-        result = simulate(scenario)
+        # As the zero-work trunk sinks, the feet's wrench problem loses all
+        # meaning and the force network's state grows without bound (to
+        # overflow after ~8 s); the timing does not depend on its values.
+        with (np.errstate(over="ignore", invalid="ignore") if label == "zero_work"
+              else contextlib.nullcontext()):
+            result = simulate(scenario)
         runs[label] = {"status": result.status, "simulated_time": result.simulated_time,
                        "wall_time": result.wall_time,
                        "real_time_factor": result.simulated_time / result.wall_time}

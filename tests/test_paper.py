@@ -106,11 +106,12 @@ RIG = ("{weld_trunk: true, disturbance: {amplitude: 0.0},"
        " desired_feet: {lift: 0.1, sway_amplitude: 0.03, sway_frequency: 1.0}}")
 
 
-def rig_samples(duration, dt=1e-3):
-    """The free-leg rig, sampled every ``dt``: the controller's terms and
-    state with the plant's true M(q) and Ξ = M q̈_r + C(q, q̇) q̇_r − τ_g of
-    (26) (truth, for the test only), all in the controller's joint order."""
+def rig_samples(duration):
+    """The free-leg rig, sampled at every plant step: the controller's terms
+    and state with the plant's true M(q) and Ξ = M q̈_r + C(q, q̇) q̇_r − τ_g
+    of (26) (truth, for the test only), all in the controller's joint order."""
     scenario = named_scenario("paper", RIG)
+    dt = scenario.plant_config.time_step
     station = build_station(scenario)
     simulator = Simulator(station.diagram)
     ApplySimulatorConfig(scenario.simulator_config, simulator)
@@ -171,12 +172,12 @@ def test_lyapunov_function_of_eq_35_decreases_on_the_rig():
     dt = np.diff(r["t"])
     dV = np.diff(V)[window[1:]]
     predicted = (0.5 * (V_dot[1:] + V_dot[:-1]) * dt)[window[1:]]
-    # Non-increasing at every 1 ms sample: measured, every step decreases V
-    # by at least 6.5e-3 (V: 29.1 → 21.2 over the second); with the printed
-    # sign of (29)–(30) every step increases it.
+    # Non-increasing at every plant step: measured, every 1.5 ms step
+    # decreases V by at least 9.6e-3 (V: 28.0 → 20.1 over the second); with
+    # the printed sign of (29)–(30) every step increases it.
     assert np.all(dV < 0.0)
     # And the derivation holds: the decrease is the predicted one (ε is 5 %
     # of Ξ here). A sign error in (29)–(30) would add ±2 Σ Θ̃ᵀ ξ s and miss
-    # by far; the discrete plant and Euler steps leave 0.3 % (measured).
+    # by far; the discrete plant and Euler steps leave 0.5 % (measured).
     np.testing.assert_allclose(dV.sum(), predicted.sum(), rtol=0.03)
     assert V[-1] < 0.85 * V[window][0]

@@ -22,16 +22,17 @@ stand_push:
 # The paper's simulation (Sec. V): four-leg stance, 10 s, the 15 sin(2πt) N
 # push, the fuzzy adaptive controller starting with Θ = 0 and link lengths
 # 10 % too long; the feet hold the stance. Gains are the paper's except two
-# that destabilize the robot here (measured, README "Controller"):
+# that destabilize the robot here (measured, README "What the paper's method
+# reaches"):
 # K_f = 10 on the force projection error makes the feet slip (the trunk
 # falls at ≈ 10 s), and Ω = 10 makes θ̂ diverge (falls at 0.68 s even with
-# K_f = 0). For speed
-# (README, "Speed"): the plant, and with it the sensors and the controller,
-# steps every 1.5 ms (667 Hz; 1.75 ms is as calm, 2 ms oscillates from the
-# start); the continuous states take one explicit Euler step per plant step
-# (one evaluation of the controller's derivatives instead of RK3's three);
-# the network's problem (W, G, stance) is sampled every 4th step (6 ms), and
-# the network (Λ_rnn = 500, h Λ_rnn = 0.75) stays within 0.02 % of the QP.
+# K_f = 0). For speed (README, "Faster than real time"): the plant, and with
+# it the sensors and the controller, steps every 1.5 ms (667 Hz; 1.75 ms is
+# as calm, 2 ms oscillates from the start); the continuous states take one
+# explicit Euler step per plant step (one evaluation of the controller's
+# derivatives instead of RK3's three); the network's problem (W, G, stance)
+# is sampled every 4th step (6 ms), and the network (Λ_rnn = 500,
+# h Λ_rnn = 0.75) stays within 0.02 % of the QP.
 paper:
   duration: 10.0
   controller: fuzzy_adaptive

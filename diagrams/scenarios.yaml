@@ -98,7 +98,7 @@ paper_literal_gains:
 
 # Not in the paper: `paper` plus integral force feedback (η̇ = k_I (F_d − F),
 # u ⊃ −Ĵᵀ η), which removes the feet's internal squeeze that the paper's law
-# leaves (README "Controller").
+# leaves (README "What the paper's method reaches").
 paper_hybrid:
   duration: 10.0
   controller: fuzzy_adaptive

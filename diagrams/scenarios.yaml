@@ -25,10 +25,10 @@ stand_push:
 # that destabilize the robot here (measured, README "What the paper's method
 # reaches"):
 # K_f = 10 on the force projection error makes the feet slip (the trunk
-# falls at ≈ 10 s), and Ω = 10 makes θ̂ diverge (falls at 0.68 s even with
+# falls at 9.8 s), and Ω = 10 makes θ̂ diverge (falls at 0.30 s even with
 # K_f = 0). For speed (README, "Faster than real time"): the plant, and with
 # it the sensors and the controller, steps every 1.5 ms (667 Hz; 1.75 ms is
-# as calm, 2 ms oscillates from the start); the continuous states take one
+# as calm, 2 ms falls); the continuous states take one
 # explicit Euler step per plant step (one evaluation of the controller's
 # derivatives instead of RK3's three); the network's problem (W, G, stance)
 # is sampled every 4th step (6 ms), and the network (Λ_rnn = 500,
@@ -78,7 +78,7 @@ paper_sway:
   log_rate: 166.66666666666666
 
 # The paper's printed gains (Γ = 100, Ω = 10, K_f = 10, K_x = 150,
-# Λ = 100) unchanged: the robot falls within 1.5 s (kept to show it).
+# Λ = 100) unchanged: the robot falls at 0.25 s (kept to show it).
 paper_literal_gains:
   duration: 2.0
   controller: fuzzy_adaptive

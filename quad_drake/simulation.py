@@ -11,6 +11,7 @@ Outputs of a run in ``out_dir`` (documented in the README):
 """
 
 import json
+import math
 import sys
 import time
 from dataclasses import dataclass
@@ -57,34 +58,41 @@ LOG_KEYS = {
 
 class _Progress:
     """Prints percent done and real-time factor, at most a few times a second,
-    and ends the run if the trunk falls."""
+    and ends the run if the trunk falls, checked every ``check_period`` of
+    simulated time (so that the time of a fall does not depend on the
+    machine's speed)."""
 
-    def __init__(self, station, name, duration, stream, fall_height):
+    def __init__(self, station, name, duration, stream, fall_height, check_period):
         self._station = station
         self._name = name
         self._duration = duration
         self._stream = stream
         self._fall_height = fall_height
+        self._check_period = check_period
+        self._next_check = 0.0
         self._start = time.perf_counter()
         self._next_print = self._start
         self.fell_at = None
 
     def __call__(self, root_context):
-        now = time.perf_counter()
-        if now < self._next_print:
-            return EventStatus.DidNothing()
-        self._next_print = now + 0.5
         t = root_context.get_time()
-        truth = self._station.truth
-        p_WB = truth.p_WB_output.Eval(
-            truth.GetMyContextFromRoot(root_context))
         if self._stream is not None:
-            rtf = t / max(now - self._start, 1e-9)
-            self._stream.write(
-                f"\r[{self._name}] {100 * t / self._duration:5.1f}%  "
-                f"t = {t:6.2f} / {self._duration:.2f} s  "
-                f"real-time factor {rtf:5.2f}")
-            self._stream.flush()
+            now = time.perf_counter()
+            if now >= self._next_print:
+                self._next_print = now + 0.5
+                rtf = t / max(now - self._start, 1e-9)
+                self._stream.write(
+                    f"\r[{self._name}] {100 * t / self._duration:5.1f}%  "
+                    f"t = {t:6.2f} / {self._duration:.2f} s  "
+                    f"real-time factor {rtf:5.2f}")
+                self._stream.flush()
+        # On the grid k·period (the log's sample times), to within rounding.
+        if t < self._next_check - 1e-9:
+            return EventStatus.DidNothing()
+        period = self._check_period
+        self._next_check = (math.floor(t / period + 0.5) + 1) * period
+        truth = self._station.truth
+        p_WB = truth.p_WB_output.Eval(truth.GetMyContextFromRoot(root_context))
         if p_WB[2] < self._fall_height:
             self.fell_at = t
             return EventStatus.ReachedTermination(
@@ -139,8 +147,11 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
     ApplySimulatorConfig(scenario.simulator_config, simulator)
     context = simulator.get_mutable_context()
     station.diagram.SetRandomContext(context, RandomGenerator(scenario.random_seed))
+    # The fall is checked at the log's samples, when the truth is computed
+    # for the logger anyway.
     monitor = _Progress(station, scenario_name, scenario.duration,
-                        progress_stream, scenario.fall_height)
+                        progress_stream, scenario.fall_height,
+                        check_period=1.0 / scenario.log_rate)
     simulator.set_monitor(monitor)
     status = "completed"
     wall_start = time.perf_counter()

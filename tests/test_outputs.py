@@ -83,6 +83,10 @@ def test_a_failed_run_keeps_its_log_and_says_why(tmp_path):
     assert summary["simulated_time"] < 3.0
     logs = np.load(out_dir / "log.npz")
     assert logs["t"][-1] > 0.1 and logs["p_WB"][-1, 2] < 0.6
+    # The fall is checked at every log sample: the run stops at the first
+    # sample below fall_height (0.5 m), whatever the machine's speed.
+    first_below = logs["t"][np.argmax(logs["p_WB"][:, 2] < 0.5)]
+    assert f"at t = {first_below:.3f} s" in summary["status"]
     assert not (out_dir / "recording.html").exists()
 
 

@@ -21,7 +21,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from quad_drake.model import JOINT_SUFFIXES, LEG_NAMES  # noqa: E402
+from quad_drake.model import JOINT_SUFFIXES, LEG_NAMES, LEG_SIDES  # noqa: E402
 
 LEG_TITLES = {"FL": "leg 1 (front left)", "FR": "leg 2 (front right)",
               "RL": "leg 3 (rear left)", "RR": "leg 4 (rear right)"}
@@ -85,7 +85,7 @@ def desired_joint_angles(log) -> np.ndarray:
 
     n = len(log["t"])
     theta = np.tile(PAPER_LENGTHS, (4 * n, 1))
-    sides = np.tile([1.0, -1.0, 1.0, -1.0], n)
+    sides = np.tile(LEG_SIDES, n)
     q = log["q"].reshape(-1, 3).copy()
     x_des = log["x_des"].reshape(-1, 3)
     for _ in range(8):

@@ -50,7 +50,6 @@ class _PlantKinematics(LeafSystem):
     def __init__(self, handles):
         super().__init__()
         self._plant = handles.plant
-        self._handles = handles
         plant = self._plant
         self.plant_state_input = self.DeclareVectorInputPort(
             "plant_state", plant.num_multibody_states())

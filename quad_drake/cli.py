@@ -60,7 +60,7 @@ def _compare(args):
 def _plot(args):
     import numpy as np
 
-    from quad_drake.figures import write_figures
+    from quad_drake.analysis.figures import write_figures
 
     log_path = Path(args.dir) / "log.npz"
     if not log_path.exists():

@@ -14,14 +14,14 @@ from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
-from quad_drake.computed_torque import ComputedTorqueGains
-from quad_drake.force_optimizer import ForceOptimizerConfig
-from quad_drake.fuzzy_controller import FuzzyAdaptiveGains
-from quad_drake.model import P_B_REAR_MIDDLE
-from quad_drake.nominal_model import NominalModel
-from quad_drake.pd_gravity import PdGains
-from quad_drake.sensors import SensorNoise
-from quad_drake.trajectory import DesiredFeetConfig
+from quad_drake.control.computed_torque import ComputedTorqueGains
+from quad_drake.forces.network import ForceOptimizerConfig
+from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveGains
+from quad_drake.conventions import P_B_REAR_MIDDLE
+from quad_drake.control.nominal_model import NominalModel
+from quad_drake.control.pd_gravity import PdGains
+from quad_drake.plant.sensors import SensorNoise
+from quad_drake.motion.stance import DesiredFeetConfig
 
 # "zero" commands no torque: the zero-work baseline of the speed benchmark.
 CONTROLLERS = ("pd_gravity", "fuzzy_adaptive", "computed_torque_true",

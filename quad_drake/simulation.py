@@ -7,7 +7,7 @@ Outputs of a run in ``out_dir`` (documented in the README):
 * ``summary.json``: scenario name, resolved scenario, simulated and wall
   time, real-time factor, status;
 * ``recording.html``: self-contained Meshcat recording (unless disabled);
-* ``figures/``: the paper's Figs. 2–9 and more (``quad_drake.figures``).
+* ``figures/``: the paper's Figs. 2–9 and more (``quad_drake.analysis.figures``).
 """
 
 import json
@@ -22,11 +22,11 @@ from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import EventStatus
 
-from quad_drake.diagram import build_station
-from quad_drake.figures import write_figures
-from quad_drake.force_optimizer import reference_forces
-from quad_drake.kinematics import foot_jacobian
-from quad_drake.model import LEG_SIDES
+from quad_drake.station import build_station
+from quad_drake.analysis.figures import write_figures
+from quad_drake.forces.network import reference_forces
+from quad_drake.control.kinematics import foot_jacobian
+from quad_drake.conventions import LEG_SIDES
 from quad_drake.scenario import Scenario, scenario_to_yaml
 from quad_drake.visualization import start_meshcat
 

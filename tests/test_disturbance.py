@@ -5,7 +5,7 @@ import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.tree import BodyIndex
 
-from quad_drake.disturbance import DisturbanceSource
+from quad_drake.plant.disturbance import DisturbanceSource
 
 
 def make(**kwargs):

@@ -3,10 +3,11 @@
 import numpy as np
 import pytest
 
-from quad_drake.force_distribution import (
+from quad_drake.bench.problems import random_feasible_problems
+from quad_drake.forces.distribution import (
     ForceDistributionProblem, NotResistibleError, friction_pyramid,
-    grasp_matrix, is_resistible, paper_problem, random_feasible_problems,
-    solve_reference, solve_rnn)
+    grasp_matrix, is_resistible, paper_problem, solve_reference)
+from quad_drake.forces.network import solve_rnn
 
 STANCE_FEET = np.array([[0.75, 0.65, -1.0], [0.75, -0.65, -1.0],
                         [-0.75, 0.65, -1.0], [-0.75, -0.65, -1.0]])

@@ -5,9 +5,9 @@ import pytest
 
 from conftest import named_scenario
 from quad_drake.simulation import simulate
-from quad_drake.force_distribution import (
+from quad_drake.forces.distribution import (
     PAPER_F_MAX, PAPER_F_MIN, grasp_matrix, paper_problem, solve_reference)
-from quad_drake.force_optimizer import (
+from quad_drake.forces.network import (
     CLOSED_LOOP_GAIN, NeuralForceOptimizer, network_simulator)
 
 FEET = np.array([[0.8, 0.6, -1.0], [0.7, -0.65, -0.95],

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from quad_drake.fuzzy import FuzzyApproximator, FuzzyConfig, memberships
+from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig, memberships
 
 
 def test_gaussian_memberships_and_product_inference_by_hand():

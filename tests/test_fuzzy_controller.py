@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from quad_drake.fuzzy_controller import FuzzyAdaptiveController, FuzzyAdaptiveGains
-from quad_drake.kinematics import foot_jacobian
-from quad_drake.model import stance_joint_positions
+from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController, FuzzyAdaptiveGains
+from quad_drake.control.kinematics import foot_jacobian
+from quad_drake.conventions import stance_joint_positions
 
 TRUE_THETA = np.tile([0.4, 1.0, 1.0], (4, 1))
 GAINS = FuzzyAdaptiveGains(gamma1=70.0, gamma2=40.0, omega=3.0, K_f=2.0,

@@ -19,7 +19,7 @@ def test_non_editable_install_resolves_the_model_through_package_xml(tmp_path):
         from pathlib import Path
         import quad_drake, quad_drake.cli
         from pydrake.systems.framework import DiagramBuilder
-        from quad_drake.model import add_quadruped, package_xml_path
+        from quad_drake.plant.model import add_quadruped, package_xml_path
         from quad_drake.scenario import load_scenario
         assert Path(quad_drake.__file__).is_relative_to({str(target)!r}), quad_drake.__file__
         assert Path(package_xml_path()).is_relative_to({str(target)!r})

@@ -8,7 +8,7 @@ import numpy as np
 
 from conftest import named_scenario
 from quad_drake.cli import main
-from quad_drake.fuzzy_controller import FuzzyAdaptiveController
+from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController
 from quad_drake.simulation import LOG_KEYS, simulate
 
 WIDTHS = {"q": 12, "v": 12, "p_WB": 3, "rpy_WB": 3, "F_meas": 12, "x_foot": 12,

@@ -5,7 +5,7 @@ import pytest
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
 from conftest import named_scenario
-from quad_drake.diagram import build_station
+from quad_drake.station import build_station
 from quad_drake.simulation import simulate
 
 TRUE_THETA = np.tile([0.4, 1.0, 1.0], 4)

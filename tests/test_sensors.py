@@ -10,9 +10,10 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import RandomSource
 
 from conftest import named_scenario, plant_foot_in_hip
-from quad_drake.diagram import build_station
-from quad_drake.model import LEG_NAMES, add_quadruped, stance_joint_positions
-from quad_drake.sensors import QuadrupedSensors, SensorNoise
+from quad_drake.station import build_station
+from quad_drake.conventions import LEG_NAMES, stance_joint_positions
+from quad_drake.plant.model import add_quadruped
+from quad_drake.plant.sensors import QuadrupedSensors, SensorNoise
 
 
 def sensed_rig(weld_trunk, noise=None):

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from quad_drake.trajectory import DesiredFeet, DesiredFeetConfig, stance_feet_H
+from quad_drake.motion.stance import DesiredFeet, DesiredFeetConfig, stance_feet_H
 
 
 def x_des_at(system, context, t):

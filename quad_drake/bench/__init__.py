@@ -16,10 +16,10 @@ from pathlib import Path
 import numpy as np
 from pydrake.solvers import MathematicalProgram, OsqpSolver
 
-from quad_drake.force_distribution import (
-    ReferenceSolver, grasp_matrix, paper_problem, random_feasible_problems,
-    solve_reference)
-from quad_drake.force_optimizer import (
+from quad_drake.bench.problems import random_feasible_problems
+from quad_drake.forces.distribution import (
+    ReferenceSolver, grasp_matrix, paper_problem, solve_reference)
+from quad_drake.forces.network import (
     DEFAULT_GAIN, NeuralForceOptimizer, network_simulator)
 from quad_drake.scenario import load_scenario
 from quad_drake.simulation import simulate
@@ -217,12 +217,12 @@ def callback_costs(scenario_file, duration=1.0):
     exclusive wall time per step (µs), and the rest (the plant, Drake's
     framework, and the C++ ↔ Python crossings), from one run with every
     callback timed (the timing adds a little to each)."""
-    from quad_drake.desired_wrench import DesiredWrench
-    from quad_drake.disturbance import DisturbanceSource
-    from quad_drake.force_optimizer import NeuralForceOptimizer
-    from quad_drake.fuzzy_controller import FuzzyAdaptiveController
-    from quad_drake.sensors import Measurements, TrueKinematics, _PlantKinematics
-    from quad_drake.trajectory import DesiredFeet
+    from quad_drake.forces.wrench import DesiredWrench
+    from quad_drake.plant.disturbance import DisturbanceSource
+    from quad_drake.forces.network import NeuralForceOptimizer
+    from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController
+    from quad_drake.plant.sensors import Measurements, TrueKinematics, _PlantKinematics
+    from quad_drake.motion.stance import DesiredFeet
 
     scenario = load_scenario(scenario_file, "paper", "{}")
     scenario.duration = duration
@@ -385,7 +385,7 @@ def fuzzy_rule_costs(nus=(3, 5, 7), repeats=7, number=200):
     """Cost of the fuzzy part of one controller evaluation, all 12 joints:
     the decomposed system (2ν² rules per joint, eqs. (27)–(28)) against the
     full one (ν³ rules), basis and consequents Θᵀξ together."""
-    from quad_drake.fuzzy import FuzzyApproximator, FuzzyConfig
+    from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
 
     rng = np.random.default_rng(0)
     q, qd, qdd = rng.normal(0, 0.3, 12), rng.normal(size=12), rng.normal(0, 10, 12)

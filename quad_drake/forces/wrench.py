@@ -9,10 +9,10 @@ import numpy as np
 from pydrake.common.value import Value
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from quad_drake.force_distribution import grasp_matrix
-from quad_drake.kinematics import LINK_COM_SCALES, foot_position
-from quad_drake.model import NUM_JOINTS, NUM_LEGS, P_BH
-from quad_drake.nominal_model import NominalModel
+from quad_drake.forces.distribution import grasp_matrix
+from quad_drake.control.kinematics import LINK_COM_SCALES, foot_position
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, P_BH
+from quad_drake.control.nominal_model import NominalModel
 
 
 class NominalCom:

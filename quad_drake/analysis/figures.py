@@ -21,7 +21,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from quad_drake.model import JOINT_SUFFIXES, LEG_NAMES, LEG_SIDES  # noqa: E402
+from quad_drake.conventions import JOINT_SUFFIXES, LEG_NAMES, LEG_SIDES  # noqa: E402
 
 LEG_TITLES = {"FL": "leg 1 (front left)", "FR": "leg 2 (front right)",
               "RL": "leg 3 (rear left)", "RR": "leg 4 (rear right)"}
@@ -81,7 +81,7 @@ def _joint_figure(log, legs, path, title, key, unit, desired=None):
 def desired_joint_angles(log) -> np.ndarray:
     """Joint angles that put each foot at x_des with the paper's lengths,
     by Newton's method from the measured angles (rad, n × 12)."""
-    from quad_drake.kinematics import foot_jacobian, foot_position
+    from quad_drake.control.kinematics import foot_jacobian, foot_position
 
     n = len(log["t"])
     theta = np.tile(PAPER_LENGTHS, (4 * n, 1))

@@ -5,15 +5,7 @@ The robot description is ``models/quadruped.urdf`` (installed as the package
 ``PackageMap`` as ``package://quad_drake/quadruped.urdf``. Its parameters and
 their provenance are listed in ``models/README.md``.
 
-Ordering conventions used everywhere in quad_drake:
-
-* legs: ``LEG_NAMES`` = front-left, front-right, rear-left, rear-right;
-* joints within a leg: hip ab/adduction (about the trunk x axis), hip pitch,
-  knee (both about the leg's y axis);
-* a 12-vector of joint quantities is leg-major (``FL_hip_abad, FL_hip_pitch,
-  FL_knee, FR_hip_abad, ...``), which is also the plant's actuator order;
-* a 12-vector of foot forces is leg-major ``[f_o, f_t, f_n]`` per foot
-  (DESIGN.md §4), on flat ground ``[f_x, f_y, f_z]`` in the world frame.
+The orderings of legs, joints and forces are ``quad_drake.conventions``'.
 """
 
 from dataclasses import dataclass
@@ -35,29 +27,11 @@ from pydrake.multibody.plant import (
     MultibodyPlantConfig,
 )
 
-LEG_NAMES = ("FL", "FR", "RL", "RR")
-JOINT_SUFFIXES = ("hip_abad", "hip_pitch", "knee")
-JOINT_NAMES = tuple(f"{leg}_{j}" for leg in LEG_NAMES for j in JOINT_SUFFIXES)
-NUM_LEGS = 4
-NUM_JOINTS = 12
-
-# +1 for left legs (link 1 points along +y), -1 for right legs.
-LEG_SIDES = np.array([1.0, -1.0, 1.0, -1.0])
-# Stance bend of each leg: front knees point backward (+1), rear knees
-# forward (-1), so that the legs' masses balance about the trunk CoM and the
-# whole robot's CoM is the trunk's.
-KNEE_DIRECTIONS = np.array([1.0, 1.0, -1.0, -1.0])
-# Hip joint positions p_BH in the trunk frame B (m), DESIGN.md §3.
-P_BH = np.array([[0.75, 0.25, 0.0], [0.75, -0.25, 0.0],
-                 [-0.75, 0.25, 0.0], [-0.75, -0.25, 0.0]])
-# The trunk's rear-middle point, where the paper's push acts (m, frame B).
-P_B_REAR_MIDDLE = np.array([-0.75, 0.0, 0.0])
+from quad_drake.conventions import (
+    GRAVITY, JOINT_NAMES, STANCE_HEIGHT, stance_joint_positions)
 
 TRUNK_BODY = "trunk"
-FOOT_RADIUS = 0.03  # m, the foot sphere of the URDF.
 GROUND_FRICTION = 0.6
-STANCE_HEIGHT = 1.0  # m, trunk CoM above the ground in the nominal stance.
-GRAVITY = 9.8  # m/s², the paper's g (Sec. V).
 GROUND_SIZE = 20.0  # m, side of the flat ground.
 GROUND_THICKNESS = 1.0  # m.
 
@@ -68,26 +42,6 @@ MODEL_URL = f"package://{PACKAGE_NAME}/quadruped.urdf"
 def package_xml_path() -> str:
     """The installed ``package.xml`` of the robot description."""
     return str(files("quad_drake.models").joinpath("package.xml"))
-
-
-def stance_joint_positions(link_lengths=(0.4, 1.0, 1.0)) -> np.ndarray:
-    """Joint angles (rad, 12) of the nominal stance.
-
-    The knee bends by ``KNEE_DIRECTIONS``.
-    Each foot centre lies straight below its hip-link end at
-    ``FOOT_RADIUS`` above the ground with the trunk CoM at ``STANCE_HEIGHT``:
-    ``L2 sin q2 + L3 sin(q2 + q3) = 0`` and
-    ``L2 cos q2 + L3 cos(q2 + q3) = STANCE_HEIGHT - FOOT_RADIUS``.
-    """
-    _, L2, L3 = link_lengths
-    h = STANCE_HEIGHT - FOOT_RADIUS
-    # Law of cosines for the knee, then the thigh so that the foot is below.
-    cos_knee = (h**2 - L2**2 - L3**2) / (2.0 * L2 * L3)
-    q3 = -np.arccos(np.clip(cos_knee, -1.0, 1.0))
-    q2 = np.arctan2(-L3 * np.sin(q3), L2 + L3 * np.cos(q3))
-    leg = np.stack([np.zeros(NUM_LEGS), q2 * KNEE_DIRECTIONS,
-                    q3 * KNEE_DIRECTIONS], axis=1)
-    return leg.ravel()
 
 
 @dataclass

@@ -22,7 +22,9 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
 from pydrake.systems.framework import DiagramBuilder, LeafSystem, ValueProducer
 
-from quad_drake.model import LEG_NAMES, NUM_JOINTS, NUM_LEGS, add_quadruped
+from quad_drake.conventions import LEG_NAMES, NUM_JOINTS, NUM_LEGS
+
+from quad_drake.plant.model import add_quadruped
 
 
 @dataclass

@@ -37,7 +37,7 @@ from pydrake.common.value import Value
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import ContinuousStateIndex, LeafSystem, ValueProducer
 
-from quad_drake.force_distribution import (
+from quad_drake.forces.distribution import (
     PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, NotResistibleError,
     ReferenceSolver, grasp_matrix)
 

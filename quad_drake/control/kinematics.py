@@ -18,7 +18,7 @@ controller evaluates them with its estimate θ̂, tests with the true lengths.
 
 import numpy as np
 
-from quad_drake.model import GRAVITY, LEG_SIDES
+from quad_drake.conventions import GRAVITY, LEG_SIDES
 
 
 # A(q) and the Jacobian basis B(q) below are linear maps of 15 trigonometric

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from quad_drake.model import FOOT_RADIUS, GRAVITY, NUM_LEGS
+from quad_drake.conventions import FOOT_RADIUS, GRAVITY, NUM_LEGS
 
 
 @dataclass

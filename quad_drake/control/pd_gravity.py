@@ -5,9 +5,9 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from quad_drake.kinematics import foot_jacobian, leg_gravity_torque
-from quad_drake.model import NUM_JOINTS, NUM_LEGS
-from quad_drake.nominal_model import NominalModel
+from quad_drake.control.kinematics import foot_jacobian, leg_gravity_torque
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
+from quad_drake.control.nominal_model import NominalModel
 
 
 @dataclass

@@ -17,17 +17,18 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
     ConstantVectorSource, LogVectorOutput, Multiplexer, RandomSource, ZeroOrderHold)
 
-from quad_drake.computed_torque import ComputedTorqueController
-from quad_drake.desired_wrench import DesiredWrench
-from quad_drake.disturbance import DisturbanceSource
-from quad_drake.force_optimizer import NeuralForceOptimizer
-from quad_drake.model import NUM_JOINTS, TRUNK_BODY, add_quadruped, stance_joint_positions
-from quad_drake.fuzzy_controller import FuzzyAdaptiveController
-from quad_drake.pd_gravity import JointPdGravityController
+from quad_drake.control.computed_torque import ComputedTorqueController
+from quad_drake.forces.wrench import DesiredWrench
+from quad_drake.plant.disturbance import DisturbanceSource
+from quad_drake.forces.network import NeuralForceOptimizer
+from quad_drake.conventions import NUM_JOINTS, stance_joint_positions
+from quad_drake.plant.model import TRUNK_BODY, add_quadruped
+from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController
+from quad_drake.control.pd_gravity import JointPdGravityController
 from quad_drake.scenario import Scenario
-from quad_drake.sensors import GroundTruth, QuadrupedSensors
-from quad_drake.trajectory import DesiredFeet
-from quad_drake.zero_torque import ZeroTorqueController
+from quad_drake.plant.sensors import GroundTruth, QuadrupedSensors
+from quad_drake.motion.stance import DesiredFeet
+from quad_drake.control.zero_torque import ZeroTorqueController
 from quad_drake.visualization import add_visualization
 
 

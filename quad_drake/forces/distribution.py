@@ -1,4 +1,4 @@
-"""Optimal foot-force distribution (paper Sec. III), with DESIGN.md §4's fixes.
+"""Optimal foot-force distribution (paper Sec. III), with the fixes of docs/design.md.
 
     minimize    ½ Fᵀ Q F + bᵀ F                  (15)
     subject to  G F = W                           (16)
@@ -12,8 +12,9 @@ Two solvers share one problem statement:
 
 * ``solve_reference``: Drake ``MathematicalProgram`` solved by Clarabel, the
   oracle for tests and the baseline for benchmarks;
-* ``solve_rnn``: the paper's recurrent neural network (22), the
-  ``NeuralForceOptimizer`` system simulated alone to convergence.
+* ``quad_drake.forces.network.solve_rnn``: the paper's recurrent neural
+  network (22), the ``NeuralForceOptimizer`` system simulated alone to
+  convergence.
 
 Both raise ``NotResistibleError`` for a wrench no admissible F can balance
 (the paper's "contact force feasibility"); neither returns a plausible-looking
@@ -319,37 +320,3 @@ def is_resistible(problem: ForceDistributionProblem) -> bool:
     except NotResistibleError:
         return False
     return True
-
-
-def random_feasible_problems(count, seed, friction="pyramid"):
-    """``count`` resistible problems with irregular 3- and 4-foot layouts
-    (feet 0.4–1.0 m fore/aft and 0.3–0.9 m sideways of the reference point,
-    0.8–1.1 m below it), random μ in [0.4, 1], wrenches with shear and
-    moments, half of them with the paper's bounds; for tests and benchmarks."""
-    rng = np.random.default_rng(seed)
-    problems = []
-    while len(problems) < count:
-        k = int(rng.choice([3, 4]))
-        signs = np.array([[1, 1], [1, -1], [-1, 1], [-1, -1]])[:k]
-        p = np.column_stack([signs[:, 0] * rng.uniform(0.4, 1.0, k),
-                             signs[:, 1] * rng.uniform(0.3, 0.9, k),
-                             rng.uniform(-1.1, -0.8, k)])
-        fz = rng.uniform(100.0, 280.0)
-        W = np.concatenate([rng.uniform(-0.25, 0.25, 2) * fz, [fz],
-                            rng.uniform(-25.0, 25.0, 3)])
-        fields = dict(G=grasp_matrix(p), W=W, mu=rng.uniform(0.4, 1.0),
-                      friction=friction)
-        if rng.integers(2):
-            fields.update(f_min=np.tile(PAPER_F_MIN, k), f_max=np.tile(PAPER_F_MAX, k))
-        problem = ForceDistributionProblem(**fields)
-        if is_resistible(problem):
-            problems.append(problem)
-    return problems
-
-
-def solve_rnn(problem: ForceDistributionProblem, **kwargs) -> np.ndarray:
-    """The RNN (22) run alone to convergence; see
-    ``quad_drake.force_optimizer.solve_rnn`` for the options."""
-    # Imported here: the optimizer system itself builds on this module.
-    from quad_drake.force_optimizer import solve_rnn as run_network
-    return run_network(problem, **kwargs)

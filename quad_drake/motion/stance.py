@@ -5,7 +5,7 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from quad_drake.model import FOOT_RADIUS, LEG_SIDES, NUM_JOINTS, STANCE_HEIGHT
+from quad_drake.conventions import FOOT_RADIUS, LEG_SIDES, NUM_JOINTS, STANCE_HEIGHT
 
 
 @dataclass

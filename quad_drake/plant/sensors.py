@@ -17,7 +17,9 @@ from pydrake.systems.framework import (
     Diagram, DiagramBuilder, LeafSystem, ValueProducer)
 from pydrake.systems.primitives import Selector, SelectorParams
 
-from quad_drake.model import LEG_NAMES, NUM_JOINTS, NUM_LEGS, TRUNK_BODY
+from quad_drake.conventions import LEG_NAMES, NUM_JOINTS, NUM_LEGS
+
+from quad_drake.plant.model import TRUNK_BODY
 
 
 @dataclass

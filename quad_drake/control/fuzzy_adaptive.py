@@ -50,9 +50,9 @@ import numpy as np
 from pydrake.common.value import Value
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
-from quad_drake.fuzzy import FuzzyApproximator, FuzzyConfig
-from quad_drake.kinematics import jacobian_basis
-from quad_drake.model import LEG_SIDES, NUM_JOINTS, NUM_LEGS
+from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
+from quad_drake.control.kinematics import jacobian_basis
+from quad_drake.conventions import LEG_SIDES, NUM_JOINTS, NUM_LEGS
 
 # Step of the forward difference for dĴ/dt q̇_r along q̇ (s).
 _JDOT_STEP = 1e-6

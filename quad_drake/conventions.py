@@ -1,0 +1,71 @@
+"""Conventions and design values that truth and belief share.
+
+Orderings used everywhere in quad_drake:
+
+* legs: ``LEG_NAMES`` = front-left, front-right, rear-left, rear-right;
+* joints within a leg: hip ab/adduction (about the trunk x axis), hip pitch,
+  knee (both about the leg's y axis);
+* a 12-vector of joint quantities is leg-major (``FL_hip_abad, FL_hip_pitch,
+  FL_knee, FR_hip_abad, ...``), which is also the plant's actuator order;
+* a 12-vector of foot forces is leg-major ``[f_o, f_t, f_n]`` per foot, on
+  flat ground ``[f_x, f_y, f_z]`` in the world frame (docs/design.md).
+
+Nothing here is a parameter a controller could get wrong about the robot
+(masses, link lengths): those are the plant's (``quad_drake.plant.model``)
+or the belief's (``quad_drake.control.nominal_model``). The stance functions
+take the link lengths as an argument for that reason.
+"""
+
+import numpy as np
+
+LEG_NAMES = ("FL", "FR", "RL", "RR")
+JOINT_SUFFIXES = ("hip_abad", "hip_pitch", "knee")
+JOINT_NAMES = tuple(f"{leg}_{j}" for leg in LEG_NAMES for j in JOINT_SUFFIXES)
+NUM_LEGS = 4
+NUM_JOINTS = 12
+
+# +1 for left legs (link 1 points along +y), -1 for right legs.
+LEG_SIDES = np.array([1.0, -1.0, 1.0, -1.0])
+# Stance bend of each leg: front knees point backward (+1), rear knees
+# forward (-1), so that the legs' masses balance about the trunk CoM and the
+# whole robot's CoM is the trunk's.
+KNEE_DIRECTIONS = np.array([1.0, 1.0, -1.0, -1.0])
+# Hip joint positions p_BH in the trunk frame B (m).
+P_BH = np.array([[0.75, 0.25, 0.0], [0.75, -0.25, 0.0],
+                 [-0.75, 0.25, 0.0], [-0.75, -0.25, 0.0]])
+# The trunk's rear-middle point, where the paper's push acts (m, frame B).
+P_B_REAR_MIDDLE = np.array([-0.75, 0.0, 0.0])
+FOOT_RADIUS = 0.03  # m, the foot sphere.
+STANCE_HEIGHT = 1.0  # m, trunk CoM above the ground in the nominal stance.
+GRAVITY = 9.8  # m/s², the paper's g (Sec. V).
+# The paper's link lengths L1, L2, L3 (m, Sec. V): the plant's, and the
+# nominal model's by default.
+PAPER_LINK_LENGTHS = (0.4, 1.0, 1.0)
+
+
+def stance_joint_positions(link_lengths=PAPER_LINK_LENGTHS,
+                           foot_radius=FOOT_RADIUS) -> np.ndarray:
+    """Joint angles (rad, 12) of the nominal stance for these link lengths.
+
+    The knee bends by ``KNEE_DIRECTIONS``. Each foot centre lies straight
+    below its hip-link end at ``foot_radius`` above the ground with the trunk
+    CoM at ``STANCE_HEIGHT``: ``L2 sin q2 + L3 sin(q2 + q3) = 0`` and
+    ``L2 cos q2 + L3 cos(q2 + q3) = STANCE_HEIGHT - foot_radius``.
+    """
+    _, L2, L3 = link_lengths
+    h = STANCE_HEIGHT - foot_radius
+    # Law of cosines for the knee, then the thigh so that the foot is below.
+    cos_knee = (h**2 - L2**2 - L3**2) / (2.0 * L2 * L3)
+    q3 = -np.arccos(np.clip(cos_knee, -1.0, 1.0))
+    q2 = np.arctan2(-L3 * np.sin(q3), L2 + L3 * np.cos(q3))
+    leg = np.stack([np.zeros(NUM_LEGS), q2 * KNEE_DIRECTIONS,
+                    q3 * KNEE_DIRECTIONS], axis=1)
+    return leg.ravel()
+
+
+def stance_feet_H(hip_link_length, foot_radius=FOOT_RADIUS) -> np.ndarray:
+    """Foot centres of the stance in the hip frames (m), (4, 3): straight
+    below the hip-link end (``hip_link_length`` = L1), the trunk CoM at
+    ``STANCE_HEIGHT``."""
+    return np.column_stack([np.zeros(NUM_LEGS), LEG_SIDES * hip_link_length,
+                            np.full(NUM_LEGS, -(STANCE_HEIGHT - foot_radius))])

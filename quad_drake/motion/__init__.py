@@ -1,0 +1,1 @@
+"""Desired foot motions in the hip frames."""

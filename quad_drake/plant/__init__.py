@@ -1,0 +1,1 @@
+"""The truth: the quadruped plant, its sensors and the push on it."""

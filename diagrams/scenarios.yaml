@@ -1,48 +1,40 @@
 # Named scenarios for `quad-drake simulate --scenario_name NAME` and
 # diagrams/simulate.py. Each entry overrides the defaults of
-# quad_drake.scenario.Scenario; every field is documented there.
+# quad_drake.scenario.Scenario, where every field is documented; entries
+# share their common part through YAML merge keys (`<<: *paper`). Why the
+# numbers are what they are is in docs/results.md.
 
 # Four-leg stance with no push: the robot must simply stand.
-stand:
+stand: &stand
   duration: 2.0
-  controller: pd_gravity
+  controller: !PdGravity {}
   kinematic_error: 0.0
   disturbance:
     amplitude: 0.0
 
 # The paper's push, 15 sin(2πt) N forward at the trunk's rear-middle point.
 stand_push:
-  duration: 2.0
-  controller: pd_gravity
-  kinematic_error: 0.0
+  <<: *stand
   disturbance:
     amplitude: 15.0
     frequency: 1.0
 
 # The paper's simulation (Sec. V): four-leg stance, 10 s, the 15 sin(2πt) N
 # push, the fuzzy adaptive controller starting with Θ = 0 and link lengths
-# 10 % too long; the feet hold the stance. Gains are the paper's except two
-# that destabilize the robot here (measured, README "What the paper's method
-# reaches"):
-# K_f = 10 on the force projection error makes the feet slip (the trunk
-# falls at 9.8 s), and Ω = 10 makes θ̂ diverge (falls at 0.30 s even with
-# K_f = 0). For speed (README, "Faster than real time"): the plant, and with
-# it the sensors and the controller, steps every 1.5 ms (667 Hz; 1.75 ms is
-# as calm, 2 ms falls); the continuous states take one
-# explicit Euler step per plant step (one evaluation of the controller's
-# derivatives instead of RK3's three); the network's problem (W, G, stance)
-# is sampled every 4th step (6 ms), and the network (Λ_rnn = 500,
-# h Λ_rnn = 0.75) stays within 0.02 % of the QP.
-paper:
+# 10 % too long; the feet hold the stance. Gains are the paper's but K_f
+# and Ω, whose printed values make the robot fall (paper_literal_gains).
+# The plant, sensors and controller step every 1.5 ms with one explicit
+# Euler step of the continuous states; the network's problem and the log
+# are sampled every 4th step (6 ms).
+paper: &paper
   duration: 10.0
-  controller: fuzzy_adaptive
+  controller: &paper_law !FuzzyAdaptive
+    K_f: 1.0
+    omega: 0.003
   kinematic_error: 0.1
   disturbance:
     amplitude: 15.0
     frequency: 1.0
-  fuzzy_adaptive:
-    K_f: 1.0
-    omega: 0.003
   plant_config:
     time_step: 1.5e-3
   force_optimizer:
@@ -50,97 +42,32 @@ paper:
   simulator_config:
     integration_scheme: explicit_euler
     max_step_size: 1.5e-3
-  # Every 4th plant step (6 ms), as the network's problem.
   log_rate: 166.66666666666666
 
-# The same with the trunk swaying ±5 cm at 0.5 Hz, so the joints move.
-paper_sway:
-  duration: 10.0
-  controller: fuzzy_adaptive
-  kinematic_error: 0.1
-  disturbance:
-    amplitude: 15.0
-    frequency: 1.0
-  desired_feet:
-    sway_amplitude: 0.05
-    sway_frequency: 0.5
-  fuzzy_adaptive:
-    K_f: 1.0
-    omega: 0.003
-  plant_config:
-    time_step: 1.5e-3
-  force_optimizer:
-    sample_period: 6.0e-3
-  simulator_config:
-    integration_scheme: explicit_euler
-    max_step_size: 1.5e-3
-  # Every 4th plant step (6 ms), as the network's problem.
-  log_rate: 166.66666666666666
+# `paper` with the trunk swaying ±5 cm at 0.5 Hz, so that the joints move.
+paper_sway: &paper_sway
+  <<: *paper
+  motion: !Sway
+    amplitude: 0.05
+    frequency: 0.5
 
 # The paper's printed gains (Γ = 100, Ω = 10, K_f = 10, K_x = 150,
-# Λ = 100) unchanged: the robot falls at 0.25 s (kept to show it).
+# Λ = 100) unchanged, for 2 s: the robot falls.
 paper_literal_gains:
+  <<: *paper
   duration: 2.0
-  controller: fuzzy_adaptive
-  kinematic_error: 0.1
-  disturbance:
-    amplitude: 15.0
-    frequency: 1.0
-  plant_config:
-    time_step: 1.5e-3
-  force_optimizer:
-    sample_period: 6.0e-3
-  simulator_config:
-    integration_scheme: explicit_euler
-    max_step_size: 1.5e-3
-  # Every 4th plant step (6 ms), as the network's problem.
-  log_rate: 166.66666666666666
+  controller: !FuzzyAdaptive {}
 
 # Not in the paper: `paper` plus integral force feedback (η̇ = k_I (F_d − F),
-# u ⊃ −Ĵᵀ η), which removes the feet's internal squeeze that the paper's law
-# leaves (README "What the paper's method reaches").
+# u ⊃ −Ĵᵀ η), which removes the feet's internal squeeze that the paper's
+# law leaves.
 paper_hybrid:
-  duration: 10.0
-  controller: fuzzy_adaptive
-  kinematic_error: 0.1
-  disturbance:
-    amplitude: 15.0
-    frequency: 1.0
-  fuzzy_adaptive:
-    K_f: 1.0
-    omega: 0.003
+  <<: *paper
+  controller: &hybrid_law !FuzzyAdaptive
+    <<: *paper_law
     K_force_integral: 20.0
-  plant_config:
-    time_step: 1.5e-3
-  force_optimizer:
-    sample_period: 6.0e-3
-  simulator_config:
-    integration_scheme: explicit_euler
-    max_step_size: 1.5e-3
-  # Every 4th plant step (6 ms), as the network's problem.
-  log_rate: 166.66666666666666
 
 # `paper_sway` plus the same integral force feedback.
 paper_sway_hybrid:
-  duration: 10.0
-  controller: fuzzy_adaptive
-  kinematic_error: 0.1
-  disturbance:
-    amplitude: 15.0
-    frequency: 1.0
-  desired_feet:
-    sway_amplitude: 0.05
-    sway_frequency: 0.5
-  fuzzy_adaptive:
-    K_f: 1.0
-    omega: 0.003
-    K_force_integral: 20.0
-  plant_config:
-    time_step: 1.5e-3
-  force_optimizer:
-    sample_period: 6.0e-3
-  simulator_config:
-    integration_scheme: explicit_euler
-    max_step_size: 1.5e-3
-  # Every 4th plant step (6 ms), as the network's problem.
-  log_rate: 166.66666666666666
+  <<: *paper_sway
+  controller: *hybrid_law

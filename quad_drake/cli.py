@@ -31,6 +31,12 @@ def _simulate(args):
     scenario = load_scenario(args.scenario_file, args.scenario_name,
                              args.scenario_text)
     out_dir = Path(args.out) / args.scenario_name
+    if args.graphviz:
+        from quad_drake.station import build_diagram
+
+        Path(args.graphviz).write_text(
+            build_diagram(scenario).diagram.GetGraphvizString(max_depth=2))
+        print(f"diagram written to {Path(args.graphviz).resolve()}")
     summary = run_scenario(scenario, out_dir, args.scenario_name,
                            recording=not args.no_recording,
                            figures=not args.no_figures)
@@ -73,11 +79,18 @@ def _plot(args):
     return 0
 
 
-def _bench(args):
-    from quad_drake import bench
+def _signals(args):
+    from quad_drake.signals import markdown_table
 
-    benches = {"speed": (bench.bench_speed, bench.format_speed_report),
-               "force": (bench.bench_force, bench.format_force_report)}
+    print(markdown_table())
+    return 0
+
+
+def _bench(args):
+    from quad_drake.bench import force, speed
+
+    benches = {"speed": (speed.bench_speed, speed.format_speed_report),
+               "force": (force.bench_force, force.format_force_report)}
     for name, (run, table) in benches.items():
         if args.what in (name, "all"):
             sys.stderr.write(f"bench {name} ...\n")
@@ -99,6 +112,8 @@ def main(argv=None):
                           help="skip the Meshcat recording")
     simulate.add_argument("--no-figures", action="store_true",
                           help="skip the PNG figures")
+    simulate.add_argument("--graphviz", metavar="FILE",
+                          help="also write the built diagram as Graphviz dot to FILE")
     simulate.set_defaults(run=_simulate)
     compare = commands.add_parser(
         "compare", help="every controller on the same scenario, side by side")
@@ -106,6 +121,8 @@ def main(argv=None):
     compare.add_argument("--out", default="out/compare",
                          help="output folder; results go to OUT/<scenario_name>/")
     compare.set_defaults(run=_compare)
+    signals = commands.add_parser("signals", help="the keys of log.npz, as a table")
+    signals.set_defaults(run=_signals)
     plot = commands.add_parser("plot", help="figures from a saved run")
     plot.add_argument("dir", help="a run's output folder (holding log.npz)")
     plot.set_defaults(run=_plot)

@@ -1,8 +1,10 @@
 """``quad-drake compare``: every controller on the same scenario, side by side.
 
 Same push, initial state, uncertainty and seed for all; only the
-``controller`` field changes. Writes ``comparison.json`` ({"scenario": ...,
-"controllers": {NAME: metrics}}), ``comparison.md`` and overlay plots.
+``controller`` field changes. The baselines run with their configs'
+default gains, the scenario's own controller with its scenario gains.
+Writes ``comparison.json`` ({"scenario": ..., "controllers": {NAME:
+metrics}}), ``comparison.md`` and overlay plots.
 """
 
 import copy
@@ -16,41 +18,30 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from quad_drake.analysis.metrics import METRICS, run_metrics  # noqa: E402
+from quad_drake.control.computed_torque import ComputedTorque  # noqa: E402
+from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive  # noqa: E402
+from quad_drake.control.pd_gravity import PdGravity  # noqa: E402
 from quad_drake.simulation import simulate  # noqa: E402
 
-COMPARED = ("fuzzy_adaptive", "pd_gravity", "computed_torque_perturbed",
-            "computed_torque_true")
-# The metrics, in comparison.json's order, with their meaning.
-METRICS = {
-    "foot_rms_m": "foot tracking RMS |x − x_d| after 2 s (m)",
-    "force_rms_N": "RMS |F − F_d| per foot after 2 s (N)",
-    "max_tilt_deg": "largest trunk roll or pitch (deg)",
-    "max_slip_m": "largest horizontal foot drift while loaded (m)",
-    "peak_torque_Nm": "largest joint torque after 0.1 s (N·m)",
-    "real_time_factor": "simulated time / wall time",
+# Row name -> the controller config it runs.
+COMPARED = {
+    "fuzzy_adaptive": FuzzyAdaptive(),
+    "pd_gravity": PdGravity(),
+    "computed_torque_perturbed": ComputedTorque(),
+    "computed_torque_true": ComputedTorque(mass_scale=1.0, kinematic_error=0.0),
 }
 
 
-def settled(logs, t0=2.0):
-    """Samples from t0 on (or the second half of a shorter run)."""
-    return logs["t"] >= min(t0, logs["t"][-1] / 2)
-
-
-def metrics(logs, real_time_factor) -> dict:
-    """The six comparison numbers of one run's logs."""
-    late = settled(logs)
-    foot = logs["x_foot"][late] - logs["x_des"][late]
-    force = (logs["F_meas"][late] - logs["F_des"][late]).reshape(-1, 4, 3)
-    loaded = logs["t"] > 0.01
-    p_WF = logs["p_WF"].reshape(-1, 4, 3)[loaded]
-    return {
-        "foot_rms_m": float(np.sqrt(np.mean(foot ** 2))),
-        "force_rms_N": float(np.sqrt(np.mean(np.sum(force ** 2, axis=2)))),
-        "max_tilt_deg": float(np.degrees(np.abs(logs["rpy_WB"][:, :2]).max())),
-        "max_slip_m": float(np.linalg.norm(p_WF[:, :, :2] - p_WF[0, :, :2], axis=2).max()),
-        "peak_torque_Nm": float(np.abs(logs["tau"][logs["t"] >= 0.1]).max()),
-        "real_time_factor": float(real_time_factor),
-    }
+def compared_controllers(scenario, compared=COMPARED) -> dict:
+    """``compared`` with the scenario's own controller in place of the
+    default of its type (the first row of that type)."""
+    controllers = dict(compared)
+    own = next((name for name, config in compared.items()
+                if type(config) is type(scenario.controller)), None)
+    if own is not None:
+        controllers[own] = scenario.controller
+    return controllers
 
 
 def _overlay(runs, key_fn, ylabel, title, path):
@@ -66,21 +57,23 @@ def _overlay(runs, key_fn, ylabel, title, path):
     plt.close(fig)
 
 
-def compare(scenario, scenario_name, out_dir, controllers=COMPARED,
+def compare(scenario, scenario_name, out_dir, compared=COMPARED,
             progress=sys.stderr) -> dict:
-    """Runs ``controllers`` on ``scenario`` and writes the comparison."""
+    """Runs the ``compared`` controllers (``compared_controllers``) on
+    ``scenario`` and writes the comparison."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     results, runs, statuses = {}, {}, {}
-    for name in controllers:
+    for name, config in compared_controllers(scenario, compared).items():
         variant = copy.deepcopy(scenario)
-        variant.controller = name
+        variant.controller = copy.deepcopy(config)
         progress.write(f"[compare] {name} ...\n")
         result = simulate(variant, scenario_name=f"{scenario_name}/{name}",
                           progress_stream=progress)
         runs[name] = result.logs
         statuses[name] = result.status
-        results[name] = metrics(result.logs, result.simulated_time / result.wall_time)
+        results[name] = run_metrics(result.logs,
+                                    result.simulated_time / result.wall_time)
     report = {"scenario": scenario_name, "controllers": results}
     (out_dir / "comparison.json").write_text(json.dumps(report, indent=2) + "\n")
     (out_dir / "comparison.md").write_text(format_comparison(report, statuses) + "\n")

@@ -3,7 +3,8 @@
 ``diagrams/scenarios.yaml`` holds named scenarios, each a map read into
 ``Scenario`` with ``pydrake.common.yaml.yaml_load_typed`` on top of the
 defaults below; ``--scenario_text`` overrides fields afterwards, as in Drake's
-``examples/hardware_sim``.
+``examples/hardware_sim``. The controller and the motion are tagged unions,
+chosen by their config's type: ``controller: !FuzzyAdaptive {K_f: 1.0}``.
 """
 
 import dataclasses
@@ -14,38 +15,18 @@ from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
-from quad_drake.control.computed_torque import ComputedTorqueGains
-from quad_drake.forces.network import ForceOptimizerConfig
-from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveGains
-from quad_drake.conventions import P_B_REAR_MIDDLE
 from quad_drake.control.nominal_model import NominalModel
-from quad_drake.control.pd_gravity import PdGains
+from quad_drake.control.pd_gravity import PdGravity
+from quad_drake.control.registry import ControllerConfig
+from quad_drake.forces.network import ForceOptimizerConfig
+from quad_drake.motion.registry import MotionConfig
+from quad_drake.motion.stance import Stance
+from quad_drake.plant.disturbance import DisturbanceConfig
 from quad_drake.plant.sensors import SensorNoise
-from quad_drake.motion.stance import DesiredFeetConfig
-
-# "zero" commands no torque: the zero-work baseline of the speed benchmark.
-CONTROLLERS = ("pd_gravity", "fuzzy_adaptive", "computed_torque_true",
-               "computed_torque_perturbed", "zero")
 
 
 class ScenarioError(ValueError):
     """A scenario file, name or field that cannot be used."""
-
-
-@dataclass
-class DisturbanceConfig:
-    """The push f_ext(t) = amplitude · sin(2π frequency t + phase) · direction."""
-
-    # Peak force (N); 0 disables the push.
-    amplitude: float = 15.0
-    # Frequency (Hz).
-    frequency: float = 1.0
-    # Phase (rad).
-    phase: float = 0.0
-    # Direction in the world frame (unit-normalized; +x is forward).
-    direction_W: list[float] = field(default_factory=lambda: [1.0, 0.0, 0.0])
-    # Application point in the trunk frame (m); default the rear-middle point.
-    p_BQ: list[float] = field(default_factory=lambda: list(P_B_REAR_MIDDLE))
 
 
 @dataclass
@@ -54,10 +35,13 @@ class Scenario:
 
     # Simulated time (s).
     duration: float = 2.0
-    # Controller: fuzzy_adaptive (the paper); baselines pd_gravity,
-    # computed_torque_true (oracle model), computed_torque_perturbed (masses
-    # × 1.2, lengths × (1 + kinematic_error)); zero (no torque, for timing).
-    controller: str = "pd_gravity"
+    # The controller, chosen by its config's tag, each with its own gains:
+    # !FuzzyAdaptive (the paper), !PdGravity, !ComputedTorque (with a wrong
+    # model by default, the oracle with mass_scale 1 and kinematic_error 0),
+    # !ZeroTorque (no torque, for timing). See quad_drake.control.registry.
+    controller: ControllerConfig = field(default_factory=PdGravity)
+    # The desired foot motion, chosen by its config's tag: !Stance, !Sway.
+    motion: MotionConfig = field(default_factory=Stance)
     # Seed of the Context's random generator (sensor noise).
     random_seed: int = 0
     # Weld the trunk to the world at the stance height (single-leg test rig).
@@ -69,10 +53,7 @@ class Scenario:
             contact_model="point"))
     # Drake's simulator and integrator for the continuous states. The force
     # network is stiff (eigenvalues to ≈ 3 Λ_rnn, complex): fixed-step RK3
-    # at h Λ_rnn = 0.25, half its stability limit. Implicit schemes cost 1.6×
-    # (Λ_rnn = 500) to 4.6× (Λ_rnn = 5000) more at equilibrium, where Drake's
-    # Newton iteration keeps recomputing the finite-difference Jacobian
-    # (README).
+    # at h Λ_rnn = 0.25, half its stability limit (docs/results.md).
     simulator_config: SimulatorConfig = field(
         default_factory=lambda: SimulatorConfig(
             integration_scheme="runge_kutta3", max_step_size=5e-4,
@@ -86,18 +67,10 @@ class Scenario:
     nominal_model: NominalModel = field(default_factory=NominalModel)
     # The foot-force distribution QP and its neural network (eq. (22)).
     force_optimizer: ForceOptimizerConfig = field(default_factory=ForceOptimizerConfig)
-    # Gains of the pd_gravity controller.
-    pd_gravity: PdGains = field(default_factory=PdGains)
-    # Gains of the fuzzy_adaptive controller (the paper's Sec. V values).
-    fuzzy_adaptive: FuzzyAdaptiveGains = field(default_factory=FuzzyAdaptiveGains)
-    # Gains of the computed-torque baselines.
-    computed_torque: ComputedTorqueGains = field(default_factory=ComputedTorqueGains)
     # Kinematic uncertainty: the adaptive controller starts from
-    # θ̂(0) = (1 + kinematic_error) · nominal link lengths, and pd_gravity and
-    # computed_torque_perturbed believe those lengths.
+    # θ̂(0) = (1 + kinematic_error) · nominal link lengths, and the baselines
+    # believe those lengths.
     kinematic_error: float = 0.1
-    # The desired foot trajectory (hold the stance, optional trunk sway).
-    desired_feet: DesiredFeetConfig = field(default_factory=DesiredFeetConfig)
     # Rate of log.npz samples (Hz).
     log_rate: float = 200.0
     # Frame rate of the Meshcat recording (frames per simulated second).
@@ -106,39 +79,20 @@ class Scenario:
     fall_height: float = 0.5
 
     def validate(self) -> "Scenario":
-        """Raises ScenarioError naming the first unusable field."""
-        if self.controller not in CONTROLLERS:
-            raise ScenarioError(
-                f"controller: unknown controller '{self.controller}'; "
-                f"choose one of {', '.join(CONTROLLERS)}")
+        """Raises ScenarioError naming the first unusable field; each
+        config checks its own fields."""
         for name in ("duration", "log_rate", "recording_rate"):
             value = getattr(self, name)
-            if not value > 0:
-                raise ScenarioError(f"{name}: must be > 0, got {value}")
-        if len(self.disturbance.direction_W) != 3:
-            raise ScenarioError("disturbance.direction_W: must have 3 entries")
-        if len(self.disturbance.p_BQ) != 3:
-            raise ScenarioError("disturbance.p_BQ: must have 3 entries")
-        nominal = self.nominal_model
-        for name in ("link_lengths", "link_masses"):
-            if len(getattr(nominal, name)) != 3:
-                raise ScenarioError(f"nominal_model.{name}: must have 3 entries")
-        if not (nominal.trunk_mass > 0 and min(nominal.link_masses) >= 0
-                and min(nominal.link_lengths) > 0 and nominal.gravity > 0):
-            raise ScenarioError(
-                "nominal_model: trunk_mass, link_lengths and gravity must be "
-                "> 0 and link_masses >= 0")
-        try:
-            self.fuzzy_adaptive.validate()
-        except ValueError as e:
-            raise ScenarioError(str(e)) from e
+            if not 0 < value < float("inf"):
+                raise ScenarioError(f"{name}: must be a finite number > 0, got {value}")
         if not self.kinematic_error > -1.0:
-            raise ScenarioError("kinematic_error: must be > -1")
-        if self.force_optimizer.sample_period < 0:
-            raise ScenarioError("force_optimizer.sample_period: must be >= 0")
-        for f in dataclasses.fields(self.sensor_noise):
-            if getattr(self.sensor_noise, f.name) < 0:
-                raise ScenarioError(f"sensor_noise.{f.name}: must be >= 0")
+            raise ScenarioError(f"kinematic_error: must be > -1, got {self.kinematic_error}")
+        for name in ("controller", "motion", "disturbance", "sensor_noise",
+                     "nominal_model", "force_optimizer"):
+            try:
+                getattr(self, name).validate()
+            except ValueError as e:
+                raise ScenarioError(f"{name}.{e}") from e
         return self
 
 
@@ -151,30 +105,64 @@ def _schema_fields(schema):
     return None
 
 
-def _check_fields(data, schema, path=""):
+def _union_members(expected):
+    """The config types of a tagged union field, or None."""
+    if typing.get_origin(expected) is not typing.Union:
+        return None
+    members = [t for t in typing.get_args(expected) if t is not type(None)]
+    return members if all(_schema_fields(t) is not None for t in members) else None
+
+
+def _check_fields(data, schema, path="", current=None):
     """Checks YAML data against a scenario schema, naming the first key that
     is unknown or of the wrong type (yaml_load_typed's own messages do not
-    always name it)."""
+    always name it). ``current`` is the value the data will be merged onto:
+    an untagged map for a tagged union keeps the current config's type."""
     fields = _schema_fields(schema)
     if not isinstance(data, dict):
         raise ScenarioError(f"{path or 'scenario'}: expected a map, got {data!r}")
+    if "_tag" in data:
+        raise ScenarioError(f"{path}: takes no type tag, got {data['_tag']}")
     for key, value in data.items():
         name = f"{path}.{key}" if path else key
         if key not in fields:
             raise ScenarioError(
                 f"{name}: unknown key; known keys: {', '.join(fields)}")
         expected = fields[key]
-        if _schema_fields(expected) is not None:
-            _check_fields(value, expected, name)
+        below = getattr(current, key, None)
+        members = _union_members(expected)
+        if members is not None:
+            if not isinstance(value, dict):
+                raise ScenarioError(f"{name}: expected a tagged map such as "
+                                    f"!{members[0].__name__} {{...}}, got {value!r}")
+            value = dict(value)
+            tag = value.pop("_tag", None)
+            if tag is None:
+                chosen = type(below) if below is not None else members[0]
+            else:
+                chosen = next((t for t in members if f"!{t.__name__}" == tag), None)
+                if chosen is None:
+                    raise ScenarioError(
+                        f"{name}: unknown type {tag}; choose one of "
+                        f"{', '.join('!' + t.__name__ for t in members)}")
+                below = below if type(below) is chosen else None
+            _check_fields(value, chosen, name, below)
+        elif _schema_fields(expected) is not None:
+            _check_fields(value, expected, name, below)
         elif typing.get_origin(expected) is list:
             (item,) = typing.get_args(expected)
             if not isinstance(value, list) or not all(
                     _is_instance(v, item) for v in value):
                 raise ScenarioError(
                     f"{name}: expected a list of {item.__name__}, got {value!r}")
-        elif expected in (float, int, bool, str) and not _is_instance(value, expected):
-            raise ScenarioError(
-                f"{name}: expected {expected.__name__}, got {value!r}")
+        else:
+            optional = [t for t in typing.get_args(expected) if t is not type(None)]
+            scalar = optional[0] if typing.get_origin(expected) is typing.Union \
+                and len(optional) == 1 else expected
+            if scalar in (float, int, bool, str) and not (
+                    _is_instance(value, scalar) or (scalar is not expected and value is None)):
+                raise ScenarioError(
+                    f"{name}: expected {scalar.__name__}, got {value!r}")
 
 
 def _is_instance(value, expected):
@@ -224,13 +212,13 @@ def load_scenario(filename, scenario_name: str,
     where = f"{filename}, scenario '{scenario_name}'"
     entry = yaml_load(filename=str(filename))[scenario_name] or {}
     try:
-        _check_fields(entry, Scenario)
+        _check_fields(entry, Scenario, current=Scenario())
     except ScenarioError as e:
         raise ScenarioError(f"{where}: {e}") from e
     scenario = _parse(yaml_dump(entry), where, Scenario())
     try:
         overrides = yaml_load(data=scenario_text) or {}
-        _check_fields(overrides, Scenario)
+        _check_fields(overrides, Scenario, current=scenario)
     except (RuntimeError, ScenarioError) as e:
         raise ScenarioError(f"--scenario_text: {e}") from e
     scenario = _parse(scenario_text, "--scenario_text", scenario)

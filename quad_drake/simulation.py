@@ -2,10 +2,11 @@
 
 Outputs of a run in ``out_dir`` (documented in the README):
 
-* ``log.npz``: sampled signals (``LOG_KEYS``), written even when the run
-  stops early, so nothing simulated is lost;
+* ``log.npz``: the signals of ``quad_drake.signals``, written even when the
+  run stops early, so nothing simulated is lost;
 * ``summary.json``: scenario name, resolved scenario, simulated and wall
-  time, real-time factor, status;
+  time, real-time factor, status, and the ``metrics`` of
+  ``quad_drake.analysis.metrics``;
 * ``recording.html``: self-contained Meshcat recording (unless disabled);
 * ``figures/``: the paper's Figs. 2–9 and more (``quad_drake.analysis.figures``).
 """
@@ -22,38 +23,14 @@ from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import EventStatus
 
-from quad_drake.station import build_station
 from quad_drake.analysis.figures import write_figures
-from quad_drake.forces.network import reference_forces
+from quad_drake.analysis.metrics import run_metrics
 from quad_drake.control.kinematics import foot_jacobian
 from quad_drake.conventions import LEG_SIDES
+from quad_drake.forces.network import reference_forces
 from quad_drake.scenario import Scenario, scenario_to_yaml
+from quad_drake.station import build_diagram
 from quad_drake.visualization import start_meshcat
-
-# Keys of log.npz and their units; arrays are (n, width), time-major.
-LOG_KEYS = {
-    "t": "s, sample times (n)",
-    "q": "rad, measured joint positions (n×12, leg-major)",
-    "v": "rad/s, measured joint velocities (n×12)",
-    "p_WB": "m, trunk CoM position in the world (n×3)",
-    "rpy_WB": "rad, trunk roll, pitch, yaw (n×3)",
-    "F_meas": "N, measured ground force on each foot, [f_o, f_t, f_n] per foot (n×12)",
-    "x_foot": "m, foot positions in the hip frames (n×12)",
-    "tau": "N·m, commanded joint torques (n×12)",
-    "f_ext": "N, push force in the world frame (n×3)",
-    "p_WQ": "m, push application point in the world (n×3)",
-    "p_WF": "m, foot centres in the world (n×12)",
-    "contact": "1 if the foot touches the ground (n×4)",
-    "F_des": "N, the force optimizer's output F_g^d, [f_o, f_t, f_n] per foot (n×12)",
-    "F_qp": "N, solve_reference for the network's W, p_CF and stance at each sample (n×12; NaN where none)",
-    "W": "N, N·m, wrench the feet must supply, about the nominal CoM, as sampled for the network (n×6)",
-    "p_CF": "m, foot contact points relative to the nominal CoM, as sampled for the network (n×12)",
-    "stance": "1 for a foot in the network's problem: the contact flags as sampled for it (n×4)",
-    "x_des": "m, desired foot positions in the hip frames, same frames as x_foot (n×12)",
-    "theta_hat": "m, the controller's link-length estimate θ̂, leg-major (L1, L2, L3) (n×12)",
-    "tau_contact": "N·m, joint-torque-sensor reading Jᵀ F_meas (n×12)",
-    "e_J": "N·m, force projection error Ĵ(q; θ̂)ᵀ F_meas − Jᵀ F_meas, eq. (31) (n×12)",
-}
 
 
 class _Progress:
@@ -91,8 +68,9 @@ class _Progress:
             return EventStatus.DidNothing()
         period = self._check_period
         self._next_check = (math.floor(t / period + 0.5) + 1) * period
-        truth = self._station.truth
-        p_WB = truth.p_WB_output.Eval(truth.GetMyContextFromRoot(root_context))
+        station = self._station
+        p_WB = station.GetOutputPort("p_WB").Eval(
+            station.GetMyContextFromRoot(root_context))
         if p_WB[2] < self._fall_height:
             self.fell_at = t
             return EventStatus.ReachedTermination(
@@ -109,14 +87,14 @@ def force_projection_error(q, theta_hat, F, tau_contact) -> np.ndarray:
     return projected.reshape(n, 12) - tau_contact
 
 
-def collect_log(station, context, scenario: Scenario) -> dict:
-    """The logger's samples as arrays keyed as in ``LOG_KEYS``."""
-    log = station.logger.FindLog(context)
+def collect_log(built, context, scenario: Scenario) -> dict:
+    """The logger's samples, and the derived signals, keyed as
+    ``quad_drake.signals.SIGNALS``."""
+    log = built.logger.FindLog(context)
     data = log.data().T
     logs = {"t": log.sample_times().copy()}
-    for key, columns in station.log_columns.items():
+    for key, columns in built.log_columns.items():
         logs[key] = data[:, columns].copy()
-    logs["x_des"] = logs["x_des"][:, :12]
     logs["e_J"] = force_projection_error(
         logs["q"], logs["theta_hat"], logs["F_meas"], logs["tau_contact"])
     logs["F_qp"] = reference_forces(
@@ -128,9 +106,10 @@ def collect_log(station, context, scenario: Scenario) -> dict:
 class SimulationResult:
     """What one simulated scenario produced."""
 
-    station: object
+    # The built diagram (quad_drake.station.QuadrupedDiagram).
+    built: object
     context: object
-    # log.npz content, keyed as LOG_KEYS.
+    # log.npz content, keyed as quad_drake.signals.SIGNALS.
     logs: dict
     # "completed", or "stopped: <why>".
     status: str
@@ -142,14 +121,14 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
              progress_stream=None) -> SimulationResult:
     """Builds and simulates ``scenario``; never raises for a failed run:
     the failure is in ``status`` and the logs hold what was simulated."""
-    station = build_station(scenario, meshcat)
-    simulator = Simulator(station.diagram)
+    built = build_diagram(scenario, meshcat)
+    simulator = Simulator(built.diagram)
     ApplySimulatorConfig(scenario.simulator_config, simulator)
     context = simulator.get_mutable_context()
-    station.diagram.SetRandomContext(context, RandomGenerator(scenario.random_seed))
+    built.diagram.SetRandomContext(context, RandomGenerator(scenario.random_seed))
     # The fall is checked at the log's samples, when the truth is computed
     # for the logger anyway.
-    monitor = _Progress(station, scenario_name, scenario.duration,
+    monitor = _Progress(built.station, scenario_name, scenario.duration,
                         progress_stream, scenario.fall_height,
                         check_period=1.0 / scenario.log_rate)
     simulator.set_monitor(monitor)
@@ -173,7 +152,7 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
     if progress_stream is not None:
         progress_stream.write("\n")
     return SimulationResult(
-        station=station, context=context, logs=collect_log(station, context, scenario),
+        built=built, context=context, logs=collect_log(built, context, scenario),
         status=status, simulated_time=context.get_time(), wall_time=wall_time)
 
 
@@ -200,14 +179,18 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
         meshcat.StopRecording()
         meshcat.PublishRecording()
         (out_dir / "recording.html").write_text(meshcat.StaticHtml())
+    real_time_factor = (result.simulated_time / result.wall_time
+                        if result.wall_time > 0 else None)
     summary = {
         "scenario_name": scenario_name,
         "scenario": scenario_to_yaml(scenario),
         "simulated_time": result.simulated_time,
         "wall_time": result.wall_time,
-        "real_time_factor": (result.simulated_time / result.wall_time
-                             if result.wall_time > 0 else None),
+        "real_time_factor": real_time_factor,
         "status": result.status,
+        # JSON has no NaN: a metric the log cannot tell is null.
+        "metrics": {key: value if math.isfinite(value) else None for key, value in
+                    run_metrics(result.logs, real_time_factor or math.nan).items()},
     }
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary

@@ -3,8 +3,8 @@
 import json
 
 from conftest import SCENARIO_FILE
-from quad_drake.bench import (
-    INTEGRATORS, bench_force, bench_speed, format_force_report, format_speed_report)
+from quad_drake.bench.force import INTEGRATORS, bench_force, format_force_report
+from quad_drake.bench.speed import bench_speed, format_speed_report
 
 
 def test_bench_force_quick_writes_every_table(tmp_path, capsys):

@@ -5,7 +5,8 @@ import json
 import numpy as np
 
 from quad_drake.cli import main
-from quad_drake.comparison import COMPARED, METRICS, metrics
+from quad_drake.analysis.metrics import METRICS, run_metrics
+from quad_drake.comparison import COMPARED
 
 
 def test_compare_writes_every_controller_with_exactly_the_metric_keys(tmp_path, capsys):
@@ -37,6 +38,6 @@ def test_metrics_on_a_hand_made_log():
             "rpy_WB": np.column_stack([np.full(n, np.radians(1.0)), np.zeros((n, 2))]),
             "p_WF": np.zeros((n, 12)), "tau": np.full((n, 12), -7.0)}
     logs["p_WF"][-1, 0] = 0.002
-    row = metrics(logs, 0.5)
+    row = run_metrics(logs, 0.5)
     assert row == {"foot_rms_m": 0.001, "force_rms_N": 5.0, "max_tilt_deg": 1.0,
                    "max_slip_m": 0.002, "peak_torque_Nm": 7.0, "real_time_factor": 0.5}

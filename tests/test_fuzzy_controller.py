@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController, FuzzyAdaptiveGains
+from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive, FuzzyAdaptiveController
 from quad_drake.control.kinematics import foot_jacobian
 from quad_drake.conventions import stance_joint_positions
 
 TRUE_THETA = np.tile([0.4, 1.0, 1.0], (4, 1))
-GAINS = FuzzyAdaptiveGains(gamma1=70.0, gamma2=40.0, omega=3.0, K_f=2.0,
+GAINS = FuzzyAdaptive(gamma1=70.0, gamma2=40.0, omega=3.0, K_f=2.0,
                            K_x=150.0, Lambda=100.0, K_force_integral=15.0)
 
 
@@ -125,6 +125,6 @@ def test_theta_hat_is_a_state_output_and_starts_where_told():
 def test_bad_gains_and_lengths_are_value_errors():
     with pytest.raises(ValueError, match="K_x"):
         FuzzyAdaptiveController(stance_joint_positions(), TRUE_THETA,
-                                FuzzyAdaptiveGains(K_x=0.4))
+                                FuzzyAdaptive(K_x=0.4))
     with pytest.raises(ValueError, match="theta_hat0"):
         FuzzyAdaptiveController(stance_joint_positions(), -TRUE_THETA)

@@ -8,13 +8,11 @@ import numpy as np
 
 from conftest import named_scenario
 from quad_drake.cli import main
+from quad_drake.analysis.metrics import METRICS
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController
-from quad_drake.simulation import LOG_KEYS, simulate
+from quad_drake.signals import SIGNALS
+from quad_drake.simulation import simulate
 
-WIDTHS = {"q": 12, "v": 12, "p_WB": 3, "rpy_WB": 3, "F_meas": 12, "x_foot": 12,
-          "tau": 12, "f_ext": 3, "p_WQ": 3, "p_WF": 12, "contact": 4, "stance": 4,
-          "F_des": 12, "F_qp": 12, "W": 6, "p_CF": 12, "x_des": 12,
-          "theta_hat": 12, "tau_contact": 12, "e_J": 12}
 FIGURES = ["fig2_forces_legs12.png", "fig3_forces_legs34.png",
            "fig4_joint_angles_legs12.png", "fig5_joint_angles_legs34.png",
            "fig6_joint_velocities_legs12.png", "fig7_joint_velocities_legs34.png",
@@ -33,12 +31,13 @@ def test_simulate_writes_documented_outputs(tmp_path, capsys):
     assert "real-time factor" in captured.err  # the progress line
 
     logs = np.load(out_dir / "log.npz")
-    assert set(logs.files) == set(LOG_KEYS)
+    assert sorted(logs.files) == sorted(signal.key for signal in SIGNALS)
     n = len(logs["t"])
     assert n == 31  # 0.3 s at 100 Hz, both ends included
     np.testing.assert_allclose(np.diff(logs["t"]), 0.01)
-    for key, width in WIDTHS.items():
-        assert logs[key].shape == (n, width), key
+    for signal in SIGNALS:
+        shape = (n, signal.width) if signal.width else (n,)
+        assert logs[signal.key].shape == shape, signal.key
 
     assert sorted(p.name for p in (out_dir / "figures").iterdir()) == sorted(FIGURES)
     for name in FIGURES:  # real PNGs with content
@@ -51,6 +50,10 @@ def test_simulate_writes_documented_outputs(tmp_path, capsys):
     assert summary["simulated_time"] == 0.3
     assert summary["real_time_factor"] > 0
     assert "duration: 0.3" in summary["scenario"]
+    # The metrics of the run, every one a number: the robot stood.
+    assert list(summary["metrics"]) == list(METRICS)
+    assert summary["metrics"]["foot_rms_m"] < 0.01
+    assert summary["metrics"]["max_tilt_deg"] < 2.0
 
     html = (out_dir / "recording.html").read_text()
     assert "<html" in html.lower()
@@ -73,7 +76,7 @@ def test_a_failed_run_keeps_its_log_and_says_why(tmp_path):
     # 1 kg, the legs buckle: the run stops early.
     code = main(["simulate", "--scenario_name", "stand", "--no-recording",
                  "--no-figures", "--scenario_text",
-                 "{duration: 3.0, pd_gravity: {kp: 0.0, kd: 0.0},"
+                 "{duration: 3.0, controller: !PdGravity {kp: 0.0, kd: 0.0},"
                  " nominal_model: {link_masses: [0, 0, 0], trunk_mass: 1.0}}",
                  "--out", str(tmp_path)])
     assert code == 1

@@ -5,7 +5,7 @@ import pytest
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
 from conftest import named_scenario
-from quad_drake.station import build_station
+from quad_drake.station import build_diagram
 from quad_drake.simulation import simulate
 
 TRUE_THETA = np.tile([0.4, 1.0, 1.0], 4)
@@ -84,7 +84,7 @@ def test_free_legs_on_the_welded_rig_converge():
     # θ̂ is still), swaying 3 cm; only the fuzzy system adapts.
     scenario = named_scenario("paper", (
         "{duration: 2.5, weld_trunk: true, disturbance: {amplitude: 0.0},"
-        " desired_feet: {lift: 0.1, sway_amplitude: 0.03, sway_frequency: 1.0}}"))
+        " motion: !Sway {lift: 0.1, amplitude: 0.03, frequency: 1.0}}"))
     result = simulate(scenario)
     assert result.status == "completed"
     logs = result.logs
@@ -103,7 +103,7 @@ def test_free_legs_on_the_welded_rig_converge():
 
 
 RIG = ("{weld_trunk: true, disturbance: {amplitude: 0.0},"
-       " desired_feet: {lift: 0.1, sway_amplitude: 0.03, sway_frequency: 1.0}}")
+       " motion: !Sway {lift: 0.1, amplitude: 0.03, frequency: 1.0}}")
 
 
 def rig_samples(duration):
@@ -112,15 +112,15 @@ def rig_samples(duration):
     of (26) (truth, for the test only), all in the controller's joint order."""
     scenario = named_scenario("paper", RIG)
     dt = scenario.plant_config.time_step
-    station = build_station(scenario)
-    simulator = Simulator(station.diagram)
+    built = build_diagram(scenario)
+    simulator = Simulator(built.diagram)
     ApplySimulatorConfig(scenario.simulator_config, simulator)
     root = simulator.get_mutable_context()
-    controller, plant = station.controller, station.handles.plant
+    controller, plant = built.controller, built.station.plant()
     controller_context = controller.GetMyContextFromRoot(root)
     plant_context = plant.GetMyContextFromRoot(root)
     scratch = plant.CreateDefaultContext()
-    joints = station.handles.v_index
+    joints = built.station.handles.v_index
     samples = []
     simulator.Initialize()
     for k in range(1, int(round(duration / dt)) + 1):
@@ -158,7 +158,7 @@ def test_lyapunov_function_of_eq_35_decreases_on_the_rig():
     # least-squares fit of Ξ on the visited states (the bases are nearly
     # collinear there, so the plain fit has enormous, meaningless entries).
     scenario, r = rig_samples(1.3)
-    gains = scenario.fuzzy_adaptive
+    gains = scenario.controller
     window = r["t"] >= 0.3  # after lift-off
     A, b = r["features"][window], r["Xi"][window]
     Theta_star = np.stack([np.linalg.solve(A[:, j].T @ A[:, j] + np.eye(A.shape[2]),

@@ -11,7 +11,7 @@ def test_every_named_scenario_loads_and_has_the_required_fields():
     assert {"stand", "stand_push"} <= set(names)
     for name in names:
         s = named_scenario(name)
-        assert s.duration > 0 and s.controller and s.random_seed >= 0
+        assert s.duration > 0 and s.random_seed >= 0
         assert s.disturbance.amplitude >= 0 and s.disturbance.frequency > 0
     assert named_scenario("stand").disturbance.amplitude == 0.0
     push = named_scenario("stand_push").disturbance

@@ -10,7 +10,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import RandomSource
 
 from conftest import named_scenario, plant_foot_in_hip
-from quad_drake.station import build_station
+from quad_drake.station import build_diagram
 from quad_drake.conventions import LEG_NAMES, stance_joint_positions
 from quad_drake.plant.model import add_quadruped
 from quad_drake.plant.sensors import QuadrupedSensors, SensorNoise
@@ -43,10 +43,11 @@ def sensed_rig(weld_trunk, noise=None):
 @pytest.fixture(scope="module")
 def standing():
     """The stand scenario's diagram after 0.2 s: four feet loaded."""
-    station = build_station(named_scenario("stand"))
-    simulator = Simulator(station.diagram)
+    built = build_diagram(named_scenario("stand"))
+    simulator = Simulator(built.diagram)
     simulator.AdvanceTo(0.2)
-    return (station.diagram, station.handles, station.sensors,
+    station = built.station
+    return (built.diagram, station.handles, station.GetSubsystemByName("sensors"),
             simulator.get_context())
 
 

@@ -1,9 +1,10 @@
 """Baseline: task-space computed torque per leg from a model of the robot.
 
-With an exact model (``computed_torque_true``, the oracle) this is what a
-user with perfect identification would run; with a wrong one
-(``computed_torque_perturbed``: masses × 1.2, link lengths × (1 + error)) it
-is the honest competitor of the adaptive controller.
+With an exact model (``!ComputedTorque {mass_scale: 1.0, kinematic_error:
+0.0}``, the oracle) this is what a user with perfect identification would
+run; with a wrong one (the default: masses × 1.2, link lengths × (1 + the
+scenario's kinematic error)) it is the honest competitor of the adaptive
+controller.
 
 Per leg, with the model's J, ẍ_cmd = ẍ_d + K_d (ẋ_d − ẋ) + K_p (x_d − x) and
 q̈_cmd = J⁻¹ (ẍ_cmd − J̇ q̇):
@@ -14,6 +15,7 @@ evaluated by ``CalcInverseDynamics`` of a welded-trunk copy of the model
 (the legs as fixed-base arms; the trunk's load enters through F_d).
 """
 
+import typing
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,21 +24,40 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
 from pydrake.systems.framework import DiagramBuilder, LeafSystem, ValueProducer
 
-from quad_drake.conventions import LEG_NAMES, NUM_JOINTS, NUM_LEGS
-
+from quad_drake.conventions import LEG_NAMES, NUM_JOINTS, NUM_LEGS, PAPER_LINK_LENGTHS
 from quad_drake.plant.model import add_quadruped
+from quad_drake.wiring import declare_constant_output
 
 
 @dataclass
-class ComputedTorqueGains:
-    """Task-space PD gains of the computed-torque baselines."""
+class ComputedTorque:
+    """The computed-torque baseline (``controller: !ComputedTorque {...}``)
+    and the model it believes."""
 
     # Stiffness K_p (1/s²).
     kp: float = 2500.0
     # Damping K_d (1/s).
     kd: float = 100.0
-    # Mass scale of the perturbed model.
+    # The model's link masses are the true ones × mass_scale.
     mass_scale: float = 1.2
+    # Relative error of the model's link lengths; unset, the scenario's
+    # kinematic_error. mass_scale 1 and kinematic_error 0 give the oracle.
+    kinematic_error: typing.Optional[float] = None
+
+    def validate(self):
+        """Raises ValueError naming the first unusable field."""
+        for name in ("kp", "kd", "mass_scale"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name}: must be > 0, got {getattr(self, name)}")
+        if self.kinematic_error is not None and not self.kinematic_error > -1.0:
+            raise ValueError(f"kinematic_error: must be > -1, got {self.kinematic_error}")
+        return self
+
+    def make_controller(self, nominal, kinematic_error):
+        """The baseline with this config's model error (or the scenario's)."""
+        error = kinematic_error if self.kinematic_error is None else self.kinematic_error
+        return ComputedTorqueController(
+            mass_scale=self.mass_scale, length_scale=1.0 + error, gains=self)
 
 
 def scaled_model(mass_scale=1.0, length_scale=1.0):
@@ -67,14 +88,14 @@ class ComputedTorqueController(LeafSystem):
     """The ports of ``FuzzyAdaptiveController``'s core, τ from a model.
 
     Input ports: q, v, x_foot, xdot_foot, F_des (12 each), x_des (36).
-    Output port: tau (N·m, 12).
+    Output ports: tau (N·m, 12); theta_hat (m, 12), the model's link lengths.
     """
 
     def __init__(self, mass_scale=1.0, length_scale=1.0,
-                 gains: ComputedTorqueGains = ComputedTorqueGains()):
+                 gains: ComputedTorque = ComputedTorque()):
         super().__init__()
         self._handles, model_context = scaled_model(mass_scale, length_scale)
-        self._gains = gains
+        self._gains = gains.validate()
         plant = self._handles.plant
         self._feet = [plant.GetFrameByName(f"{leg}_foot") for leg in LEG_NAMES]
         self._hips = [plant.GetFrameByName(f"{leg}_hip_frame") for leg in LEG_NAMES]
@@ -92,6 +113,8 @@ class ComputedTorqueController(LeafSystem):
         self.tau_output = self.DeclareVectorOutputPort(
             "tau", NUM_JOINTS, self._calc_tau,
             prerequisites_of_calc={self.all_input_ports_ticket()})
+        self.theta_hat_output = declare_constant_output(
+            self, "theta_hat", length_scale * np.tile(PAPER_LINK_LENGTHS, NUM_LEGS))
 
     def _calc_model_context(self, context, abstract_value):
         plant = self._handles.plant

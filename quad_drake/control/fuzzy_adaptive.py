@@ -52,7 +52,9 @@ from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
 from quad_drake.control.kinematics import jacobian_basis
-from quad_drake.conventions import LEG_SIDES, NUM_JOINTS, NUM_LEGS
+from quad_drake.control.nominal_model import NominalModel
+from quad_drake.conventions import (
+    LEG_SIDES, NUM_JOINTS, NUM_LEGS, stance_joint_positions)
 
 # Step of the forward difference for dĴ/dt q̇_r along q̇ (s).
 _JDOT_STEP = 1e-6
@@ -60,8 +62,9 @@ _SIDES_TWICE = np.tile(LEG_SIDES, 2)
 
 
 @dataclass
-class FuzzyAdaptiveGains:
-    """Gains of Sec. V (the paper's values by default)."""
+class FuzzyAdaptive:
+    """The paper's controller (``controller: !FuzzyAdaptive {...}``), with
+    the gains of Sec. V by default."""
 
     # Γ¹, adaptation gain of Θ¹ (29).
     gamma1: float = 100.0
@@ -82,17 +85,28 @@ class FuzzyAdaptiveGains:
     fuzzy: FuzzyConfig = field(default_factory=FuzzyConfig)
 
     def validate(self):
+        """Raises ValueError naming the first unusable field."""
         for name in ("gamma1", "gamma2", "omega", "Lambda"):
             if not getattr(self, name) > 0:
-                raise ValueError(f"fuzzy_adaptive.{name}: must be > 0")
+                raise ValueError(f"{name}: must be > 0")
         if not self.K_x > 0.5:
-            raise ValueError("fuzzy_adaptive.K_x: must exceed 1/2 (Sec. IV)")
-        if self.K_f < 0:
-            raise ValueError("fuzzy_adaptive.K_f: must be >= 0")
-        if self.K_force_integral < 0:
-            raise ValueError("fuzzy_adaptive.K_force_integral: must be >= 0")
-        self.fuzzy.validate()
+            raise ValueError("K_x: must exceed 1/2 (Sec. IV)")
+        if not self.K_f >= 0:
+            raise ValueError("K_f: must be >= 0")
+        if not self.K_force_integral >= 0:
+            raise ValueError("K_force_integral: must be >= 0")
+        try:
+            self.fuzzy.validate()
+        except ValueError as e:
+            raise ValueError(f"fuzzy.{e}") from e
         return self
+
+    def make_controller(self, nominal: NominalModel, kinematic_error):
+        """The controller of a scenario: fuzzy centres about the nominal
+        stance, θ̂(0) the believed (wrong) link lengths."""
+        return FuzzyAdaptiveController(
+            stance_joint_positions(nominal.link_lengths, nominal.foot_radius),
+            nominal.with_length_error(kinematic_error).theta(), self)
 
 
 @dataclass
@@ -165,9 +179,9 @@ class FuzzyAdaptiveController(LeafSystem):
       e_J (N·m): the force projection error (12).
     """
 
-    def __init__(self, q_middle, theta_hat0, gains: FuzzyAdaptiveGains = None):
+    def __init__(self, q_middle, theta_hat0, gains: FuzzyAdaptive = None):
         super().__init__()
-        gains = (gains or FuzzyAdaptiveGains()).validate()
+        gains = (gains or FuzzyAdaptive()).validate()
         self._gains = gains
         # −Γ¹, −Γ² shaped to scale the stacked [Θ̇¹; Θ̇²] (29)–(30).
         self._gammas = -np.array([gains.gamma1, gains.gamma2])[:, None, None]

@@ -108,15 +108,6 @@ def kinematic_regressor(q, qdot, sides=LEG_SIDES):
 LINK_COM_SCALES = np.array([[0.5, 0.0, 0.0], [1.0, 0.5, 0.0], [1.0, 1.0, 0.5]])
 
 
-def link_com_positions(q, theta, sides=LEG_SIDES):
-    """CoM of links 1..3 of each leg in its hip frame (m), shape (4, 3, 3):
-    [leg, link, xyz]."""
-    theta = np.asarray(theta, dtype=float)
-    # x = A θ for the three scaled θ at once: [leg, link, xyz].
-    return np.einsum("lij,kj,lj->lki", kinematic_basis(q, sides),
-                     LINK_COM_SCALES, theta)
-
-
 def leg_gravity_torque(q, theta, link_masses, g_H=(0.0, 0.0, -GRAVITY),
                        sides=LEG_SIDES):
     """Generalized gravity force τ_g(q) of each leg's own links (N·m), (4, 3).

@@ -6,18 +6,34 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from quad_drake.control.kinematics import foot_jacobian, leg_gravity_torque
-from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, stance_joint_positions
 from quad_drake.control.nominal_model import NominalModel
+from quad_drake.wiring import declare_constant_output
 
 
 @dataclass
-class PdGains:
-    """Joint-space PD gains, the same for all 12 joints."""
+class PdGravity:
+    """The joint PD + gravity baseline (``controller: !PdGravity {...}``);
+    the same gains for all 12 joints."""
 
     # Proportional gain (N·m/rad).
     kp: float = 3000.0
     # Derivative gain (N·m·s/rad).
     kd: float = 100.0
+
+    def validate(self):
+        """Raises ValueError naming the first unusable field."""
+        for name in ("kp", "kd"):
+            if not getattr(self, name) >= 0:
+                raise ValueError(f"{name}: must be >= 0, got {getattr(self, name)}")
+        return self
+
+    def make_controller(self, nominal: NominalModel, kinematic_error):
+        """PD about the believed stance, with the believed (wrong) lengths."""
+        believed = nominal.with_length_error(kinematic_error)
+        return JointPdGravityController(
+            believed, stance_joint_positions(believed.link_lengths,
+                                             believed.foot_radius), self)
 
 
 class JointPdGravityController(LeafSystem):
@@ -34,15 +50,15 @@ class JointPdGravityController(LeafSystem):
         [f_o, f_t, f_n] (12).
     Output ports:
       tau (N·m): joint torques in actuator order (12).
+      theta_hat (m): the link lengths it believes, leg-major (12); constant.
     """
 
-    def __init__(self, nominal: NominalModel, q_ref, gains: PdGains = PdGains()):
+    def __init__(self, nominal: NominalModel, q_ref, gains: PdGravity = PdGravity()):
         super().__init__()
         q_ref = np.asarray(q_ref, dtype=float)
         if q_ref.shape != (NUM_JOINTS,):
             raise ValueError(f"q_ref must have {NUM_JOINTS} entries")
-        if gains.kp < 0 or gains.kd < 0:
-            raise ValueError(f"PD gains must be nonnegative, got {gains}")
+        gains.validate()
         self._q_ref = q_ref
         self._gains = gains
         self._theta = nominal.theta()
@@ -54,6 +70,8 @@ class JointPdGravityController(LeafSystem):
         self.tau_output = self.DeclareVectorOutputPort(
             "tau", NUM_JOINTS, self._calc_tau,
             prerequisites_of_calc={self.all_input_ports_ticket()})
+        self.theta_hat_output = declare_constant_output(
+            self, "theta_hat", self._theta.ravel())
 
     def _calc_tau(self, context, output):
         q = self.q_input.Eval(context)

@@ -35,10 +35,10 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
-from pydrake.systems.framework import ContinuousStateIndex, LeafSystem, ValueProducer
+from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from quad_drake.forces.distribution import (
-    PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, NotResistibleError,
+    FRICTION_MODELS, PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, NotResistibleError,
     ReferenceSolver, grasp_matrix)
 
 # Λ_rnn (1/s) of the network as a solver (solve_rnn). (22)'s slowest modes decay at Λ (1 − c)/2, where c → 1 as an
@@ -70,6 +70,19 @@ class ForceOptimizerConfig:
     # Precondition the equality G F = W (see NeuralForceOptimizer); false
     # runs the printed eq. (22).
     precondition: bool = True
+
+    def validate(self):
+        """Raises ValueError naming the first unusable field."""
+        for name in ("gain", "mu"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value > 0):
+                raise ValueError(f"{name}: must be a finite number > 0, got {value}")
+        if not (np.isfinite(self.sample_period) and self.sample_period >= 0):
+            raise ValueError(f"sample_period: must be >= 0, got {self.sample_period}")
+        if self.friction not in FRICTION_MODELS:
+            raise ValueError(f"friction: expected one of {', '.join(FRICTION_MODELS)}, "
+                             f"got {self.friction!r}")
+        return self
 
     def problem_fields(self, num_feet=4) -> dict:
         """Keyword arguments of ForceDistributionProblem for this config."""
@@ -123,7 +136,6 @@ class NeuralForceOptimizer(LeafSystem):
     Output ports:
       F_des: (3k) the network's foot forces, [f_o, f_t, f_n] per foot (N);
         depends on the state only.
-      network_state: [F; μ; λ], the whole continuous state.
     """
 
     def __init__(self, num_feet=4, mu=0.6, Q=None, b=None, f_min=None,
@@ -169,8 +181,6 @@ class NeuralForceOptimizer(LeafSystem):
             {self.W_input.ticket(), self.G_input.ticket(), self.contact_input.ticket()})
         self.F_des_output = self.DeclareVectorOutputPort(
             "F_des", n, self._calc_F_des, prerequisites_of_calc={self.xc_ticket()})
-        self.network_state_output = self.DeclareStateOutputPort(
-            "network_state", ContinuousStateIndex(0))
 
     @classmethod
     def from_config(cls, config: ForceOptimizerConfig, num_feet=4):

@@ -1,6 +1,7 @@
 """The external push f_ext(t) on the trunk (paper Sec. V)."""
 
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -9,7 +10,48 @@ from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.framework import LeafSystem
 
+from quad_drake.conventions import P_B_REAR_MIDDLE
+
 _ZERO_TORQUE = np.zeros(3)
+
+
+@dataclass
+class DisturbanceConfig:
+    """The push f_ext(t) = amplitude · sin(2π frequency t + phase) · direction."""
+
+    # Peak force (N); 0 disables the push.
+    amplitude: float = 15.0
+    # Frequency (Hz).
+    frequency: float = 1.0
+    # Phase (rad).
+    phase: float = 0.0
+    # Direction in the world frame (unit-normalized; +x is forward).
+    direction_W: list[float] = field(default_factory=lambda: [1.0, 0.0, 0.0])
+    # Application point in the trunk frame (m); default the rear-middle point.
+    p_BQ: list[float] = field(default_factory=lambda: list(P_B_REAR_MIDDLE))
+
+    def validate(self):
+        """Raises ValueError naming the first unusable field."""
+        for name in ("amplitude", "frequency", "phase"):
+            if not np.isfinite(getattr(self, name)):
+                raise ValueError(f"{name}: must be finite, got {getattr(self, name)}")
+        if not self.amplitude >= 0:
+            raise ValueError(f"amplitude: must be >= 0, got {self.amplitude}")
+        if not self.frequency > 0:
+            raise ValueError(f"frequency: must be > 0, got {self.frequency}")
+        for name in ("direction_W", "p_BQ"):
+            value = np.asarray(getattr(self, name), dtype=float)
+            if value.shape != (3,) or not np.all(np.isfinite(value)):
+                raise ValueError(f"{name}: must be 3 finite numbers, got {list(value)}")
+        if not np.linalg.norm(self.direction_W) > 0:
+            raise ValueError("direction_W: must not be the zero vector")
+        return self
+
+    def make_source(self, body_index):
+        """The ``DisturbanceSource`` of this push on the body ``body_index``."""
+        return DisturbanceSource(
+            body_index, amplitude=self.amplitude, frequency=self.frequency,
+            phase=self.phase, direction_W=self.direction_W, p_BQ=self.p_BQ)
 
 
 class DisturbanceSource(LeafSystem):

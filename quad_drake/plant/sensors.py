@@ -33,6 +33,14 @@ class SensorNoise:
     # Each component of each foot force (N).
     force_std: float = 0.0
 
+    def validate(self):
+        """Raises ValueError naming the first unusable field."""
+        for name in ("q_std", "v_std", "force_std"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0):
+                raise ValueError(f"{name}: must be a finite number >= 0, got {value}")
+        return self
+
     def any(self) -> bool:
         return self.q_std > 0 or self.v_std > 0 or self.force_std > 0
 

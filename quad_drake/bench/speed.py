@@ -1,0 +1,153 @@
+"""``quad-drake bench speed``: how fast the paper's diagram runs, and where a
+plant step goes."""
+
+import contextlib
+import json
+import resource
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from quad_drake.bench.timing import median_time, timed_callbacks
+from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
+from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController
+from quad_drake.forces.network import NeuralForceOptimizer
+from quad_drake.forces.wrench import DesiredWrench
+from quad_drake.motion.stance import DesiredFeet
+from quad_drake.plant.disturbance import DisturbanceSource
+from quad_drake.plant.sensors import Measurements, TrueKinematics, _PlantKinematics
+from quad_drake.scenario import load_scenario
+from quad_drake.simulation import simulate
+
+
+def callback_costs(scenario_file, duration=1.0):
+    """Where a plant step of ``paper`` goes: each Python callback's calls and
+    exclusive wall time per step (µs), and the rest (the plant, Drake's
+    framework, and the C++ ↔ Python crossings), from one run with every
+    callback timed (the timing adds a little to each)."""
+    scenario = load_scenario(scenario_file, "paper", "{}")
+    scenario.duration = duration
+    classes = (Measurements, _PlantKinematics, TrueKinematics, DesiredWrench,
+               NeuralForceOptimizer, FuzzyAdaptiveController, DisturbanceSource,
+               DesiredFeet)
+    with timed_callbacks(classes) as totals:
+        result = simulate(scenario)
+    steps = result.simulated_time / scenario.plant_config.time_step
+    rows = sorted(({"callback": name, "calls_per_step": calls / steps,
+                    "us_per_step": 1e6 * seconds / steps}
+                   for name, (calls, seconds) in totals.items()),
+                  key=lambda row: -row["us_per_step"])
+    python = sum(row["us_per_step"] for row in rows)
+    return {"callbacks": rows, "python_us_per_step": python,
+            "wall_us_per_step": 1e6 * result.wall_time / steps,
+            "rest_us_per_step": 1e6 * result.wall_time / steps - python}
+
+
+def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
+    """Real-time factor of ``paper`` (no recording) and its wall time over
+    that of the same diagram with a zero-work controller, in one run, with
+    the joint-PD baseline's diagram between them; the fuzzy rule-reduction
+    costs; the process's peak memory."""
+    duration = 0.5 if quick else 10.0
+    runs = {}
+    for label, text in (("paper", "{}"),
+                        # A controller that keeps the robot standing (so the
+                        # plant's contact solve costs what it costs under
+                        # `paper`) for little work of its own: the floor that
+                        # the adaptive law adds its cost to.
+                        ("joint_pd", "{controller: !PdGravity {}}"),
+                        # Without torque the legs fold and, as only the feet
+                        # collide, the trunk sinks through the ground; the
+                        # timing run goes on to the end regardless.
+                        ("zero_work", "{controller: !ZeroTorque {}, fall_height: -1.0e9}")):
+        scenario = load_scenario(scenario_file, "paper", text)
+        scenario.duration = duration
+        # As the zero-work trunk sinks, the feet's wrench problem loses all
+        # meaning and the force network's state grows without bound (to
+        # overflow after ~8 s); the timing does not depend on its values.
+        with (np.errstate(over="ignore", invalid="ignore") if label == "zero_work"
+              else contextlib.nullcontext()):
+            result = simulate(scenario)
+        runs[label] = {"status": result.status, "simulated_time": result.simulated_time,
+                       "wall_time": result.wall_time,
+                       "real_time_factor": result.simulated_time / result.wall_time}
+        progress.write(f"  {label}: {runs[label]['real_time_factor']:.2f} × real time\n")
+    wall_per_s = {label: run["wall_time"] / run["simulated_time"]
+                  for label, run in runs.items()}
+    progress.write("  fuzzy rule bases ...\n")
+    report = {
+        "date": time.strftime("%Y-%m-%d"), "quick": quick, "duration": duration,
+        "runs": runs,
+        "callback_costs": callback_costs(scenario_file, 0.2 if quick else 1.0),
+        "fuzzy_rules": fuzzy_rule_costs(repeats=3 if quick else 7,
+                                        number=20 if quick else 200),
+        # ru_maxrss is in KiB on Linux.
+        "peak_memory_MiB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+        "wall_ratio_paper_to_zero_work": wall_per_s["paper"] / wall_per_s["zero_work"],
+        "wall_ratio_paper_to_joint_pd": wall_per_s["paper"] / wall_per_s["joint_pd"],
+    }
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "bench_speed.json").write_text(json.dumps(report, indent=2) + "\n")
+    return report
+
+
+def format_speed_report(report) -> str:
+    """Markdown table of ``bench_speed``."""
+    lines = ["| diagram (paper scenario, no recording) | real-time factor | wall s per sim s |",
+             "|---|---|---|"]
+    for label, run in report["runs"].items():
+        lines.append(f"| {label} | {run['real_time_factor']:.2f} | "
+                     f"{run['wall_time'] / run['simulated_time']:.2f} |")
+    lines.append(f"| **wall time ratio paper / zero-work** | | "
+                 f"**{report['wall_ratio_paper_to_zero_work']:.2f}** |")
+    lines.append(f"| wall time ratio paper / joint PD | | "
+                 f"{report['wall_ratio_paper_to_joint_pd']:.2f} |")
+    lines += ["", "| ν | rules per joint, decomposed 2ν² | full ν³ | decomposed (µs) "
+              "| full (µs) | full / decomposed |", "|---|---|---|---|---|---|"]
+    for row in report["fuzzy_rules"]:
+        lines.append(f"| {row['nu']} | {row['rules_decomposed']} | {row['rules_full']} | "
+                     f"{1e6 * row['decomposed_s']:.1f} | {1e6 * row['full_s']:.1f} | "
+                     f"{row['ratio_full_to_decomposed']:.2f} |")
+    costs = report["callback_costs"]
+    lines += ["", "| Python callback (paper, timed run) | calls per plant step "
+              "| µs per plant step |", "|---|---|---|"]
+    for row in costs["callbacks"]:
+        if row["us_per_step"] >= 1.0:
+            lines.append(f"| {row['callback']} | {row['calls_per_step']:.2f} "
+                         f"| {row['us_per_step']:.0f} |")
+    lines += [f"| all Python callbacks | | {costs['python_us_per_step']:.0f} |",
+              f"| the rest: plant, Drake's framework, C++ ↔ Python crossings | "
+              f"| {costs['rest_us_per_step']:.0f} |",
+              f"| **wall time per plant step** | | **{costs['wall_us_per_step']:.0f}** |"]
+    lines += ["", f"Peak memory (resident): {report['peak_memory_MiB']:.0f} MiB"]
+    return "\n".join(lines)
+
+
+def fuzzy_rule_costs(nus=(3, 5, 7), repeats=7, number=200):
+    """Cost of the fuzzy part of one controller evaluation, all 12 joints:
+    the decomposed system (2ν² rules per joint, eqs. (27)–(28)) against the
+    full one (ν³ rules), basis and consequents Θᵀξ together."""
+    rng = np.random.default_rng(0)
+    q, qd, qdd = rng.normal(0, 0.3, 12), rng.normal(size=12), rng.normal(0, 10, 12)
+    rows = []
+    for nu in nus:
+        fls = FuzzyApproximator(FuzzyConfig(num_memberships=nu), np.zeros(12))
+        theta1, theta2 = rng.normal(size=(12, nu ** 2)), rng.normal(size=(12, nu ** 2))
+        theta = rng.normal(size=(12, nu ** 3))
+
+        def decomposed():
+            xi1, xi2 = fls.decomposed_bases(q, qd, qdd)
+            return (theta1 * xi1).sum(1) + (theta2 * xi2).sum(1)
+
+        def full():
+            return (theta * fls.full_basis(q, qd, qdd)).sum(1)
+
+        t_dec = median_time(decomposed, repeats, number)
+        t_full = median_time(full, repeats, number)
+        rows.append({"nu": nu, "rules_decomposed": fls.rules_decomposed,
+                     "rules_full": fls.rules_full, "decomposed_s": t_dec,
+                     "full_s": t_full, "ratio_full_to_decomposed": t_full / t_dec})
+    return rows

@@ -1,0 +1,58 @@
+"""Timing helpers of the benchmarks."""
+
+import collections
+import contextlib
+import statistics
+import time
+
+
+def median_time(function, repeats, number):
+    """Median over ``repeats`` of the mean time of ``number`` calls (s)."""
+    samples = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(number):
+            function()
+        samples.append((time.perf_counter() - start) / number)
+    return statistics.median(samples)
+
+
+@contextlib.contextmanager
+def timed_callbacks(classes):
+    """Wraps every ``_calc*`` method and ``DoCalcTimeDerivatives`` of
+    ``classes`` (before the systems are built, as Drake keeps the bound
+    methods it is given) and yields {name: [calls, exclusive seconds]}:
+    time spent in a callback minus that of the wrapped callbacks it
+    triggers."""
+    totals = collections.defaultdict(lambda: [0, 0.0])
+    children = []
+    originals = []
+
+    def wrap(cls, name, method):
+        label = f"{cls.__name__}.{name}"
+
+        def timed(*args, **kwargs):
+            start = time.perf_counter()
+            children.append(0.0)
+            try:
+                return method(*args, **kwargs)
+            finally:
+                elapsed = time.perf_counter() - start
+                entry = totals[label]
+                entry[0] += 1
+                entry[1] += elapsed - children.pop()
+                if children:
+                    children[-1] += elapsed
+        return timed
+
+    for cls in classes:
+        for name, method in list(vars(cls).items()):
+            if callable(method) and (name.startswith("_calc")
+                                     or name == "DoCalcTimeDerivatives"):
+                originals.append((cls, name, method))
+                setattr(cls, name, wrap(cls, name, method))
+    try:
+        yield totals
+    finally:
+        for cls, name, method in originals:
+            setattr(cls, name, method)

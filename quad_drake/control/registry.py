@@ -1,0 +1,35 @@
+"""The controllers a scenario can choose, by the type of its config.
+
+``controller: !FuzzyAdaptive {K_f: 1.0}`` in a scenario selects
+``FuzzyAdaptive`` and its gains. Each controller is one module with a config
+dataclass (named as its YAML tag) that has ``validate()`` and
+``make_controller(nominal, kinematic_error) -> LeafSystem``; the system has
+a ``tau`` and a ``theta_hat`` output and any inputs named as the signals of
+``quad_drake.station`` (q, v, x_foot, xdot_foot, F_meas, tau_contact,
+F_des, x_des). Adding a controller is its module and one line below.
+"""
+
+import typing
+
+from quad_drake.control.computed_torque import ComputedTorque
+from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
+from quad_drake.control.pd_gravity import PdGravity
+from quad_drake.control.zero_torque import ZeroTorque
+from quad_drake.wiring import connect_inputs
+
+ControllerConfig = typing.Union[
+    FuzzyAdaptive,
+    PdGravity,
+    ComputedTorque,
+    ZeroTorque,
+]
+
+
+def add_controller(builder, config: ControllerConfig, nominal, kinematic_error,
+                   sources: dict):
+    """Adds the controller ``config`` selects, named "controller", its inputs
+    connected by name from ``sources`` (name -> OutputPort)."""
+    controller = builder.AddNamedSystem(
+        "controller", config.make_controller(nominal, kinematic_error))
+    connect_inputs(builder, controller, sources)
+    return controller

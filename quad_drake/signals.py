@@ -1,0 +1,95 @@
+"""The logged signals: one table from which ``log.npz``, its documentation
+and the tests' array widths all come.
+
+Each signal is sampled at the scenario's ``log_rate`` from an output port of
+the closed-loop diagram (``source`` = "system.port", the first ``width``
+entries of that port), or derived from other signals after the run
+(``source`` None; ``quad_drake.simulation.collect_log``). Arrays in
+``log.npz`` are time-major: (n,) for ``t``, (n, width) for every other key.
+"""
+
+from dataclasses import dataclass
+
+from pydrake.systems.primitives import LogVectorOutput, Multiplexer
+
+
+@dataclass(frozen=True)
+class Signal:
+    """One key of log.npz."""
+
+    key: str
+    # Columns per sample; 0 for the 1-D sample times.
+    width: int
+    unit: str
+    meaning: str
+    # "system.port" of the diagram, or None for a signal derived after the run.
+    source: str | None
+
+
+SIGNALS = (
+    Signal("t", 0, "s", "sample times", None),
+    Signal("q", 12, "rad", "measured joint positions, leg-major", "station.q"),
+    Signal("v", 12, "rad/s", "measured joint velocities", "station.v"),
+    Signal("p_WB", 3, "m", "trunk CoM position in the world (truth)", "station.p_WB"),
+    Signal("rpy_WB", 3, "rad", "trunk roll, pitch, yaw (truth)", "station.rpy_WB"),
+    Signal("F_meas", 12, "N", "measured ground force on each foot, [f_o, f_t, f_n] per foot",
+           "station.F_meas"),
+    Signal("x_foot", 12, "m", "measured foot positions in the hip frames", "station.x_foot"),
+    Signal("tau", 12, "N·m", "commanded joint torques", "controller.tau"),
+    Signal("f_ext", 3, "N", "push force in the world frame", "station.f_ext_W"),
+    Signal("p_WQ", 3, "m", "push application point in the world", "station.p_WQ"),
+    Signal("p_WF", 12, "m", "foot centres in the world (truth)", "station.p_WF"),
+    Signal("contact", 4, "1", "1 if the foot touches the ground", "station.contact"),
+    Signal("F_des", 12, "N", "the force optimizer's output F_g^d, [f_o, f_t, f_n] per foot",
+           "force_optimizer.F_des"),
+    Signal("F_qp", 12, "N", "the reference QP solved for the network's W, p_CF and stance at "
+           "each sample; NaN where it has no solution", None),
+    Signal("W", 6, "N, N·m", "wrench the feet must supply, about the nominal CoM, as sampled "
+           "for the network", "sampled_W.y"),
+    Signal("p_CF", 12, "m", "foot contact points relative to the nominal CoM, as sampled for "
+           "the network", "sampled_p_CF.y"),
+    Signal("stance", 4, "1", "1 for a foot in the network's problem (the contact flags as "
+           "sampled for it)", "sampled_contact.y"),
+    Signal("x_des", 12, "m", "desired foot positions in the hip frames", "motion.x_des"),
+    Signal("theta_hat", 12, "m", "the controller's link lengths θ̂, leg-major (L1, L2, L3)",
+           "controller.theta_hat"),
+    Signal("tau_contact", 12, "N·m", "joint-torque-sensor reading Jᵀ F_meas",
+           "station.tau_contact"),
+    Signal("e_J", 12, "N·m", "force projection error Ĵ(q; θ̂)ᵀ F_meas − Jᵀ F_meas, eq. (31)",
+           None),
+)
+SIGNALS_BY_KEY = {signal.key: signal for signal in SIGNALS}
+
+
+def add_logger(builder, period):
+    """One ``VectorLogSink`` of every port-sourced signal stacked by a
+    ``Multiplexer`` (one periodic event instead of one per signal), sampled
+    every ``period`` s. Returns (logger, {key: its columns in the log's
+    data}). The diagram's systems must already be in ``builder``."""
+    ports, log_columns, start = [], {}, 0
+    for signal in SIGNALS:
+        if signal.source is None:
+            continue
+        system_name, port_name = signal.source.split(".")
+        port = builder.GetSubsystemByName(system_name).GetOutputPort(port_name)
+        if port.size() < signal.width:
+            raise ValueError(f"signal {signal.key}: {signal.source} has {port.size()} "
+                             f"entries, fewer than its width {signal.width}")
+        ports.append(port)
+        log_columns[signal.key] = slice(start, start + signal.width)
+        start += port.size()
+    stack = builder.AddNamedSystem(
+        "logged_signals", Multiplexer([port.size() for port in ports]))
+    for i, port in enumerate(ports):
+        builder.Connect(port, stack.get_input_port(i))
+    return LogVectorOutput(stack.get_output_port(), builder, period), log_columns
+
+
+def markdown_table() -> str:
+    """The table of log.npz keys, as the README shows it."""
+    lines = ["| key | shape | unit | meaning |", "|---|---|---|---|"]
+    for s in SIGNALS:
+        shape = "n" if s.width == 0 else f"n × {s.width}"
+        source = f" (`{s.source}`)" if s.source else " (derived after the run)"
+        lines.append(f"| `{s.key}` | {shape} | {s.unit} | {s.meaning}{source} |")
+    return "\n".join(lines)

@@ -26,10 +26,12 @@ NUM_JOINTS = 12
 
 # +1 for left legs (link 1 points along +y), -1 for right legs.
 LEG_SIDES = np.array([1.0, -1.0, 1.0, -1.0])
-# Stance bend of each leg: front knees point backward (+1), rear knees
-# forward (-1), so that the legs' masses balance about the trunk CoM and the
-# whole robot's CoM is the trunk's.
-KNEE_DIRECTIONS = np.array([1.0, 1.0, -1.0, -1.0])
+# Stance bend of each leg: front knees point forward (-1), rear knees
+# backward (+1). Bent toward each other, the 1 m thighs at ≈ 60° would put
+# both knees of a side past the trunk's middle and the legs would cross;
+# bent outward they stay > 1 m apart. The legs' masses balance about the
+# trunk CoM either way, so the whole robot's CoM is the trunk's.
+KNEE_DIRECTIONS = np.array([-1.0, -1.0, 1.0, 1.0])
 # Hip joint positions p_BH in the trunk frame B (m).
 P_BH = np.array([[0.75, 0.25, 0.0], [0.75, -0.25, 0.0],
                  [-0.75, 0.25, 0.0], [-0.75, -0.25, 0.0]])

@@ -113,16 +113,21 @@ def _union_members(expected):
     return members if all(_schema_fields(t) is not None for t in members) else None
 
 
-def _check_fields(data, schema, path="", current=None):
-    """Checks YAML data against a scenario schema, naming the first key that
+def _checked(data, schema, path="", current=None) -> dict:
+    """``data`` checked against a scenario schema, naming the first key that
     is unknown or of the wrong type (yaml_load_typed's own messages do not
-    always name it). ``current`` is the value the data will be merged onto:
-    an untagged map for a tagged union keeps the current config's type."""
+    always name it), with every tagged union's tag filled in.
+
+    ``current`` is the value the data will be merged onto. An untagged map
+    for a tagged union means the current config's type (Drake's reader
+    would take the union's first type), so that ``{controller: {K_x: 200}}``
+    tunes the scenario's own controller."""
     fields = _schema_fields(schema)
     if not isinstance(data, dict):
         raise ScenarioError(f"{path or 'scenario'}: expected a map, got {data!r}")
     if "_tag" in data:
         raise ScenarioError(f"{path}: takes no type tag, got {data['_tag']}")
+    result = {}
     for key, value in data.items():
         name = f"{path}.{key}" if path else key
         if key not in fields:
@@ -136,19 +141,17 @@ def _check_fields(data, schema, path="", current=None):
                 raise ScenarioError(f"{name}: expected a tagged map such as "
                                     f"!{members[0].__name__} {{...}}, got {value!r}")
             value = dict(value)
-            tag = value.pop("_tag", None)
-            if tag is None:
-                chosen = type(below) if below is not None else members[0]
-            else:
-                chosen = next((t for t in members if f"!{t.__name__}" == tag), None)
-                if chosen is None:
-                    raise ScenarioError(
-                        f"{name}: unknown type {tag}; choose one of "
-                        f"{', '.join('!' + t.__name__ for t in members)}")
-                below = below if type(below) is chosen else None
-            _check_fields(value, chosen, name, below)
+            tag = value.pop("_tag", None) or f"!{type(below).__name__}"
+            chosen = next((t for t in members if f"!{t.__name__}" == tag), None)
+            if chosen is None:
+                raise ScenarioError(
+                    f"{name}: unknown type {tag}; choose one of "
+                    f"{', '.join('!' + t.__name__ for t in members)}")
+            value = _checked(value, chosen, name,
+                             below if type(below) is chosen else None)
+            value["_tag"] = tag
         elif _schema_fields(expected) is not None:
-            _check_fields(value, expected, name, below)
+            value = _checked(value, expected, name, below)
         elif typing.get_origin(expected) is list:
             (item,) = typing.get_args(expected)
             if not isinstance(value, list) or not all(
@@ -163,6 +166,8 @@ def _check_fields(data, schema, path="", current=None):
                     _is_instance(value, scalar) or (scalar is not expected and value is None)):
                 raise ScenarioError(
                     f"{name}: expected {scalar.__name__}, got {value!r}")
+        result[key] = value
+    return result
 
 
 def _is_instance(value, expected):
@@ -211,17 +216,18 @@ def load_scenario(filename, scenario_name: str,
             f"available: {', '.join(names)}")
     where = f"{filename}, scenario '{scenario_name}'"
     entry = yaml_load(filename=str(filename))[scenario_name] or {}
+    defaults = Scenario()
     try:
-        _check_fields(entry, Scenario, current=Scenario())
+        entry = _checked(entry, Scenario, current=defaults)
     except ScenarioError as e:
         raise ScenarioError(f"{where}: {e}") from e
-    scenario = _parse(yaml_dump(entry), where, Scenario())
+    scenario = _parse(yaml_dump(entry), where, defaults)
     try:
-        overrides = yaml_load(data=scenario_text) or {}
-        _check_fields(overrides, Scenario, current=scenario)
+        overrides = _checked(yaml_load(data=scenario_text) or {}, Scenario,
+                             current=scenario)
     except (RuntimeError, ScenarioError) as e:
         raise ScenarioError(f"--scenario_text: {e}") from e
-    scenario = _parse(scenario_text, "--scenario_text", scenario)
+    scenario = _parse(yaml_dump(overrides), "--scenario_text", scenario)
     return scenario.validate()
 
 

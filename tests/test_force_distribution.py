@@ -141,7 +141,7 @@ def paper_literal_example(f_ext=15.0, d=1.0):
 
 def test_paper_literal_example_is_not_resistible_in_both_solvers():
     problem = paper_literal_example()
-    # DESIGN.md §4 erratum: row 4 = 0.25 · row 3, so G F = W needs
+    # The erratum of docs/design.md: row 4 = 0.25 · row 3, so G F = W needs
     # f_ext · d = 0.25 · G_q.
     np.testing.assert_allclose(problem.G[3], 0.25 * problem.G[2])
     with pytest.raises(NotResistibleError, match="not in the range of G"):

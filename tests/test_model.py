@@ -1,4 +1,4 @@
-"""The robot description against DESIGN.md §3 and the kinematics module."""
+"""The robot description against docs/design.md ("The robot") and the kinematics module."""
 
 import numpy as np
 import pytest
@@ -93,7 +93,7 @@ def test_stance_puts_the_trunk_at_one_meter_with_four_feet_on_the_ground():
             p_WF, [p_BH[0], p_BH[1] + 0.4 * np.sign(p_BH[1]), FOOT_RADIUS],
             atol=1e-12)
     q = stance_joint_positions().reshape(4, 3)
-    # DESIGN.md §3: thigh ≈ 60° from vertical, knee ≈ 120°.
+    # docs/design.md: thigh ≈ 60° from vertical, knee ≈ 120°.
     np.testing.assert_allclose(np.degrees(np.abs(q[:, 1])), 60.99, atol=0.01)
     np.testing.assert_allclose(np.degrees(np.abs(q[:, 2])), 121.98, atol=0.01)
 
@@ -129,3 +129,39 @@ def test_leg_gravity_torque_matches_the_plant_on_the_welded_rig():
     tau_g = plant.CalcGravityGeneralizedForces(context)[handles.v_index]
     ours = leg_gravity_torque(q.reshape(4, 3), TRUE_THETA, (0.45, 1.74, 1.3))
     np.testing.assert_allclose(ours.ravel(), tau_g, atol=1e-10)
+
+
+def _segment_distance(a0, a1, b0, b1, samples=401):
+    """Smallest distance between segments a0a1 and b0b1 (m), sampled
+    every ≤ 2.5 mm along 1 m links: at most 1.8 mm above the exact one."""
+    s = np.linspace(0.0, 1.0, samples)[:, None]
+    a, b = a0 + s * (a1 - a0), b0 + s * (b1 - b0)
+    return np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(-1)).min()
+
+
+def leg_segments(plant, context):
+    """Per leg, the points hip joint, hip-link end, knee, foot in the world."""
+    frames = ("hip_frame", "thigh", "shank", "foot")
+    return [np.array([plant.CalcPointsPositions(
+        context, plant.GetFrameByName(f"{leg}_{f}"), [0, 0, 0],
+        plant.world_frame()).ravel() for f in frames]) for leg in LEG_NAMES]
+
+
+def smallest_distance_between_legs(plant, context):
+    legs = leg_segments(plant, context)
+    return min(_segment_distance(p[k], p[k + 1], r[j], r[j + 1])
+               for i, p in enumerate(legs) for r in legs[i + 1:]
+               for k in range(3) for j in range(3))
+
+
+def test_in_the_stance_no_link_comes_within_10cm_of_another_legs():
+    handles, context = build()
+    assert smallest_distance_between_legs(handles.plant, context) > 0.1 + 0.002
+    # The check sees crossing legs: bent toward each other, the knees of a
+    # side pass each other and the links touch.
+    plant = handles.plant
+    q = plant.GetPositions(context)
+    crossed = stance_joint_positions().reshape(4, 3) * [1.0, -1.0, -1.0]
+    q[handles.q_index] = crossed.ravel()
+    plant.SetPositions(context, q)
+    assert smallest_distance_between_legs(plant, context) < 0.05

@@ -128,3 +128,23 @@ def test_plot_rewrites_figures_from_a_saved_log(tmp_path, capsys):
     assert main(["plot", str(out_dir)]) == 0
     assert sorted(p.name for p in (out_dir / "figures").iterdir()) == sorted(FIGURES)
     assert main(["plot", str(tmp_path / "nothing")]) == 2
+
+
+def test_graphviz_writes_the_built_diagram(tmp_path):
+    dot = tmp_path / "diagram.dot"
+    assert main(["simulate", "--scenario_name", "stand", "--no-recording",
+                 "--no-figures", "--scenario_text", "{duration: 0.01}",
+                 "--graphviz", str(dot), "--out", str(tmp_path)]) == 0
+    text = dot.read_text()
+    assert text.startswith("digraph")
+    for system in ("station", "motion", "force_optimizer", "controller", "plant"):
+        assert system in text, system
+
+
+def test_the_readme_shows_the_signal_table_of_the_code():
+    from pathlib import Path
+
+    from quad_drake.signals import markdown_table
+
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    assert markdown_table() in readme

@@ -2,8 +2,16 @@
 
 import pytest
 
-from quad_drake.scenario import ScenarioError, load_scenario, scenario_names
 from conftest import SCENARIO_FILE, named_scenario
+from quad_drake.control.computed_torque import ComputedTorque
+from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
+from quad_drake.control.pd_gravity import PdGravity
+from quad_drake.control.registry import ControllerConfig
+from quad_drake.motion.registry import MotionConfig
+from quad_drake.motion.stance import Stance, Sway
+from quad_drake.scenario import (
+    Scenario, ScenarioError, load_scenario, scenario_names, scenario_to_yaml)
+from quad_drake.simulation import simulate
 
 
 def test_every_named_scenario_loads_and_has_the_required_fields():
@@ -32,6 +40,14 @@ def test_scenario_text_overrides_only_what_it_names():
     ("{duration: fast}", "duration"),
     ("{disturbance: {amplitude: [1, 2]}}", "amplitude"),
     ("{controller: magic}", "controller"),
+    ("{controller: !Magic {}}", "controller: unknown type !Magic"),
+    ("{controller: !PdGravity {K_f: 1.0}}", "controller.K_f: unknown key"),
+    ("{controller: !FuzzyAdaptive {K_x: 0.1}}", "controller.K_x"),
+    ("{controller: !FuzzyAdaptive {fuzzy: {width: 0.0}}}", "controller.fuzzy.width"),
+    ("{motion: !Sway {frequency: 0.0}}", "motion.frequency"),
+    ("{motion: {amplitude: 0.1}}", "motion.amplitude: unknown key"),
+    ("{disturbance: !Stance {}}", "disturbance: takes no type tag"),
+    ("{disturbance: {direction_W: [0.0, 0.0, 0.0]}}", "disturbance.direction_W"),
     ("{duration: -1.0}", "duration"),
     ("{nominal_model: {trunk_mass: 0.0}}", "nominal_model"),
     ("{force_optimizer: {sample_period: -1.0e-3}}", "sample_period"),
@@ -39,6 +55,57 @@ def test_scenario_text_overrides_only_what_it_names():
 def test_bad_fields_are_errors_that_name_the_key(text, key):
     with pytest.raises(ScenarioError, match=key):
         named_scenario("stand", text)
+
+
+def test_the_controller_is_chosen_by_its_tag_with_its_own_gains():
+    paper = named_scenario("paper")
+    assert type(paper.controller) is FuzzyAdaptive
+    assert (paper.controller.K_f, paper.controller.omega) == (1.0, 0.003)
+    # The hybrid variant merges its integral gain onto the paper's law.
+    hybrid = named_scenario("paper_hybrid").controller
+    assert (hybrid.K_f, hybrid.omega, hybrid.K_force_integral) == (1.0, 0.003, 20.0)
+    # An untagged override changes the scenario's own controller's gains.
+    tuned = named_scenario("paper", "{controller: {K_x: 200.0}}").controller
+    assert (tuned.K_x, tuned.K_f) == (200.0, 1.0)
+    assert named_scenario("stand", "{controller: {kp: 10.0}}").controller == \
+        PdGravity(kp=10.0)
+    # A tag replaces the controller, with that type's defaults.
+    assert named_scenario("paper", "{controller: !PdGravity {kp: 10.0}}").controller \
+        == PdGravity(kp=10.0)
+    oracle = named_scenario("stand", "{controller: !ComputedTorque "
+                            "{mass_scale: 1.0, kinematic_error: 0.0}}").controller
+    assert oracle == ComputedTorque(mass_scale=1.0, kinematic_error=0.0)
+    assert named_scenario("stand").motion == Stance()
+    assert named_scenario("paper_sway").motion == Sway(amplitude=0.05, frequency=0.5)
+
+
+def test_every_controller_type_has_a_config_with_the_registry_contract():
+    # Untagged YAML means the union's first type: it must be the default.
+    assert ControllerConfig.__args__[0] is type(Scenario().controller)
+    assert MotionConfig.__args__[0] is type(Scenario().motion)
+    for config_type in ControllerConfig.__args__:
+        config = config_type()
+        assert config.validate() is config
+        assert callable(config.make_controller)
+
+
+def test_a_resolved_scenario_reloads_to_itself(tmp_path):
+    for name in scenario_names(SCENARIO_FILE):
+        scenario = named_scenario(name)
+        path = tmp_path / f"{name}.yaml"
+        path.write_text("resolved:\n" + "".join(
+            f"  {line}\n" for line in scenario_to_yaml(scenario).splitlines()))
+        # Drake's config structs compare by identity: compare the YAML.
+        assert scenario_to_yaml(load_scenario(path, "resolved")) == \
+            scenario_to_yaml(scenario), name
+
+
+@pytest.mark.parametrize("name", scenario_names(SCENARIO_FILE))
+def test_every_named_scenario_builds_and_runs(name):
+    # As Drake's hardware_sim tests run each of their scenarios briefly.
+    result = simulate(named_scenario(name, "{duration: 0.05}"))
+    assert result.status == "completed", result.status
+    assert len(result.logs["t"]) >= 2
 
 
 def test_numbers_in_exponent_notation_are_accepted():

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-TOTAL_MASS = 29.96  # kg, DESIGN.md §3
+TOTAL_MASS = 29.96  # kg, docs/design.md ("The robot")
 GRAVITY = 9.8
 
 

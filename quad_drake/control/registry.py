@@ -17,9 +17,11 @@ from quad_drake.control.pd_gravity import PdGravity
 from quad_drake.control.zero_torque import ZeroTorque
 from quad_drake.wiring import connect_inputs
 
+# The first type is the scenario's default: YAML written without a tag
+# means it (docs/design.md).
 ControllerConfig = typing.Union[
-    FuzzyAdaptive,
     PdGravity,
+    FuzzyAdaptive,
     ComputedTorque,
     ZeroTorque,
 ]

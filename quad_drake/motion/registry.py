@@ -10,6 +10,7 @@ import typing
 
 from quad_drake.motion.stance import Stance, Sway
 
+# The first type is the scenario's default, as for the controllers.
 MotionConfig = typing.Union[
     Stance,
     Sway,

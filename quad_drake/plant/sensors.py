@@ -1,7 +1,7 @@
 """Truth to measurement: what the robot's controller is allowed to see.
 
 ``QuadrupedSensors`` turns the plant's state and contact results into the
-signals a real quadruped would measure (DESIGN.md §2). ``GroundTruth`` exposes
+signals a real quadruped would measure (docs/design.md, "Truth and belief"). ``GroundTruth`` exposes
 the trunk pose and world foot positions, for logs and tests only; no
 controller may consume it.
 """

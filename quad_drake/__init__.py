@@ -2,17 +2,20 @@
 
 An implementation of Li, Xiao, Ge, "Fuzzy Approximation Adaptive Control of
 Quadruped Robots with Kinematics and Dynamics Uncertainties", as a Drake
-systems-framework diagram. Modules, one per concept:
+systems-framework diagram. Subpackages, lowest layer first:
 
-* ``model``: the quadruped MultibodyPlant (truth) and its conventions;
-* ``kinematics``: leg kinematics linear in the link lengths (belief-side);
-* ``nominal_model``: what the controller believes about the robot;
-* ``disturbance``: the external push ``DisturbanceSource``;
-* ``sensors``: truth to measured signals;
-* ``pd_gravity``: the baseline joint PD + gravity controller;
+* ``conventions``: orderings and design values truth and belief share;
+* ``plant``: the truth: the quadruped plant, its sensors, the push;
+* ``control``: the belief (kinematics, nominal model, fuzzy systems) and one
+  module per controller, chosen through ``control.registry``;
+* ``forces``: the force-distribution QP, its neural network, the wrench;
+* ``motion``: desired foot motions, chosen through ``motion.registry``;
+* ``analysis``: metrics and figures of a run's log;
+* ``signals``: the table of logged signals;
 * ``scenario``: typed YAML scenarios;
-* ``diagram``: wiring everything into one Diagram;
+* ``station``: the station diagram and the closed loop around it;
 * ``simulation``: running a scenario and writing its outputs;
+* ``comparison``, ``bench``: controllers side by side, benchmarks;
 * ``cli``: the ``quad-drake`` command.
 """
 

@@ -116,8 +116,6 @@ class QuadrupedDiagram:
 
     diagram: Diagram
     station: QuadrupedStation
-    motion: object
-    optimizer: object
     controller: object
     # One VectorLogSink of every logged signal (``quad_drake.signals``).
     logger: object
@@ -155,6 +153,5 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
 
     diagram = builder.Build()
     diagram.set_name("quad_drake")
-    return QuadrupedDiagram(diagram=diagram, station=station, motion=motion,
-                            optimizer=optimizer, controller=controller,
+    return QuadrupedDiagram(diagram=diagram, station=station, controller=controller,
                             logger=logger, log_columns=log_columns)

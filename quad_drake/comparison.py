@@ -97,7 +97,8 @@ def format_comparison(report, statuses=None) -> str:
         status = "" if not statuses or statuses[name] == "completed" else f" ({statuses[name]})"
         cells = [f"{row['foot_rms_m'] * 1e3:.3f} mm", f"{row['force_rms_N']:.2f}",
                  f"{row['max_tilt_deg']:.3f}", f"{row['max_slip_m'] * 1e3:.3f} mm",
-                 f"{row['peak_torque_Nm']:.1f}", f"{row['real_time_factor']:.2f}"]
+                 f"{row['peak_torque_Nm']:.1f}", f"{row['infeasible_time_s']:.2f}",
+                 f"{row['real_time_factor']:.2f}"]
         lines.append(f"| {name}{status} | " + " | ".join(cells) + " |")
     lines += ["", "Columns: " + "; ".join(f"`{k}`: {v}" for k, v in METRICS.items()) + "."]
     return "\n".join(lines)

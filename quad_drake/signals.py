@@ -18,7 +18,7 @@ class Signal:
     """One key of log.npz."""
 
     key: str
-    # Columns per sample; 0 for the 1-D sample times.
+    # Columns per sample; 0 for a 1-D array of one number per sample.
     width: int
     unit: str
     meaning: str
@@ -36,6 +36,9 @@ SIGNALS = (
            "station.F_meas"),
     Signal("x_foot", 12, "m", "measured foot positions in the hip frames", "station.x_foot"),
     Signal("tau", 12, "N·m", "commanded joint torques", "controller.tau"),
+    Signal("tau_applied", 12, "N·m", "joint torques the plant applied: the commanded ones "
+           "within the actuators' effort limits (500 N·m), as of the last plant step",
+           "station.tau_applied"),
     Signal("f_ext", 3, "N", "push force in the world frame", "station.f_ext_W"),
     Signal("p_WQ", 3, "m", "push application point in the world", "station.p_WQ"),
     Signal("p_WF", 12, "m", "foot centres in the world (truth)", "station.p_WF"),
@@ -44,8 +47,11 @@ SIGNALS = (
            "force_optimizer.F_des"),
     Signal("F_qp", 12, "N", "the reference QP solved for the network's W, p_CF and stance at "
            "each sample; NaN where it has no solution", None),
-    Signal("W", 6, "N, N·m", "wrench the feet must supply, about the nominal CoM, as sampled "
-           "for the network", "sampled_W.y"),
+    Signal("W", 6, "N, N·m", "wrench the network balances, about the nominal CoM: the desired "
+           "one as sampled, or where no admissible force supplies it the closest one that can",
+           "resistible_wrench.W"),
+    Signal("feasible", 0, "1", "1 where the sampled desired wrench was resistible by the "
+           "stance feet", "resistible_wrench.feasible"),
     Signal("p_CF", 12, "m", "foot contact points relative to the nominal CoM, as sampled for "
            "the network", "sampled_p_CF.y"),
     Signal("stance", 4, "1", "1 for a foot in the network's problem (the contact flags as "
@@ -72,11 +78,12 @@ def add_logger(builder, period):
             continue
         system_name, port_name = signal.source.split(".")
         port = builder.GetSubsystemByName(system_name).GetOutputPort(port_name)
-        if port.size() < signal.width:
+        if port.size() < max(signal.width, 1):
             raise ValueError(f"signal {signal.key}: {signal.source} has {port.size()} "
                              f"entries, fewer than its width {signal.width}")
         ports.append(port)
-        log_columns[signal.key] = slice(start, start + signal.width)
+        log_columns[signal.key] = (slice(start, start + signal.width) if signal.width
+                                   else start)
         start += port.size()
     stack = builder.AddNamedSystem(
         "logged_signals", Multiplexer([port.size() for port in ports]))

@@ -36,7 +36,7 @@ from quad_drake.visualization import add_visualization
 # signals and the measured push (the paper's assumption that f_ext is sensed).
 MEASURED_PORTS = tuple(name for name, _ in MEASUREMENTS) + ("f_ext_W",)
 # Outputs for logs and tests only, never for a controller.
-TRUTH_PORTS = tuple(name for name, _ in TRUTH) + ("p_WQ",)
+TRUTH_PORTS = tuple(name for name, _ in TRUTH) + ("p_WQ", "tau_applied")
 
 
 class QuadrupedStation(Diagram):
@@ -45,8 +45,9 @@ class QuadrupedStation(Diagram):
     Input port: actuation (N·m, 12): joint torques, actuator order.
     Output ports: those of ``MEASURED_PORTS`` (q, v, F_meas, x_foot,
     xdot_foot, tau_contact, contact, f_ext_W) and ``TRUTH_PORTS`` (p_WB,
-    rpy_WB, p_WF, p_WQ); units as in ``QuadrupedSensors``, ``GroundTruth``
-    and ``DisturbanceSource``.
+    rpy_WB, p_WF, p_WQ, and tau_applied: the joint torques the plant applied,
+    the actuation within the effort limits, N·m); units as in
+    ``QuadrupedSensors``, ``GroundTruth`` and ``DisturbanceSource``.
     """
 
     # The robot in the station's plant.
@@ -97,6 +98,8 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     for name, _ in TRUTH:
         builder.ExportOutput(truth.GetOutputPort(name), name)
     builder.ExportOutput(push.p_WQ_output, "p_WQ")
+    builder.ExportOutput(plant.get_net_actuation_output_port(handles.instance),
+                         "tau_applied")
 
     # The Meshcat visualization of a recorded run.
     if meshcat is not None:

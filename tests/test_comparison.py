@@ -3,6 +3,7 @@
 import json
 
 import numpy as np
+import pytest
 
 from quad_drake.cli import main
 from quad_drake.analysis.metrics import METRICS, run_metrics
@@ -36,8 +37,12 @@ def test_metrics_on_a_hand_made_log():
     logs = {"t": t, "x_foot": np.full((n, 12), 0.001), "x_des": np.zeros((n, 12)),
             "F_meas": np.tile([3.0, 4.0, 70.0], (n, 4)), "F_des": np.tile([0.0, 0.0, 70.0], (n, 4)),
             "rpy_WB": np.column_stack([np.full(n, np.radians(1.0)), np.zeros((n, 2))]),
-            "p_WF": np.zeros((n, 12)), "tau": np.full((n, 12), -7.0)}
+            "p_WF": np.zeros((n, 12)), "tau": np.full((n, 12), -900.0),
+            "tau_applied": np.full((n, 12), -7.0), "feasible": np.ones(n)}
     logs["p_WF"][-1, 0] = 0.002
+    logs["feasible"][100:150] = 0.0  # 50 samples of 10 ms
     row = run_metrics(logs, 0.5)
-    assert row == {"foot_rms_m": 0.001, "force_rms_N": 5.0, "max_tilt_deg": 1.0,
-                   "max_slip_m": 0.002, "peak_torque_Nm": 7.0, "real_time_factor": 0.5}
+    assert row == pytest.approx({
+        "foot_rms_m": 0.001, "force_rms_N": 5.0, "max_tilt_deg": 1.0,
+        "max_slip_m": 0.002, "peak_torque_Nm": 7.0, "infeasible_time_s": 0.5,
+        "real_time_factor": 0.5}, rel=1e-12)

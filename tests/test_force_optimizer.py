@@ -62,9 +62,21 @@ def test_time_derivatives_are_eq_22(precondition, seed):
         derivatives.get_vector().CopyToVector(),
         expected_derivatives(x, G, W, 0.6, Q, b, f_min, f_max, 700.0, precondition),
         rtol=1e-10, atol=1e-8)
-    # The output is the state's F, with no feedthrough from any input.
-    np.testing.assert_array_equal(system.F_des_output.Eval(context), x[:12])
+    # The output is the state's F clipped per foot into the admissible set,
+    # with no feedthrough from any input.
     assert not system.HasAnyDirectFeedthrough()
+    F = x[:12].reshape(4, 3)
+    f_n = np.clip(F[:, 2], 0.0, np.inf if f_max is None else f_max[2])
+    limit = 0.6 / np.sqrt(2) * f_n
+    lo = -limit if f_min is None else np.maximum(f_min[0], -limit)
+    hi = limit if f_max is None else np.minimum(f_max[0], limit)
+    expected = np.column_stack([np.clip(F[:, 0], lo, hi), np.clip(F[:, 1], lo, hi), f_n])
+    np.testing.assert_allclose(system.F_des_output.Eval(context), expected.ravel(),
+                               rtol=0, atol=1e-12)
+    # An admissible state passes unchanged.
+    x[:12] = np.tile([3.0, -2.0, 70.0], 4)
+    context.SetContinuousState(x)
+    np.testing.assert_array_equal(system.F_des_output.Eval(context), x[:12])
 
 
 def test_cone_rows_use_the_papers_phi_gradient():

@@ -65,3 +65,23 @@ def test_bad_configs_are_value_errors():
         FuzzyApproximator(FuzzyConfig(num_memberships=1), np.zeros(12))
     with pytest.raises(ValueError, match="q_span"):
         FuzzyApproximator(FuzzyConfig(q_span=0.0), np.zeros(12))
+
+
+@pytest.mark.parametrize("far", [1e4, -1e4])
+def test_inputs_far_outside_the_centres_grade_into_the_nearest_membership(far):
+    # exp(−½ (1e4 / 20)²) underflows to 0.0: without the shifted exponents
+    # every grade, and with them ξ and the adaptation, would vanish.
+    fls = FuzzyApproximator(FuzzyConfig(), np.zeros(12))
+    q = np.full(12, 0.1)
+    qdot_r, qddot_r = np.full(12, far / 100.0), np.full(12, far)
+    xi1, xi2 = fls.decomposed_bases(q, qdot_r, qddot_r)
+    for xi in (xi1, xi2, fls.full_basis(q, qdot_r, qddot_r)):
+        assert np.all(np.isfinite(xi))
+        np.testing.assert_allclose(xi.sum(axis=1), 1.0, rtol=1e-12)
+    # All of q̈_r's weight is on its outermost membership (index 0 or ν − 1),
+    # shared among q's memberships as for a moderate input.
+    nu = fls.nu
+    outer = 0 if far < 0 else nu - 1
+    np.testing.assert_allclose(xi1.reshape(12, nu, nu)[:, outer].sum(axis=1), 1.0)
+    np.testing.assert_allclose(xi1.reshape(12, nu, nu)[:, outer],
+                               fls.angle_grades(q), rtol=1e-12)

@@ -64,23 +64,39 @@ def test_torque_is_the_documented_eq_32(seed):
                                rtol=1e-12, atol=1e-9)
 
 
-def test_reference_acceleration_is_the_derivative_of_the_reference_velocity():
-    controller, context, u = fixed_controller(5)
+@pytest.mark.parametrize("seed", range(3))
+def test_reference_acceleration_is_the_derivative_of_the_reference_velocity(seed):
+    # q̈_r must be d/dt of (24) along the measured motion, the desired
+    # trajectory and θ̂ as it adapts, by a central difference of the test's
+    # own (24); θ̂̇ is the controller's state derivative (checked against
+    # (41) below).
+    controller, context, u = fixed_controller(seed)
     theta_hat = controller.split_state(
         context.get_continuous_state_vector().CopyToVector())[3]
+    derivatives = controller.AllocateTimeDerivatives()
+    controller.CalcTimeDerivatives(context, derivatives)
+    theta_dot = controller.split_state(derivatives.get_vector().CopyToVector())[3]
     xdot_d, xddot_d = u["x_des"][12:24], u["x_des"][24:]
-    dt = 1e-6
-    # Move along the measured motion and the desired trajectory.
-    later = reference_velocity(u["q"] + dt * u["v"], u["x_foot"] + dt * u["xdot_foot"],
-                               np.concatenate([u["x_des"][:12] + dt * xdot_d,
-                                               xdot_d + dt * xddot_d, xddot_d]),
-                               theta_hat)
-    now = reference_velocity(u["q"], u["x_foot"], u["x_des"], theta_hat)
-    fls = controller.fuzzy
-    qddot_r = (later - now).ravel() / dt
-    # ξ¹ of the controller must be the basis of this q̈_r.
-    xi1, _ = fls.decomposed_bases(u["q"], now.ravel(), qddot_r)
-    np.testing.assert_allclose(controller.compute_terms(context).xi1, xi1, atol=1e-5)
+
+    def qdot_r_at(dt, adapting=True):
+        x_des = np.concatenate([u["x_des"][:12] + dt * xdot_d + 0.5 * dt**2 * xddot_d,
+                                xdot_d + dt * xddot_d, xddot_d])
+        return reference_velocity(
+            u["q"] + dt * u["v"], u["x_foot"] + dt * u["xdot_foot"], x_des,
+            theta_hat + (dt * theta_dot if adapting else 0.0)).ravel()
+
+    # θ̂̇ is large for these random inputs (up to 1.5e4 m/s): a small step.
+    dt = 1e-8
+    qddot_r = controller.compute_terms(context).qddot_r
+    expected = (qdot_r_at(dt) - qdot_r_at(-dt)) / (2 * dt)
+    scale = np.abs(expected).max()
+    # Central differences of a smooth function: truncation ~ dt² (measured
+    # 1.8e-6 of the scale at dt = 1e-7, 100× less at 1e-8), rounding
+    # ~ 1e-16 · |q̇_r| / dt; both below 1e-6 of the scale.
+    np.testing.assert_allclose(qddot_r, expected, rtol=0, atol=1e-6 * scale)
+    # The θ̂̇ term is not negligible here: leaving it out misses by far more.
+    frozen = (qdot_r_at(dt, False) - qdot_r_at(-dt, False)) / (2 * dt)
+    assert np.abs(frozen - expected).max() > 1e-3 * scale
 
 
 @pytest.mark.parametrize("seed", range(3))

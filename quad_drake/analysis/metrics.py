@@ -9,7 +9,8 @@ METRICS = {
     "force_rms_N": "RMS |F − F_d| per foot after 2 s (N)",
     "max_tilt_deg": "largest trunk roll or pitch (deg)",
     "max_slip_m": "largest horizontal foot drift while loaded (m)",
-    "peak_torque_Nm": "largest joint torque after 0.1 s (N·m)",
+    "peak_torque_Nm": "largest applied joint torque after 0.1 s (N·m)",
+    "infeasible_time_s": "time during which no admissible force balanced the desired wrench (s)",
     "real_time_factor": "simulated time / wall time",
 }
 
@@ -30,7 +31,9 @@ def run_metrics(logs, real_time_factor) -> dict:
     force = (logs["F_meas"][late] - logs["F_des"][late]).reshape(-1, 4, 3)
     loaded = logs["t"] > 0.01
     p_WF = logs["p_WF"].reshape(-1, 4, 3)[loaded]
-    late_torque = logs["tau"][logs["t"] >= min(0.1, logs["t"][-1])]
+    late_torque = logs["tau_applied"][logs["t"] >= min(0.1, logs["t"][-1])]
+    # Each sample stands for the interval to the next one.
+    intervals = np.diff(logs["t"], append=logs["t"][-1])
     return {
         "foot_rms_m": float(np.sqrt(np.mean(foot ** 2))),
         "force_rms_N": float(np.sqrt(np.mean(np.sum(force ** 2, axis=2)))),
@@ -38,5 +41,6 @@ def run_metrics(logs, real_time_factor) -> dict:
         "max_slip_m": float(np.linalg.norm(p_WF[:, :, :2] - p_WF[0, :, :2], axis=2).max())
         if len(p_WF) else 0.0,
         "peak_torque_Nm": float(np.abs(late_torque).max()),
+        "infeasible_time_s": float(np.sum(intervals[logs["feasible"] < 0.5])),
         "real_time_factor": float(real_time_factor),
     }

@@ -74,7 +74,7 @@ def convergence_times(count=50, seed=5, gain=DEFAULT_GAIN, horizon=0.5, tol=1e-4
             last_outside = 0.0
             for t in np.arange(1, int(round(horizon / 1e-3)) + 1) * 1e-3:
                 simulator.AdvanceTo(t)
-                error = np.linalg.norm(net.F_des_output.Eval(context) - F_ref)
+                error = np.linalg.norm(net.network_forces(context) - F_ref)
                 if error > tol * np.linalg.norm(F_ref):
                     last_outside = t
             times.append(last_outside)

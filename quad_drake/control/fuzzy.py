@@ -54,16 +54,24 @@ def memberships(u, c, sigma) -> np.ndarray:
     return np.exp(-0.5 * ((u[..., None] - c) / sigma) ** 2)
 
 
-def _normalize(firing) -> np.ndarray:
-    """Firing strengths scaled to sum to one over the last axis."""
-    total = firing.sum(axis=-1, keepdims=True)
-    return firing / np.maximum(total, 1e-300)
+def normalized_memberships(u, c, sigma) -> np.ndarray:
+    """``memberships`` scaled to sum to one over the last axis.
+
+    Computed with the exponents shifted by their largest, so that an input
+    far outside every centre (e.g. |q̈_r| = 1e4 rad/s²) still grades fully
+    into its nearest membership instead of underflowing to all zeros (the
+    scale cancels in the normalization)."""
+    exponent = -0.5 * ((u[..., None] - c) / sigma) ** 2
+    grades = np.exp(exponent - exponent.max(axis=-1, keepdims=True))
+    return grades / grades.sum(axis=-1, keepdims=True)
 
 
 def triple_basis(a, b, c) -> np.ndarray:
-    """ξ of a three-input rule base (the full system): (J, νa·νb·νc)."""
+    """ξ of a three-input rule base (the full system) from each input's
+    normalized grades: (J, νa·νb·νc). Product inference normalizes
+    separably, so the product of normalized grades is normalized."""
     firing = a[:, :, None, None] * b[:, None, :, None] * c[:, None, None, :]
-    return _normalize(firing.reshape(len(a), -1))
+    return firing.reshape(len(a), -1)
 
 
 class FuzzyApproximator:
@@ -101,7 +109,7 @@ class FuzzyApproximator:
 
     def angle_grades(self, q) -> np.ndarray:
         """Normalized memberships of the joint angles q (J,), (J, ν)."""
-        return _normalize(memberships(q, self._c_q, self._s_q))
+        return normalized_memberships(q, self._c_q, self._s_q)
 
     def decomposed_bases(self, q, qdot_r, qddot_r):
         """(ξ¹(q̈_r, q), ξ²(q̇_r, q)), each (J, ν²)."""
@@ -116,12 +124,12 @@ class FuzzyApproximator:
         A rule base over every pair of memberships normalizes separably,
         Σ_ij a_i b_j = (Σ_i a_i)(Σ_j b_j), so ξ is the outer product of the
         normalized grades of its two inputs."""
-        grades = _normalize(memberships(rates, self._c_rates, self._s_rates))
+        grades = normalized_memberships(rates, self._c_rates, self._s_rates)
         return (grades[:, :, :, None] * angle_grades[:, None, :]).reshape(
             2, len(angle_grades), -1)
 
     def full_basis(self, q, qdot_r, qddot_r):
         """ξ(q̈_r, q̇_r, q), (J, ν³)."""
-        return triple_basis(memberships(qddot_r, self._c_qdd, self._s_qdd),
-                            memberships(qdot_r, self._c_qd, self._s_qd),
-                            memberships(q, self._c_q, self._s_q))
+        return triple_basis(normalized_memberships(qddot_r, self._c_qdd, self._s_qdd),
+                            normalized_memberships(qdot_r, self._c_qd, self._s_qd),
+                            normalized_memberships(q, self._c_q, self._s_q))

@@ -9,6 +9,7 @@ Per leg i, with Ĵ = J(q; θ̂) and e = x − x_d:
 
     q̇_r = Ĵ⁻¹ (ẋ_d − Λ e)                        (24)
     q̈_r = Ĵ⁻¹ (ẍ_d − Λ ė − dĴ/dt q̇_r)             (its derivative)
+    dĴ/dt = Σ_k (θ̂_k dB_k/dt + θ̂̇_k B_k)           (J = Σ_k θ_k B_k(q))
     s = q̇ − q̇_r,  Ŝ = Ĵ s                         (25), (39)
     Ξ̂_j = Θ¹_jᵀ ξ¹(q̈_r,j, q_j) + Θ²_jᵀ ξ²(q̇_r,j, q_j)   (27)–(28)
     e_J = Ĵᵀ F − Jᵀ F  (Jᵀ F from the joint-torque sensor)   (31)
@@ -130,6 +131,7 @@ class ControllerTerms:
 
     J_hat: np.ndarray     # (4, 3, 3)
     s: np.ndarray         # (12,) joint sliding variable (rad/s)
+    theta_dot: np.ndarray  # (4, 3) θ̂̇ of (41) (m/s)
     xi: np.ndarray        # (2, 12, ν²) the bases [ξ¹; ξ²] of (27)–(28)
     rates: np.ndarray     # (2, 12) [q̈_r (rad/s²); q̇_r (rad/s)], (24) and its derivative
     # Filled only for the torque (compute_terms), not for the derivatives:
@@ -273,14 +275,18 @@ class FuzzyAdaptiveController(LeafSystem):
         J_hat, J_hat_dot = (m.B @ theta_hat[:, None])[..., 0]
         J_hat_inv = np.linalg.inv(J_hat)
         # [q̈_r; q̇_r] with q̇_r = Ĵ⁻¹ (ẋ_d − Λ e) and
-        # q̈_r = Ĵ⁻¹ (ẍ_d − Λ ė − dĴ/dt q̇_r).
+        # q̈_r = Ĵ⁻¹ (ẍ_d − Λ ė − dĴ/dt q̇_r), where dĴ/dt also moves with
+        # θ̂: θ̂̇ of (41) depends on s, so on q̇_r but not on q̈_r.
         rates = np.empty((2, NUM_LEGS, 3, 1))
         np.matmul(J_hat_inv, targets[0], out=rates[1])
+        s = m.qdot - rates[1]
+        # θ̂̇_i = Ω (1 + K_f) Z_i(q, s)ᵀ F_i (Z of Property IV.1 with s for q̇).
+        theta_dot = self._theta_rate * (s.reshape(NUM_LEGS, 1, 3) @ m.F_B)
+        J_hat_dot += (m.B[0] @ theta_dot.reshape(NUM_LEGS, 1, 3, 1))[..., 0]
         np.matmul(J_hat_inv, targets[1] - J_hat_dot @ rates[1], out=rates[0])
         rates = rates.reshape(2, NUM_JOINTS)
-        return ControllerTerms(J_hat=J_hat, s=m.qdot.ravel() - rates[1],
-                               xi=self._fuzzy.rate_bases(m.q_grades, rates),
-                               rates=rates)
+        return ControllerTerms(J_hat=J_hat, s=s.ravel(), theta_dot=theta_dot.reshape(
+            NUM_LEGS, 3), xi=self._fuzzy.rate_bases(m.q_grades, rates), rates=rates)
 
     def _calc_measured(self, context, abstract_value):
         q = self.q_input.Eval(context)
@@ -320,10 +326,8 @@ class FuzzyAdaptiveController(LeafSystem):
         terms = self._sliding_terms(
             context, m, x[self._theta_start:].reshape(NUM_LEGS, 3, 1))
         s = terms.s
-        # θ̂̇_i = Ω (1 + K_f) Z_i(q, s)ᵀ F_i (Z of Property IV.1 with s for q̇).
-        theta_dot = self._theta_rate * (s.reshape(NUM_LEGS, 1, 3) @ m.F_B)
         eta_dot = (g.K_force_integral * (self.F_des_input.Eval(context) - m.F)
                    if g.K_force_integral > 0 else self._zero_eta)
         derivatives.get_mutable_vector().SetFromVector(np.concatenate([
             (self._gammas * terms.xi * s[:, None]).ravel(),
-            eta_dot, theta_dot.ravel()]))
+            eta_dot, terms.theta_dot.ravel()]))

@@ -134,8 +134,11 @@ class NeuralForceOptimizer(LeafSystem):
       G: (r·3k) balance matrix, row-major (``grasp_matrix``).
       contact: (k) 1 for a foot in stance, 0 for a swing foot.
     Output ports:
-      F_des: (3k) the network's foot forces, [f_o, f_t, f_n] per foot (N);
-        depends on the state only.
+      F_des: (3k) the network's foot forces, [f_o, f_t, f_n] per foot (N),
+        clipped into the admissible set (0 ≤ f_n, the friction model, the
+        bounds) so that no transient of the network commands an
+        inadmissible force; at the fixed point the clip is inactive.
+        Depends on the state only.
     """
 
     def __init__(self, num_feet=4, mu=0.6, Q=None, b=None, f_min=None,
@@ -154,6 +157,12 @@ class NeuralForceOptimizer(LeafSystem):
         self._gain = float(gain)
         self._precondition = bool(precondition)
         self._n, self._m, self._r = n, self._constraints.num_rows, r
+        # Per-foot limits of the clip of F_des: [f_o, f_t, f_n] bounds.
+        self._mu_p = self._constraints.mu_p
+        self._f_lo = (np.full((num_feet, 3), -np.inf) if template.f_min is None
+                      else template.f_min.reshape(num_feet, 3))
+        self._f_hi = (np.full((num_feet, 3), np.inf) if template.f_max is None
+                      else template.f_max.reshape(num_feet, 3))
         # Contact pattern -> _contact_structure's result.
         self._structures = {}
 
@@ -198,9 +207,28 @@ class NeuralForceOptimizer(LeafSystem):
                    friction=problem.friction, gain=gain,
                    num_wrench_rows=problem.G.shape[0], precondition=precondition)
 
+    def network_forces(self, context) -> np.ndarray:
+        """The network's state F (3k, N), before F_des's clip: what the
+        network alone converges to (``solve_rnn``)."""
+        return context.get_continuous_state_vector().CopyToVector()[:self._n]
+
     def _calc_F_des(self, context, output):
-        output.SetFromVector(
-            context.get_continuous_state_vector().CopyToVector()[:self._n])
+        output.SetFromVector(self._admissible(
+            context.get_continuous_state_vector().CopyToVector()[:self._n]))
+
+    def _admissible(self, F) -> np.ndarray:
+        """F clipped per foot: f_n into [max(0, f_min), f_max], then each
+        tangent into the bounds and the friction limit μ_p f_n (the pyramid;
+        the cone scales the tangential force to its radius first)."""
+        f = F.reshape(-1, 3).copy()
+        f[:, 2] = np.clip(f[:, 2], np.maximum(self._f_lo[:, 2], 0.0), self._f_hi[:, 2])
+        limit = self._mu_p * f[:, 2]
+        if self._constraints.friction == "cone":
+            shear = np.hypot(f[:, 0], f[:, 1])
+            f[:, :2] *= (np.minimum(1.0, limit / np.maximum(shear, 1e-300)))[:, None]
+        f[:, :2] = np.clip(f[:, :2], np.maximum(self._f_lo[:, :2], -limit[:, None]),
+                           np.minimum(self._f_hi[:, :2], limit[:, None]))
+        return f.ravel()
 
     def _contact_structure(self, active):
         """The parts of ActiveProblem fixed by which feet are in stance: the
@@ -302,7 +330,7 @@ def solve_rnn(problem: ForceDistributionProblem, gain=DEFAULT_GAIN,
     simulator, network = network_simulator(problem, gain, precondition,
                                            simulator_config)
     simulator.AdvanceTo(duration)
-    F = network.F_des_output.Eval(simulator.get_context())
+    F = network.network_forces(simulator.get_context())
     equality, violation = problem.residuals(F)
     scale = max(1.0, float(np.linalg.norm(problem.W)))
     if equality > tolerance * scale or violation > tolerance * scale:

@@ -3,6 +3,7 @@ problem, and the neural network (22) tracking the problem's optimum."""
 
 from pydrake.systems.primitives import ZeroOrderHold
 
+from quad_drake.forces.feasibility import ResistibleWrench
 from quad_drake.forces.network import ForceOptimizerConfig, NeuralForceOptimizer
 from quad_drake.forces.wrench import DesiredWrench
 from quad_drake.wiring import connect_inputs
@@ -11,8 +12,9 @@ from quad_drake.wiring import connect_inputs
 def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
                         signals: dict, plant_step):
     """Adds "desired_wrench", its sample-and-holds "sampled_W", "sampled_G",
-    "sampled_p_CF", "sampled_contact", and the network "force_optimizer";
-    returns the network (output ``F_des``).
+    "sampled_p_CF", "sampled_contact", "resistible_wrench" (the sampled W, or
+    the closest wrench the stance feet can supply) and the network
+    "force_optimizer"; returns the network (output ``F_des``).
 
     The network's problem is sampled and held every ``config.sample_period``
     (every plant step if 0): the network's integrator then sees inputs that
@@ -22,15 +24,19 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
     connect_inputs(builder, wrench, signals)
     network = builder.AddNamedSystem(
         "force_optimizer", NeuralForceOptimizer.from_config(config))
+    resistible = builder.AddNamedSystem(
+        "resistible_wrench", ResistibleWrench(**config.problem_fields()))
     period = config.sample_period or plant_step
-    for name, source, sink in (
-            ("W", wrench.W_output, network.W_input),
-            ("G", wrench.G_output, network.G_input),
-            ("p_CF", wrench.p_CF_output, None),
-            ("contact", signals["contact"], network.contact_input)):
+    for name, source, sinks in (
+            ("W", wrench.W_output, [resistible.W_input]),
+            ("G", wrench.G_output, [resistible.G_input, network.G_input]),
+            ("p_CF", wrench.p_CF_output, []),
+            ("contact", signals["contact"], [resistible.contact_input,
+                                             network.contact_input])):
         hold = builder.AddNamedSystem(f"sampled_{name}", ZeroOrderHold(
             period, source.size()))
         builder.Connect(source, hold.get_input_port())
-        if sink is not None:
+        for sink in sinks:
             builder.Connect(hold.get_output_port(), sink)
+    builder.Connect(resistible.W_output, network.W_input)
     return network

@@ -1,0 +1,132 @@
+"""The wrench the feet can supply: contact force feasibility in closed loop.
+
+With fewer than three feet in stance, or a push larger than friction and the
+force bounds allow (e.g. 150 N against the paper's 30 N shear bound per
+foot), no admissible F balances the desired wrench W. The network (22) would
+then never reach a fixed point: λ̇ = Λ (W − G F) stays nonzero and λ, with
+F_des, grows without bound. ``ResistibleWrench`` sits between the sampled
+problem and the network and hands it W when W is resistible, and otherwise
+the closest wrench the stance feet can supply, W' = G F_ls with
+
+    F_ls = argmin ½ ‖G F − W‖² + ½ δ ‖F‖²   subject to Φ(F) ≤ 0,
+
+so that the network converges to the least-squares-closest admissible force
+and flags the sample (``feasible`` = 0).
+"""
+
+import numpy as np
+from pydrake.common.value import Value
+from pydrake.solvers import ClarabelSolver, MathematicalProgram
+from pydrake.systems.framework import LeafSystem, ValueProducer
+
+from quad_drake.forces.distribution import (
+    ForceDistributionProblem, NotResistibleError, ReferenceSolver)
+
+# δ of the least-squares problem: a tie-break among equally close forces
+# (N⁻¹ scale: it moves the closest wrench by ~1e-6 of |F|).
+_REGULARIZATION = 1e-6
+
+
+class ClosestResistible:
+    """F_ls of the module docstring for a fixed number of feet, the
+    program reused when G and W change."""
+
+    def __init__(self, template: ForceDistributionProblem):
+        n = 3 * template.num_feet
+        prog = MathematicalProgram()
+        self._F = prog.NewContinuousVariables(n, "F")
+        self._cost = prog.AddQuadraticCost(np.eye(n), np.zeros(n), self._F,
+                                           is_convex=True)
+        constraints = template.constraints()
+        prog.AddLinearConstraint(constraints.A, np.full(len(constraints.c), -np.inf),
+                                 constraints.c, self._F)
+        self._prog = prog
+        self._solver = ClarabelSolver()
+        self._n = n
+
+    def solve(self, G, W) -> np.ndarray:
+        self._cost.evaluator().UpdateCoefficients(
+            G.T @ G + _REGULARIZATION * np.eye(self._n), -G.T @ W)
+        result = self._solver.Solve(self._prog)
+        if not result.is_success():
+            raise RuntimeError(f"closest resistible wrench: {result.get_solution_result()}")
+        return result.GetSolution(self._F)
+
+
+class ResistibleWrench(LeafSystem):
+    """W, or the closest wrench the stance feet can supply.
+
+    Only the pyramid friction model is supported (the cone's Φ is not linear).
+
+    Input ports:
+      W: (6) the desired wrench (N, N·m), e.g. sampled ``DesiredWrench.W``.
+      G: (6·3k) its balance matrix for all k feet, row-major.
+      contact: (k) 1 for a foot in stance.
+    Output ports:
+      W: (6) W if resistible by the stance feet, else G F_ls (N, N·m).
+      feasible: (1) 1 if W was resistible, 0 if replaced.
+    """
+
+    def __init__(self, num_feet=4, mu=0.6, f_min=None, f_max=None, friction="pyramid"):
+        super().__init__()
+        if friction != "pyramid":
+            raise ValueError("ResistibleWrench: only the pyramid friction model")
+        self._k = num_feet
+        self._fields = dict(mu=mu, friction=friction)
+        # The same bounds on every foot (as ForceOptimizerConfig gives), so
+        # that one program serves any k stance feet.
+        self._bounds = []
+        for bound in (f_min, f_max):
+            per_foot = None if bound is None else np.asarray(bound, float).reshape(num_feet, 3)
+            if per_foot is not None and not np.all(per_foot == per_foot[0]):
+                raise ValueError("ResistibleWrench: the bounds must be the same on every foot")
+            self._bounds.append(None if per_foot is None else per_foot[0])
+        # Stance-foot count -> (ReferenceSolver, ClosestResistible).
+        self._solvers = {}
+        self.W_input = self.DeclareVectorInputPort("W", 6)
+        self.G_input = self.DeclareVectorInputPort("G", 18 * num_feet)
+        self.contact_input = self.DeclareVectorInputPort("contact", num_feet)
+        # [W' (6); feasible]: the inputs are sampled and held, so this is
+        # computed once per sample.
+        self._result = self.DeclareCacheEntry(
+            "result", ValueProducer(allocate=Value(np.zeros(7)).Clone,
+                                    calc=self._calc_result),
+            {self.all_input_ports_ticket()})
+        self.W_output = self.DeclareVectorOutputPort(
+            "W", 6, lambda context, output: output.SetFromVector(
+                self._result.Eval(context)[:6]),
+            prerequisites_of_calc={self._result.ticket()})
+        self.feasible_output = self.DeclareVectorOutputPort(
+            "feasible", 1, lambda context, output: output.SetFromVector(
+                self._result.Eval(context)[6:]),
+            prerequisites_of_calc={self._result.ticket()})
+
+    def _solvers_for(self, feet):
+        k = len(feet)
+        if k not in self._solvers:
+            f_min, f_max = self._bounds
+            template = ForceDistributionProblem(
+                G=np.zeros((6, 3 * k)), W=np.zeros(6),
+                f_min=None if f_min is None else np.tile(f_min, k),
+                f_max=None if f_max is None else np.tile(f_max, k), **self._fields)
+            self._solvers[k] = (ReferenceSolver(template), ClosestResistible(template))
+        return self._solvers[k]
+
+    def closest(self, W, G, contact):
+        """(W or its closest resistible wrench (6), 1.0 or 0.0)."""
+        feet = np.flatnonzero(np.asarray(contact) > 0.5)
+        if not len(feet):
+            return np.zeros(6), float(np.allclose(W, 0.0))
+        columns = (3 * feet[:, None] + np.arange(3)).ravel()
+        G = np.asarray(G).reshape(6, 3 * self._k)[:, columns]
+        reference, closest = self._solvers_for(feet)
+        try:
+            reference.solve(G, W)
+            return np.asarray(W, dtype=float), 1.0
+        except NotResistibleError:
+            return G @ closest.solve(G, np.asarray(W, dtype=float)), 0.0
+
+    def _calc_result(self, context, abstract_value):
+        W, feasible = self.closest(self.W_input.Eval(context), self.G_input.Eval(context),
+                                   self.contact_input.Eval(context))
+        abstract_value.set_value(np.append(W, feasible))

@@ -13,6 +13,7 @@ import numpy as np
 from quad_drake.bench.timing import median_time, timed_callbacks
 from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController
+from quad_drake.forces.feasibility import ResistibleWrench
 from quad_drake.forces.network import NeuralForceOptimizer
 from quad_drake.forces.wrench import DesiredWrench
 from quad_drake.motion.stance import DesiredFeet
@@ -30,7 +31,8 @@ def callback_costs(scenario_file, duration=1.0):
     scenario = load_scenario(scenario_file, "paper", "{}")
     scenario.duration = duration
     classes = (Measurements, _PlantKinematics, TrueKinematics, DesiredWrench,
-               NeuralForceOptimizer, FuzzyAdaptiveController, DisturbanceSource,
+               NeuralForceOptimizer, ResistibleWrench, FuzzyAdaptiveController,
+               DisturbanceSource,
                DesiredFeet)
     with timed_callbacks(classes) as totals:
         result = simulate(scenario)

@@ -81,7 +81,7 @@ class ResistibleWrench(LeafSystem):
             if per_foot is not None and not np.all(per_foot == per_foot[0]):
                 raise ValueError("ResistibleWrench: the bounds must be the same on every foot")
             self._bounds.append(None if per_foot is None else per_foot[0])
-        # Stance-foot count -> (ReferenceSolver, ClosestResistible).
+        # Stance-foot count -> (constraints, ReferenceSolver, ClosestResistible).
         self._solvers = {}
         self.W_input = self.DeclareVectorInputPort("W", 6)
         self.G_input = self.DeclareVectorInputPort("G", 18 * num_feet)
@@ -109,7 +109,8 @@ class ResistibleWrench(LeafSystem):
                 G=np.zeros((6, 3 * k)), W=np.zeros(6),
                 f_min=None if f_min is None else np.tile(f_min, k),
                 f_max=None if f_max is None else np.tile(f_max, k), **self._fields)
-            self._solvers[k] = (ReferenceSolver(template), ClosestResistible(template))
+            self._solvers[k] = (template.constraints(), ReferenceSolver(template),
+                                ClosestResistible(template))
         return self._solvers[k]
 
     def closest(self, W, G, contact):
@@ -119,12 +120,24 @@ class ResistibleWrench(LeafSystem):
             return np.zeros(6), float(np.allclose(W, 0.0))
         columns = (3 * feet[:, None] + np.arange(3)).ravel()
         G = np.asarray(G).reshape(6, 3 * self._k)[:, columns]
-        reference, closest = self._solvers_for(feet)
+        W = np.asarray(W, dtype=float)
+        constraints, reference, closest = self._solvers_for(feet)
+        # Usually the least-norm balancing force is admissible already, which
+        # proves W resistible without a solver call.
+        try:
+            F0 = G.T @ np.linalg.solve(G @ G.T, W)
+        except np.linalg.LinAlgError:
+            F0 = None
+        # With fewer than three feet G has rank < 6 (G Gᵀ may still invert
+        # numerically): F0 counts only if it balances W.
+        if (F0 is not None and np.abs(G @ F0 - W).max() <= 1e-9 * max(1.0, np.abs(W).max())
+                and np.all(constraints.A @ F0 <= constraints.c)):
+            return W, 1.0
         try:
             reference.solve(G, W)
-            return np.asarray(W, dtype=float), 1.0
+            return W, 1.0
         except NotResistibleError:
-            return G @ closest.solve(G, np.asarray(W, dtype=float)), 0.0
+            return G @ closest.solve(G, W), 0.0
 
     def _calc_result(self, context, abstract_value):
         W, feasible = self.closest(self.W_input.Eval(context), self.G_input.Eval(context),

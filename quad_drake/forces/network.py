@@ -220,6 +220,10 @@ class NeuralForceOptimizer(LeafSystem):
         """F clipped per foot: f_n into [max(0, f_min), f_max], then each
         tangent into the bounds and the friction limit μ_p f_n (the pyramid;
         the cone scales the tangential force to its radius first)."""
+        # The common case, already admissible, costs one product.
+        if self._constraints.friction == "pyramid" and np.all(
+                self._constraints.A @ F <= self._constraints.c) and np.all(F[2::3] >= 0):
+            return F
         f = F.reshape(-1, 3).copy()
         f[:, 2] = np.clip(f[:, 2], np.maximum(self._f_lo[:, 2], 0.0), self._f_hi[:, 2])
         limit = self._mu_p * f[:, 2]

@@ -1,0 +1,92 @@
+"""ResistibleWrench and the bounded network: unresistible wrenches, fewer
+than three feet, and pushes beyond the force bounds in closed loop."""
+
+import numpy as np
+import pytest
+
+from conftest import named_scenario
+from quad_drake.bench.problems import random_feasible_problems
+from quad_drake.forces.distribution import (
+    PAPER_F_MAX, PAPER_F_MIN, grasp_matrix, is_resistible, paper_problem)
+from quad_drake.forces.feasibility import ResistibleWrench
+from quad_drake.simulation import simulate
+
+FEET = np.array([[0.75, 0.65, -1.0], [0.75, -0.65, -1.0],
+                 [-0.75, 0.65, -1.0], [-0.75, -0.65, -1.0]])
+WEIGHT = 29.96 * 9.8
+
+
+def through_ports(W, G, contact, mu=0.6):
+    system = ResistibleWrench(mu=mu, f_min=np.tile(PAPER_F_MIN, 4),
+                              f_max=np.tile(PAPER_F_MAX, 4))
+    context = system.CreateDefaultContext()
+    system.W_input.FixValue(context, W)
+    system.G_input.FixValue(context, np.asarray(G).ravel())
+    system.contact_input.FixValue(context, contact)
+    return system.W_output.Eval(context), system.feasible_output.Eval(context)[0]
+
+
+@pytest.mark.parametrize("problem", [p for p in random_feasible_problems(20, seed=3)
+                                     if p.num_feet == 4 and p.f_max is not None][:4])
+def test_a_resistible_wrench_passes_unchanged(problem):
+    W, feasible = through_ports(problem.W, problem.G, np.ones(4), mu=problem.mu)
+    np.testing.assert_array_equal(W, problem.W)
+    assert feasible == 1.0
+
+
+@pytest.mark.parametrize("W, contact", [
+    # 150 N of shear against 4 × 30 N of bound.
+    ([150.0, 0.0, WEIGHT, 0.0, 0.0, 0.0], [1, 1, 1, 1]),
+    # Two diagonal feet cannot hold the pitch moment of a forward push.
+    ([15.0, 0.0, WEIGHT, 0.0, 15.0, 0.0], [1, 0, 0, 1]),
+    # Two front feet cannot carry the weight (2 × 100 N), however they push.
+    ([-148.6, 0.0, WEIGHT, 0.0, -27.0, 0.0], [1, 1, 0, 0]),
+    # One foot alone.
+    ([0.0, 0.0, WEIGHT, 2.0, 1.0, 0.0], [0, 0, 1, 0]),
+])
+def test_an_unresistible_wrench_becomes_the_closest_resistible_one(W, contact):
+    G = grasp_matrix(FEET)
+    W = np.array(W)
+    feet = np.flatnonzero(contact)
+    G_k = grasp_matrix(FEET[feet])
+    assert not is_resistible(paper_problem(G_k, W))
+    W_closest, feasible = through_ports(W, G, np.array(contact, float))
+    assert feasible == 0.0
+    assert is_resistible(paper_problem(G_k, W_closest))
+    # No admissible force supplies a wrench closer to W: random admissible
+    # forces (scaled into the bounds and the pyramid) all do worse.
+    rng = np.random.default_rng(0)
+    gap = np.linalg.norm(W_closest - W)
+    for _ in range(2000):
+        f = rng.uniform([-30, -30, 0], [30, 30, 100], (len(feet), 3))
+        f[:, :2] = np.clip(f[:, :2], -0.6 / np.sqrt(2) * f[:, 2:], 0.6 / np.sqrt(2) * f[:, 2:])
+        assert np.linalg.norm(G_k @ f.ravel() - W) >= gap - 1e-6 * np.linalg.norm(W)
+
+
+def test_no_foot_in_contact_asks_for_nothing():
+    W, feasible = through_ports(np.array([0, 0, WEIGHT, 0, 0, 0.0]), grasp_matrix(FEET),
+                                np.zeros(4))
+    np.testing.assert_array_equal(W, 0.0)
+    assert feasible == 0.0
+
+
+@pytest.mark.parametrize("text", [
+    "{duration: 1.5, disturbance: {amplitude: 150.0}}",
+    "{duration: 1.5, disturbance: {amplitude: 100.0, direction_W: [0.0, 1.0, 0.0]}}"])
+def test_a_push_beyond_the_bounds_keeps_F_des_admissible_and_is_flagged(text):
+    result = simulate(named_scenario("paper_hybrid", text))
+    logs = result.logs
+    assert result.status == "completed" or result.status.startswith("stopped: trunk fell")
+    for key, value in logs.items():
+        if key != "F_qp":  # NaN by definition where the QP has no solution
+            assert np.all(np.isfinite(value)), key
+    F = logs["F_des"].reshape(-1, 4, 3)
+    assert np.all(F[..., 2] >= 0.0) and np.all(F[..., 2] <= 100.0)
+    assert np.all(np.abs(F[..., :2]) <= np.minimum(30.0, 0.6 / np.sqrt(2) * F[..., 2:]) + 1e-9)
+    # Resistible while the push is small, flagged once it needs more shear
+    # than 4 × 30 N (before the feet slide, which the 0.25 s mark precedes).
+    t, push = logs["t"], np.linalg.norm(logs["f_ext"], axis=1)
+    assert np.all(logs["feasible"][t < 0.05] == 1.0)
+    beyond = (push > 125.0) & (t < 0.3)
+    if beyond.any():
+        assert np.all(logs["feasible"][beyond] == 0.0)

@@ -8,7 +8,7 @@
 stand: &stand
   duration: 2.0
   controller: !PdGravity {}
-  kinematic_error: 0.0
+  kinematic_error: [0.0, 0.0, 0.0]
   disturbance:
     amplitude: 0.0
 
@@ -31,7 +31,7 @@ paper: &paper
   controller: &paper_law !FuzzyAdaptive
     K_f: 1.0
     omega: 0.003
-  kinematic_error: 0.1
+  kinematic_error: [0.1, 0.1, 0.1]
   disturbance:
     amplitude: 15.0
     frequency: 1.0

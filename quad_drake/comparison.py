@@ -29,7 +29,8 @@ COMPARED = {
     "fuzzy_adaptive": FuzzyAdaptive(),
     "pd_gravity": PdGravity(),
     "computed_torque_perturbed": ComputedTorque(),
-    "computed_torque_true": ComputedTorque(mass_scale=1.0, kinematic_error=0.0),
+    "computed_torque_true": ComputedTorque(mass_scale=1.0,
+                                           kinematic_error=[0.0, 0.0, 0.0]),
 }
 
 

@@ -47,14 +47,16 @@ PAPER_LINK_LENGTHS = (0.4, 1.0, 1.0)
 
 def stance_joint_positions(link_lengths=PAPER_LINK_LENGTHS,
                            foot_radius=FOOT_RADIUS) -> np.ndarray:
-    """Joint angles (rad, 12) of the nominal stance for these link lengths.
+    """Joint angles (rad, 12) of the nominal stance for these link lengths:
+    (L1, L2, L3) of every leg, or (4, 3), a row per leg.
 
     The knee bends by ``KNEE_DIRECTIONS``. Each foot centre lies straight
     below its hip-link end at ``foot_radius`` above the ground with the trunk
     CoM at ``STANCE_HEIGHT``: ``L2 sin q2 + L3 sin(q2 + q3) = 0`` and
     ``L2 cos q2 + L3 cos(q2 + q3) = STANCE_HEIGHT - foot_radius``.
     """
-    _, L2, L3 = link_lengths
+    lengths = np.broadcast_to(np.asarray(link_lengths, dtype=float), (NUM_LEGS, 3))
+    L2, L3 = lengths[:, 1], lengths[:, 2]
     h = STANCE_HEIGHT - foot_radius
     # Law of cosines for the knee, then the thigh so that the foot is below.
     cos_knee = (h**2 - L2**2 - L3**2) / (2.0 * L2 * L3)

@@ -15,7 +15,7 @@ from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
-from quad_drake.control.nominal_model import NominalModel
+from quad_drake.control.nominal_model import NominalModel, check_kinematic_error
 from quad_drake.control.pd_gravity import PdGravity
 from quad_drake.control.registry import ControllerConfig
 from quad_drake.forces.network import ForceOptimizerConfig
@@ -67,10 +67,14 @@ class Scenario:
     nominal_model: NominalModel = field(default_factory=NominalModel)
     # The foot-force distribution QP and its neural network (eq. (22)).
     force_optimizer: ForceOptimizerConfig = field(default_factory=ForceOptimizerConfig)
-    # Kinematic uncertainty: the adaptive controller starts from
-    # θ̂(0) = (1 + kinematic_error) · nominal link lengths, and the baselines
-    # believe those lengths.
-    kinematic_error: float = 0.1
+    # Kinematic uncertainty, relative per link: 3 entries (L1, L2, L3 of
+    # every leg) or 12 (per leg and link, leg-major). The adaptive controller
+    # starts from θ̂(0) = (1 + kinematic_error) · nominal link lengths, and
+    # the baselines believe those lengths.
+    kinematic_error: list[float] = field(default_factory=lambda: [0.1, 0.1, 0.1])
+    # The ground's true Coulomb friction (truth; the force optimizer's mu is
+    # what the controller believes).
+    ground_friction: float = 0.6
     # Rate of log.npz samples (Hz).
     log_rate: float = 200.0
     # Frame rate of the Meshcat recording (frames per simulated second).
@@ -85,8 +89,13 @@ class Scenario:
             value = getattr(self, name)
             if not 0 < value < float("inf"):
                 raise ScenarioError(f"{name}: must be a finite number > 0, got {value}")
-        if not self.kinematic_error > -1.0:
-            raise ScenarioError(f"kinematic_error: must be > -1, got {self.kinematic_error}")
+        try:
+            check_kinematic_error(self.kinematic_error)
+        except ValueError as e:
+            raise ScenarioError(f"kinematic_error: {e}") from e
+        if not 0 < self.ground_friction < float("inf"):
+            raise ScenarioError(
+                f"ground_friction: must be a finite number > 0, got {self.ground_friction}")
         for name in ("controller", "motion", "disturbance", "sensor_noise",
                      "nominal_model", "force_optimizer"):
             try:

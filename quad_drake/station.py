@@ -62,7 +62,8 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     at the scenario's recording rate."""
     builder = DiagramBuilder()
     # The plant: the quadruped on flat ground (truth).
-    handles = add_quadruped(builder, scenario.plant_config, scenario.weld_trunk)
+    handles = add_quadruped(builder, scenario.plant_config, scenario.weld_trunk,
+                            scenario.ground_friction)
     plant = handles.plant
     builder.ExportInput(plant.get_actuation_input_port(), "actuation")
 

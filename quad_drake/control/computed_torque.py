@@ -26,6 +26,7 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem, ValueProducer
 
 from quad_drake.conventions import LEG_NAMES, NUM_JOINTS, NUM_LEGS, PAPER_LINK_LENGTHS
 from quad_drake.plant.model import add_quadruped
+from quad_drake.control.nominal_model import check_kinematic_error
 from quad_drake.wiring import declare_constant_output
 
 
@@ -40,47 +41,54 @@ class ComputedTorque:
     kd: float = 100.0
     # The model's link masses are the true ones × mass_scale.
     mass_scale: float = 1.2
-    # Relative error of the model's link lengths; unset, the scenario's
-    # kinematic_error. mass_scale 1 and kinematic_error 0 give the oracle.
-    kinematic_error: typing.Optional[float] = None
+    # Relative error of the model's link lengths, as the scenario's
+    # kinematic_error (3 or 12 entries); unset, the scenario's. mass_scale 1
+    # and kinematic_error [0, 0, 0] give the oracle.
+    kinematic_error: typing.Optional[list[float]] = None
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
         for name in ("kp", "kd", "mass_scale"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be > 0, got {getattr(self, name)}")
-        if self.kinematic_error is not None and not self.kinematic_error > -1.0:
-            raise ValueError(f"kinematic_error: must be > -1, got {self.kinematic_error}")
+        if self.kinematic_error is not None:
+            try:
+                check_kinematic_error(self.kinematic_error)
+            except ValueError as e:
+                raise ValueError(f"kinematic_error: {e}") from e
         return self
 
     def make_controller(self, nominal, kinematic_error):
         """The baseline with this config's model error (or the scenario's)."""
         error = kinematic_error if self.kinematic_error is None else self.kinematic_error
         return ComputedTorqueController(
-            mass_scale=self.mass_scale, length_scale=1.0 + error, gains=self)
+            mass_scale=self.mass_scale, length_scale=1.0 + check_kinematic_error(error),
+            gains=self)
 
 
 def scaled_model(mass_scale=1.0, length_scale=1.0):
-    """A welded-trunk model of the robot with scaled link masses and
-    lengths, and a context holding those parameters: (plant, context)."""
+    """A welded-trunk model of the robot with its link masses × mass_scale
+    and its link lengths × length_scale (a number, (3,) per link, or (4, 3)
+    per leg and link), and a context holding those parameters:
+    (handles, context)."""
     handles = add_quadruped(DiagramBuilder(), weld_trunk=True)
     plant = handles.plant
     context = plant.CreateDefaultContext()
-    for leg in LEG_NAMES:
-        for link in ("hip", "thigh", "shank"):
+    scales = np.broadcast_to(np.asarray(length_scale, dtype=float), (NUM_LEGS, 3))
+    for leg, scale in zip(LEG_NAMES, scales):
+        # Link k's CoM, and the frame at its far end (the next joint, or the
+        # foot), move with L_k.
+        for link, far_end, k in (("hip", f"{leg}_hip_pitch", 0),
+                                 ("thigh", f"{leg}_knee", 1), ("shank", None, 2)):
             body = plant.GetBodyByName(f"{leg}_{link}")
-            M = body.default_spatial_inertia()
             body.SetMass(context, mass_scale * body.default_mass())
-            body.SetCenterOfMassInBodyFrame(context, length_scale * M.get_com())
-        for name in (f"{leg}_hip_pitch", f"{leg}_knee"):
-            frame = plant.GetJointByName(name).frame_on_parent()
+            body.SetCenterOfMassInBodyFrame(
+                context, scale[k] * body.default_spatial_inertia().get_com())
+            frame = (plant.GetJointByName(far_end).frame_on_parent() if far_end
+                     else plant.GetFrameByName(f"{leg}_foot"))
             X = frame.GetFixedPoseInBodyFrame()
             frame.SetPoseInParentFrame(context, RigidTransform(
-                X.rotation(), length_scale * X.translation()))
-        foot = plant.GetFrameByName(f"{leg}_foot")
-        X = foot.GetFixedPoseInBodyFrame()
-        foot.SetPoseInParentFrame(context, RigidTransform(
-            X.rotation(), length_scale * X.translation()))
+                X.rotation(), scale[k] * X.translation()))
     return handles, context
 
 
@@ -114,7 +122,8 @@ class ComputedTorqueController(LeafSystem):
             "tau", NUM_JOINTS, self._calc_tau,
             prerequisites_of_calc={self.all_input_ports_ticket()})
         self.theta_hat_output = declare_constant_output(
-            self, "theta_hat", length_scale * np.tile(PAPER_LINK_LENGTHS, NUM_LEGS))
+            self, "theta_hat", (np.asarray(length_scale, dtype=float)
+                                * np.tile(PAPER_LINK_LENGTHS, (NUM_LEGS, 1))).ravel())
 
     def _calc_model_context(self, context, abstract_value):
         plant = self._handles.plant

@@ -107,7 +107,7 @@ class FuzzyAdaptive:
         stance, θ̂(0) the believed (wrong) link lengths."""
         return FuzzyAdaptiveController(
             stance_joint_positions(nominal.link_lengths, nominal.foot_radius),
-            nominal.with_length_error(kinematic_error).theta(), self)
+            nominal.believed_lengths(kinematic_error), self)
 
 
 @dataclass

@@ -5,7 +5,6 @@ scenario. Its defaults equal the paper's values, as a designer's datasheet
 would; scenarios perturb them to model uncertainty.
 """
 
-import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -23,6 +22,8 @@ class NominalModel:
     link_masses: list[float] = field(default_factory=lambda: [0.45, 1.74, 1.3])
     # Trunk mass (kg).
     trunk_mass: float = 16.0
+    # Trunk CoM in the trunk frame (m): the trunk frame's origin on paper.
+    trunk_com_B: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
     # Gravitational acceleration (m/s²).
     gravity: float = GRAVITY
     # Foot sphere radius (m): the contact point is this far below the foot centre.
@@ -38,15 +39,19 @@ class NominalModel:
         if not min(self.link_masses) >= 0:
             raise ValueError(f"link_masses: must be >= 0, got {self.link_masses}")
         for name in ("trunk_mass", "gravity", "foot_radius"):
-            if not getattr(self, name) > 0:
-                raise ValueError(f"{name}: must be > 0, got {getattr(self, name)}")
+            if not 0 < getattr(self, name) < np.inf:
+                raise ValueError(f"{name}: must be a finite number > 0, got {getattr(self, name)}")
+        com = np.asarray(self.trunk_com_B, dtype=float)
+        if com.shape != (3,) or not np.all(np.isfinite(com)):
+            raise ValueError(f"trunk_com_B: must be 3 finite numbers, got {self.trunk_com_B}")
         return self
 
-    def with_length_error(self, kinematic_error) -> "NominalModel":
-        """This model with every link length × (1 + kinematic_error): what a
-        controller with that kinematic uncertainty believes."""
-        return dataclasses.replace(self, link_lengths=[
-            (1.0 + kinematic_error) * L for L in self.link_lengths])
+    def believed_lengths(self, kinematic_error) -> np.ndarray:
+        """The link lengths (4, 3) (m) a controller with this kinematic
+        uncertainty believes: each leg's (L1, L2, L3) × (1 + error), the
+        error (relative, per link) given for all legs (3) or per leg and
+        link, leg-major (12)."""
+        return self.theta() * (1.0 + check_kinematic_error(kinematic_error))
 
     def total_mass(self) -> float:
         """Whole-robot mass (kg)."""
@@ -55,3 +60,16 @@ class NominalModel:
     def theta(self) -> np.ndarray:
         """Link lengths of all legs, shape (4, 3) (m)."""
         return np.tile(np.asarray(self.link_lengths, dtype=float), (NUM_LEGS, 1))
+
+
+def check_kinematic_error(kinematic_error) -> np.ndarray:
+    """A relative link-length error as (1, 3) (every leg) or (4, 3) (per leg);
+    raises ValueError unless it has 3 or 12 finite entries > -1."""
+    error = np.asarray(kinematic_error, dtype=float).ravel()
+    if error.shape not in ((3,), (3 * NUM_LEGS,)):
+        raise ValueError(f"must have 3 entries (L1, L2, L3 of every leg) or "
+                         f"{3 * NUM_LEGS} (per leg and link, leg-major), got {len(error)}")
+    if not np.all(np.isfinite(error) & (error > -1.0)):
+        raise ValueError(f"every entry must be a finite number > -1, got {list(error)}")
+    return error.reshape(-1, 3)
+

@@ -30,10 +30,9 @@ class PdGravity:
 
     def make_controller(self, nominal: NominalModel, kinematic_error):
         """PD about the believed stance, with the believed (wrong) lengths."""
-        believed = nominal.with_length_error(kinematic_error)
+        theta = nominal.believed_lengths(kinematic_error)
         return JointPdGravityController(
-            believed, stance_joint_positions(believed.link_lengths,
-                                             believed.foot_radius), self)
+            nominal, stance_joint_positions(theta, nominal.foot_radius), self, theta)
 
 
 class JointPdGravityController(LeafSystem):
@@ -53,7 +52,8 @@ class JointPdGravityController(LeafSystem):
       theta_hat (m): the link lengths it believes, leg-major (12); constant.
     """
 
-    def __init__(self, nominal: NominalModel, q_ref, gains: PdGravity = PdGravity()):
+    def __init__(self, nominal: NominalModel, q_ref, gains: PdGravity = PdGravity(),
+                 theta=None):
         super().__init__()
         q_ref = np.asarray(q_ref, dtype=float)
         if q_ref.shape != (NUM_JOINTS,):
@@ -61,7 +61,8 @@ class JointPdGravityController(LeafSystem):
         gains.validate()
         self._q_ref = q_ref
         self._gains = gains
-        self._theta = nominal.theta()
+        # The believed link lengths (4, 3), the nominal ones by default.
+        self._theta = nominal.theta() if theta is None else np.asarray(theta, float)
         self._link_masses = np.asarray(nominal.link_masses, dtype=float)
         self._g_H = np.array([0.0, 0.0, -nominal.gravity])
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)

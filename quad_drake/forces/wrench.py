@@ -18,15 +18,17 @@ from quad_drake.control.nominal_model import NominalModel
 class NominalCom:
     """p_BC(q): the robot's CoM in the trunk frame from the nominal masses (m).
 
-    The trunk's own CoM is believed at the trunk frame's origin, each link's
-    at its midpoint. Link positions are linear in the lengths, so each leg's
+    The trunk's own CoM is believed at ``NominalModel.trunk_com_B``, each
+    link's at its midpoint. Link positions are linear in the lengths, so each leg's
     first moment is m_leg p_BH + A(q) w with the mass-weighted lengths
     w = (Σ_k m_k s_k) ∘ θ (``LINK_COM_SCALES`` s_k): one kinematic pass."""
 
     def __init__(self, nominal: NominalModel):
         masses = np.asarray(nominal.link_masses, dtype=float)
         self._weighted = nominal.theta() * (masses @ LINK_COM_SCALES)
-        self._fixed_moment = masses.sum() * P_BH.sum(axis=0)
+        # The hips' share of the legs' first moment, and the trunk's own.
+        self._fixed_moment = (masses.sum() * P_BH.sum(axis=0)
+                              + nominal.trunk_mass * np.asarray(nominal.trunk_com_B, float))
         self._total_mass = nominal.total_mass()
 
     def __call__(self, q) -> np.ndarray:

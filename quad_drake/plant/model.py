@@ -31,6 +31,7 @@ from quad_drake.conventions import (
     GRAVITY, JOINT_NAMES, STANCE_HEIGHT, stance_joint_positions)
 
 TRUNK_BODY = "trunk"
+# The paper's ground friction coefficient (static = dynamic), the default.
 GROUND_FRICTION = 0.6
 GROUND_SIZE = 20.0  # m, side of the flat ground.
 GROUND_THICKNESS = 1.0  # m.
@@ -60,7 +61,8 @@ class QuadrupedHandles:
 
 
 def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
-                  weld_trunk: bool = False) -> QuadrupedHandles:
+                  weld_trunk: bool = False,
+                  ground_friction: float = GROUND_FRICTION) -> QuadrupedHandles:
     """Adds the quadruped, flat ground with friction, and the stance default.
 
     With ``weld_trunk`` the trunk is welded to the world at the stance pose
@@ -79,7 +81,7 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
     ground = ProximityProperties()
     AddContactMaterial(
         dissipation=20.0, point_stiffness=1.0e6,
-        friction=CoulombFriction(GROUND_FRICTION, GROUND_FRICTION),
+        friction=CoulombFriction(ground_friction, ground_friction),
         properties=ground)
     # A thick box rather than a HalfSpace, which SceneGraph warns about
     # (no deformable contact); its top face is the plane z = 0.

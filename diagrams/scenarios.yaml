@@ -71,3 +71,28 @@ paper_hybrid:
 paper_sway_hybrid:
   <<: *paper_sway
   controller: *hybrid_law
+
+# `paper` with the uncertainty the paper's title claims, none of it known to
+# the controller: link lengths wrong by −9 … +12 %, differently on every leg
+# and link; a belief with the trunk 20 % too heavy, the legs 15 % too light
+# and the trunk CoM 3 cm off; the push estimated from measured signals
+# (push_observer) instead of measured; seeded noise on every sensor.
+paper_realistic: &paper_realistic
+  <<: *paper
+  kinematic_error: [0.08, 0.10, -0.05, -0.06, 0.12, 0.07,
+                    0.10, -0.04, 0.09, -0.09, 0.06, 0.11]
+  nominal_model:
+    trunk_mass: 19.2
+    link_masses: [0.3825, 1.479, 1.105]
+    trunk_com_B: [0.03, 0.0, 0.0]
+  push_knowledge: estimated
+  sensor_noise:
+    q_std: 5.0e-4
+    v_std: 0.02
+    force_std: 1.0
+    gyro_std: 0.005
+
+# `paper_realistic` with the integral force feedback of `paper_hybrid`.
+paper_realistic_hybrid:
+  <<: *paper_realistic
+  controller: *hybrid_law

@@ -19,6 +19,8 @@ from quad_drake.control.nominal_model import NominalModel, check_kinematic_error
 from quad_drake.control.pd_gravity import PdGravity
 from quad_drake.control.registry import ControllerConfig
 from quad_drake.forces.network import ForceOptimizerConfig
+from quad_drake.forces.push_observer import PushObserverConfig
+from quad_drake.forces.wrench import PUSH_KNOWLEDGE
 from quad_drake.motion.registry import MotionConfig
 from quad_drake.motion.stance import Stance
 from quad_drake.plant.disturbance import DisturbanceConfig
@@ -65,6 +67,12 @@ class Scenario:
     sensor_noise: SensorNoise = field(default_factory=SensorNoise)
     # The controller's belief about the robot (never read from the plant).
     nominal_model: NominalModel = field(default_factory=NominalModel)
+    # What the force optimizer knows of the push: "measured" (the paper's
+    # assumption: a force sensor at its point), "estimated" (from measured
+    # signals by push_observer), "unknown" (the nominal weight alone).
+    push_knowledge: str = "measured"
+    # The momentum observer of push_knowledge: estimated.
+    push_observer: PushObserverConfig = field(default_factory=PushObserverConfig)
     # The foot-force distribution QP and its neural network (eq. (22)).
     force_optimizer: ForceOptimizerConfig = field(default_factory=ForceOptimizerConfig)
     # Kinematic uncertainty, relative per link: 3 entries (L1, L2, L3 of
@@ -96,8 +104,11 @@ class Scenario:
         if not 0 < self.ground_friction < float("inf"):
             raise ScenarioError(
                 f"ground_friction: must be a finite number > 0, got {self.ground_friction}")
+        if self.push_knowledge not in PUSH_KNOWLEDGE:
+            raise ScenarioError(f"push_knowledge: expected one of "
+                                f"{', '.join(PUSH_KNOWLEDGE)}, got {self.push_knowledge!r}")
         for name in ("controller", "motion", "disturbance", "sensor_noise",
-                     "nominal_model", "force_optimizer"):
+                     "nominal_model", "force_optimizer", "push_observer"):
             try:
                 getattr(self, name).validate()
             except ValueError as e:

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.common import RandomGenerator
+from pydrake.math import RollPitchYaw
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import EventStatus
 
@@ -28,6 +29,7 @@ from quad_drake.analysis.metrics import run_metrics
 from quad_drake.control.kinematics import foot_jacobian
 from quad_drake.conventions import LEG_SIDES
 from quad_drake.forces.network import reference_forces
+from quad_drake.forces.wrench import NominalCom
 from quad_drake.scenario import Scenario, scenario_to_yaml
 from quad_drake.station import build_diagram
 from quad_drake.visualization import start_meshcat
@@ -87,6 +89,17 @@ def force_projection_error(q, theta_hat, F, tau_contact) -> np.ndarray:
     return projected.reshape(n, 12) - tau_contact
 
 
+def true_push_wrench(logs, nominal) -> np.ndarray:
+    """The true push's wrench about the nominal CoM C (n × 6: force (N) and
+    moment (N·m), world frame), from the logged push and the trunk's true
+    pose, to compare with the wrench the force optimizer assumed."""
+    com = NominalCom(nominal)
+    p_WC = np.array([p_WB + RollPitchYaw(rpy).ToRotationMatrix().matrix() @ com(q)
+                     for p_WB, rpy, q in zip(logs["p_WB"], logs["rpy_WB"], logs["q"])])
+    f = logs["f_ext"]
+    return np.hstack([f, np.cross(logs["p_WQ"] - p_WC.reshape(-1, 3), f)])
+
+
 def collect_log(built, context, scenario: Scenario) -> dict:
     """The logger's samples, and the derived signals, keyed as
     ``quad_drake.signals.SIGNALS``."""
@@ -99,6 +112,7 @@ def collect_log(built, context, scenario: Scenario) -> dict:
         logs["q"], logs["theta_hat"], logs["F_meas"], logs["tau_contact"])
     logs["F_qp"] = reference_forces(
         scenario.force_optimizer, logs["W"], logs["p_CF"], logs["stance"])
+    logs["w_ext_error"] = logs["w_ext"] - true_push_wrench(logs, scenario.nominal_model)
     return logs
 
 

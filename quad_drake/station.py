@@ -33,7 +33,7 @@ from quad_drake.signals import add_logger
 from quad_drake.visualization import add_visualization
 
 # The station's exported outputs that a controller may read: the measured
-# signals and the measured push (the paper's assumption that f_ext is sensed).
+# signals and the measured push (read only with push_knowledge: measured).
 MEASURED_PORTS = tuple(name for name, _ in MEASUREMENTS) + ("f_ext_W",)
 # Outputs for logs and tests only, never for a controller.
 TRUTH_PORTS = tuple(name for name, _ in TRUTH) + ("p_WQ", "tau_applied")
@@ -143,7 +143,8 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
     # The force optimizer: desired wrench, sampled problem, network (22).
     optimizer = add_force_optimizer(
         builder, scenario.force_optimizer, nominal, scenario.disturbance.p_BQ,
-        signals, scenario.plant_config.time_step or 1e-3)
+        signals, scenario.plant_config.time_step or 1e-3, scenario.push_knowledge,
+        scenario.push_observer)
     signals["F_des"] = optimizer.GetOutputPort("F_des")
 
     # The controller the scenario's config selects, driving the plant.

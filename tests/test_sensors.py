@@ -31,7 +31,7 @@ def sensed_rig(weld_trunk, noise=None):
                     sensors.contact_results_input)
     if noise is not None:
         source = builder.AddSystem(RandomSource(
-            RandomDistribution.kGaussian, 36, 1e-3))
+            RandomDistribution.kGaussian, sensors.noise_input.size(), 1e-3))
         builder.Connect(source.get_output_port(), sensors.noise_input)
     builder.ExportInput(plant.get_actuation_input_port(), "u")
     diagram = builder.Build()
@@ -149,3 +149,37 @@ def test_noise_is_seeded_by_the_context_and_has_the_configured_std():
     # (its relative standard error is 1/sqrt(2·1200) ≈ 2 %).
     assert np.std(a) == pytest.approx(0.01, rel=0.1)
     assert abs(np.mean(a)) < 4 * 0.01 / np.sqrt(a.size)
+
+
+def test_encoder_noise_reaches_the_feet_through_the_jacobian():
+    # One noisy sample: x_foot − p_HF(q_true) = J (q_meas − q_true) to first
+    # order (0.01 rad noise: second-order terms ~ |L| · 1e-4 ≈ 1e-4 m).
+    diagram, handles, sensors, context = sensed_rig(True, SensorNoise(q_std=0.01))
+    diagram.SetRandomContext(context, RandomGenerator(4))
+    Simulator(diagram, context).AdvanceTo(2e-3)
+    plant = handles.plant
+    plant_context = plant.GetMyContextFromRoot(context)
+    sensor_context = sensors.GetMyContextFromRoot(context)
+    dq = sensors.q_output.Eval(sensor_context) - plant.GetPositions(plant_context)
+    x = sensors.x_foot_output.Eval(sensor_context).reshape(4, 3)
+    for leg, name in enumerate(LEG_NAMES):
+        p_HF, J_HF = plant_foot_in_hip(plant, plant_context, name)
+        moved = J_HF[:, handles.v_index] @ dq
+        assert np.linalg.norm(moved) > 1e-3  # the noise is visible
+        np.testing.assert_allclose(x[leg] - p_HF, moved, atol=3e-4)
+
+
+def test_the_gyro_reads_the_trunk_angular_velocity_in_its_frame():
+    diagram, handles, sensors, context = sensed_rig(False)
+    plant = handles.plant
+    plant_context = plant.GetMyContextFromRoot(context)
+    v = plant.GetVelocities(plant_context)
+    v[:3] = [0.3, -0.2, 0.5]  # the floating base's angular velocity (in W)
+    plant.SetVelocities(plant_context, v)
+    q = plant.GetPositions(plant_context)
+    yaw = 0.7
+    q[:4] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]  # trunk yawed
+    plant.SetPositions(plant_context, q)
+    R_WB = np.array([[np.cos(yaw), -np.sin(yaw), 0], [np.sin(yaw), np.cos(yaw), 0], [0, 0, 1]])
+    omega_B = sensors.omega_B_output.Eval(sensors.GetMyContextFromRoot(context))
+    np.testing.assert_allclose(omega_B, R_WB.T @ [0.3, -0.2, 0.5], atol=1e-12)

@@ -22,6 +22,8 @@ class NominalModel:
     link_masses: list[float] = field(default_factory=lambda: [0.45, 1.74, 1.3])
     # Trunk mass (kg).
     trunk_mass: float = 16.0
+    # Trunk box size, x y z (m), for its inertia.
+    trunk_size: list[float] = field(default_factory=lambda: [1.5, 0.5, 0.2])
     # Trunk CoM in the trunk frame (m): the trunk frame's origin on paper.
     trunk_com_B: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
     # Gravitational acceleration (m/s²).
@@ -41,6 +43,9 @@ class NominalModel:
         for name in ("trunk_mass", "gravity", "foot_radius"):
             if not 0 < getattr(self, name) < np.inf:
                 raise ValueError(f"{name}: must be a finite number > 0, got {getattr(self, name)}")
+        size = np.asarray(self.trunk_size, dtype=float)
+        if size.shape != (3,) or not np.all((size > 0) & np.isfinite(size)):
+            raise ValueError(f"trunk_size: must be 3 finite numbers > 0, got {self.trunk_size}")
         com = np.asarray(self.trunk_com_B, dtype=float)
         if com.shape != (3,) or not np.all(np.isfinite(com)):
             raise ValueError(f"trunk_com_B: must be 3 finite numbers, got {self.trunk_com_B}")

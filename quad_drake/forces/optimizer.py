@@ -5,12 +5,14 @@ from pydrake.systems.primitives import ZeroOrderHold
 
 from quad_drake.forces.feasibility import ResistibleWrench
 from quad_drake.forces.network import ForceOptimizerConfig, NeuralForceOptimizer
+from quad_drake.forces.push_observer import PushObserver, PushObserverConfig
 from quad_drake.forces.wrench import DesiredWrench
 from quad_drake.wiring import connect_inputs
 
 
 def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
-                        signals: dict, plant_step):
+                        signals: dict, plant_step, push_knowledge="measured",
+                        observer: PushObserverConfig = PushObserverConfig()):
     """Adds "desired_wrench", its sample-and-holds "sampled_W", "sampled_G",
     "sampled_p_CF", "sampled_contact", "resistible_wrench" (the sampled W, or
     the closest wrench the stance feet can supply) and the network
@@ -19,8 +21,15 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
     The network's problem is sampled and held every ``config.sample_period``
     (every plant step if 0): the network's integrator then sees inputs that
     stay cached, and W, G are computed once per sample. ``signals`` (name ->
-    OutputPort) must hold q, x_foot, f_ext_W and contact."""
-    wrench = builder.AddNamedSystem("desired_wrench", DesiredWrench(nominal, p_BQ))
+    OutputPort) must hold the measured signals (q, x_foot, contact, and
+    f_ext_W when the push is measured). With ``push_knowledge`` "estimated"
+    a "push_observer" (``PushObserver``) estimates the push wrench."""
+    if push_knowledge == "estimated":
+        push = builder.AddNamedSystem("push_observer", PushObserver(nominal, observer))
+        connect_inputs(builder, push, signals)
+        signals = dict(signals, w_ext_C=push.w_ext_output)
+    wrench = builder.AddNamedSystem(
+        "desired_wrench", DesiredWrench(nominal, p_BQ, push_knowledge))
     connect_inputs(builder, wrench, signals)
     network = builder.AddNamedSystem(
         "force_optimizer", NeuralForceOptimizer.from_config(config))

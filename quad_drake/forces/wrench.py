@@ -36,34 +36,57 @@ class NominalCom:
         return (self._fixed_moment + legs.sum(axis=0)) / self._total_mass
 
 
+PUSH_KNOWLEDGE = ("measured", "estimated", "unknown")
+
+
 class DesiredWrench(LeafSystem):
-    """W = −(gravity wrench + measured push wrench) about the nominal CoM C.
+    """W = −(gravity wrench + push wrench) about the nominal CoM C.
+
+    What the push wrench is depends on ``push_knowledge``: ``measured`` (the
+    paper's assumption) takes the force from a sensor at the push's point
+    ``p_BQ``; ``estimated`` takes a whole wrench estimated from the measured
+    signals (``PushObserver``); ``unknown`` takes none.
 
     Input ports:
       q (rad): measured joint positions (12).
       x_foot (m): measured foot centres in the hip frames (12).
-      f_ext_W (N): the measured push force, applied at the push sensor's
-        mounting point ``p_BQ`` on the trunk.
+      f_ext_W (N, measured only): the measured push force at ``p_BQ``.
+      w_ext_C (estimated only): the estimated push wrench [force (N);
+        moment about C (N·m)].
     Output ports:
       W: [force (N); moment about C (N·m)], what the feet must supply (6).
       G: the 6 × 12 balance matrix for these feet, row-major (72).
       p_CF (m): the feet's contact points relative to C (12).
+      w_ext_C: the push wrench W assumes, [force (N); moment about C (N·m)].
     """
 
-    def __init__(self, nominal: NominalModel, p_BQ):
+    def __init__(self, nominal: NominalModel, p_BQ, push_knowledge="measured"):
         super().__init__()
+        if push_knowledge not in PUSH_KNOWLEDGE:
+            raise ValueError(f"push_knowledge: expected one of {', '.join(PUSH_KNOWLEDGE)}, "
+                             f"got {push_knowledge!r}")
         self._com = NominalCom(nominal)
         self._p_BQ = np.asarray(p_BQ, dtype=float).reshape(3)
         self._weight = np.array([0.0, 0.0, -nominal.total_mass() * nominal.gravity])
         self._foot_bottom = np.array([0.0, 0.0, -nominal.foot_radius])
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
         self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
-        self.f_ext_input = self.DeclareVectorInputPort("f_ext_W", 3)
         # The CoM changes with q only, not with the (time-varying) push.
         self._com_cache = self.DeclareCacheEntry(
             "p_BC", ValueProducer(allocate=Value(np.zeros(3)).Clone,
                                   calc=self._calc_com),
             {self.q_input.ticket()})
+        if push_knowledge == "measured":
+            self.f_ext_input = self.DeclareVectorInputPort("f_ext_W", 3)
+            push = {self.q_input.ticket(), self.f_ext_input.ticket()}
+            calc_push = self._calc_measured_push
+        elif push_knowledge == "estimated":
+            self.w_ext_input = self.DeclareVectorInputPort("w_ext_C", 6)
+            push = {self.w_ext_input.ticket()}
+            calc_push = self._calc_estimated_push
+        else:
+            push = {self.nothing_ticket()}
+            calc_push = self._calc_no_push
         geometry = {self.q_input.ticket(), self.x_foot_input.ticket()}
         # p_CF (4, 3) and G (6, 12), which the G and p_CF outputs share.
         self._geometry_cache = self.DeclareCacheEntry(
@@ -71,9 +94,17 @@ class DesiredWrench(LeafSystem):
                 allocate=Value((np.zeros((NUM_LEGS, 3)), np.zeros((6, NUM_JOINTS)))).Clone,
                 calc=self._calc_geometry),
             geometry)
+        # The push wrench [force; moment about C], which W and the w_ext_C
+        # output share.
+        self._push_cache = self.DeclareCacheEntry(
+            "w_ext_C", ValueProducer(allocate=Value(np.zeros(6)).Clone, calc=calc_push),
+            push)
+        self.w_ext_output = self.DeclareVectorOutputPort(
+            "w_ext_C", 6, lambda context, output: output.SetFromVector(
+                self._push_cache.Eval(context)),
+            prerequisites_of_calc={self._push_cache.ticket()})
         self.W_output = self.DeclareVectorOutputPort(
-            "W", 6, self._calc_W,
-            prerequisites_of_calc={self.q_input.ticket(), self.f_ext_input.ticket()})
+            "W", 6, self._calc_W, prerequisites_of_calc={self._push_cache.ticket()})
         self.G_output = self.DeclareVectorOutputPort(
             "G", 6 * NUM_JOINTS, self._calc_G, prerequisites_of_calc=geometry)
         self.p_CF_output = self.DeclareVectorOutputPort(
@@ -88,14 +119,24 @@ class DesiredWrench(LeafSystem):
         p_CF = P_BH + x_foot + self._foot_bottom - p_BC
         abstract_value.set_value((p_CF, grasp_matrix(p_CF)))
 
-    def _calc_W(self, context, output):
+    def _calc_measured_push(self, context, abstract_value):
         p_BC = self._com_cache.Eval(context)
         f_ext = self.f_ext_input.Eval(context)
         r = self._p_BQ - p_BC
-        moment = np.array([r[1] * f_ext[2] - r[2] * f_ext[1],
-                           r[2] * f_ext[0] - r[0] * f_ext[2],
-                           r[0] * f_ext[1] - r[1] * f_ext[0]])
-        output.SetFromVector(-np.concatenate([self._weight + f_ext, moment]))
+        abstract_value.set_value(np.concatenate([f_ext, [
+            r[1] * f_ext[2] - r[2] * f_ext[1],
+            r[2] * f_ext[0] - r[0] * f_ext[2],
+            r[0] * f_ext[1] - r[1] * f_ext[0]]]))
+
+    def _calc_estimated_push(self, context, abstract_value):
+        abstract_value.set_value(self.w_ext_input.Eval(context).copy())
+
+    def _calc_no_push(self, context, abstract_value):
+        abstract_value.set_value(np.zeros(6))
+
+    def _calc_W(self, context, output):
+        w_ext = self._push_cache.Eval(context)
+        output.SetFromVector(-np.concatenate([self._weight + w_ext[:3], w_ext[3:]]))
 
     def _calc_G(self, context, output):
         output.SetFromVector(self._geometry_cache.Eval(context)[1].ravel())

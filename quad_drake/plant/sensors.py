@@ -18,13 +18,15 @@ from pydrake.systems.framework import (
 from pydrake.systems.primitives import Selector, SelectorParams
 
 from quad_drake.conventions import LEG_NAMES, NUM_JOINTS, NUM_LEGS
-
 from quad_drake.plant.model import TRUNK_BODY
 
 
 @dataclass
 class SensorNoise:
-    """Standard deviations of additive Gaussian measurement noise."""
+    """Standard deviations of additive Gaussian measurement noise, drawn
+    anew at every plant step. The foot positions and velocities, computed
+    from the encoders, and the joint-torque reading, computed from the foot
+    forces, carry the corresponding noise."""
 
     # Joint encoders (rad).
     q_std: float = 0.0
@@ -32,21 +34,25 @@ class SensorNoise:
     v_std: float = 0.0
     # Each component of each foot force (N).
     force_std: float = 0.0
+    # Each axis of the trunk's gyro (rad/s).
+    gyro_std: float = 0.0
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
-        for name in ("q_std", "v_std", "force_std"):
+        for name in ("q_std", "v_std", "force_std", "gyro_std"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0):
                 raise ValueError(f"{name}: must be a finite number >= 0, got {value}")
         return self
 
     def any(self) -> bool:
-        return self.q_std > 0 or self.v_std > 0 or self.force_std > 0
+        return max(self.q_std, self.v_std, self.force_std, self.gyro_std) > 0
 
     def stds(self) -> np.ndarray:
-        """Per-entry std of the ``noise`` input: [q (12), v (12), F (12)]."""
-        return np.repeat([self.q_std, self.v_std, self.force_std], NUM_JOINTS)
+        """Per-entry std of the ``noise`` input: [q (12), v (12), F (12),
+        gyro (3)]."""
+        return np.concatenate([np.repeat([self.q_std, self.v_std, self.force_std],
+                                         NUM_JOINTS), np.full(3, self.gyro_std)])
 
 
 _ORIGIN = np.zeros(3)
@@ -90,7 +96,7 @@ class _PlantKinematics(LeafSystem):
 # QuadrupedSensors' outputs, in the order of the measurements vector.
 MEASUREMENTS = (("q", NUM_JOINTS), ("v", NUM_JOINTS), ("F_meas", NUM_JOINTS),
                 ("x_foot", NUM_JOINTS), ("xdot_foot", NUM_JOINTS),
-                ("tau_contact", NUM_JOINTS), ("contact", NUM_LEGS))
+                ("tau_contact", NUM_JOINTS), ("contact", NUM_LEGS), ("omega_B", 3))
 
 
 class Measurements(_PlantKinematics):
@@ -108,12 +114,12 @@ class Measurements(_PlantKinematics):
             "contact_results", AbstractValue.Make(ContactResults()))
         tickets = {self.plant_state_input.ticket(),
                    self.contact_results_input.ticket()}
-        # Additive noise on [q; v; F]: the first 36 measurements.
+        # Additive noise on [q; v; F; ω_B].
         self._noise_stds = None
         if noise is not None and noise.any():
             self._noise_stds = noise.stds()
             self.noise_input = self.DeclareVectorInputPort(
-                "noise", 3 * NUM_JOINTS)
+                "noise", len(self._noise_stds))
             tickets.add(self.noise_input.ticket())
         # (foot frame, hip frame, the leg's velocity indices) per leg.
         self._legs = list(zip(self._foot_frames, self._hip_frames,
@@ -154,17 +160,24 @@ class Measurements(_PlantKinematics):
             J[leg] = plant.CalcJacobianTranslationalVelocity(
                 plant_context, JacobianWrtVariable.kV, F, _ORIGIN, H, H)[:, columns]
         forces = self._foot_forces(context)
+        trunk = self._trunk_frame.body()
         # The hip frames are trunk-aligned; rotate world forces into them.
-        R_WB = plant.EvalBodyPoseInWorld(
-            plant_context, self._trunk_frame.body()).rotation().matrix()
-        v = state[self._v_state_index]
-        y = np.concatenate([
-            state[self._q_index], v, forces.ravel(), x.ravel(),
-            (J @ v.reshape(NUM_LEGS, 3, 1)).ravel(),
-            ((forces @ R_WB)[:, None, :] @ J).ravel(), forces.any(axis=1)])
+        R_WB = plant.EvalBodyPoseInWorld(plant_context, trunk).rotation().matrix()
+        omega_B = R_WB.T @ plant.EvalBodySpatialVelocityInWorld(
+            plant_context, trunk).rotational()
+        q, v = state[self._q_index], state[self._v_state_index]
+        contact = forces.any(axis=1)
         if self._noise_stds is not None:
-            y[:3 * NUM_JOINTS] += self._noise_stds * self.noise_input.Eval(context)
-        output.SetFromVector(y)
+            noise = self._noise_stds * self.noise_input.Eval(context)
+            dq, dv = noise[:NUM_JOINTS], noise[NUM_JOINTS:2 * NUM_JOINTS]
+            # To first order, what the encoders' noise does to the feet.
+            x += (J @ dq.reshape(NUM_LEGS, 3, 1))[..., 0]
+            q, v = q + dq, v + dv
+            forces = forces + noise[2 * NUM_JOINTS:3 * NUM_JOINTS].reshape(NUM_LEGS, 3)
+            omega_B = omega_B + noise[3 * NUM_JOINTS:]
+        output.SetFromVector(np.concatenate([
+            q, v, forces.ravel(), x.ravel(), (J @ v.reshape(NUM_LEGS, 3, 1)).ravel(),
+            ((forces @ R_WB)[:, None, :] @ J).ravel(), contact, omega_B]))
 
 
 class _Split(Diagram):
@@ -209,17 +222,20 @@ class QuadrupedSensors(_Split):
     Input ports:
       plant_state: the plant's state [q; v] (its ``state`` output).
       contact_results: the plant's ``contact_results`` output.
-      noise (only with ``noise`` given): 36 standard-normal samples, e.g.
+      noise (only with ``noise`` given): 39 standard-normal samples, e.g.
         from a ``RandomSource``; scaled by ``SensorNoise.stds()``.
-    Output ports (12-vectors are leg-major, see ``quad_drake.model``):
+    Output ports (12-vectors are leg-major, see ``quad_drake.conventions``):
       q (rad), v (rad/s): leg joint positions and velocities.
       F_meas (N): ground reaction force on each foot, [f_o, f_t, f_n] in the
-        world frame; zero for a foot off the ground.
-      contact: 4 flags, 1.0 for a foot touching the ground.
+        world frame; zero (plus noise) for a foot off the ground.
+      contact: 4 flags, 1.0 for a foot touching the ground (noise-free).
       x_foot (m), xdot_foot (m/s): foot centre p_HF and its velocity relative
-        to the trunk, expressed in the leg's hip frame H (trunk-aligned).
-      tau_contact (N·m): the joint torques the contact forces produce,
-        J_trueᵀ F (a joint-torque-sensor reading, noise-free; eq. (31)).
+        to the trunk, expressed in the leg's hip frame H (trunk-aligned);
+        with the encoders' noise through the true Jacobian J.
+      tau_contact (N·m): the joint torques the measured contact forces
+        produce, J_trueᵀ F_meas (a joint-torque-sensor reading; eq. (31)).
+      omega_B (rad/s): the trunk's angular velocity in its own frame (a
+        gyro, the IMU's part the estimators use).
 
     A diagram of ``Measurements``, which computes every signal in one
     vector (one plant-context update per plant step), and the ``Selector``

@@ -1,0 +1,135 @@
+"""Estimating the push from measured signals: a momentum observer.
+
+When the push is not measured (``push_knowledge: estimated``), the external
+wrench on the robot, about its nominal CoM C, follows from the robot's
+momentum p = [M v_C; I ω] and the measured foot forces:
+
+    ṗ = Σ_i F_i + M g + w_ext            (force rows)
+        Σ_i p_CF,i × F_i + τ_ext         (moment rows, about C, ω × Iω ≈ 0)
+
+The observer integrates the known part, z(0) = p(0) = 0 (the robot starts at
+rest), and reads the rest off the momentum it measures:
+
+    ż = [Σ F_i + M g; Σ p_CF,i × F_i] + ŵ,     ŵ = K (p̂ − z),
+
+so that dŵ/dt = K (w_ext − ŵ): ŵ is the true external wrench through a
+first-order low-pass filter of bandwidth K (1/s), without differentiating
+any measurement. Everything it uses is measured or believed:
+
+* v_C ≈ v_B, the trunk's velocity from leg odometry: a stance foot stands
+  still, so v_B = −(ẋ_i + ω × r_BF,i) for each foot in contact (the trunk
+  taken as level), averaged over them; the legs' own motion relative to the
+  trunk is neglected (small while the feet hold the stance);
+* ω from the gyro (``omega_B``);
+* M, I, C from the nominal model (I: the trunk's box inertia plus the links
+  as point masses at their believed midpoints in the stance);
+* F_i, contact and the foot positions from the foot sensors and encoders.
+
+A wrong nominal mass shows up in ŵ as a constant vertical force
+(M_true − M) g: the observer corrects the weight too. Bandwidth trade-off:
+K = 20 1/s passes the paper's 1 Hz push with 5 % gain loss and 17° lag,
+and K times the odometry's noise reaches ŵ.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from quad_drake.control.kinematics import LINK_COM_SCALES, foot_position
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, P_BH, stance_joint_positions
+from quad_drake.forces.wrench import NominalCom
+
+
+@dataclass
+class PushObserverConfig:
+    """The momentum observer of ``push_knowledge: estimated``."""
+
+    # Bandwidth K of the estimate (1/s): dŵ/dt = K (w_ext − ŵ).
+    bandwidth: float = 20.0
+
+    def validate(self):
+        if not 0 < self.bandwidth < np.inf:
+            raise ValueError(f"bandwidth: must be a finite number > 0, got {self.bandwidth}")
+        return self
+
+
+def nominal_inertia(nominal) -> np.ndarray:
+    """The whole robot's rotational inertia about its CoM in the stance
+    (kg·m², 3 × 3), from the nominal model: the trunk as a solid box of the
+    nominal mass and size, each link a point mass at its believed midpoint."""
+    size = np.asarray(nominal.trunk_size, dtype=float)
+    I = nominal.trunk_mass / 12.0 * np.diag([size[1]**2 + size[2]**2,
+                                             size[0]**2 + size[2]**2,
+                                             size[0]**2 + size[1]**2])
+    q = stance_joint_positions(nominal.link_lengths, nominal.foot_radius).reshape(NUM_LEGS, 3)
+    theta = nominal.theta()
+    points, masses = [np.asarray(nominal.trunk_com_B, float)], [nominal.trunk_mass]
+    for k, mass in enumerate(nominal.link_masses):
+        points.append(P_BH + foot_position(q, theta * LINK_COM_SCALES[k]))
+        masses.append(np.full(NUM_LEGS, mass))
+    points = np.vstack([np.atleast_2d(p) for p in points])
+    masses = np.concatenate([np.atleast_1d(m) for m in masses])
+    r = points - masses @ points / masses.sum()
+    return I + np.einsum("n,nij->ij", masses,
+                         np.einsum("ni,ni->n", r, r)[:, None, None] * np.eye(3)
+                         - r[:, :, None] * r[:, None, :])
+
+
+class PushObserver(LeafSystem):
+    """ŵ, the external wrench about the nominal CoM; see the module docstring.
+
+    Continuous state: z (6), the integral of the known rate of momentum.
+
+    Input ports:
+      q (rad), x_foot (m), xdot_foot (m/s), F_meas (N): 12 each, measured.
+      contact: (4) 1 for a foot in contact.
+      omega_B (rad/s): the gyro (3).
+    Output port:
+      w_ext_C: ŵ = [force (N); moment about C (N·m)] (6).
+    """
+
+    def __init__(self, nominal, config: PushObserverConfig = PushObserverConfig()):
+        super().__init__()
+        self._K = config.validate().bandwidth
+        self._com = NominalCom(nominal)
+        self._mass = nominal.total_mass()
+        self._inertia = nominal_inertia(nominal)
+        self._weight = np.array([0.0, 0.0, -self._mass * nominal.gravity])
+        self._foot_bottom = np.array([0.0, 0.0, -nominal.foot_radius])
+        self.DeclareContinuousState(BasicVector(np.zeros(6)))
+        self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
+        self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
+        self.xdot_foot_input = self.DeclareVectorInputPort("xdot_foot", NUM_JOINTS)
+        self.F_meas_input = self.DeclareVectorInputPort("F_meas", NUM_JOINTS)
+        self.contact_input = self.DeclareVectorInputPort("contact", NUM_LEGS)
+        self.omega_B_input = self.DeclareVectorInputPort("omega_B", 3)
+        self.w_ext_output = self.DeclareVectorOutputPort(
+            "w_ext_C", 6, self._calc_w_ext,
+            prerequisites_of_calc={self.xc_ticket(), self.x_foot_input.ticket(),
+                                   self.xdot_foot_input.ticket(),
+                                   self.contact_input.ticket(), self.omega_B_input.ticket()})
+
+    def momentum(self, context) -> np.ndarray:
+        """p̂ = [M v_B; I ω] from leg odometry and the gyro."""
+        omega = self.omega_B_input.Eval(context)
+        x = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
+        xdot = self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3)
+        stance = self.contact_input.Eval(context) > 0.5
+        v_B = np.zeros(3)
+        if stance.any():
+            v_B = -(xdot + np.cross(omega, P_BH + x))[stance].mean(axis=0)
+        return np.concatenate([self._mass * v_B, self._inertia @ omega])
+
+    def _calc_w_ext(self, context, output):
+        z = context.get_continuous_state_vector().CopyToVector()
+        output.SetFromVector(self._K * (self.momentum(context) - z))
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        F = self.F_meas_input.Eval(context).reshape(NUM_LEGS, 3)
+        p_CF = (P_BH + self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
+                + self._foot_bottom - self._com(self.q_input.Eval(context)))
+        known = np.concatenate([F.sum(axis=0) + self._weight,
+                                np.cross(p_CF, F).sum(axis=0)])
+        w_ext = self.w_ext_output.Eval(context)
+        derivatives.get_mutable_vector().SetFromVector(known + w_ext)

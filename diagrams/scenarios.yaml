@@ -76,9 +76,19 @@ paper_sway_hybrid:
 # the controller: link lengths wrong by −9 … +12 %, differently on every leg
 # and link; a belief with the trunk 20 % too heavy, the legs 15 % too light
 # and the trunk CoM 3 cm off; the push estimated from measured signals
-# (push_observer) instead of measured; seeded noise on every sensor.
+# (push_observer) instead of measured; seeded noise on every sensor. At
+# the 1.5 ms step of `paper` the encoders' noise alone makes the hybrid law's
+# feet chatter and slip; these step every 1 ms (problem every 5 ms).
 paper_realistic: &paper_realistic
   <<: *paper
+  plant_config:
+    time_step: 1.0e-3
+  simulator_config:
+    integration_scheme: explicit_euler
+    max_step_size: 1.0e-3
+  force_optimizer:
+    sample_period: 5.0e-3
+  log_rate: 200.0
   kinematic_error: [0.08, 0.10, -0.05, -0.06, 0.12, 0.07,
                     0.10, -0.04, 0.09, -0.09, 0.06, 0.11]
   nominal_model:

@@ -7,7 +7,8 @@ import pytest
 from conftest import named_scenario
 from quad_drake.bench.problems import random_feasible_problems
 from quad_drake.forces.distribution import (
-    PAPER_F_MAX, PAPER_F_MIN, grasp_matrix, is_resistible, paper_problem)
+    PAPER_F_MAX, PAPER_F_MIN, is_resistible, paper_problem)
+from quad_drake.statics import grasp_matrix
 from quad_drake.forces.feasibility import ResistibleWrench
 from quad_drake.simulation import simulate
 

@@ -6,7 +6,8 @@ import pytest
 from conftest import named_scenario
 from quad_drake.simulation import simulate
 from quad_drake.forces.distribution import (
-    PAPER_F_MAX, PAPER_F_MIN, grasp_matrix, paper_problem, solve_reference)
+    PAPER_F_MAX, PAPER_F_MIN, paper_problem, solve_reference)
+from quad_drake.statics import grasp_matrix
 from quad_drake.forces.network import (
     CLOSED_LOOP_GAIN, NeuralForceOptimizer, network_simulator)
 

@@ -23,7 +23,8 @@ def fixed_controller(seed, t_shift=None):
         "q": q_stance + rng.normal(0, 0.1, 12), "v": rng.normal(0, 0.5, 12),
         "x_foot": rng.normal(0, 0.3, 12), "xdot_foot": rng.normal(0, 0.2, 12),
         "F_meas": rng.normal(0, 30, 12), "tau_contact": rng.normal(0, 20, 12),
-        "F_des": rng.normal(0, 30, 12), "x_des": rng.normal(0, 0.3, 36)}
+        "F_des": rng.normal(0, 30, 12), "x_des": rng.normal(0, 0.3, 36),
+        "contact": np.array([1.0, 1.0, 1.0, 0.0])}
     for name, value in inputs.items():
         getattr(controller, f"{name}_input").FixValue(context, value)
     x = context.get_continuous_state_vector().CopyToVector()
@@ -112,8 +113,22 @@ def test_adaptive_laws_29_30_41(seed):
     s = terms.s
     np.testing.assert_allclose(Theta1_dot, -GAINS.gamma1 * terms.xi1 * s[:, None])
     np.testing.assert_allclose(Theta2_dot, -GAINS.gamma2 * terms.xi2 * s[:, None])
-    np.testing.assert_allclose(
-        eta_dot.ravel(), GAINS.K_force_integral * (u["F_des"] - u["F_meas"]))
+    # The force integral takes the part of k_I (F_d − F) that exerts no net
+    # wrench on the stance feet: η̇ balances nothing (G η̇ = 0) and differs
+    # from k_I (F_d − F) by forces that do (a combination of Gᵀ's columns).
+    # The swing foot's η decays at rate k_I.
+    stance = np.arange(9)
+    p_BF = np.array([[0.75, 0.25, 0.0], [0.75, -0.25, 0.0],
+                     [-0.75, 0.25, 0.0]]) + u["x_foot"].reshape(4, 3)[:3]
+    G = np.vstack([np.hstack([np.eye(3)] * 3), np.hstack([
+        np.array([[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]]) for p in p_BF])])
+    full = GAINS.K_force_integral * (u["F_des"] - u["F_meas"])[stance]
+    np.testing.assert_allclose(G @ eta_dot.ravel()[stance], 0.0, atol=1e-9 * np.abs(full).max())
+    y, *_ = np.linalg.lstsq(G.T, full - eta_dot.ravel()[stance], rcond=None)
+    np.testing.assert_allclose(G.T @ y, full - eta_dot.ravel()[stance],
+                               atol=1e-9 * np.abs(full).max())
+    eta = controller.split_state(context.get_continuous_state_vector().CopyToVector())[2]
+    np.testing.assert_allclose(eta_dot[3], -GAINS.K_force_integral * eta[3])
     # Z(q, s) θ = J(q; θ) s, so column k of Z is J(q; e_k) s.
     q, F = u["q"].reshape(4, 3), u["F_meas"].reshape(4, 3)
     expected = np.zeros((4, 3))

@@ -11,8 +11,8 @@ from pydrake.solvers import MathematicalProgram, OsqpSolver
 
 from quad_drake.bench.problems import random_feasible_problems
 from quad_drake.bench.timing import median_time
-from quad_drake.forces.distribution import (
-    ReferenceSolver, grasp_matrix, paper_problem, solve_reference)
+from quad_drake.forces.distribution import ReferenceSolver, paper_problem, solve_reference
+from quad_drake.statics import grasp_matrix
 from quad_drake.forces.network import (
     DEFAULT_GAIN, NeuralForceOptimizer, network_simulator)
 from quad_drake.scenario import load_scenario

@@ -3,7 +3,8 @@
 import numpy as np
 
 from quad_drake.forces.distribution import (
-    PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, grasp_matrix, is_resistible)
+    PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, is_resistible)
+from quad_drake.statics import grasp_matrix
 
 
 def random_feasible_problems(count, seed, friction="pyramid"):

@@ -37,9 +37,15 @@ Departures from the printed equations, and why:
 4. K_f multiplies e_J in u, and (1 + K_f) appears in (41), as printed.
 
 Extension (off by default): with ``K_force_integral`` = k_I > 0 the
-controller also integrates the force error, η̇ = k_I (F_d − F), and adds
-−Ĵᵀ η to u, so that constant force errors, such as the feet squeezing the
-ground (internal forces that the position loop cannot see), are driven out.
+controller also integrates the force error the feet can change,
+η̇ = k_I N (F_d − F), and adds −Ĵᵀ η to u, so that constant force errors,
+such as the feet squeezing the ground (internal forces that the position
+loop cannot see), are driven out. N = I − G⁺G projects onto the foot forces
+that exert no net wrench (``quad_drake.statics``; G from the measured stance
+feet): the net wrench is set by the robot's weight and the push, not by the
+legs, so where F_d's net wrench is wrong (a wrong nominal mass, a push
+estimate's error) integrating that part would only wind up. A swing foot's
+η decays at rate k_I.
 
 Inputs never include the plant's parameters: only measured signals, the
 optimizer's F_d, the desired trajectory, and the controller's own state.
@@ -55,7 +61,8 @@ from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
 from quad_drake.control.kinematics import jacobian_basis
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import (
-    LEG_SIDES, NUM_JOINTS, NUM_LEGS, stance_joint_positions)
+    LEG_SIDES, NUM_JOINTS, NUM_LEGS, P_BH, stance_joint_positions)
+from quad_drake.statics import null_space_projector
 
 # Step of the forward difference for dĴ/dt q̇_r along q̇ (s).
 _JDOT_STEP = 1e-6
@@ -123,6 +130,10 @@ class Measured:
     F: np.ndarray         # (12,) measured foot force (N)
     F_B: np.ndarray       # (4, 3, 3) Fᵀ B: Ĵᵀ F = F_B θ̂ and Z(q, s)ᵀ F = sᵀ F_B
     tau_contact: np.ndarray  # Jᵀ F from the torque sensors (N·m)
+    # With the force integral: the stance columns (12,) and N of the stance
+    # feet (3k × 3k) of η̇ = k_I N (F_d − F).
+    stance: np.ndarray = None
+    N: np.ndarray = None
 
 
 @dataclass
@@ -175,6 +186,8 @@ class FuzzyAdaptiveController(LeafSystem):
       tau_contact (N·m): joint-torque-sensor reading Jᵀ F.
       F_des (N): the force optimizer's F_d.
       x_des: [x_d; ẋ_d; ẍ_d] (36), e.g. from ``DesiredFeet``.
+      contact: 4 flags, 1.0 for a foot touching the ground (read by the
+        force integral only).
     Output ports:
       tau (N·m): joint torques (12).
       theta_hat (m): the link-length estimate (12), a state output.
@@ -211,10 +224,11 @@ class FuzzyAdaptiveController(LeafSystem):
         self.tau_contact_input = self.DeclareVectorInputPort("tau_contact", NUM_JOINTS)
         self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
         self.x_des_input = self.DeclareVectorInputPort("x_des", 3 * NUM_JOINTS)
+        self.contact_input = self.DeclareVectorInputPort("contact", NUM_LEGS)
 
         measured_ports = (self.q_input, self.v_input, self.x_foot_input,
                           self.xdot_foot_input, self.F_meas_input,
-                          self.tau_contact_input)
+                          self.tau_contact_input, self.contact_input)
         self._measured = self.DeclareCacheEntry(
             "measured",
             ValueProducer(allocate=Value(object()).Clone, calc=self._calc_measured),
@@ -297,7 +311,14 @@ class FuzzyAdaptiveController(LeafSystem):
         B[1] -= B[0]
         B[1] /= _JDOT_STEP
         F = self.F_meas_input.Eval(context)
+        stance = N = None
+        if self._gains.K_force_integral > 0:
+            feet = self.contact_input.Eval(context) > 0.5
+            stance = np.repeat(feet, 3)
+            N = null_space_projector(
+                (P_BH + self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3))[feet])
         abstract_value.set_value(Measured(
+            stance=stance, N=N,
             B=B,
             q_grades=self._fuzzy.angle_grades(q),
             qdot=qdot.reshape(NUM_LEGS, 3, 1),
@@ -326,8 +347,11 @@ class FuzzyAdaptiveController(LeafSystem):
         terms = self._sliding_terms(
             context, m, x[self._theta_start:].reshape(NUM_LEGS, 3, 1))
         s = terms.s
-        eta_dot = (g.K_force_integral * (self.F_des_input.Eval(context) - m.F)
-                   if g.K_force_integral > 0 else self._zero_eta)
+        eta_dot = self._zero_eta
+        if g.K_force_integral > 0:
+            eta_dot = -g.K_force_integral * x[2 * self._num_theta:self._theta_start]
+            eta_dot[m.stance] = g.K_force_integral * (
+                m.N @ (self.F_des_input.Eval(context) - m.F)[m.stance])
         derivatives.get_mutable_vector().SetFromVector(np.concatenate([
             (self._gammas * terms.xi * s[:, None]).ravel(),
             eta_dot, terms.theta_dot.ravel()]))

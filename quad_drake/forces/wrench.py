@@ -9,7 +9,7 @@ import numpy as np
 from pydrake.common.value import Value
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from quad_drake.forces.distribution import grasp_matrix
+from quad_drake.statics import grasp_matrix
 from quad_drake.control.kinematics import LINK_COM_SCALES, foot_position
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, P_BH
 from quad_drake.control.nominal_model import NominalModel

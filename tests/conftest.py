@@ -70,3 +70,21 @@ def paper_sway_logs():
 def paper_sway_hybrid_logs():
     """2.5 s of paper_sway with integral force feedback (our extension)."""
     return _short_run("paper_sway_hybrid")
+
+
+@pytest.fixture(scope="session")
+def paper_hybrid_logs():
+    """2.5 s of paper with integral force feedback (our extension)."""
+    return _short_run("paper_hybrid")
+
+
+@pytest.fixture(scope="session")
+def paper_realistic_logs():
+    """2.5 s of paper under the realistic uncertainty (the paper's law)."""
+    return _short_run("paper_realistic")
+
+
+@pytest.fixture(scope="session")
+def paper_realistic_hybrid_logs():
+    """2.5 s of paper_realistic with integral force feedback."""
+    return _short_run("paper_realistic_hybrid")

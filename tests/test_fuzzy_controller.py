@@ -5,25 +5,35 @@ import pytest
 
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive, FuzzyAdaptiveController
 from quad_drake.control.kinematics import foot_jacobian
-from quad_drake.conventions import stance_joint_positions
+from quad_drake.conventions import stance_feet_H, stance_joint_positions
 
 TRUE_THETA = np.tile([0.4, 1.0, 1.0], (4, 1))
 GAINS = FuzzyAdaptive(gamma1=70.0, gamma2=40.0, omega=3.0, K_f=2.0,
                            K_x=150.0, Lambda=100.0, K_force_integral=15.0)
 
 
-def fixed_controller(seed, t_shift=None):
+def fixed_controller(seed):
     """A controller with random inputs and state; returns it, its context,
-    and the inputs as (4, 3) arrays."""
+    and the inputs as (4, 3) arrays. Seeds below 10 draw wild inputs (the
+    rates far outside the fuzzy centres), from 10 on inputs near the stance
+    (the feet within millimetres of x_d, the rates inside the centres)."""
     rng = np.random.default_rng(seed)
     q_stance = stance_joint_positions()
     controller = FuzzyAdaptiveController(q_stance, 1.1 * TRUE_THETA, GAINS)
     context = controller.CreateDefaultContext()
+    if seed < 10:
+        x_foot, xdot_foot = rng.normal(0, 0.3, 12), rng.normal(0, 0.2, 12)
+        x_des, v = rng.normal(0, 0.3, 36), rng.normal(0, 0.5, 12)
+    else:
+        stance = stance_feet_H(0.4).ravel()
+        x_des = np.concatenate([stance, rng.normal(0, 0.01, 24)])
+        x_foot, xdot_foot = stance + rng.normal(0, 1e-3, 12), rng.normal(0, 0.01, 12)
+        v = rng.normal(0, 0.05, 12)
     inputs = {
-        "q": q_stance + rng.normal(0, 0.1, 12), "v": rng.normal(0, 0.5, 12),
-        "x_foot": rng.normal(0, 0.3, 12), "xdot_foot": rng.normal(0, 0.2, 12),
+        "q": q_stance + rng.normal(0, 0.1, 12), "v": v,
+        "x_foot": x_foot, "xdot_foot": xdot_foot,
         "F_meas": rng.normal(0, 30, 12), "tau_contact": rng.normal(0, 20, 12),
-        "F_des": rng.normal(0, 30, 12), "x_des": rng.normal(0, 0.3, 36),
+        "F_des": rng.normal(0, 30, 12), "x_des": x_des,
         "contact": np.array([1.0, 1.0, 1.0, 0.0])}
     for name, value in inputs.items():
         getattr(controller, f"{name}_input").FixValue(context, value)
@@ -43,29 +53,71 @@ def reference_velocity(q, x, x_des, theta_hat):
                      for i in range(4)])
 
 
-@pytest.mark.parametrize("seed", range(3))
+def fuzzy_bases(q, qdot_r, qddot_r, config=GAINS.fuzzy):
+    """ξ¹(q̈_r, q), ξ²(q̇_r, q) of (27)–(28) written out: ν Gaussians per
+    input, centres evenly over middle ± span (q about the stance), product
+    inference over every pair, normalized; (12, ν²) each."""
+    nu = config.num_memberships
+    unit = np.linspace(-1.0, 1.0, nu)
+    spacing = 2.0 / (nu - 1)
+
+    def grades(u, middle, span):
+        d = (u[:, None] - (middle[:, None] + span * unit)) / (config.width * span * spacing)
+        # Shifted by the largest exponent, which cancels in the normalization.
+        g = np.exp(-0.5 * d ** 2 + 0.5 * (d ** 2).min(axis=1, keepdims=True))
+        return g / g.sum(axis=1, keepdims=True)
+
+    zero = np.zeros(12)
+    a = grades(q, stance_joint_positions(), config.q_span)
+    rule = lambda b: (b[:, :, None] * a[:, None, :]).reshape(12, -1)  # noqa: E731
+    return (rule(grades(qddot_r, zero, config.qddot_span)),
+            rule(grades(qdot_r, zero, config.qdot_span)))
+
+
+def independent_rates(controller, context, u, dt=1e-8):
+    """(q̇_r, q̈_r) by the test's own (24) and its central difference along
+    the measured motion, the desired trajectory and θ̂ (at the controller's
+    θ̂̇); see the test of q̈_r below for the accuracy."""
+    theta_hat = controller.split_state(
+        context.get_continuous_state_vector().CopyToVector())[3]
+    derivatives = controller.AllocateTimeDerivatives()
+    controller.CalcTimeDerivatives(context, derivatives)
+    theta_dot = controller.split_state(derivatives.get_vector().CopyToVector())[3]
+    xdot_d, xddot_d = u["x_des"][12:24], u["x_des"][24:]
+
+    def at(h):
+        x_des = np.concatenate([u["x_des"][:12] + h * xdot_d + 0.5 * h**2 * xddot_d,
+                                xdot_d + h * xddot_d, xddot_d])
+        return reference_velocity(u["q"] + h * u["v"], u["x_foot"] + h * u["xdot_foot"],
+                                  x_des, theta_hat + h * theta_dot).ravel()
+    return at(0.0), (at(dt) - at(-dt)) / (2 * dt)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 10, 11])
 def test_torque_is_the_documented_eq_32(seed):
     controller, context, u = fixed_controller(seed)
     Theta1, Theta2, eta, theta_hat = controller.split_state(
         context.get_continuous_state_vector().CopyToVector())
-    terms = controller.compute_terms(context)
     J = foot_jacobian(u["q"].reshape(4, 3), theta_hat)
-    qdot_r = reference_velocity(u["q"], u["x_foot"], u["x_des"], theta_hat)
-    s = u["v"].reshape(4, 3) - qdot_r
-    np.testing.assert_allclose(terms.s, s.ravel(), rtol=1e-10, atol=1e-10)
+    qdot_r, qddot_r = independent_rates(controller, context, u)
+    s = u["v"].reshape(4, 3) - qdot_r.reshape(4, 3)
     S_hat = np.einsum("lij,lj->li", J, s)
-    Xi_hat = (Theta1 * terms.xi1).sum(1) + (Theta2 * terms.xi2).sum(1)
+    xi1, xi2 = fuzzy_bases(u["q"], qdot_r, qddot_r)
+    Xi_hat = (Theta1 * xi1).sum(1) + (Theta2 * xi2).sum(1)
     F, F_d = u["F_meas"].reshape(4, 3), u["F_des"].reshape(4, 3)
     e_J = np.einsum("lji,lj->li", J, F) - u["tau_contact"].reshape(4, 3)
     expected = (-np.einsum("lji,lj->li", J, GAINS.K_x * S_hat + F_d + eta)
                 + Xi_hat.reshape(4, 3) - GAINS.K_f * e_J)
+    # q̈_r by finite difference is good to ~1e-6 of its scale (below); with
+    # these random inputs it is far outside ξ¹'s centres, where the basis is
+    # flat, so the torque agrees to ~1e-9 of its scale.
     np.testing.assert_allclose(controller.tau_output.Eval(context), expected.ravel(),
-                               rtol=1e-9, atol=1e-8)
+                               rtol=0, atol=1e-8 * np.abs(expected).max())
     np.testing.assert_allclose(controller.e_J_output.Eval(context), e_J.ravel(),
                                rtol=1e-12, atol=1e-9)
 
 
-@pytest.mark.parametrize("seed", range(3))
+@pytest.mark.parametrize("seed", [0, 1, 2, 10, 11])
 def test_reference_acceleration_is_the_derivative_of_the_reference_velocity(seed):
     # q̈_r must be d/dt of (24) along the measured motion, the desired
     # trajectory and θ̂ as it adapts, by a central difference of the test's
@@ -100,19 +152,24 @@ def test_reference_acceleration_is_the_derivative_of_the_reference_velocity(seed
     assert np.abs(frozen - expected).max() > 1e-3 * scale
 
 
-@pytest.mark.parametrize("seed", range(3))
+@pytest.mark.parametrize("seed", [0, 1, 2, 10, 11])
 def test_adaptive_laws_29_30_41(seed):
     controller, context, u = fixed_controller(seed)
     theta_hat = controller.split_state(
         context.get_continuous_state_vector().CopyToVector())[3]
-    terms = controller.compute_terms(context)
     derivatives = controller.AllocateTimeDerivatives()
     controller.CalcTimeDerivatives(context, derivatives)
     Theta1_dot, Theta2_dot, eta_dot, theta_dot = controller.split_state(
         derivatives.get_vector().CopyToVector())
-    s = terms.s
-    np.testing.assert_allclose(Theta1_dot, -GAINS.gamma1 * terms.xi1 * s[:, None])
-    np.testing.assert_allclose(Theta2_dot, -GAINS.gamma2 * terms.xi2 * s[:, None])
+    qdot_r, qddot_r = independent_rates(controller, context, u)
+    s = u["v"] - qdot_r
+    xi1, xi2 = fuzzy_bases(u["q"], qdot_r, qddot_r)
+    # ξ¹ is evaluated at a finite-difference q̈_r, good to ~1e-6 of its scale
+    # (near the stance, where ξ¹ is steep in q̈_r, that is what Θ̇¹ sees).
+    np.testing.assert_allclose(Theta1_dot, -GAINS.gamma1 * xi1 * s[:, None],
+                               rtol=0, atol=1e-6 * np.abs(Theta1_dot).max())
+    np.testing.assert_allclose(Theta2_dot, -GAINS.gamma2 * xi2 * s[:, None],
+                               rtol=0, atol=1e-9 * np.abs(Theta2_dot).max())
     # The force integral takes the part of k_I (F_d − F) that exerts no net
     # wrench on the stance feet: η̇ balances nothing (G η̇ = 0) and differs
     # from k_I (F_d − F) by forces that do (a combination of Gᵀ's columns).

@@ -26,9 +26,13 @@ any measurement. Everything it uses is measured or believed:
 * F_i, contact and the foot positions from the foot sensors and encoders.
 
 A wrong nominal mass shows up in ŵ as a constant vertical force
-(M_true − M) g: the observer corrects the weight too. Bandwidth trade-off:
-K = 20 1/s passes the paper's 1 Hz push with 5 % gain loss and 17° lag,
-and K times the odometry's noise reaches ŵ.
+(M_true − M) g: the observer corrects the weight too. The bandwidth trades
+lag against noise: K passes the paper's 1 Hz push with a relative error
+|jω/K| / |1 + jω/K|, while K times the odometry's noise (the joint-velocity
+noise through the feet) reaches ŵ. In ``paper_realistic`` (v_std 0.02
+rad/s) the push's RMS estimation error is 7.2, 6.5, 7.8 and 14.4 N for
+K = 8, 12, 20 and 40 1/s (push RMS 10.6 N; docs/results.md): K = 12 1/s
+by default (at 1 Hz: 11 % gain loss, 28° lag).
 """
 
 from dataclasses import dataclass
@@ -46,7 +50,7 @@ class PushObserverConfig:
     """The momentum observer of ``push_knowledge: estimated``."""
 
     # Bandwidth K of the estimate (1/s): dŵ/dt = K (w_ext − ŵ).
-    bandwidth: float = 20.0
+    bandwidth: float = 12.0
 
     def validate(self):
         if not 0 < self.bandwidth < np.inf:

@@ -106,3 +106,19 @@ paper_realistic: &paper_realistic
 paper_realistic_hybrid:
   <<: *paper_realistic
   controller: *hybrid_law
+
+# Where `quad-drake tune` tunes the baselines (never an evaluation
+# scenario): a diagonal push at another frequency, other per-leg length
+# errors, and a sway that moves the joints; 3 s.
+tuning:
+  <<: *paper
+  duration: 3.0
+  kinematic_error: [-0.05, 0.12, 0.04, 0.10, -0.06, 0.08,
+                    0.03, 0.09, -0.10, -0.08, 0.05, 0.12]
+  disturbance:
+    amplitude: 20.0
+    frequency: 0.7
+    direction_W: [1.0, 1.0, 0.0]
+  motion: !Sway
+    amplitude: 0.03
+    frequency: 0.8

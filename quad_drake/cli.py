@@ -51,12 +51,13 @@ def _simulate(args):
 
 
 def _compare(args):
-    from quad_drake.comparison import compare, format_comparison
+    from quad_drake.comparison import DEFAULT_BASELINES_FILE, compare, format_comparison
 
     scenario = load_scenario(args.scenario_file, args.scenario_name,
                              args.scenario_text)
     out_dir = Path(args.out) / args.scenario_name
-    report = compare(scenario, args.scenario_name, out_dir)
+    report = compare(scenario, args.scenario_name, out_dir,
+                     args.baselines_file or DEFAULT_BASELINES_FILE)
     print(format_comparison(report))
     print(f"\noutputs in {out_dir.resolve()}/: comparison.json, comparison.md, "
           "comparison_tracking.png, comparison_forces.png")
@@ -76,6 +77,16 @@ def _plot(args):
         log = dict(data)
     for path in write_figures(log, Path(args.dir) / "figures"):
         print(path)
+    return 0
+
+
+def _tune(args):
+    from quad_drake.tuning import format_tuning, tune
+
+    chosen, rows = tune(args.scenario_file, args.out, workers=args.workers)
+    print(format_tuning(rows))
+    print(f"\nchosen gains (copy into diagrams/baselines.yaml): "
+          f"{Path(args.out).resolve() / 'baselines.yaml'}")
     return 0
 
 
@@ -120,7 +131,18 @@ def main(argv=None):
     add_scenario_arguments(compare)
     compare.add_argument("--out", default="out/compare",
                          help="output folder; results go to OUT/<scenario_name>/")
+    compare.add_argument(
+        "--baselines_file", default=None,
+        help="YAML of the compared controllers per plant step (default: the packaged "
+             "diagrams/baselines.yaml, written from `quad-drake tune`)")
     compare.set_defaults(run=_compare)
+    tune = commands.add_parser(
+        "tune", help="grid-search the baselines' gains on the tuning scenario")
+    tune.add_argument("--scenario_file", default=DEFAULT_SCENARIO_FILE)
+    tune.add_argument("--out", default="out/tune")
+    tune.add_argument("--workers", type=int, default=2,
+                      help="simulations run at once, one per process (default: 2)")
+    tune.set_defaults(run=_tune)
     signals = commands.add_parser("signals", help="the keys of log.npz, as a table")
     signals.set_defaults(run=_signals)
     plot = commands.add_parser("plot", help="figures from a saved run")

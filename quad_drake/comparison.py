@@ -1,15 +1,21 @@
 """``quad-drake compare``: every controller on the same scenario, side by side.
 
-Same push, initial state, uncertainty and seed for all; only the
-``controller`` field changes. The baselines run with their configs'
-default gains, the scenario's own controller with its scenario gains.
-Writes ``comparison.json`` ({"scenario": ..., "controllers": {NAME:
-metrics}}), ``comparison.md`` and overlay plots.
+Same push, initial state, uncertainty, noise and seed for all; only the
+``controller`` field changes. The rows are those that
+``diagrams/baselines.yaml`` stores for the scenario's plant step: the
+adaptive controller as the paper prints it and with the integral force
+feedback (the ``paper`` gains), and the baselines with the gains
+``quad-drake tune`` chose at that step; at a step with no tuned set, the
+configs' defaults (``UNTUNED``), said so in the report. The scenario's own
+controller is added when it is none of the rows. Writes ``comparison.json``
+({"scenario": ..., "tuned": bool, "controllers": {NAME: metrics}}),
+``comparison.md`` and overlay plots.
 """
 
 import copy
 import json
 import sys
+from importlib.resources import files
 from pathlib import Path
 
 import matplotlib
@@ -22,27 +28,33 @@ from quad_drake.analysis.metrics import METRICS, run_metrics  # noqa: E402
 from quad_drake.control.computed_torque import ComputedTorque  # noqa: E402
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive  # noqa: E402
 from quad_drake.control.pd_gravity import PdGravity  # noqa: E402
+from quad_drake.control.task_space_pd import TaskSpacePd  # noqa: E402
 from quad_drake.simulation import simulate  # noqa: E402
+from quad_drake.tuning import load_baselines  # noqa: E402
 
-# Row name -> the controller config it runs.
-COMPARED = {
-    "fuzzy_adaptive": FuzzyAdaptive(),
+DEFAULT_BASELINES_FILE = str(files("quad_drake.diagrams").joinpath("baselines.yaml"))
+# Row name -> controller config, where no tuned set exists for the step.
+UNTUNED = {
+    "fuzzy_adaptive": FuzzyAdaptive(K_f=1.0, omega=0.003),
+    "fuzzy_adaptive_hybrid": FuzzyAdaptive(K_f=1.0, omega=0.003, K_force_integral=20.0),
     "pd_gravity": PdGravity(),
+    "task_space_pd": TaskSpacePd(),
     "computed_torque_perturbed": ComputedTorque(),
     "computed_torque_true": ComputedTorque(mass_scale=1.0,
                                            kinematic_error=[0.0, 0.0, 0.0]),
 }
 
 
-def compared_controllers(scenario, compared=COMPARED) -> dict:
-    """``compared`` with the scenario's own controller in place of the
-    default of its type (the first row of that type)."""
-    controllers = dict(compared)
-    own = next((name for name, config in compared.items()
-                if type(config) is type(scenario.controller)), None)
-    if own is not None:
-        controllers[own] = scenario.controller
-    return controllers
+def compared_controllers(scenario, baselines_file=DEFAULT_BASELINES_FILE):
+    """(row name -> config, tuned?) for ``scenario``'s plant step, with the
+    scenario's own controller as the row "scenario" if it is none of them."""
+    controllers = load_baselines(baselines_file).for_step(
+        scenario.plant_config.time_step)
+    tuned = bool(controllers)
+    controllers = controllers or dict(UNTUNED)
+    if scenario.controller not in controllers.values():
+        controllers["scenario"] = scenario.controller
+    return controllers, tuned
 
 
 def _overlay(runs, key_fn, ylabel, title, path):
@@ -58,14 +70,15 @@ def _overlay(runs, key_fn, ylabel, title, path):
     plt.close(fig)
 
 
-def compare(scenario, scenario_name, out_dir, compared=COMPARED,
+def compare(scenario, scenario_name, out_dir, baselines_file=DEFAULT_BASELINES_FILE,
             progress=sys.stderr) -> dict:
-    """Runs the ``compared`` controllers (``compared_controllers``) on
-    ``scenario`` and writes the comparison."""
+    """Runs the rows of ``compared_controllers`` on ``scenario`` and writes
+    the comparison."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     results, runs, statuses = {}, {}, {}
-    for name, config in compared_controllers(scenario, compared).items():
+    controllers, tuned = compared_controllers(scenario, baselines_file)
+    for name, config in controllers.items():
         variant = copy.deepcopy(scenario)
         variant.controller = copy.deepcopy(config)
         progress.write(f"[compare] {name} ...\n")
@@ -75,7 +88,7 @@ def compare(scenario, scenario_name, out_dir, compared=COMPARED,
         statuses[name] = result.status
         results[name] = run_metrics(result.logs,
                                     result.simulated_time / result.wall_time)
-    report = {"scenario": scenario_name, "controllers": results}
+    report = {"scenario": scenario_name, "tuned": tuned, "controllers": results}
     (out_dir / "comparison.json").write_text(json.dumps(report, indent=2) + "\n")
     (out_dir / "comparison.md").write_text(format_comparison(report, statuses) + "\n")
     _overlay(runs, lambda logs: np.linalg.norm(
@@ -92,7 +105,9 @@ def compare(scenario, scenario_name, out_dir, compared=COMPARED,
 def format_comparison(report, statuses=None) -> str:
     """A markdown table of a comparison report."""
     header = "| controller | " + " | ".join(METRICS) + " |"
-    lines = [f"Scenario `{report['scenario']}`", "", header,
+    tuned = ("baselines tuned at this plant step by `quad-drake tune`" if report["tuned"]
+             else "**no tuned baselines for this plant step: default gains**")
+    lines = [f"Scenario `{report['scenario']}` ({tuned})", "", header,
              "|" + "---|" * (len(METRICS) + 1)]
     for name, row in report["controllers"].items():
         status = "" if not statuses or statuses[name] == "completed" else f" ({statuses[name]})"

@@ -17,7 +17,7 @@ LAYERS = (
     ("scenario",),
     ("station",),
     ("simulation",),
-    ("comparison", "bench"),
+    ("comparison", "tuning", "bench"),
     ("cli",),
 )
 LAYER_OF = {name: i for i, names in enumerate(LAYERS) for name in names}

@@ -7,7 +7,7 @@ import pytest
 
 from quad_drake.cli import main
 from quad_drake.analysis.metrics import METRICS, run_metrics
-from quad_drake.comparison import COMPARED
+from quad_drake.comparison import UNTUNED
 
 
 def test_compare_writes_every_controller_with_exactly_the_metric_keys(tmp_path, capsys):
@@ -17,7 +17,9 @@ def test_compare_writes_every_controller_with_exactly_the_metric_keys(tmp_path, 
     out_dir = tmp_path / "paper"
     report = json.loads((out_dir / "comparison.json").read_text())
     assert report["scenario"] == "paper"
-    assert set(report["controllers"]) == set(COMPARED)
+    # The tuned set of paper's 1.5 ms step, paper's own law among its rows.
+    assert report["tuned"] is True
+    assert set(report["controllers"]) == set(UNTUNED)
     for row in report["controllers"].values():
         assert list(row) == list(METRICS)
         assert all(np.isfinite(value) and value >= 0 for value in row.values())

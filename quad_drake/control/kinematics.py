@@ -123,3 +123,14 @@ def leg_gravity_torque(q, theta, link_masses, g_H=(0.0, 0.0, -GRAVITY),
         np.asarray(link_masses, dtype=float) @ LINK_COM_SCALES)
     return np.einsum("lij,i->lj", foot_jacobian(q, weighted, sides),
                      np.asarray(g_H, dtype=float))
+
+
+def joint_statics(q, theta, link_masses, g_H, foot_force, sides=LEG_SIDES):
+    """u = Jᵀ f − τ_g (N·m, (4, 3)): the joint torques that hold each leg's
+    own weight and make its foot exert ``foot_force`` f (4, 3) (N, on
+    whatever it touches; −F_des for the ground to return F_des), with the
+    believed lengths ``theta`` and masses; ``leg_gravity_torque``'s
+    conventions."""
+    J = foot_jacobian(q, theta, sides)
+    return (np.einsum("lij,li->lj", J, foot_force)
+            - leg_gravity_torque(q, theta, link_masses, g_H, sides))

@@ -5,7 +5,7 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from quad_drake.control.kinematics import foot_jacobian, leg_gravity_torque
+from quad_drake.control.kinematics import joint_statics
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, stance_joint_positions
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.wiring import declare_constant_output
@@ -77,12 +77,9 @@ class JointPdGravityController(LeafSystem):
     def _calc_tau(self, context, output):
         q = self.q_input.Eval(context)
         v = self.v_input.Eval(context)
-        F_des = self.F_des_input.Eval(context).reshape(NUM_LEGS, 3)
-        q_legs = q.reshape(NUM_LEGS, 3)
-        J = foot_jacobian(q_legs, self._theta)
-        feed_forward = -(leg_gravity_torque(
-            q_legs, self._theta, self._link_masses, self._g_H)
-            + np.einsum("lij,li->lj", J, F_des))
+        feed_forward = joint_statics(
+            q.reshape(NUM_LEGS, 3), self._theta, self._link_masses, self._g_H,
+            -self.F_des_input.Eval(context).reshape(NUM_LEGS, 3))
         output.SetFromVector(
             self._gains.kp * (self._q_ref - q) - self._gains.kd * v
             + feed_forward.ravel())

@@ -14,6 +14,7 @@ import typing
 from quad_drake.control.computed_torque import ComputedTorque
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
 from quad_drake.control.pd_gravity import PdGravity
+from quad_drake.control.task_space_pd import TaskSpacePd
 from quad_drake.control.zero_torque import ZeroTorque
 from quad_drake.wiring import connect_inputs
 
@@ -23,6 +24,7 @@ ControllerConfig = typing.Union[
     PdGravity,
     FuzzyAdaptive,
     ComputedTorque,
+    TaskSpacePd,
     ZeroTorque,
 ]
 

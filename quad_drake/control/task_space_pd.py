@@ -1,0 +1,78 @@
+"""Baseline: task-space PD on the feet + nominal gravity and foot-load
+feed-forward, with the adaptive controller's foot sensing and (wrong)
+believed link lengths: what a user would otherwise pick for foot tracking
+with a force feed-forward."""
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from quad_drake.control.kinematics import joint_statics
+from quad_drake.control.nominal_model import NominalModel
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
+from quad_drake.wiring import declare_constant_output
+
+
+@dataclass
+class TaskSpacePd:
+    """The task-space PD baseline (``controller: !TaskSpacePd {...}``), the
+    same gains on every foot axis."""
+
+    # Stiffness (N/m).
+    kp: float = 20000.0
+    # Damping (N·s/m).
+    kd: float = 200.0
+
+    def validate(self):
+        """Raises ValueError naming the first unusable field."""
+        for name in ("kp", "kd"):
+            value = getattr(self, name)
+            if not 0 <= value < np.inf:
+                raise ValueError(f"{name}: must be a finite number >= 0, got {value}")
+        return self
+
+    def make_controller(self, nominal: NominalModel, kinematic_error):
+        return TaskSpacePdController(nominal, nominal.believed_lengths(kinematic_error), self)
+
+
+class TaskSpacePdController(LeafSystem):
+    """τ = Ĵᵀ (K_p (x_d − x) + K_d (ẋ_d − ẋ)) − τ_g(q; nominal) − Ĵᵀ F_des,
+    Ĵ = J(q; θ) with the believed lengths θ, per leg in its hip frame.
+
+    Input ports:
+      q (rad): measured joint positions (12).
+      x_foot (m), xdot_foot (m/s): measured feet in the hip frames (12).
+      F_des (N): desired ground reaction force on each foot (12).
+      x_des: [x_d; ẋ_d; ẍ_d] (36).
+    Output ports:
+      tau (N·m): joint torques (12).
+      theta_hat (m): the believed link lengths (12); constant.
+    """
+
+    def __init__(self, nominal: NominalModel, theta, gains: TaskSpacePd = TaskSpacePd()):
+        super().__init__()
+        self._gains = gains.validate()
+        self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
+        self._link_masses = np.asarray(nominal.link_masses, dtype=float)
+        self._g_H = np.array([0.0, 0.0, -nominal.gravity])
+        self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
+        self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
+        self.xdot_foot_input = self.DeclareVectorInputPort("xdot_foot", NUM_JOINTS)
+        self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
+        self.x_des_input = self.DeclareVectorInputPort("x_des", 3 * NUM_JOINTS)
+        self.tau_output = self.DeclareVectorOutputPort(
+            "tau", NUM_JOINTS, self._calc_tau,
+            prerequisites_of_calc={self.all_input_ports_ticket()})
+        self.theta_hat_output = declare_constant_output(
+            self, "theta_hat", self._theta.ravel())
+
+    def _calc_tau(self, context, output):
+        g = self._gains
+        q = self.q_input.Eval(context).reshape(NUM_LEGS, 3)
+        x_d, xdot_d, _ = self.x_des_input.Eval(context).reshape(3, NUM_LEGS, 3)
+        foot_force = (g.kp * (x_d - self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3))
+                      + g.kd * (xdot_d - self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3))
+                      - self.F_des_input.Eval(context).reshape(NUM_LEGS, 3))
+        output.SetFromVector(joint_statics(
+            q, self._theta, self._link_masses, self._g_H, foot_force).ravel())

@@ -90,6 +90,28 @@ def _tune(args):
     return 0
 
 
+def _sweep(args):
+    from quad_drake.sweep.report import load_records, write_report, write_results
+    from quad_drake.sweep.runner import run_sweep
+    from quad_drake.sweep.spec import load_sweep
+
+    spec = load_sweep(args.sweep_file, DEFAULT_SCENARIO_FILE)
+    out_dir = Path(args.out or Path("out") / "sweeps" / spec.name)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise ScenarioError(f"--out: {out_dir} exists and is not a folder")
+    ran, skipped, status = run_sweep(
+        spec, out_dir, scheduler=args.scheduler, workers=args.workers,
+        resume=not args.no_resume, dashboard=args.dashboard)
+    records = load_records(spec, out_dir)
+    write_results(spec, records, out_dir)
+    write_report(spec, records, out_dir)
+    failed = sum(r["status"] != "completed" for r in records)
+    print(f"sweep {spec.name}: {status}; {len(spec.runs)} runs, {ran} run now, "
+          f"{skipped} already done, {len(records)} on disk ({failed} not completed)")
+    print(f"outputs in {out_dir.resolve()}/: results.csv, report.md, runs/")
+    return 0 if status == "completed" else 130
+
+
 def _signals(args):
     from quad_drake.signals import markdown_table
 
@@ -143,6 +165,19 @@ def main(argv=None):
     tune.add_argument("--workers", type=int, default=2,
                       help="simulations run at once, one per process (default: 2)")
     tune.set_defaults(run=_tune)
+    sweep = commands.add_parser(
+        "sweep", help="a robustness sweep on Dask (embedded LocalCluster by default)")
+    sweep.add_argument("sweep_file", help="YAML sweep file, e.g. diagrams/sweeps/push.yaml")
+    sweep.add_argument("--out", help="output folder (default: out/sweeps/<file stem>)")
+    sweep.add_argument("--scheduler", metavar="ADDRESS",
+                       help="a running Dask scheduler, e.g. tcp://127.0.0.1:8786")
+    sweep.add_argument("--workers", type=int,
+                       help="worker processes of the embedded cluster (default: cores)")
+    sweep.add_argument("--no-resume", action="store_true",
+                       help="rerun the runs already on disk")
+    sweep.add_argument("--dashboard", action="store_true",
+                       help="serve Dask's dashboard on 127.0.0.1:8787")
+    sweep.set_defaults(run=_sweep)
     signals = commands.add_parser("signals", help="the keys of log.npz, as a table")
     signals.set_defaults(run=_signals)
     plot = commands.add_parser("plot", help="figures from a saved run")

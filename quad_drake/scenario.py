@@ -236,19 +236,34 @@ def load_scenario(filename, scenario_name: str,
             f"available: {', '.join(names)}")
     where = f"{filename}, scenario '{scenario_name}'"
     entry = yaml_load(filename=str(filename))[scenario_name] or {}
-    defaults = Scenario()
+    scenario = with_overrides(Scenario(), entry, where, validate=False)
     try:
-        entry = _checked(entry, Scenario, current=defaults)
+        overrides = yaml_load(data=scenario_text) or {}
+    except RuntimeError as e:
+        raise ScenarioError(f"--scenario_text: {e}") from e
+    return with_overrides(scenario, overrides, "--scenario_text")
+
+
+def with_overrides(scenario: Scenario, overrides: dict, where: str,
+                   validate=True) -> Scenario:
+    """``scenario`` with the fields of ``overrides`` (a map as YAML reads
+    it) replaced, checked key by key; raises ScenarioError naming ``where``
+    and the key."""
+    try:
+        checked = _checked(overrides, Scenario, current=scenario)
     except ScenarioError as e:
         raise ScenarioError(f"{where}: {e}") from e
-    scenario = _parse(yaml_dump(entry), where, defaults)
+    scenario = _parse(yaml_dump(checked), where, scenario)
+    return scenario.validate() if validate else scenario
+
+
+def scenario_from_yaml(text: str, where="scenario") -> Scenario:
+    """A scenario from its whole YAML (``scenario_to_yaml``'s output)."""
     try:
-        overrides = _checked(yaml_load(data=scenario_text) or {}, Scenario,
-                             current=scenario)
-    except (RuntimeError, ScenarioError) as e:
-        raise ScenarioError(f"--scenario_text: {e}") from e
-    scenario = _parse(yaml_dump(overrides), "--scenario_text", scenario)
-    return scenario.validate()
+        data = yaml_load(data=text) or {}
+    except RuntimeError as e:
+        raise ScenarioError(f"{where}: {e}") from e
+    return with_overrides(Scenario(), data, where)
 
 
 def scenario_to_yaml(scenario: Scenario) -> str:

@@ -18,6 +18,7 @@ LAYERS = (
     ("station",),
     ("simulation",),
     ("comparison", "tuning", "bench"),
+    ("sweep",),
     ("cli",),
 )
 LAYER_OF = {name: i for i, names in enumerate(LAYERS) for name in names}

@@ -1,0 +1,218 @@
+"""A sweep's results: ``results.csv``, ``report.md`` and the maps.
+
+Rebuilt from ``DIR/runs/*.json`` (only the runs of the sweep file), so that
+it reflects whatever has finished, also after an interrupted sweep.
+
+A run *survives* when it completed (no fall, no error), kept every foot in
+contact, and stayed within the sweep's ``success`` limits (largest foot slip
+and trunk tilt). Success rates carry 95 % Wilson score intervals.
+"""
+
+import csv
+import io
+import json
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from quad_drake.analysis.metrics import METRICS  # noqa: E402
+from quad_drake.sweep.runner import write_atomically  # noqa: E402
+
+Z_95 = 1.959963984540054
+
+
+def wilson_interval(successes, n, z=Z_95):
+    """The Wilson score interval of a binomial proportion: (lo, hi)."""
+    if n == 0:
+        return 0.0, 1.0
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def survived(record, success) -> bool:
+    metrics = record.get("metrics") or {}
+    return (record["status"] == "completed" and not metrics.get("contact_lost", True)
+            and all((metrics.get(key) is not None and metrics[key] <= limit)
+                    for key, limit in success.items()))
+
+
+def _label(value):
+    return json.dumps(value) if isinstance(value, list) else f"{value:g}" \
+        if isinstance(value, float) else str(value)
+
+
+def load_records(spec, out_dir) -> list:
+    runs_dir = Path(out_dir) / "runs"
+    records = []
+    for run in spec.runs:
+        path = runs_dir / f"{run.id}.json"
+        if path.exists():
+            record = json.loads(path.read_text())
+            record["survived"] = survived(record, spec.success)
+            records.append(record)
+    return records
+
+
+def write_results(spec, records, out_dir) -> Path:
+    """``results.csv``: a row per run: id, the swept paths, controller,
+    seed, status, survived, every metric, wall time."""
+    metric_keys = list(METRICS) + ["contact_lost", "simulated_time"]
+    stream = io.StringIO()
+    writer = csv.writer(stream)
+    writer.writerow(["id", *spec.paths, "controller", "seed", "status", "survived",
+                     *metric_keys, "wall_time"])
+    for r in records:
+        metrics = r.get("metrics") or {}
+        writer.writerow([r["id"], *(_label(r["point"][p]) for p in spec.paths),
+                         r["controller"], r["seed"], r["status"], int(r["survived"]),
+                         *(metrics.get(k, "") for k in metric_keys), f"{r['wall_time']:.3f}"])
+    path = Path(out_dir) / "results.csv"
+    write_atomically(path, stream.getvalue())
+    return path
+
+
+def _rate(records):
+    n = len(records)
+    k = sum(r["survived"] for r in records)
+    lo, hi = wilson_interval(k, n)
+    return f"{k}/{n} ({100 * k / n:.0f} %, 95 % CI {100 * lo:.0f}–{100 * hi:.0f} %)" if n else "–"
+
+
+def _median(records, key):
+    values = [r["metrics"][key] for r in records
+              if (r.get("metrics") or {}).get(key) is not None]
+    return float(np.median(values)) if values else float("nan")
+
+
+def _ordered(values):
+    try:
+        return sorted(values, key=float)
+    except (TypeError, ValueError):
+        return list(dict.fromkeys(values))
+
+
+def write_report(spec, records, out_dir) -> Path:
+    """``report.md`` and the plots: success per controller and per swept
+    value, the largest value of each swept path every run survived, and
+    maps (2-D grids) or curves (one path)."""
+    out_dir = Path(out_dir)
+    controllers = list(dict.fromkeys(run.controller for run in spec.runs))
+    lines = [f"# Sweep `{spec.name}`", "",
+             f"{len(records)} of {len(spec.runs)} runs on disk. A run survives if it "
+             "completed with every foot in contact and "
+             + ", ".join(f"{k} ≤ {v:g}" for k, v in spec.success.items()) + ".", "",
+             "| controller | survived | median foot RMS (mm) | median force RMS (N) |",
+             "|---|---|---|---|"]
+    for c in controllers:
+        rows = [r for r in records if r["controller"] == c]
+        lines.append(f"| {c} | {_rate(rows)} | {1e3 * _median(rows, 'foot_rms_m'):.3f} "
+                     f"| {_median(rows, 'force_rms_N'):.2f} |")
+    for path in spec.paths:
+        values = _ordered({_label(r["point"][path]) for r in records})
+        lines += ["", f"## Survival per `{path}`", "",
+                  "| controller | " + " | ".join(values) + " |",
+                  "|---|" + "---|" * len(values)]
+        for c in controllers:
+            cells = [_rate([r for r in records if r["controller"] == c
+                            and _label(r["point"][path]) == v]) for v in values]
+            lines.append(f"| {c} | " + " | ".join(cells) + " |")
+        lines += ["", f"Largest `{path}` with every run surviving (and every smaller "
+                  "value too), per controller and other swept values:", ""]
+        for c in controllers:
+            lines.append(f"- {c}: " + "; ".join(
+                f"{other or 'all'}: {limit}" for other, limit in _limits(records, spec, path, c)))
+    figures = _plots(spec, records, controllers, out_dir)
+    if figures:
+        lines += ["", "## Plots", ""] + [f"![{f.stem}]({f.name})" for f in figures]
+    path = out_dir / "report.md"
+    write_atomically(path, "\n".join(lines) + "\n")
+    return path
+
+
+def _limits(records, spec, path, controller):
+    """(other swept values, the largest survived value of ``path``)."""
+    others = [p for p in spec.paths if p != path]
+    groups = {}
+    for r in records:
+        if r["controller"] == controller:
+            key = ", ".join(f"{p} = {_label(r['point'][p])}" for p in others)
+            groups.setdefault(key, []).append(r)
+    result = []
+    for key, rows in groups.items():
+        limit = "none survived"
+        for value in _ordered({_label(r["point"][path]) for r in rows}):
+            if all(r["survived"] for r in rows if _label(r["point"][path]) == value):
+                limit = value
+            else:
+                break
+        result.append((key, limit))
+    return result
+
+
+def _plots(spec, records, controllers, out_dir):
+    if not records:
+        return []
+    figures = []
+    numeric = [p for p in spec.paths if all(
+        isinstance(r["point"][p], (int, float)) for r in records)]
+    if len(spec.paths) == 1 and numeric:
+        (path,) = spec.paths
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+        for c in controllers:
+            rows = [r for r in records if r["controller"] == c]
+            values = sorted({r["point"][path] for r in rows})
+            rate = [np.mean([r["survived"] for r in rows if r["point"][path] == v]) for v in values]
+            foot = [_median([r for r in rows if r["point"][path] == v], "foot_rms_m") for v in values]
+            axes[0].plot(values, rate, "o-", label=c)
+            axes[1].semilogy(values, np.asarray(foot) * 1e3, "o-", label=c)
+        axes[0].set_ylabel("survived (fraction)")
+        axes[1].set_ylabel("median foot RMS (mm)")
+        for ax in axes:
+            ax.set_xlabel(path)
+            ax.legend(fontsize="small")
+        figures.append(_save(fig, out_dir / "curves.png"))
+    elif len(spec.paths) == 2:
+        x_path, y_path = spec.paths
+        xs = _ordered({_label(r["point"][x_path]) for r in records})
+        ys = _ordered({_label(r["point"][y_path]) for r in records})
+        for metric, title in (("survived", "survived (fraction)"),
+                              ("foot_rms_m", "median foot RMS (mm)")):
+            fig, axes = plt.subplots(1, len(controllers), figsize=(4 * len(controllers), 3.6),
+                                     squeeze=False)
+            for ax, c in zip(axes[0], controllers):
+                grid = np.full((len(ys), len(xs)), np.nan)
+                for i, y in enumerate(ys):
+                    for j, x in enumerate(xs):
+                        rows = [r for r in records if r["controller"] == c
+                                and _label(r["point"][x_path]) == x
+                                and _label(r["point"][y_path]) == y]
+                        if rows:
+                            grid[i, j] = (np.mean([r["survived"] for r in rows])
+                                          if metric == "survived"
+                                          else 1e3 * _median(rows, metric))
+                image = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis")
+                ax.set_xticks(range(len(xs)), xs, rotation=45, fontsize="small")
+                ax.set_yticks(range(len(ys)), ys, fontsize="small")
+                ax.set_xlabel(x_path)
+                ax.set_ylabel(y_path)
+                ax.set_title(c, fontsize="small")
+                fig.colorbar(image, ax=ax)
+            fig.suptitle(title)
+            figures.append(_save(fig, out_dir / f"map_{metric}.png"))
+    return figures
+
+
+def _save(fig, path):
+    fig.tight_layout()
+    tmp = path.with_name(f".{path.name}.tmp.png")
+    fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    tmp.replace(path)
+    return path

@@ -1,0 +1,110 @@
+"""quad-drake sweep: Dask runs, resume, atomic files, failures as rows."""
+
+import csv
+import json
+import os
+
+import pytest
+
+from conftest import SCENARIO_FILE
+from quad_drake.cli import main
+from quad_drake.sweep import runner
+from quad_drake.sweep.report import wilson_interval
+from quad_drake.sweep.spec import load_sweep
+
+SWEEP = """
+base:
+  scenario_name: paper
+  scenario_text: "{duration: 0.2}"
+controllers: [!FuzzyAdaptive {K_f: 1.0, omega: 0.003}, !PdGravity {}]
+grid:
+  disturbance.amplitude: [15.0, 60.0]
+"""
+
+
+@pytest.fixture
+def sweep_file(tmp_path):
+    path = tmp_path / "mini.yaml"
+    path.write_text(SWEEP)
+    return path
+
+
+def test_a_4_run_sweep_on_a_2_worker_cluster_writes_4_rows_and_resumes(
+        sweep_file, tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["sweep", str(sweep_file), "--out", str(out), "--workers", "2"]) == 0
+    with open(out / "results.csv") as stream:
+        rows = list(csv.DictReader(stream))
+    assert len(rows) == 4
+    assert {(r["disturbance.amplitude"], r["controller"]) for r in rows} == {
+        ("15", "FuzzyAdaptive"), ("60", "FuzzyAdaptive"), ("15", "PdGravity"),
+        ("60", "PdGravity")}
+    assert all(r["status"] == "completed" for r in rows)
+    assert "4 run now, 0 already done" in capsys.readouterr().out
+    assert (out / "report.md").read_text().startswith("# Sweep `mini`")
+    # Resume: with two runs gone, only those two run again; the others stay.
+    runs = sorted((out / "runs").glob("*.json"))
+    kept = {p: p.stat().st_mtime_ns for p in runs[2:]}
+    for p in runs[:2]:
+        p.unlink()
+    assert main(["sweep", str(sweep_file), "--out", str(out), "--workers", "2"]) == 0
+    assert "2 run now, 2 already done" in capsys.readouterr().out
+    assert all(p.stat().st_mtime_ns == t for p, t in kept.items())
+    assert len(list((out / "runs").glob("*.json"))) == 4
+
+
+def test_run_ids_hash_the_resolved_scenario(sweep_file):
+    spec = load_sweep(sweep_file, SCENARIO_FILE)
+    assert len({run.id for run in spec.runs}) == 4
+    assert [r.id for r in load_sweep(sweep_file, SCENARIO_FILE).runs] == [r.id for r in spec.runs]
+    assert all("amplitude: " in r.scenario_yaml for r in spec.runs)
+
+
+def test_a_crashed_write_leaves_no_partial_file(tmp_path, monkeypatch):
+    target = tmp_path / "run.json"
+    target.write_text("old")
+
+    def crash(src, dst):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(os, "replace", crash)
+    with pytest.raises(OSError, match="disk full"):
+        runner.write_atomically(target, '{"new": true}')
+    assert target.read_text() == "old"
+    assert [p.name for p in tmp_path.iterdir()] == ["run.json"]
+
+
+def test_a_run_that_raises_is_recorded_as_failed(tmp_path, monkeypatch, sweep_file):
+    def explode(scenario):
+        raise RuntimeError("SAP did not converge")
+
+    monkeypatch.setattr(runner, "simulate", explode)
+    run = load_sweep(sweep_file, SCENARIO_FILE).runs[0]
+    record = runner.run_one(run.id, run.scenario_yaml, run.point, run.controller, run.seed,
+                            str(tmp_path))
+    assert record["status"] == "failed: RuntimeError: SAP did not converge"
+    saved = json.loads((tmp_path / f"{run.id}.json").read_text())
+    assert saved["status"] == record["status"] and saved["metrics"] == {}
+
+
+@pytest.mark.parametrize("text, key", [
+    ("base: {scenario_name: paper}\ngrid: {disturbance.amplitud: [1.0]}\n", "amplitud"),
+    ("base: {scenario_name: paper}\ngird: {duration: [1.0]}\n", "gird"),
+    ("base: {scenario_name: nope}\ngrid: {duration: [1.0]}\n", "nope"),
+    ("base: {scenario_name: paper}\nrandom: {samples: 0, paths: {duration: {uniform: [1, 2]}}}\n",
+     "random.samples"),
+    ("base: {scenario_name: paper}\ngrid: {duration: [-1.0]}\n", "duration"),
+])
+def test_sweep_file_errors_name_the_key_and_exit_2(text, key, tmp_path, capsys):
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    assert main(["sweep", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert key in err and "Traceback" not in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_wilson_interval_against_known_values():
+    # 8 of 10: the textbook interval (0.490, 0.943); 0 of 5: (0, 0.434).
+    assert wilson_interval(8, 10) == pytest.approx((0.4902, 0.9433), abs=1e-4)
+    assert wilson_interval(0, 5) == pytest.approx((0.0, 0.4345), abs=1e-4)

@@ -108,3 +108,11 @@ def test_wilson_interval_against_known_values():
     # 8 of 10: the textbook interval (0.490, 0.943); 0 of 5: (0, 0.434).
     assert wilson_interval(8, 10) == pytest.approx((0.4902, 0.9433), abs=1e-4)
     assert wilson_interval(0, 5) == pytest.approx((0.0, 0.4345), abs=1e-4)
+
+
+@pytest.mark.parametrize("name", ["push", "kinematic_error", "mass_error", "friction",
+                                  "noise", "scaling"])
+def test_every_shipped_sweep_resolves_into_valid_runs(name):
+    path = SCENARIO_FILE.parent / "sweeps" / f"{name}.yaml"
+    spec = load_sweep(path, SCENARIO_FILE)
+    assert len(spec.runs) == len({run.id for run in spec.runs}) >= 8

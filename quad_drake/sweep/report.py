@@ -91,11 +91,13 @@ def _median(records, key):
     return float(np.median(values)) if values else float("nan")
 
 
-def _ordered(values):
-    try:
-        return sorted(values, key=float)
-    except (TypeError, ValueError):
-        return list(dict.fromkeys(values))
+def _values(spec, path):
+    """The labels of ``path``'s values: sorted if numbers, else in the
+    sweep file's order."""
+    values = [run.point[path] for run in spec.runs]
+    if all(isinstance(v, (int, float)) for v in values):
+        values = sorted(set(values))
+    return list(dict.fromkeys(_label(v) for v in values))
 
 
 def write_report(spec, records, out_dir) -> Path:
@@ -115,7 +117,7 @@ def write_report(spec, records, out_dir) -> Path:
         lines.append(f"| {c} | {_rate(rows)} | {1e3 * _median(rows, 'foot_rms_m'):.3f} "
                      f"| {_median(rows, 'force_rms_N'):.2f} |")
     for path in spec.paths:
-        values = _ordered({_label(r["point"][path]) for r in records})
+        values = _values(spec, path)
         lines += ["", f"## Survival per `{path}`", "",
                   "| controller | " + " | ".join(values) + " |",
                   "|---|" + "---|" * len(values)]
@@ -123,11 +125,12 @@ def write_report(spec, records, out_dir) -> Path:
             cells = [_rate([r for r in records if r["controller"] == c
                             and _label(r["point"][path]) == v]) for v in values]
             lines.append(f"| {c} | " + " | ".join(cells) + " |")
-        lines += ["", f"Largest `{path}` with every run surviving (and every smaller "
-                  "value too), per controller and other swept values:", ""]
+        lines += ["", f"Values of `{path}` at which every run survived, per controller"
+                  + (" and other swept values" if len(spec.paths) > 1 else "") + ":", ""]
         for c in controllers:
             lines.append(f"- {c}: " + "; ".join(
-                f"{other or 'all'}: {limit}" for other, limit in _limits(records, spec, path, c)))
+                f"{other}: {values}" if other else values
+                for other, values in _limits(records, spec, path, c)))
     figures = _plots(spec, records, controllers, out_dir)
     if figures:
         lines += ["", "## Plots", ""] + [f"![{f.stem}]({f.name})" for f in figures]
@@ -137,7 +140,8 @@ def write_report(spec, records, out_dir) -> Path:
 
 
 def _limits(records, spec, path, controller):
-    """(other swept values, the largest survived value of ``path``)."""
+    """(other swept values, the values of ``path`` at which every run
+    survived)."""
     others = [p for p in spec.paths if p != path]
     groups = {}
     for r in records:
@@ -146,13 +150,10 @@ def _limits(records, spec, path, controller):
             groups.setdefault(key, []).append(r)
     result = []
     for key, rows in groups.items():
-        limit = "none survived"
-        for value in _ordered({_label(r["point"][path]) for r in rows}):
-            if all(r["survived"] for r in rows if _label(r["point"][path]) == value):
-                limit = value
-            else:
-                break
-        result.append((key, limit))
+        present = {_label(r["point"][path]) for r in rows}
+        survived_at = [v for v in _values(spec, path) if v in present and all(
+            r["survived"] for r in rows if _label(r["point"][path]) == v)]
+        result.append((key, ", ".join(survived_at) or "none"))
     return result
 
 
@@ -180,13 +181,16 @@ def _plots(spec, records, controllers, out_dir):
         figures.append(_save(fig, out_dir / "curves.png"))
     elif len(spec.paths) == 2:
         x_path, y_path = spec.paths
-        xs = _ordered({_label(r["point"][x_path]) for r in records})
-        ys = _ordered({_label(r["point"][y_path]) for r in records})
+        xs, ys = _values(spec, x_path), _values(spec, y_path)
         for metric, title in (("survived", "survived (fraction)"),
                               ("foot_rms_m", "median foot RMS (mm)")):
-            fig, axes = plt.subplots(1, len(controllers), figsize=(4 * len(controllers), 3.6),
+            columns = min(3, len(controllers))
+            rows_ = math.ceil(len(controllers) / columns)
+            fig, axes = plt.subplots(rows_, columns, figsize=(4.5 * columns, 3.6 * rows_),
                                      squeeze=False)
-            for ax, c in zip(axes[0], controllers):
+            for ax in axes.ravel()[len(controllers):]:
+                ax.axis("off")
+            for ax, c in zip(axes.ravel(), controllers):
                 grid = np.full((len(ys), len(xs)), np.nan)
                 for i, y in enumerate(ys):
                     for j, x in enumerate(xs):

@@ -87,7 +87,11 @@ def run_sweep(spec: SweepSpec, out_dir, scheduler=None, workers=None, resume=Tru
     skipped = len(spec.runs) - len(todo)
     if not todo:
         return 0, skipped, "completed"
-    previous = signal.signal(signal.SIGTERM, _raise_terminated)
+    # SIGINT (Ctrl-C, or `kill -INT` of a sweep started in the background,
+    # where the shell ignores it) and SIGTERM (a cluster's or kill's) stop
+    # the sweep, keeping every finished run.
+    previous = (signal.signal(signal.SIGINT, signal.default_int_handler),
+                signal.signal(signal.SIGTERM, _raise_terminated))
     cluster = None
     ran, status = 0, "completed"
     try:
@@ -118,7 +122,8 @@ def run_sweep(spec: SweepSpec, out_dir, scheduler=None, workers=None, resume=Tru
     except (KeyboardInterrupt, _Terminated):
         status = "interrupted"
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        signal.signal(signal.SIGINT, previous[0])
+        signal.signal(signal.SIGTERM, previous[1])
         if "client" in locals():
             client.close()
         if cluster is not None:

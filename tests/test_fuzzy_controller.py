@@ -74,10 +74,9 @@ def fuzzy_bases(q, qdot_r, qddot_r, config=GAINS.fuzzy):
             rule(grades(qdot_r, zero, config.qdot_span)))
 
 
-def independent_rates(controller, context, u, dt=1e-8):
-    """(q̇_r, q̈_r) by the test's own (24) and its central difference along
-    the measured motion, the desired trajectory and θ̂ (at the controller's
-    θ̂̇); see the test of q̈_r below for the accuracy."""
+def qdot_r_along(controller, context, u, adapting=True):
+    """h ↦ q̇_r by the test's own (24), h seconds along the measured motion,
+    the desired trajectory and (if ``adapting``) θ̂ at the controller's θ̂̇."""
     theta_hat = controller.split_state(
         context.get_continuous_state_vector().CopyToVector())[3]
     derivatives = controller.AllocateTimeDerivatives()
@@ -89,7 +88,15 @@ def independent_rates(controller, context, u, dt=1e-8):
         x_des = np.concatenate([u["x_des"][:12] + h * xdot_d + 0.5 * h**2 * xddot_d,
                                 xdot_d + h * xddot_d, xddot_d])
         return reference_velocity(u["q"] + h * u["v"], u["x_foot"] + h * u["xdot_foot"],
-                                  x_des, theta_hat + h * theta_dot).ravel()
+                                  x_des, theta_hat + (h * theta_dot if adapting else 0.0)
+                                  ).ravel()
+    return at
+
+
+def independent_rates(controller, context, u, dt=1e-8):
+    """(q̇_r, q̈_r): (24) and its central difference (accuracy: the test of
+    q̈_r below)."""
+    at = qdot_r_along(controller, context, u)
     return at(0.0), (at(dt) - at(-dt)) / (2 * dt)
 
 
@@ -124,32 +131,18 @@ def test_reference_acceleration_is_the_derivative_of_the_reference_velocity(seed
     # own (24); θ̂̇ is the controller's state derivative (checked against
     # (41) below).
     controller, context, u = fixed_controller(seed)
-    theta_hat = controller.split_state(
-        context.get_continuous_state_vector().CopyToVector())[3]
-    derivatives = controller.AllocateTimeDerivatives()
-    controller.CalcTimeDerivatives(context, derivatives)
-    theta_dot = controller.split_state(derivatives.get_vector().CopyToVector())[3]
-    xdot_d, xddot_d = u["x_des"][12:24], u["x_des"][24:]
-
-    def qdot_r_at(dt, adapting=True):
-        x_des = np.concatenate([u["x_des"][:12] + dt * xdot_d + 0.5 * dt**2 * xddot_d,
-                                xdot_d + dt * xddot_d, xddot_d])
-        return reference_velocity(
-            u["q"] + dt * u["v"], u["x_foot"] + dt * u["xdot_foot"], x_des,
-            theta_hat + (dt * theta_dot if adapting else 0.0)).ravel()
-
     # θ̂̇ is large for these random inputs (up to 1.5e4 m/s): a small step.
     dt = 1e-8
     qddot_r = controller.compute_terms(context).qddot_r
-    expected = (qdot_r_at(dt) - qdot_r_at(-dt)) / (2 * dt)
+    _, expected = independent_rates(controller, context, u, dt)
     scale = np.abs(expected).max()
     # Central differences of a smooth function: truncation ~ dt² (measured
     # 1.8e-6 of the scale at dt = 1e-7, 100× less at 1e-8), rounding
     # ~ 1e-16 · |q̇_r| / dt; both below 1e-6 of the scale.
     np.testing.assert_allclose(qddot_r, expected, rtol=0, atol=1e-6 * scale)
     # The θ̂̇ term is not negligible here: leaving it out misses by far more.
-    frozen = (qdot_r_at(dt, False) - qdot_r_at(-dt, False)) / (2 * dt)
-    assert np.abs(frozen - expected).max() > 1e-3 * scale
+    frozen = qdot_r_along(controller, context, u, adapting=False)
+    assert np.abs((frozen(dt) - frozen(-dt)) / (2 * dt) - expected).max() > 1e-3 * scale
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2, 10, 11])

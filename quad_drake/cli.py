@@ -5,10 +5,28 @@ import sys
 from importlib.resources import files
 from pathlib import Path
 
+from quad_drake.files import write_atomically
 from quad_drake.scenario import ScenarioError, load_scenario
 
 DEFAULT_SCENARIO_FILE = str(files("quad_drake.diagrams").joinpath("scenarios.yaml"))
 DEFAULT_SCENARIO_NAME = "paper"
+
+
+class UsageError(ValueError):
+    """A command-line argument that cannot be used (exit code 2)."""
+
+
+def output_dir(path) -> Path:
+    """``path`` as an output folder, created if needed; UsageError if it is a
+    file or cannot be created."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise UsageError(f"--out: {path} exists and is not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise UsageError(f"--out: cannot create {path}: {e.strerror or e}") from e
+    return path
 
 
 def add_scenario_arguments(parser):
@@ -30,12 +48,12 @@ def _simulate(args):
 
     scenario = load_scenario(args.scenario_file, args.scenario_name,
                              args.scenario_text)
-    out_dir = Path(args.out) / args.scenario_name
+    out_dir = output_dir(Path(args.out) / args.scenario_name)
     if args.graphviz:
         from quad_drake.station import build_diagram
 
-        Path(args.graphviz).write_text(
-            build_diagram(scenario).diagram.GetGraphvizString(max_depth=2))
+        write_atomically(args.graphviz,
+                         build_diagram(scenario).diagram.GetGraphvizString(max_depth=2))
         print(f"diagram written to {Path(args.graphviz).resolve()}")
     summary = run_scenario(scenario, out_dir, args.scenario_name,
                            recording=not args.no_recording,
@@ -55,7 +73,7 @@ def _compare(args):
 
     scenario = load_scenario(args.scenario_file, args.scenario_name,
                              args.scenario_text)
-    out_dir = Path(args.out) / args.scenario_name
+    out_dir = output_dir(Path(args.out) / args.scenario_name)
     report = compare(scenario, args.scenario_name, out_dir,
                      args.baselines_file or DEFAULT_BASELINES_FILE)
     print(format_comparison(report))
@@ -96,9 +114,7 @@ def _sweep(args):
     from quad_drake.sweep.spec import load_sweep
 
     spec = load_sweep(args.sweep_file, DEFAULT_SCENARIO_FILE)
-    out_dir = Path(args.out or Path("out") / "sweeps" / spec.name)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise ScenarioError(f"--out: {out_dir} exists and is not a folder")
+    out_dir = output_dir(args.out or Path("out") / "sweeps" / spec.name)
     ran, skipped, status = run_sweep(
         spec, out_dir, scheduler=args.scheduler, workers=args.workers,
         resume=not args.no_resume, dashboard=args.dashboard)
@@ -198,6 +214,9 @@ def main(argv=None):
         return args.run(args)
     except ScenarioError as e:
         print(f"quad-drake: scenario error: {e}", file=sys.stderr)
+        return 2
+    except UsageError as e:
+        print(f"quad-drake: error: {e}", file=sys.stderr)
         return 2
 
 

@@ -29,6 +29,7 @@ from quad_drake.control.computed_torque import ComputedTorque  # noqa: E402
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive  # noqa: E402
 from quad_drake.control.pd_gravity import PdGravity  # noqa: E402
 from quad_drake.control.task_space_pd import TaskSpacePd  # noqa: E402
+from quad_drake.files import atomic_path, write_atomically  # noqa: E402
 from quad_drake.simulation import simulate  # noqa: E402
 from quad_drake.tuning import load_baselines  # noqa: E402
 
@@ -66,7 +67,8 @@ def _overlay(runs, key_fn, ylabel, title, path):
     ax.set_title(title)
     ax.legend()
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)
 
 
@@ -89,8 +91,8 @@ def compare(scenario, scenario_name, out_dir, baselines_file=DEFAULT_BASELINES_F
         results[name] = run_metrics(result.logs,
                                     result.simulated_time / result.wall_time)
     report = {"scenario": scenario_name, "tuned": tuned, "controllers": results}
-    (out_dir / "comparison.json").write_text(json.dumps(report, indent=2) + "\n")
-    (out_dir / "comparison.md").write_text(format_comparison(report, statuses) + "\n")
+    write_atomically(out_dir / "comparison.json", json.dumps(report, indent=2) + "\n")
+    write_atomically(out_dir / "comparison.md", format_comparison(report, statuses) + "\n")
     _overlay(runs, lambda logs: np.linalg.norm(
         (logs["x_foot"] - logs["x_des"]).reshape(-1, 4, 3), axis=2).max(axis=1),
         "worst foot |x − x_d| (m)", f"{scenario_name}: foot tracking",

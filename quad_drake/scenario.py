@@ -8,17 +8,21 @@ chosen by their config's type: ``controller: !FuzzyAdaptive {K_f: 1.0}``.
 """
 
 import dataclasses
+import math
 import typing
 from dataclasses import dataclass, field
 
 from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 from pydrake.multibody.plant import MultibodyPlantConfig
+from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.analysis import SimulatorConfig
 
 from quad_drake.control.nominal_model import NominalModel, check_kinematic_error
 from quad_drake.control.pd_gravity import PdGravity
 from quad_drake.control.registry import ControllerConfig
+from quad_drake.conventions import STANCE_HEIGHT
 from quad_drake.forces.network import ForceOptimizerConfig
+from quad_drake.forces.optimizer import check_initial_wrench, initial_wrench_problem
 from quad_drake.forces.push_observer import PushObserverConfig
 from quad_drake.forces.wrench import PUSH_KNOWLEDGE
 from quad_drake.motion.registry import MotionConfig
@@ -97,6 +101,16 @@ class Scenario:
             value = getattr(self, name)
             if not 0 < value < float("inf"):
                 raise ScenarioError(f"{name}: must be a finite number > 0, got {value}")
+        # The project's plant is discrete (SAP); its step sets the samplers'.
+        if not 0 < self.plant_config.time_step < float("inf"):
+            raise ScenarioError(f"plant_config.time_step: must be a finite number > 0, "
+                                f"got {self.plant_config.time_step}")
+        if not 0 < self.simulator_config.max_step_size < float("inf"):
+            raise ScenarioError(f"simulator_config.max_step_size: must be a finite number "
+                                f"> 0, got {self.simulator_config.max_step_size}")
+        if not self.fall_height < STANCE_HEIGHT:
+            raise ScenarioError(f"fall_height: must be below the stance height "
+                                f"{STANCE_HEIGHT} m, got {self.fall_height}")
         try:
             check_kinematic_error(self.kinematic_error)
         except ValueError as e:
@@ -113,6 +127,15 @@ class Scenario:
                 getattr(self, name).validate()
             except ValueError as e:
                 raise ScenarioError(f"{name}.{e}") from e
+        if not self.weld_trunk:
+            # The push as sensed at t = 0 (the body it acts on does not matter).
+            push = self.disturbance.make_source(BodyIndex(0)).force_W(0.0)
+            try:
+                check_initial_wrench(initial_wrench_problem(
+                    self.force_optimizer, self.nominal_model, push, self.disturbance.p_BQ,
+                    self.push_knowledge))
+            except ValueError as e:
+                raise ScenarioError(f"nominal_model, disturbance, force_optimizer: {e}") from e
         return self
 
 
@@ -172,12 +195,21 @@ def _checked(data, schema, path="", current=None) -> dict:
             value["_tag"] = tag
         elif _schema_fields(expected) is not None:
             value = _checked(value, expected, name, below)
-        elif typing.get_origin(expected) is list:
-            (item,) = typing.get_args(expected)
+        elif typing.get_origin(expected) is list or (
+                typing.get_origin(expected) is typing.Union
+                and typing.get_origin(typing.get_args(expected)[0]) is list):
+            if typing.get_origin(expected) is typing.Union and value is None:
+                result[key] = value
+                continue
+            list_type = expected if typing.get_origin(expected) is list \
+                else typing.get_args(expected)[0]
+            (item,) = typing.get_args(list_type)
             if not isinstance(value, list) or not all(
                     _is_instance(v, item) for v in value):
                 raise ScenarioError(
                     f"{name}: expected a list of {item.__name__}, got {value!r}")
+            if item is float and not all(math.isfinite(float(v)) for v in value):
+                raise ScenarioError(f"{name}: every entry must be finite, got {value}")
         else:
             optional = [t for t in typing.get_args(expected) if t is not type(None)]
             scalar = optional[0] if typing.get_origin(expected) is typing.Union \
@@ -186,6 +218,8 @@ def _checked(data, schema, path="", current=None) -> dict:
                     _is_instance(value, scalar) or (scalar is not expected and value is None)):
                 raise ScenarioError(
                     f"{name}: expected {scalar.__name__}, got {value!r}")
+            if scalar is float and value is not None and not math.isfinite(float(value)):
+                raise ScenarioError(f"{name}: must be finite, got {value}")
         result[key] = value
     return result
 

@@ -28,6 +28,7 @@ from quad_drake.analysis.figures import write_figures
 from quad_drake.analysis.metrics import run_metrics
 from quad_drake.control.kinematics import foot_jacobian
 from quad_drake.conventions import LEG_SIDES
+from quad_drake.files import atomic_path, write_atomically
 from quad_drake.forces.network import reference_forces
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.scenario import Scenario, scenario_to_yaml
@@ -186,13 +187,14 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
                                set_visualizations_while_recording=False)
     result = simulate(scenario, meshcat, scenario_name,
                       sys.stderr if progress else None)
-    np.savez_compressed(out_dir / "log.npz", **result.logs)
+    with atomic_path(out_dir / "log.npz") as tmp, open(tmp, "wb") as stream:
+        np.savez_compressed(stream, **result.logs)
     if figures and len(result.logs["t"]) > 1:
         write_figures(result.logs, out_dir / "figures")
     if meshcat is not None:
         meshcat.StopRecording()
         meshcat.PublishRecording()
-        (out_dir / "recording.html").write_text(meshcat.StaticHtml())
+        write_atomically(out_dir / "recording.html", meshcat.StaticHtml())
     real_time_factor = (result.simulated_time / result.wall_time
                         if result.wall_time > 0 else None)
     summary = {
@@ -206,5 +208,5 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
         "metrics": {key: value if math.isfinite(value) else None for key, value in
                     run_metrics(result.logs, real_time_factor or math.nan).items()},
     }
-    (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    write_atomically(out_dir / "summary.json", json.dumps(summary, indent=2) + "\n")
     return summary

@@ -36,6 +36,7 @@ from quad_drake.control.computed_torque import ComputedTorque
 from quad_drake.control.pd_gravity import PdGravity
 from quad_drake.control.registry import ControllerConfig
 from quad_drake.control.task_space_pd import TaskSpacePd
+from quad_drake.files import write_atomically
 from quad_drake.scenario import ScenarioError, load_scenario
 from quad_drake.simulation import simulate
 
@@ -151,9 +152,9 @@ def tune(scenario_file, out_dir, workers=2, progress=sys.stderr):
         chosen.sets.append(BaselineSet(time_step=time_step, controllers=controllers))
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    (out_dir / "tuning.json").write_text(json.dumps(
+    write_atomically(out_dir / "tuning.json", json.dumps(
         {"criterion": __doc__, "runs": rows}, indent=2) + "\n")
-    (out_dir / "baselines.yaml").write_text(yaml_dump_typed(chosen))
+    write_atomically(out_dir / "baselines.yaml", yaml_dump_typed(chosen))
     return chosen, rows
 
 

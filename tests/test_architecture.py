@@ -8,7 +8,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "quad_drake"
 
 # Lowest first; a module may import its own layer and the ones before it.
 LAYERS = (
-    ("conventions", "statics", "wiring"),
+    ("conventions", "files", "statics", "wiring"),
     ("plant",),
     ("control",),
     ("forces",),

@@ -77,7 +77,7 @@ def test_a_failed_run_keeps_its_log_and_says_why(tmp_path):
     code = main(["simulate", "--scenario_name", "stand", "--no-recording",
                  "--no-figures", "--scenario_text",
                  "{duration: 3.0, controller: !PdGravity {kp: 0.0, kd: 0.0},"
-                 " nominal_model: {link_masses: [0, 0, 0], trunk_mass: 1.0}}",
+                 " nominal_model: {link_masses: [1.0e-3, 1.0e-3, 1.0e-3], trunk_mass: 1.0}}",
                  "--out", str(tmp_path)])
     assert code == 1
     out_dir = tmp_path / "stand"

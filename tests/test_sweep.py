@@ -8,6 +8,7 @@ import pytest
 
 from conftest import SCENARIO_FILE
 from quad_drake.cli import main
+from quad_drake.files import write_atomically
 from quad_drake.sweep import runner
 from quad_drake.sweep.report import wilson_interval
 from quad_drake.sweep.spec import load_sweep
@@ -69,7 +70,7 @@ def test_a_crashed_write_leaves_no_partial_file(tmp_path, monkeypatch):
 
     monkeypatch.setattr(os, "replace", crash)
     with pytest.raises(OSError, match="disk full"):
-        runner.write_atomically(target, '{"new": true}')
+        write_atomically(target, '{"new": true}')
     assert target.read_text() == "old"
     assert [p.name for p in tmp_path.iterdir()] == ["run.json"]
 

@@ -22,6 +22,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from quad_drake.conventions import JOINT_SUFFIXES, LEG_NAMES, LEG_SIDES  # noqa: E402
+from quad_drake.files import atomic_path  # noqa: E402
 
 LEG_TITLES = {"FL": "leg 1 (front left)", "FR": "leg 2 (front right)",
               "RL": "leg 3 (rear left)", "RR": "leg 4 (rear right)"}
@@ -41,7 +42,8 @@ def _leg_grid(legs, rows, title):
 
 def _save(fig, path):
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)
     return path
 

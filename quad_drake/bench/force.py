@@ -11,6 +11,7 @@ from pydrake.solvers import MathematicalProgram, OsqpSolver
 
 from quad_drake.bench.problems import random_feasible_problems
 from quad_drake.bench.timing import median_time
+from quad_drake.files import write_atomically
 from quad_drake.forces.distribution import ReferenceSolver, paper_problem, solve_reference
 from quad_drake.statics import grasp_matrix
 from quad_drake.forces.network import (
@@ -173,7 +174,7 @@ def bench_force(scenario_file, out_dir, quick=False, progress=sys.stderr):
                                                     progress=progress)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    (out_dir / "bench_force.json").write_text(json.dumps(report, indent=2) + "\n")
+    write_atomically(out_dir / "bench_force.json", json.dumps(report, indent=2) + "\n")
     return report
 
 

@@ -13,6 +13,7 @@ import numpy as np
 from quad_drake.bench.timing import median_time, timed_callbacks
 from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController
+from quad_drake.files import write_atomically
 from quad_drake.forces.feasibility import ResistibleWrench
 from quad_drake.forces.network import NeuralForceOptimizer
 from quad_drake.forces.wrench import DesiredWrench
@@ -92,7 +93,7 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
     }
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    (out_dir / "bench_speed.json").write_text(json.dumps(report, indent=2) + "\n")
+    write_atomically(out_dir / "bench_speed.json", json.dumps(report, indent=2) + "\n")
     return report
 
 

@@ -38,8 +38,8 @@ class NominalModel:
                 raise ValueError(f"{name}: must have 3 entries")
         if not min(self.link_lengths) > 0:
             raise ValueError(f"link_lengths: must be > 0, got {self.link_lengths}")
-        if not min(self.link_masses) >= 0:
-            raise ValueError(f"link_masses: must be >= 0, got {self.link_masses}")
+        if not min(self.link_masses) > 0:
+            raise ValueError(f"link_masses: must be > 0, got {self.link_masses}")
         for name in ("trunk_mass", "gravity", "foot_radius"):
             if not 0 < getattr(self, name) < np.inf:
                 raise ValueError(f"{name}: must be a finite number > 0, got {getattr(self, name)}")

@@ -1,8 +1,12 @@
 """The force optimizer as a diagram sees it: the desired wrench, its sampled
 problem, and the neural network (22) tracking the problem's optimum."""
 
+import numpy as np
 from pydrake.systems.primitives import ZeroOrderHold
 
+from quad_drake.conventions import stance_feet_H, stance_joint_positions
+from quad_drake.forces.distribution import (
+    ForceDistributionProblem, infeasibility_reason, is_resistible)
 from quad_drake.forces.feasibility import ResistibleWrench
 from quad_drake.forces.network import ForceOptimizerConfig, NeuralForceOptimizer
 from quad_drake.forces.push_observer import PushObserver, PushObserverConfig
@@ -49,3 +53,31 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
             builder.Connect(hold.get_output_port(), sink)
     builder.Connect(resistible.W_output, network.W_input)
     return network
+
+
+def initial_wrench_problem(config: ForceOptimizerConfig, nominal, push_force_W, p_BQ,
+                           push_knowledge="measured") -> ForceDistributionProblem:
+    """The force distribution problem of the nominal stance with the push
+    ``push_force_W`` (N, as the optimizer would know it at the start)."""
+    wrench = DesiredWrench(nominal, p_BQ, push_knowledge)
+    context = wrench.CreateDefaultContext()
+    wrench.q_input.FixValue(context, stance_joint_positions(nominal.link_lengths,
+                                                            nominal.foot_radius))
+    wrench.x_foot_input.FixValue(context, stance_feet_H(
+        nominal.link_lengths[0], nominal.foot_radius).ravel())
+    if push_knowledge == "measured":
+        wrench.f_ext_input.FixValue(context, push_force_W)
+    elif push_knowledge == "estimated":
+        wrench.w_ext_input.FixValue(context, np.zeros(6))
+    G = wrench.G_output.Eval(context).reshape(6, -1)
+    return ForceDistributionProblem(G=G, W=wrench.W_output.Eval(context),
+                                    **config.problem_fields(G.shape[1] // 3))
+
+
+def check_initial_wrench(problem: ForceDistributionProblem):
+    """Raises ValueError saying why when no admissible force balances the
+    starting wrench."""
+    if not is_resistible(problem):
+        raise ValueError(f"no admissible foot force balances the wrench at t = 0 "
+                         f"(W = {np.round(problem.W, 1).tolist()}): "
+                         f"{infeasibility_reason(problem)}")

@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from quad_drake.analysis.metrics import METRICS  # noqa: E402
-from quad_drake.sweep.runner import write_atomically  # noqa: E402
+from quad_drake.files import atomic_path, write_atomically  # noqa: E402
 
 Z_95 = 1.959963984540054
 
@@ -215,8 +215,7 @@ def _plots(spec, records, controllers, out_dir):
 
 def _save(fig, path):
     fig.tight_layout()
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    fig.savefig(tmp, dpi=100)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=100, format="png")
     plt.close(fig)
-    tmp.replace(path)
     return path

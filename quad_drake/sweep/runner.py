@@ -16,7 +16,6 @@ the ids already on disk.
 import json
 import os
 import signal
-import tempfile
 import time
 import traceback
 from pathlib import Path
@@ -25,24 +24,10 @@ from distributed import Client, LocalCluster, as_completed
 from tqdm import tqdm
 
 from quad_drake.analysis.metrics import run_metrics
+from quad_drake.files import write_atomically
 from quad_drake.scenario import scenario_from_yaml
 from quad_drake.simulation import simulate
 from quad_drake.sweep.spec import SweepSpec
-
-
-def write_atomically(path, text: str):
-    """``text`` into ``path`` by a temporary file of the same folder and a
-    rename, so that a reader never sees a partial file."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as stream:
-            stream.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def run_one(run_id, scenario_yaml, point, controller, seed, runs_dir):

@@ -20,8 +20,9 @@ def output_dir(path) -> Path:
     """``path`` as an output folder, created if needed; UsageError if it is a
     file or cannot be created."""
     path = Path(path)
-    if path.exists() and not path.is_dir():
-        raise UsageError(f"--out: {path} exists and is not a folder")
+    existing = next(p for p in (path, *path.parents) if p.exists())
+    if not existing.is_dir():
+        raise UsageError(f"--out: {existing} exists and is not a folder")
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as e:
@@ -44,7 +45,10 @@ def add_scenario_arguments(parser):
 
 
 def _simulate(args):
-    from quad_drake.simulation import run_scenario
+    from quad_drake.simulation import STATUS_INTERRUPTED, STATUS_TERMINATED, run_scenario
+
+    # A run ended by a signal exits as the shell would report the signal.
+    EXIT_CODES = {STATUS_INTERRUPTED: 130, STATUS_TERMINATED: 143}
 
     scenario = load_scenario(args.scenario_file, args.scenario_name,
                              args.scenario_text)
@@ -65,7 +69,7 @@ def _simulate(args):
     for name in ("log.npz", "summary.json", "recording.html", "figures/"):
         if (out_dir / name).exists():
             print(f"  {name}")
-    return 0 if summary["status"] == "completed" else 1
+    return EXIT_CODES.get(summary["status"], 0 if summary["status"] == "completed" else 1)
 
 
 def _compare(args):

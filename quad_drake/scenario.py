@@ -12,6 +12,8 @@ import math
 import typing
 from dataclasses import dataclass, field
 
+import yaml
+
 from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.multibody.tree import BodyIndex
@@ -247,12 +249,19 @@ def _parse(data, where, defaults):
         raise ScenarioError(f"{where}: {e}") from e
 
 
+def read_yaml(where, filename=None, data=None):
+    """YAML from a file or text, untyped; ScenarioError (one line, naming
+    ``where``) for a missing file or malformed YAML."""
+    try:
+        return yaml_load(filename=str(filename)) if filename is not None \
+            else yaml_load(data=data)
+    except (RuntimeError, OSError, yaml.YAMLError) as e:
+        raise ScenarioError(f"{where}: {' '.join(str(e).split())}") from e
+
+
 def scenario_names(filename) -> list[str]:
     """The names of the scenarios in a scenario file."""
-    try:
-        data = yaml_load(filename=str(filename))
-    except (RuntimeError, OSError) as e:
-        raise ScenarioError(f"cannot read scenario file {filename}: {e}") from e
+    data = read_yaml(f"cannot read scenario file {filename}", filename=filename)
     if not isinstance(data, dict):
         raise ScenarioError(f"{filename}: expected a map of named scenarios")
     return list(data)
@@ -269,12 +278,9 @@ def load_scenario(filename, scenario_name: str,
             f"unknown scenario name '{scenario_name}' in {filename}; "
             f"available: {', '.join(names)}")
     where = f"{filename}, scenario '{scenario_name}'"
-    entry = yaml_load(filename=str(filename))[scenario_name] or {}
+    entry = read_yaml(where, filename=filename)[scenario_name] or {}
     scenario = with_overrides(Scenario(), entry, where, validate=False)
-    try:
-        overrides = yaml_load(data=scenario_text) or {}
-    except RuntimeError as e:
-        raise ScenarioError(f"--scenario_text: {e}") from e
+    overrides = read_yaml("--scenario_text", data=scenario_text) or {}
     return with_overrides(scenario, overrides, "--scenario_text")
 
 
@@ -293,11 +299,7 @@ def with_overrides(scenario: Scenario, overrides: dict, where: str,
 
 def scenario_from_yaml(text: str, where="scenario") -> Scenario:
     """A scenario from its whole YAML (``scenario_to_yaml``'s output)."""
-    try:
-        data = yaml_load(data=text) or {}
-    except RuntimeError as e:
-        raise ScenarioError(f"{where}: {e}") from e
-    return with_overrides(Scenario(), data, where)
+    return with_overrides(Scenario(), read_yaml(where, data=text) or {}, where)
 
 
 def scenario_to_yaml(scenario: Scenario) -> str:

@@ -13,7 +13,9 @@ Outputs of a run in ``out_dir`` (documented in the README):
 
 import json
 import math
+import signal
 import sys
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,18 +34,25 @@ from quad_drake.files import atomic_path, write_atomically
 from quad_drake.forces.network import reference_forces
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.scenario import Scenario, scenario_to_yaml
+from quad_drake.signals import SIGNALS_BY_KEY
 from quad_drake.station import build_diagram
 from quad_drake.visualization import start_meshcat
 
 
-class _Progress:
-    """Prints percent done and real-time factor, at most a few times a second,
-    and ends the run if the trunk falls, checked every ``check_period`` of
-    simulated time (so that the time of a fall does not depend on the
-    machine's speed)."""
+STATUS_INTERRUPTED = "stopped: interrupted by the user (SIGINT)"
+STATUS_TERMINATED = "stopped: terminated (SIGTERM)"
 
-    def __init__(self, station, name, duration, stream, fall_height, check_period):
-        self._station = station
+
+class _Progress:
+    """Prints percent done and real-time factor, at most a few times a second;
+    ends the run at the first NaN or ±inf in a continuous state (checked at
+    every step) or in a logged signal, and if the trunk falls (both checked
+    every ``check_period`` of simulated time, the log's samples, so that the
+    time of a fall does not depend on the machine's speed)."""
+
+    def __init__(self, built, name, duration, stream, fall_height, check_period):
+        self._built = built
+        self._station = built.station
         self._name = name
         self._duration = duration
         self._stream = stream
@@ -53,9 +62,25 @@ class _Progress:
         self._start = time.perf_counter()
         self._next_print = self._start
         self.fell_at = None
+        # "<system>: <what>" of the first non-finite value, and its time.
+        self.diverged = None
+        self._logged = built.diagram.GetSubsystemByName("logged_signals")
+        self._stateful = [system for system in built.diagram.GetSystems()
+                          if system.num_continuous_states()]
+
+    def _diverged(self, root_context, t, message):
+        self.diverged = (message, t)
+        return EventStatus.ReachedTermination(None, f"diverged: {message}")
 
     def __call__(self, root_context):
         t = root_context.get_time()
+        if not np.all(np.isfinite(root_context.get_continuous_state_vector().CopyToVector())):
+            for system in self._stateful:
+                x = system.GetMyContextFromRoot(root_context).get_continuous_state_vector()
+                bad = np.flatnonzero(~np.isfinite(x.CopyToVector()))
+                if len(bad):
+                    return self._diverged(root_context, t, f"{system.get_name()}: state "
+                                          f"entry {bad[0]} of {x.size()} is {x[bad[0]]}")
         if self._stream is not None:
             now = time.perf_counter()
             if now >= self._next_print:
@@ -71,6 +96,14 @@ class _Progress:
             return EventStatus.DidNothing()
         period = self._check_period
         self._next_check = (math.floor(t / period + 0.5) + 1) * period
+        logged = self._logged.get_output_port().Eval(
+            self._logged.GetMyContextFromRoot(root_context))
+        if not np.all(np.isfinite(logged)):
+            column = int(np.flatnonzero(~np.isfinite(logged))[0])
+            key = next(k for k, c in self._built.log_columns.items()
+                       if (c.start <= column < c.stop if isinstance(c, slice) else c == column))
+            return self._diverged(root_context, t, f"logged signal {key} "
+                                  f"({SIGNALS_BY_KEY[key].source}) is {logged[column]}")
         station = self._station
         p_WB = station.GetOutputPort("p_WB").Eval(
             station.GetMyContextFromRoot(root_context))
@@ -79,6 +112,14 @@ class _Progress:
             return EventStatus.ReachedTermination(
                 None, f"trunk fell below {self._fall_height} m")
         return EventStatus.DidNothing()
+
+
+class Terminated(Exception):
+    """SIGTERM (a cluster scheduler's or kill's), raised in the main thread."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
 
 
 def force_projection_error(q, theta_hat, F, tau_contact) -> np.ndarray:
@@ -143,26 +184,42 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
     built.diagram.SetRandomContext(context, RandomGenerator(scenario.random_seed))
     # The fall is checked at the log's samples, when the truth is computed
     # for the logger anyway.
-    monitor = _Progress(built.station, scenario_name, scenario.duration,
+    monitor = _Progress(built, scenario_name, scenario.duration,
                         progress_stream, scenario.fall_height,
                         check_period=1.0 / scenario.log_rate)
     simulator.set_monitor(monitor)
     status = "completed"
     wall_start = time.perf_counter()
+    # Ctrl-C (also for a run started in the background, where the shell
+    # ignores SIGINT) and SIGTERM end the run with what was simulated; only
+    # the main thread takes signals (a Dask worker runs tasks in another).
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    if in_main_thread:
+        handlers = (signal.signal(signal.SIGINT, signal.default_int_handler),
+                    signal.signal(signal.SIGTERM, _terminate))
     try:
         simulator.Initialize()
         simulator.AdvanceTo(scenario.duration)
         if monitor.fell_at is not None:
             status = (f"stopped: trunk fell below {scenario.fall_height} m "
                       f"at t = {monitor.fell_at:.3f} s")
+        elif monitor.diverged is not None:
+            message, t = monitor.diverged
+            status = f"diverged: {message} at t = {t:.4f} s"
     except RuntimeError as e:
         status = f"stopped: {e}"
+    except Terminated:
+        status = STATUS_TERMINATED
+    except KeyboardInterrupt:
+        status = STATUS_INTERRUPTED
     except Exception as e:
         # An error raised inside a Python system reaches here with its own
         # type; the run still ends with its log saved.
         status = f"stopped: {type(e).__name__}: {e}"
-    except KeyboardInterrupt:
-        status = "stopped: interrupted by the user"
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGINT, handlers[0])
+            signal.signal(signal.SIGTERM, handlers[1])
     wall_time = time.perf_counter() - wall_start
     if progress_stream is not None:
         progress_stream.write("\n")

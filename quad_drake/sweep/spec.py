@@ -38,7 +38,7 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load
 
 from quad_drake.comparison import DEFAULT_BASELINES_FILE, compared_controllers
 from quad_drake.scenario import (
-    Scenario, ScenarioError, load_scenario, scenario_to_yaml, with_overrides)
+    Scenario, ScenarioError, load_scenario, read_yaml, scenario_to_yaml, with_overrides)
 
 KEYS = ("base", "controllers", "seeds", "grid", "random", "success")
 BASE_KEYS = ("scenario_name", "scenario_file", "scenario_text")
@@ -172,10 +172,7 @@ def load_sweep(filename, default_scenario_file) -> SweepSpec:
     file and the key of the first problem."""
     filename = Path(filename)
     where = str(filename)
-    try:
-        data = yaml_load(filename=where)
-    except (RuntimeError, OSError) as e:
-        raise ScenarioError(f"cannot read sweep file {filename}: {e}") from e
+    data = read_yaml(f"cannot read sweep file {filename}", filename=filename)
     _require_map(data, where, KEYS)
     base_spec = _require_map(data.get("base"), f"{where}: base", BASE_KEYS)
     if "scenario_name" not in base_spec:

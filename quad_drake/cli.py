@@ -7,7 +7,10 @@ from pathlib import Path
 
 from quad_drake.files import write_atomically
 from quad_drake.scenario import ScenarioError, load_scenario
+from quad_drake.simulation import STATUS_INTERRUPTED, STATUS_TERMINATED
 
+# A run ended by a signal exits as a shell reports the signal.
+SIGNAL_EXIT_CODES = {STATUS_INTERRUPTED: 130, STATUS_TERMINATED: 143}
 DEFAULT_SCENARIO_FILE = str(files("quad_drake.diagrams").joinpath("scenarios.yaml"))
 DEFAULT_SCENARIO_NAME = "paper"
 
@@ -45,10 +48,7 @@ def add_scenario_arguments(parser):
 
 
 def _simulate(args):
-    from quad_drake.simulation import STATUS_INTERRUPTED, STATUS_TERMINATED, run_scenario
-
-    # A run ended by a signal exits as the shell would report the signal.
-    EXIT_CODES = {STATUS_INTERRUPTED: 130, STATUS_TERMINATED: 143}
+    from quad_drake.simulation import run_scenario
 
     scenario = load_scenario(args.scenario_file, args.scenario_name,
                              args.scenario_text)
@@ -69,7 +69,8 @@ def _simulate(args):
     for name in ("log.npz", "summary.json", "recording.html", "figures/"):
         if (out_dir / name).exists():
             print(f"  {name}")
-    return EXIT_CODES.get(summary["status"], 0 if summary["status"] == "completed" else 1)
+    return SIGNAL_EXIT_CODES.get(summary["status"],
+                                 0 if summary["status"] == "completed" else 1)
 
 
 def _compare(args):
@@ -83,7 +84,7 @@ def _compare(args):
     print(format_comparison(report))
     print(f"\noutputs in {out_dir.resolve()}/: comparison.json, comparison.md, "
           "comparison_tracking.png, comparison_forces.png")
-    return 0
+    return SIGNAL_EXIT_CODES.get(list(report["statuses"].values())[-1], 0)
 
 
 def _plot(args):
@@ -140,10 +141,11 @@ def _signals(args):
 
 
 def _bench(args):
-    from quad_drake.bench import force, speed
+    from quad_drake.bench import force, memory, speed
 
     benches = {"speed": (speed.bench_speed, speed.format_speed_report),
-               "force": (force.bench_force, force.format_force_report)}
+               "force": (force.bench_force, force.format_force_report),
+               "memory": (memory.bench_memory, memory.format_memory_report)}
     for name, (run, table) in benches.items():
         if args.what in (name, "all"):
             sys.stderr.write(f"bench {name} ...\n")
@@ -206,7 +208,7 @@ def main(argv=None):
     bench = commands.add_parser(
         "bench", help="benchmarks: tables on the terminal, JSON in --out")
     bench.add_argument("what", nargs="?", default="all",
-                       choices=["all", "speed", "force"],
+                       choices=["all", "speed", "force", "memory"],
                        help="which benchmark (default: all)")
     bench.add_argument("--scenario_file", default=DEFAULT_SCENARIO_FILE)
     bench.add_argument("--out", default="out/bench")

@@ -30,7 +30,8 @@ from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive  # noqa: E402
 from quad_drake.control.pd_gravity import PdGravity  # noqa: E402
 from quad_drake.control.task_space_pd import TaskSpacePd  # noqa: E402
 from quad_drake.files import atomic_path, write_atomically  # noqa: E402
-from quad_drake.simulation import simulate  # noqa: E402
+from quad_drake.simulation import (  # noqa: E402
+    STATUS_INTERRUPTED, STATUS_TERMINATED, simulate)
 from quad_drake.tuning import load_baselines  # noqa: E402
 
 DEFAULT_BASELINES_FILE = str(files("quad_drake.diagrams").joinpath("baselines.yaml"))
@@ -90,7 +91,11 @@ def compare(scenario, scenario_name, out_dir, baselines_file=DEFAULT_BASELINES_F
         statuses[name] = result.status
         results[name] = run_metrics(result.logs,
                                     result.simulated_time / result.wall_time)
-    report = {"scenario": scenario_name, "tuned": tuned, "controllers": results}
+        if result.status in (STATUS_INTERRUPTED, STATUS_TERMINATED):
+            # Stopped by a signal: the rows so far are written, no more run.
+            break
+    report = {"scenario": scenario_name, "tuned": tuned, "controllers": results,
+              "statuses": statuses}
     write_atomically(out_dir / "comparison.json", json.dumps(report, indent=2) + "\n")
     write_atomically(out_dir / "comparison.md", format_comparison(report, statuses) + "\n")
     _overlay(runs, lambda logs: np.linalg.norm(

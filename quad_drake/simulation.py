@@ -244,6 +244,8 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
                                set_visualizations_while_recording=False)
     result = simulate(scenario, meshcat, scenario_name,
                       sys.stderr if progress else None)
+    # Again: the folder may have been removed while the run went on.
+    out_dir.mkdir(parents=True, exist_ok=True)
     with atomic_path(out_dir / "log.npz") as tmp, open(tmp, "wb") as stream:
         np.savez_compressed(stream, **result.logs)
     if figures and len(result.logs["t"]) > 1:

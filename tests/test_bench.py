@@ -47,3 +47,14 @@ def test_bench_speed_quick_compares_with_the_zero_work_diagram(tmp_path):
             "FuzzyAdaptiveController.DoCalcTimeDerivatives"} <= names
     assert 0 < costs["python_us_per_step"] < costs["wall_us_per_step"]
     assert "wall time per plant step" in format_speed_report(report)
+
+
+def test_bench_memory_quick_compares_a_short_and_a_long_run(tmp_path):
+    from quad_drake.bench.memory import bench_memory, format_memory_report
+
+    report = bench_memory(SCENARIO_FILE, tmp_path, quick=True)
+    assert [run["exit_code"] for run in report["runs"]] == [0, 0]
+    assert all(run["peak_rss_MiB"] > 50 for run in report["runs"])
+    # Six times the duration: about six times the samples.
+    assert 3.0 < report["log_bytes_ratio"] < 9.0
+    assert "Peak memory growth" in format_memory_report(report)

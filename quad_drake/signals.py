@@ -57,8 +57,8 @@ SIGNALS = (
     Signal("stance", 4, "1", "1 for a foot in the network's problem (the contact flags as "
            "sampled for it)", "sampled_contact.y"),
     Signal("w_ext", 6, "N, N·m", "the push wrench the force optimizer assumes, [force; moment "
-           "about the nominal CoM]: measured, estimated or zero (push_knowledge)",
-           "desired_wrench.w_ext_C"),
+           "about the nominal CoM]: measured, estimated or zero (push_knowledge), as "
+           "sampled for the network", "sampled_w_ext_C.y"),
     Signal("w_ext_error", 6, "N, N·m", "w_ext minus the true push's wrench about the same "
            "point (with an estimated push, also the weight the nominal model misses)", None),
     Signal("x_des", 12, "m", "desired foot positions in the hip frames", "motion.x_des"),

@@ -35,6 +35,11 @@ def test_bench_speed_quick_compares_with_the_zero_work_diagram(tmp_path):
     assert saved["wall_ratio_paper_to_zero_work"] > 1.0
     assert saved["runs"]["joint_pd"]["status"] == "completed"
     assert saved["wall_ratio_paper_to_joint_pd"] > 1.0
+    # The plant alone stands and costs less than the whole diagram.
+    for run in saved["plant_alone"].values():
+        assert abs(run["trunk_height_m"] - 1.0) < 0.05 and run["us_per_step"] > 0
+    assert saved["wall_ratio_paper_to_plant"] > 1.0
+    assert saved["wall_ratio_paper_to_plant_1ms"] > 1.0
     assert "zero-work" in format_speed_report(report)
     rules = {row["nu"]: row for row in saved["fuzzy_rules"]}
     assert [rules[nu]["rules_decomposed"] for nu in (3, 5, 7)] == [18, 50, 98]

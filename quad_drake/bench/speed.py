@@ -9,6 +9,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
 
 from quad_drake.bench.timing import median_time, timed_callbacks
 from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
@@ -20,6 +22,9 @@ from quad_drake.forces.wrench import DesiredWrench
 from quad_drake.motion.stance import DesiredFeet
 from quad_drake.plant.disturbance import DisturbanceSource
 from quad_drake.plant.sensors import Measurements, TrueKinematics, _PlantKinematics
+from quad_drake.control.kinematics import joint_statics
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, stance_joint_positions
+from quad_drake.plant.model import add_quadruped
 from quad_drake.scenario import load_scenario
 from quad_drake.simulation import simulate
 
@@ -64,7 +69,11 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
                         # Without torque the legs fold and, as only the feet
                         # collide, the trunk sinks through the ground; the
                         # timing run goes on to the end regardless.
-                        ("zero_work", "{controller: !ZeroTorque {}, fall_height: -1.0e9}")):
+                        ("zero_work", "{controller: !ZeroTorque {}, fall_height: -1.0e9}"),
+                        # The paper's diagram at a 1 ms plant step.
+                        ("paper_1ms", "{plant_config: {time_step: 1.0e-3}, simulator_config: "
+                                      "{max_step_size: 1.0e-3}, force_optimizer: "
+                                      "{sample_period: 5.0e-3}, log_rate: 200.0}")):
         scenario = load_scenario(scenario_file, "paper", text)
         scenario.duration = duration
         # As the zero-work trunk sinks, the feet's wrench problem loses all
@@ -79,6 +88,9 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
         progress.write(f"  {label}: {runs[label]['real_time_factor']:.2f} × real time\n")
     wall_per_s = {label: run["wall_time"] / run["simulated_time"]
                   for label, run in runs.items()}
+    progress.write("  the plant alone ...\n")
+    plant = {label: plant_alone(scenario_file, duration, step)
+             for label, step in (("1.5ms", 1.5e-3), ("1ms", 1e-3))}
     progress.write("  fuzzy rule bases ...\n")
     report = {
         "date": time.strftime("%Y-%m-%d"), "quick": quick, "duration": duration,
@@ -90,6 +102,10 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
         "peak_memory_MiB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         "wall_ratio_paper_to_zero_work": wall_per_s["paper"] / wall_per_s["zero_work"],
         "wall_ratio_paper_to_joint_pd": wall_per_s["paper"] / wall_per_s["joint_pd"],
+        "plant_alone": plant,
+        "wall_ratio_paper_to_plant": wall_per_s["paper"] / plant["1.5ms"]["wall_per_simulated_s"],
+        "wall_ratio_paper_to_plant_1ms": (wall_per_s["paper_1ms"]
+                                          / plant["1ms"]["wall_per_simulated_s"]),
     }
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -108,6 +124,14 @@ def format_speed_report(report) -> str:
                  f"**{report['wall_ratio_paper_to_zero_work']:.2f}** |")
     lines.append(f"| wall time ratio paper / joint PD | | "
                  f"{report['wall_ratio_paper_to_joint_pd']:.2f} |")
+    for label, run in report["plant_alone"].items():
+        lines.append(f"| the plant alone, {label} step ({run['us_per_step']:.0f} µs per step) "
+                     f"| {1 / run['wall_per_simulated_s']:.2f} | "
+                     f"{run['wall_per_simulated_s']:.2f} |")
+    lines.append(f"| **wall time ratio paper / plant alone, 1.5 ms** | | "
+                 f"**{report['wall_ratio_paper_to_plant']:.2f}** |")
+    lines.append(f"| wall time ratio paper / plant alone, 1 ms | | "
+                 f"{report['wall_ratio_paper_to_plant_1ms']:.2f} |")
     lines += ["", "| ν | rules per joint, decomposed 2ν² | full ν³ | decomposed (µs) "
               "| full (µs) | full / decomposed |", "|---|---|---|---|---|---|"]
     for row in report["fuzzy_rules"]:
@@ -154,3 +178,35 @@ def fuzzy_rule_costs(nus=(3, 5, 7), repeats=7, number=200):
                      "rules_full": fls.rules_full, "decomposed_s": t_dec,
                      "full_s": t_full, "ratio_full_to_decomposed": t_full / t_dec})
     return rows
+
+
+def plant_alone(scenario_file, duration, time_step):
+    """Wall time per simulated second of the `paper` plant alone (s/s), and
+    per step (µs): the same plant and contact, standing on its four feet
+    under Drake's built-in joint PD about the stance with the stance torques
+    (legs' weight and the feet's share of the trunk's) as a constant
+    feed-forward, and no Python system at all."""
+    scenario = load_scenario(scenario_file, "paper", "{}")
+    scenario.plant_config.time_step = time_step
+    builder = DiagramBuilder()
+    handles = add_quadruped(builder, scenario.plant_config, joint_pd_gains=(3000.0, 100.0))
+    plant = handles.plant
+    nominal = scenario.nominal_model
+    q_stance = stance_joint_positions(nominal.link_lengths, nominal.foot_radius)
+    load = np.tile([0.0, 0.0, nominal.total_mass() * nominal.gravity / NUM_LEGS], (NUM_LEGS, 1))
+    feed_forward = joint_statics(q_stance.reshape(NUM_LEGS, 3), nominal.theta(),
+                                 nominal.link_masses, [0.0, 0.0, -nominal.gravity], -load)
+    builder.ExportInput(plant.get_actuation_input_port(handles.instance), "u")
+    builder.ExportInput(plant.get_desired_state_input_port(handles.instance), "x_d")
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    diagram.get_input_port(0).FixValue(context, feed_forward.ravel())
+    diagram.get_input_port(1).FixValue(context, np.concatenate([q_stance, np.zeros(NUM_JOINTS)]))
+    simulator.Initialize()
+    start = time.perf_counter()
+    simulator.AdvanceTo(duration)
+    wall = time.perf_counter() - start
+    p_WB = plant.GetPositions(plant.GetMyContextFromRoot(context))[4:7]
+    return {"time_step": time_step, "wall_per_simulated_s": wall / duration,
+            "us_per_step": 1e6 * wall / (duration / time_step), "trunk_height_m": float(p_WB[2])}

@@ -18,7 +18,7 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
                         signals: dict, plant_step, push_knowledge="measured",
                         observer: PushObserverConfig = PushObserverConfig()):
     """Adds "desired_wrench", its sample-and-holds "sampled_W", "sampled_G",
-    "sampled_p_CF", "sampled_contact", "resistible_wrench" (the sampled W, or
+    "sampled_p_CF", "sampled_w_ext_C", "sampled_contact", "resistible_wrench" (the sampled W, or
     the closest wrench the stance feet can supply) and the network
     "force_optimizer"; returns the network (output ``F_des``).
 
@@ -44,6 +44,7 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
             ("W", wrench.W_output, [resistible.W_input]),
             ("G", wrench.G_output, [resistible.G_input, network.G_input]),
             ("p_CF", wrench.p_CF_output, []),
+            ("w_ext_C", wrench.w_ext_output, []),
             ("contact", signals["contact"], [resistible.contact_input,
                                              network.contact_input])):
         hold = builder.AddNamedSystem(f"sampled_{name}", ZeroOrderHold(

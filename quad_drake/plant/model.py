@@ -20,6 +20,7 @@ from pydrake.geometry import (
 )
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
+from pydrake.multibody.tree import PdControllerGains
 from pydrake.multibody.plant import (
     AddMultibodyPlant,
     CoulombFriction,
@@ -62,12 +63,15 @@ class QuadrupedHandles:
 
 def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
                   weld_trunk: bool = False,
-                  ground_friction: float = GROUND_FRICTION) -> QuadrupedHandles:
+                  ground_friction: float = GROUND_FRICTION,
+                  joint_pd_gains=None) -> QuadrupedHandles:
     """Adds the quadruped, flat ground with friction, and the stance default.
 
     With ``weld_trunk`` the trunk is welded to the world at the stance pose
     (CoM at ``STANCE_HEIGHT``), a rig for single-leg tests; the feet then
-    stand on the ground unless the joints move them off it.
+    stand on the ground unless the joints move them off it. With
+    ``joint_pd_gains`` (Kp N·m/rad, Kd N·m·s/rad) every actuator gets Drake's
+    built-in PD, driven by the plant's desired-state input.
     """
     plant_config = plant_config or MultibodyPlantConfig(
         time_step=1e-3, discrete_contact_approximation="sap",
@@ -97,6 +101,12 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
     trunk = plant.GetBodyByName(TRUNK_BODY, instance)
     if weld_trunk:
         plant.WeldFrames(plant.world_frame(), trunk.body_frame(), X_WB)
+    if joint_pd_gains is not None:
+        # Drake's own joint PD in the plant (the benchmark's plant alone):
+        # τ = Kp (q_d − q) + Kd (v_d − v) + actuation input.
+        for index in plant.GetJointActuatorIndices(instance):
+            plant.get_joint_actuator(index).set_controller_gains(
+                PdControllerGains(p=joint_pd_gains[0], d=joint_pd_gains[1]))
     plant.Finalize()
     if not weld_trunk:
         plant.SetDefaultFloatingBaseBodyPose(trunk, X_WB)

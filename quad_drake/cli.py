@@ -33,6 +33,17 @@ def output_dir(path) -> Path:
     return path
 
 
+def positive_int(text) -> int:
+    """An argparse type: an integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
+    return value
+
+
 def add_scenario_arguments(parser):
     """--scenario_file, --scenario_name, --scenario_text, as hardware_sim.py."""
     parser.add_argument(
@@ -115,14 +126,17 @@ def _tune(args):
 
 def _sweep(args):
     from quad_drake.sweep.report import load_records, write_report, write_results
-    from quad_drake.sweep.runner import run_sweep
+    from quad_drake.sweep.runner import SchedulerError, run_sweep
     from quad_drake.sweep.spec import load_sweep
 
     spec = load_sweep(args.sweep_file, DEFAULT_SCENARIO_FILE)
     out_dir = output_dir(args.out or Path("out") / "sweeps" / spec.name)
-    ran, skipped, status = run_sweep(
-        spec, out_dir, scheduler=args.scheduler, workers=args.workers,
-        resume=not args.no_resume, dashboard=args.dashboard)
+    try:
+        ran, skipped, status = run_sweep(
+            spec, out_dir, scheduler=args.scheduler, workers=args.workers,
+            resume=not args.no_resume, dashboard=args.dashboard)
+    except SchedulerError as e:
+        raise UsageError(str(e)) from e
     records = load_records(spec, out_dir)
     write_results(spec, records, out_dir)
     write_report(spec, records, out_dir)
@@ -184,7 +198,7 @@ def main(argv=None):
         "tune", help="grid-search the baselines' gains on the tuning scenario")
     tune.add_argument("--scenario_file", default=DEFAULT_SCENARIO_FILE)
     tune.add_argument("--out", default="out/tune")
-    tune.add_argument("--workers", type=int, default=2,
+    tune.add_argument("--workers", type=positive_int, default=2,
                       help="simulations run at once, one per process (default: 2)")
     tune.set_defaults(run=_tune)
     sweep = commands.add_parser(
@@ -193,7 +207,7 @@ def main(argv=None):
     sweep.add_argument("--out", help="output folder (default: out/sweeps/<file stem>)")
     sweep.add_argument("--scheduler", metavar="ADDRESS",
                        help="a running Dask scheduler, e.g. tcp://127.0.0.1:8786")
-    sweep.add_argument("--workers", type=int,
+    sweep.add_argument("--workers", type=positive_int,
                        help="worker processes of the embedded cluster (default: cores)")
     sweep.add_argument("--no-resume", action="store_true",
                        help="rerun the runs already on disk")

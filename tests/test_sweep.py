@@ -117,3 +117,16 @@ def test_every_shipped_sweep_resolves_into_valid_runs(name):
     path = SCENARIO_FILE.parent / "sweeps" / f"{name}.yaml"
     spec = load_sweep(path, SCENARIO_FILE)
     assert len(spec.runs) == len({run.id for run in spec.runs}) >= 8
+
+
+def test_an_unreachable_scheduler_and_a_bad_worker_count_are_one_line_errors(
+        sweep_file, tmp_path, capsys):
+    # Nothing listens on port 9 of localhost (discard): refused at once.
+    assert main(["sweep", str(sweep_file), "--out", str(tmp_path / "out"),
+                 "--scheduler", "tcp://127.0.0.1:9"]) == 2
+    err = capsys.readouterr().err
+    assert "--scheduler: cannot reach tcp://127.0.0.1:9" in err and "Traceback" not in err
+    with pytest.raises(SystemExit) as exit_info:
+        main(["sweep", str(sweep_file), "--workers", "0"])
+    assert exit_info.value.code == 2
+    assert "expected an integer >= 1" in capsys.readouterr().err

@@ -57,6 +57,10 @@ def done_ids(runs_dir) -> set:
     return {p.stem for p in Path(runs_dir).glob("*.json")}
 
 
+class SchedulerError(ValueError):
+    """The Dask scheduler given cannot be reached."""
+
+
 class _Terminated(Exception):
     """SIGTERM, turned into an exception in the main thread."""
 
@@ -81,7 +85,10 @@ def run_sweep(spec: SweepSpec, out_dir, scheduler=None, workers=None, resume=Tru
     ran, status = 0, "completed"
     try:
         if scheduler:
-            client = Client(scheduler)
+            try:
+                client = Client(scheduler, timeout="5s")
+            except (OSError, TimeoutError) as e:
+                raise SchedulerError(f"--scheduler: cannot reach {scheduler}: {e}") from e
         else:
             cluster = LocalCluster(
                 n_workers=workers or os.cpu_count(), threads_per_worker=1, processes=True,

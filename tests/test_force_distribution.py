@@ -5,7 +5,8 @@ import pytest
 
 from quad_drake.bench.problems import random_feasible_problems
 from quad_drake.forces.distribution import (
-    ForceDistributionProblem, NotResistibleError, friction_pyramid, is_resistible, paper_problem, solve_reference)
+    ForceDistributionProblem, NotResistibleError, friction_pyramid, is_resistible,
+    paper_problem, solve_reference)
 from quad_drake.statics import grasp_matrix
 from quad_drake.forces.network import solve_rnn
 

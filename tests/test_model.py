@@ -7,7 +7,8 @@ from pydrake.systems.framework import DiagramBuilder
 from conftest import plant_foot_in_hip
 from quad_drake.control.kinematics import (
     foot_jacobian, foot_position, kinematic_regressor, leg_gravity_torque)
-from quad_drake.conventions import FOOT_RADIUS, JOINT_NAMES, LEG_NAMES, P_BH, STANCE_HEIGHT, stance_joint_positions
+from quad_drake.conventions import (
+    FOOT_RADIUS, JOINT_NAMES, LEG_NAMES, P_BH, STANCE_HEIGHT, stance_joint_positions)
 from quad_drake.plant.model import TRUNK_BODY, add_quadruped
 
 PAPER_LINKS = {  # mass (kg), length (m) of the paper's Sec. V

@@ -1,7 +1,6 @@
 """The reproduction notebook runs top to bottom (short duration), as Drake's
 tutorials are tested; any error or deprecation warning fails it."""
 
-import os
 from pathlib import Path
 
 import nbformat

@@ -3,7 +3,6 @@
 import dataclasses
 from pathlib import Path
 
-import pytest
 
 from conftest import SCENARIO_FILE, named_scenario
 from quad_drake.comparison import UNTUNED, compared_controllers

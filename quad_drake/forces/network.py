@@ -38,11 +38,13 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorC
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from quad_drake.forces.distribution import (
-    FRICTION_MODELS, PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, NotResistibleError, ReferenceSolver)
+    FRICTION_MODELS, PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, NotResistibleError,
+    ReferenceSolver)
 from quad_drake.statics import grasp_matrix
 
-# Λ_rnn (1/s) of the network as a solver (solve_rnn). (22)'s slowest modes decay at Λ (1 − c)/2, where c → 1 as an
-# active friction or bound row nears the span of G's rows; on the tests'
+# Λ_rnn (1/s) of the network as a solver (solve_rnn). (22)'s slowest modes
+# decay at Λ (1 − c)/2, where c → 1 as an active friction or bound row nears
+# the span of G's rows; on the tests'
 # random problems 1e-4 needs up to 0.31 s · 1e3/Λ, so 5e3 gives 62 ms; the
 # L-stable Radau integrator of solve_rnn makes the stiffness free.
 DEFAULT_GAIN = 5000.0

@@ -170,7 +170,8 @@ def _plots(spec, records, controllers, out_dir):
             rows = [r for r in records if r["controller"] == c]
             values = sorted({r["point"][path] for r in rows})
             rate = [np.mean([r["survived"] for r in rows if r["point"][path] == v]) for v in values]
-            foot = [_median([r for r in rows if r["point"][path] == v], "foot_rms_m") for v in values]
+            foot = [_median([r for r in rows if r["point"][path] == v], "foot_rms_m")
+                    for v in values]
             axes[0].plot(values, rate, "o-", label=c)
             axes[1].semilogy(values, np.asarray(foot) * 1e3, "o-", label=c)
         axes[0].set_ylabel("survived (fraction)")

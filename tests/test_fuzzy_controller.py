@@ -209,3 +209,20 @@ def test_bad_gains_and_lengths_are_value_errors():
                                 FuzzyAdaptive(K_x=0.4))
     with pytest.raises(ValueError, match="theta_hat0"):
         FuzzyAdaptiveController(stance_joint_positions(), -TRUE_THETA)
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_the_compiled_kernel_is_the_numpy_reference_to_1e_12(seed):
+    from quad_drake.control.kernels import sliding_terms, sliding_terms_reference
+
+    rng = np.random.default_rng(seed)
+    B = rng.normal(size=(2, 4, 3, 3, 3))
+    B[0] += np.eye(3)[None, :, :, None]  # well-conditioned Ĵ
+    args = (B, rng.uniform(0.3, 1.2, (4, 3)), rng.normal(0, 0.3, 36),
+            rng.normal(0, 10, (2, 4, 3)), rng.normal(size=(4, 3)), rng.normal(0, 30, (4, 3, 3)),
+            rng.uniform(0, 0.1), rng.uniform(10, 200),
+            rng.normal(0, 5, (2, 12, 3)), rng.uniform(1, 30, 2),
+            rng.dirichlet(np.ones(3), 12))
+    for compiled, reference in zip(sliding_terms(*args), sliding_terms_reference(*args)):
+        np.testing.assert_allclose(compiled, reference, rtol=1e-12,
+                                   atol=1e-12 * np.abs(reference).max())

@@ -98,6 +98,16 @@ class FuzzyApproximator:
         self._s_rates = np.array([self._s_qdd, self._s_qd])[:, None, None]
 
     @property
+    def rate_centres(self) -> np.ndarray:
+        """Centres of the [q̈_r; q̇_r] memberships, (2, J, ν)."""
+        return self._c_rates
+
+    @property
+    def rate_widths(self) -> np.ndarray:
+        """Gaussian widths of the [q̈_r; q̇_r] memberships, (2,)."""
+        return self._s_rates.ravel()
+
+    @property
     def rules_decomposed(self) -> int:
         """Rules per joint of (27)–(28): 2ν²."""
         return 2 * self.nu ** 2

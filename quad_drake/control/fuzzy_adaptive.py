@@ -58,6 +58,7 @@ from pydrake.common.value import Value
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
+from quad_drake.control.kernels import sliding_terms
 from quad_drake.control.kinematics import jacobian_basis
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import (
@@ -281,26 +282,16 @@ class FuzzyAdaptiveController(LeafSystem):
 
     def _sliding_terms(self, context, m: Measured, theta_hat) -> ControllerTerms:
         """Ĵ, s and ξ, what both τ and the adaptive laws need, from the
-        measurements ``m`` and the estimate θ̂ (4, 3, 1)."""
-        Lambda = self._gains.Lambda
-        # [x_d; ẋ_d; ẍ_d] → [ẋ_d + Λ x_d; ẍ_d + Λ ẋ_d].
-        x_des = self.x_des_input.Eval(context).reshape(3, NUM_LEGS, 3, 1)
-        targets = x_des[1:] + Lambda * x_des[:2] - m.Lambda_x
-        J_hat, J_hat_dot = (m.B @ theta_hat[:, None])[..., 0]
-        J_hat_inv = np.linalg.inv(J_hat)
-        # [q̈_r; q̇_r] with q̇_r = Ĵ⁻¹ (ẋ_d − Λ e) and
-        # q̈_r = Ĵ⁻¹ (ẍ_d − Λ ė − dĴ/dt q̇_r), where dĴ/dt also moves with
-        # θ̂: θ̂̇ of (41) depends on s, so on q̇_r but not on q̈_r.
-        rates = np.empty((2, NUM_LEGS, 3, 1))
-        np.matmul(J_hat_inv, targets[0], out=rates[1])
-        s = m.qdot - rates[1]
-        # θ̂̇_i = Ω (1 + K_f) Z_i(q, s)ᵀ F_i (Z of Property IV.1 with s for q̇).
-        theta_dot = self._theta_rate * (s.reshape(NUM_LEGS, 1, 3) @ m.F_B)
-        J_hat_dot += (m.B[0] @ theta_dot.reshape(NUM_LEGS, 1, 3, 1))[..., 0]
-        np.matmul(J_hat_inv, targets[1] - J_hat_dot @ rates[1], out=rates[0])
-        rates = rates.reshape(2, NUM_JOINTS)
-        return ControllerTerms(J_hat=J_hat, s=s.ravel(), theta_dot=theta_dot.reshape(
-            NUM_LEGS, 3), xi=self._fuzzy.rate_bases(m.q_grades, rates), rates=rates)
+        measurements ``m`` and the estimate θ̂ (4, 3, 1): q̇_r = Ĵ⁻¹ (ẋ_d −
+        Λ e) and q̈_r = Ĵ⁻¹ (ẍ_d − Λ ė − dĴ/dt q̇_r), where dĴ/dt also moves
+        with θ̂ (θ̂̇ of (41) depends on s, so on q̇_r but not on q̈_r);
+        compiled in ``quad_drake.control.kernels``."""
+        J_hat, s, theta_dot, rates, xi = sliding_terms(
+            m.B, theta_hat.reshape(NUM_LEGS, 3), self.x_des_input.Eval(context),
+            m.Lambda_x.reshape(2, NUM_LEGS, 3), m.qdot.reshape(NUM_LEGS, 3), m.F_B,
+            self._theta_rate, self._gains.Lambda, self._fuzzy.rate_centres,
+            self._fuzzy.rate_widths, m.q_grades)
+        return ControllerTerms(J_hat=J_hat, s=s, theta_dot=theta_dot, xi=xi, rates=rates)
 
     def _calc_measured(self, context, abstract_value):
         q = self.q_input.Eval(context)

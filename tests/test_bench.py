@@ -40,6 +40,9 @@ def test_bench_speed_quick_compares_with_the_zero_work_diagram(tmp_path):
         assert abs(run["trunk_height_m"] - 1.0) < 0.05 and run["us_per_step"] > 0
     assert saved["wall_ratio_paper_to_plant"] > 1.0
     assert saved["wall_ratio_paper_to_plant_1ms"] > 1.0
+    # The cache makes the kernel's first call cheaper than compiling it.
+    jit = saved["jit"]
+    assert 0 < jit["first_call_with_cache_s"] < jit["first_call_without_cache_s"]
     assert "zero-work" in format_speed_report(report)
     rules = {row["nu"]: row for row in saved["fuzzy_rules"]}
     assert [rules[nu]["rules_decomposed"] for nu in (3, 5, 7)] == [18, 50, 98]

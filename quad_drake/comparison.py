@@ -29,7 +29,8 @@ from quad_drake.control.computed_torque import ComputedTorque  # noqa: E402
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive  # noqa: E402
 from quad_drake.control.pd_gravity import PdGravity  # noqa: E402
 from quad_drake.control.task_space_pd import TaskSpacePd  # noqa: E402
-from quad_drake.files import atomic_path, write_atomically  # noqa: E402
+from quad_drake.analysis.figures import save_figure  # noqa: E402
+from quad_drake.files import write_atomically  # noqa: E402
 from quad_drake.simulation import (  # noqa: E402
     STATUS_INTERRUPTED, STATUS_TERMINATED, simulate)
 from quad_drake.tuning import load_baselines  # noqa: E402
@@ -67,10 +68,7 @@ def _overlay(runs, key_fn, ylabel, title, path):
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.legend()
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def compare(scenario, scenario_name, out_dir, baselines_file=DEFAULT_BASELINES_FILE,

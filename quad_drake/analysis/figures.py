@@ -40,10 +40,11 @@ def _leg_grid(legs, rows, title):
     return fig, axes
 
 
-def _save(fig, path):
+def save_figure(fig, path, dpi=110):
+    """``fig`` as a PNG at ``path``, written atomically, then closed."""
     fig.tight_layout()
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
+        fig.savefig(tmp, dpi=dpi, format="png")
     plt.close(fig)
     return path
 
@@ -58,7 +59,7 @@ def forces_figure(log, legs, path, number):
             ax.plot(t, log["F_meas"][:, 3 * leg + k], ":", label="measured")
             ax.set_ylabel(f"{name} (N)")
             ax.legend(loc="best", fontsize="small")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _joint_figure(log, legs, path, title, key, unit, desired=None):
@@ -77,7 +78,7 @@ def _joint_figure(log, legs, path, title, key, unit, desired=None):
                 error_ax.set_ylabel(f"{joint} error (m{unit})")
             ax.set_ylabel(f"{joint} ({unit})")
             ax.legend(loc="best", fontsize="small")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def desired_joint_angles(log) -> np.ndarray:
@@ -108,7 +109,7 @@ def theta_figure(log, path):
         ax.set_xlabel("time (s)")
         ax.set_ylabel("length (m)")
         ax.legend(fontsize="small")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def network_error_figure(log, path):
@@ -121,7 +122,7 @@ def network_error_figure(log, path):
     ax.set_xlabel("time (s)")
     ax.set_ylabel("error (N)")
     ax.legend()
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def write_figures(log, out_dir) -> list:

@@ -21,7 +21,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from quad_drake.analysis.metrics import METRICS  # noqa: E402
-from quad_drake.files import atomic_path, write_atomically  # noqa: E402
+from quad_drake.analysis.figures import save_figure  # noqa: E402
+from quad_drake.files import write_atomically  # noqa: E402
 
 Z_95 = 1.959963984540054
 
@@ -179,7 +180,7 @@ def _plots(spec, records, controllers, out_dir):
         for ax in axes:
             ax.set_xlabel(path)
             ax.legend(fontsize="small")
-        figures.append(_save(fig, out_dir / "curves.png"))
+        figures.append(save_figure(fig, out_dir / "curves.png", dpi=100))
     elif len(spec.paths) == 2:
         x_path, y_path = spec.paths
         xs, ys = _values(spec, x_path), _values(spec, y_path)
@@ -210,13 +211,6 @@ def _plots(spec, records, controllers, out_dir):
                 ax.set_title(c, fontsize="small")
                 fig.colorbar(image, ax=ax)
             fig.suptitle(title)
-            figures.append(_save(fig, out_dir / f"map_{metric}.png"))
+            figures.append(save_figure(fig, out_dir / f"map_{metric}.png", dpi=100))
     return figures
 
-
-def _save(fig, path):
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=100, format="png")
-    plt.close(fig)
-    return path

@@ -31,7 +31,7 @@ from pathlib import Path
 
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
-from quad_drake.analysis.metrics import run_metrics
+from quad_drake.analysis.metrics import contact_lost, run_metrics
 from quad_drake.control.computed_torque import ComputedTorque
 from quad_drake.control.pd_gravity import PdGravity
 from quad_drake.control.registry import ControllerConfig
@@ -99,7 +99,7 @@ def _run(scenario_file, step, config):
     result = simulate(scenario)
     logs = result.logs
     metrics = run_metrics(logs, result.simulated_time / max(result.wall_time, 1e-9))
-    in_contact = bool((logs["contact"][logs["t"] > 0.05] > 0.5).all())
+    in_contact = not contact_lost(logs)
     admissible = (result.status == "completed" and in_contact
                   and metrics["max_slip_m"] <= MAX_SLIP_M)
     return {"status": result.status, "in_contact": in_contact,

@@ -15,6 +15,11 @@ METRICS = {
 }
 
 
+def contact_lost(logs, after=0.05) -> bool:
+    """Whether any foot was off the ground after touchdown (``after`` s)."""
+    return bool((logs["contact"][logs["t"] > after] < 0.5).any())
+
+
 def settled(logs, t0=2.0):
     """Samples from t0 on (or the second half of a shorter run)."""
     return logs["t"] >= min(t0, logs["t"][-1] / 2)

@@ -1,17 +1,14 @@
 """``quad-drake bench force``: the force network (22) against the reference
 QP, its convergence, and the closed loop's integrators."""
 
-import json
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 from pydrake.solvers import MathematicalProgram, OsqpSolver
 
 from quad_drake.bench.problems import random_feasible_problems
-from quad_drake.bench.timing import median_time
-from quad_drake.files import write_atomically
+from quad_drake.bench.timing import median_time, save_report
 from quad_drake.forces.distribution import ReferenceSolver, paper_problem, solve_reference
 from quad_drake.statics import grasp_matrix
 from quad_drake.forces.network import (
@@ -172,10 +169,7 @@ def bench_force(scenario_file, out_dir, quick=False, progress=sys.stderr):
     progress.write("closed-loop integrators ...\n")
     report["integrators"] = closed_loop_integrators(scenario_file, duration,
                                                     progress=progress)
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    write_atomically(out_dir / "bench_force.json", json.dumps(report, indent=2) + "\n")
-    return report
+    return save_report(report, out_dir, "bench_force")
 
 
 def format_force_report(report) -> str:

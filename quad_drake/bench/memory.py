@@ -13,7 +13,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from quad_drake.files import write_atomically
+from quad_drake.bench.timing import save_report
 
 _PROBE = """
 import json, resource, sys
@@ -50,10 +50,7 @@ def bench_memory(scenario_file, out_dir, quick=False, progress=sys.stderr):
               "rss_growth": long["peak_rss_MiB"] / short["peak_rss_MiB"] - 1.0,
               "log_bytes_ratio": long["log_bytes"] / short["log_bytes"],
               "duration_ratio": long["duration"] / short["duration"]}
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    write_atomically(out_dir / "bench_memory.json", json.dumps(report, indent=2) + "\n")
-    return report
+    return save_report(report, out_dir, "bench_memory")
 
 
 def format_memory_report(report) -> str:

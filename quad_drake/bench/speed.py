@@ -2,23 +2,20 @@
 plant step goes."""
 
 import contextlib
-import json
 import os
 import resource
 import subprocess
 import sys
 import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from quad_drake.bench.timing import median_time, timed_callbacks
+from quad_drake.bench.timing import median_time, save_report, timed_callbacks
 from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController
-from quad_drake.files import write_atomically
 from quad_drake.forces.feasibility import ResistibleWrench
 from quad_drake.forces.network import NeuralForceOptimizer
 from quad_drake.forces.wrench import DesiredWrench
@@ -111,10 +108,7 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
         "wall_ratio_paper_to_plant_1ms": (wall_per_s["paper_1ms"]
                                           / plant["1ms"]["wall_per_simulated_s"]),
     }
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    write_atomically(out_dir / "bench_speed.json", json.dumps(report, indent=2) + "\n")
-    return report
+    return save_report(report, out_dir, "bench_speed")
 
 
 def format_speed_report(report) -> str:

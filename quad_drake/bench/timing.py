@@ -1,9 +1,21 @@
-"""Timing helpers of the benchmarks."""
+"""Timing and report helpers of the benchmarks."""
 
 import collections
 import contextlib
+import json
 import statistics
 import time
+from pathlib import Path
+
+from quad_drake.files import write_atomically
+
+
+def save_report(report, out_dir, name):
+    """``report`` as ``out_dir/<name>.json`` (atomically); returns it."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    write_atomically(out_dir / f"{name}.json", json.dumps(report, indent=2) + "\n")
+    return report
 
 
 def median_time(function, repeats, number):

@@ -23,7 +23,7 @@ from pathlib import Path
 from distributed import Client, LocalCluster, as_completed
 from tqdm import tqdm
 
-from quad_drake.analysis.metrics import run_metrics
+from quad_drake.analysis.metrics import contact_lost, run_metrics
 from quad_drake.files import write_atomically
 from quad_drake.scenario import scenario_from_yaml
 from quad_drake.simulation import simulate
@@ -40,7 +40,7 @@ def run_one(run_id, scenario_yaml, point, controller, seed, runs_dir):
         result = simulate(scenario_from_yaml(scenario_yaml, f"run {run_id}"))
         logs = result.logs
         metrics = run_metrics(logs, result.simulated_time / max(result.wall_time, 1e-9))
-        metrics["contact_lost"] = bool((logs["contact"][logs["t"] > 0.05] < 0.5).any())
+        metrics["contact_lost"] = contact_lost(logs)
         metrics["simulated_time"] = result.simulated_time
         record.update(status=result.status, metrics={
             k: (v if not isinstance(v, float) or v == v else None) for k, v in metrics.items()})

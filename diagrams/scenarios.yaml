@@ -122,3 +122,35 @@ tuning:
   motion: !Sway
     amplitude: 0.03
     frequency: 0.8
+
+# The statically stable crawl the paper is framed for (Sec. III): legs
+# swing one at a time (RL, FL, RR, FR) at 0.1 m/s, 0.5 m per cycle, three
+# cycles, three- and four-leg support phases, with `paper_hybrid`'s law
+# and link lengths; no push. The paper's 100 N bound per foot cannot carry
+# this 30 kg robot on three feet (docs/design.md), so the crawl drops the
+# paper's bounds. A stability margin of 8 cm, not the default 5: at 5 cm
+# the third foot of a three-leg support carries 8 % of the weight and
+# briefly lifts as the trunk rocks (docs/results.md).
+crawl: &crawl
+  <<: *paper
+  duration: 20.0
+  controller: *hybrid_law
+  disturbance:
+    amplitude: 0.0
+  motion: &crawl_gait !Crawl
+    stability_margin: 0.08
+  force_optimizer:
+    sample_period: 6.0e-3
+    paper_bounds: false
+
+# `crawl` with the paper's printed law (no integral force feedback).
+crawl_paper_law:
+  <<: *crawl
+  controller: *paper_law
+
+# `crawl` with the paper's push, 15 sin(2πt) N forward at the rear middle.
+crawl_push:
+  <<: *crawl
+  disturbance:
+    amplitude: 15.0
+    frequency: 1.0

@@ -42,7 +42,15 @@ SIGNALS = (
     Signal("f_ext", 3, "N", "push force in the world frame", "station.f_ext_W"),
     Signal("p_WQ", 3, "m", "push application point in the world", "station.p_WQ"),
     Signal("p_WF", 12, "m", "foot centres in the world (truth)", "station.p_WF"),
+    Signal("p_WCoM", 3, "m", "the whole robot's centre of mass in the world (truth)",
+           "station.p_WCoM"),
     Signal("contact", 4, "1", "1 if the foot touches the ground", "station.contact"),
+    Signal("v_slip", 4, "m/s", "each foot's slip speed at its ground contact (truth; a rolling "
+           "sphere foot does not slip)", "station.v_slip"),
+    Signal("stability_margin", 0, "m", "static stability margin: the signed distance of the "
+           "true CoM's ground projection inside the support polygon of the feet on the ground "
+           "(negative outside; minus the distance to a segment with two feet; NaN with none)",
+           None),
     Signal("F_des", 12, "N", "the force optimizer's output F_g^d, [f_o, f_t, f_n] per foot",
            "force_optimizer.F_des"),
     Signal("F_qp", 12, "N", "the reference QP solved for the network's W, p_CF and stance at "
@@ -54,8 +62,11 @@ SIGNALS = (
            "stance feet", "resistible_wrench.feasible"),
     Signal("p_CF", 12, "m", "foot contact points relative to the nominal CoM, as sampled for "
            "the network", "sampled_p_CF.y"),
-    Signal("stance", 4, "1", "1 for a foot in the network's problem (the contact flags as "
-           "sampled for it)", "sampled_contact.y"),
+    Signal("stance", 4, "1", "each foot's load weight in the network's problem: 0 out of it, 1 "
+           "in full stance, ramping between (its normal force bounded by the weight × m g)",
+           "stance_load.load"),
+    Signal("contact_planned", 4, "1", "1 for a foot the motion plans on the ground",
+           "motion.contact_planned"),
     Signal("w_ext", 6, "N, N·m", "the push wrench the force optimizer assumes, [force; moment "
            "about the nominal CoM]: measured, estimated or zero (push_knowledge), as "
            "sampled for the network", "sampled_w_ext_C.y"),

@@ -35,6 +35,7 @@ from quad_drake.forces.network import reference_forces
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.scenario import Scenario, scenario_to_yaml
 from quad_drake.signals import SIGNALS_BY_KEY
+from quad_drake.statics import support_margin
 from quad_drake.station import build_diagram
 from quad_drake.visualization import start_meshcat
 
@@ -48,7 +49,8 @@ class _Progress:
     ends the run at the first NaN or ±inf in a continuous state (checked at
     every step) or in a logged signal, and if the trunk falls (both checked
     every ``check_period`` of simulated time, the log's samples, so that the
-    time of a fall does not depend on the machine's speed)."""
+    time of a fall does not depend on the machine's speed); and at the
+    first step after SIGINT or SIGTERM (``signalled``)."""
 
     def __init__(self, built, name, duration, stream, fall_height, check_period):
         self._built = built
@@ -62,6 +64,8 @@ class _Progress:
         self._start = time.perf_counter()
         self._next_print = self._start
         self.fell_at = None
+        # STATUS_INTERRUPTED or STATUS_TERMINATED once a signal came.
+        self.stop_status = None
         # "<system>: <what>" of the first non-finite value, and its time.
         self.diverged = None
         self._logged = built.diagram.GetSubsystemByName("logged_signals")
@@ -72,8 +76,17 @@ class _Progress:
         self.diverged = (message, t)
         return EventStatus.ReachedTermination(None, f"diverged: {message}")
 
+    def signalled(self, signum, frame):
+        """A signal handler: the run stops at the next step. Raising from
+        the handler instead would surface inside whatever callback runs
+        (a compiled kernel turns it into a SystemError)."""
+        self.stop_status = (STATUS_INTERRUPTED if signum == signal.SIGINT
+                            else STATUS_TERMINATED)
+
     def __call__(self, root_context):
         t = root_context.get_time()
+        if self.stop_status is not None:
+            return EventStatus.ReachedTermination(None, self.stop_status)
         if not np.all(np.isfinite(root_context.get_continuous_state_vector().CopyToVector())):
             for system in self._stateful:
                 x = system.GetMyContextFromRoot(root_context).get_continuous_state_vector()
@@ -114,12 +127,6 @@ class _Progress:
         return EventStatus.DidNothing()
 
 
-class Terminated(Exception):
-    """SIGTERM (a cluster scheduler's or kill's), raised in the main thread."""
-
-
-def _terminate(signum, frame):
-    raise Terminated()
 
 
 def force_projection_error(q, theta_hat, F, tau_contact) -> np.ndarray:
@@ -142,6 +149,13 @@ def true_push_wrench(logs, nominal) -> np.ndarray:
     return np.hstack([f, np.cross(logs["p_WQ"] - p_WC.reshape(-1, 3), f)])
 
 
+def stability_margins(logs) -> np.ndarray:
+    """The ``stability_margin`` of every sample (n, m)."""
+    feet = logs["p_WF"].reshape(-1, 4, 3)[:, :, :2]
+    return np.array([support_margin(f[c > 0.5], p[:2]) for f, c, p in
+                     zip(feet, logs["contact"], logs["p_WCoM"])])
+
+
 def collect_log(built, context, scenario: Scenario) -> dict:
     """The logger's samples, and the derived signals, keyed as
     ``quad_drake.signals.SIGNALS``."""
@@ -153,8 +167,10 @@ def collect_log(built, context, scenario: Scenario) -> dict:
     logs["e_J"] = force_projection_error(
         logs["q"], logs["theta_hat"], logs["F_meas"], logs["tau_contact"])
     logs["F_qp"] = reference_forces(
-        scenario.force_optimizer, logs["W"], logs["p_CF"], logs["stance"])
+        scenario.force_optimizer, logs["W"], logs["p_CF"], logs["stance"],
+        scenario.nominal_model.total_mass() * scenario.nominal_model.gravity)
     logs["w_ext_error"] = logs["w_ext"] - true_push_wrench(logs, scenario.nominal_model)
+    logs["stability_margin"] = stability_margins(logs)
     return logs
 
 
@@ -195,12 +211,14 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
     # the main thread takes signals (a Dask worker runs tasks in another).
     in_main_thread = threading.current_thread() is threading.main_thread()
     if in_main_thread:
-        handlers = (signal.signal(signal.SIGINT, signal.default_int_handler),
-                    signal.signal(signal.SIGTERM, _terminate))
+        handlers = (signal.signal(signal.SIGINT, monitor.signalled),
+                    signal.signal(signal.SIGTERM, monitor.signalled))
     try:
         simulator.Initialize()
         simulator.AdvanceTo(scenario.duration)
-        if monitor.fell_at is not None:
+        if monitor.stop_status is not None:
+            status = monitor.stop_status
+        elif monitor.fell_at is not None:
             status = (f"stopped: trunk fell below {scenario.fall_height} m "
                       f"at t = {monitor.fell_at:.3f} s")
         elif monitor.diverged is not None:
@@ -208,10 +226,6 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
             status = f"diverged: {message} at t = {t:.4f} s"
     except RuntimeError as e:
         status = f"stopped: {e}"
-    except Terminated:
-        status = STATUS_TERMINATED
-    except KeyboardInterrupt:
-        status = STATUS_INTERRUPTED
     except Exception as e:
         # An error raised inside a Python system reaches here with its own
         # type; the run still ends with its log saved.

@@ -49,3 +49,53 @@ def null_space_projector(p_RF) -> np.ndarray:
     matter: moving it multiplies G by an invertible matrix."""
     G = grasp_matrix(p_RF)
     return np.eye(G.shape[1]) - np.linalg.pinv(G) @ G
+
+
+def _cross2(a, b) -> float:
+    """The z component of a × b for 2-D vectors."""
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
+def _convex_hull(points) -> np.ndarray:
+    """The convex hull of 2-D points (k, 2), counter-clockwise (Andrew's
+    monotone chain)."""
+    pts = sorted(map(tuple, np.asarray(points, dtype=float)))
+    if len(pts) <= 2:
+        return np.array(pts)
+
+    def half(sequence):
+        chain = []
+        for p in sequence:
+            while len(chain) >= 2 and _cross2(np.subtract(chain[-1], chain[-2]),
+                                              np.subtract(p, chain[-2])) <= 0:
+                chain.pop()
+            chain.append(p)
+        return chain[:-1]
+
+    return np.array(half(pts) + half(reversed(pts)))
+
+
+def _segment_distance(p, a, b) -> float:
+    ab = b - a
+    s = np.clip(np.dot(p - a, ab) / max(np.dot(ab, ab), 1e-300), 0.0, 1.0)
+    return float(np.linalg.norm(p - (a + s * ab)))
+
+
+def support_margin(feet_xy, p_xy) -> float:
+    """The signed distance (m) of the point ``p_xy`` (2) inside the support
+    polygon, the convex hull of ``feet_xy`` (k, 2): positive inside (the
+    static stability margin), negative outside; with fewer than three feet
+    the polygon is a segment or a point and the margin is minus the distance
+    to it; NaN with no foot."""
+    p = np.asarray(p_xy, dtype=float)
+    hull = _convex_hull(feet_xy)
+    if len(hull) == 0:
+        return float("nan")
+    if len(hull) == 1:
+        return -float(np.linalg.norm(p - hull[0]))
+    edges = list(zip(hull, np.roll(hull, -1, axis=0)))
+    distance = min(_segment_distance(p, a, b) for a, b in edges)
+    if len(hull) == 2:
+        return -distance
+    inside = all(_cross2(b - a, p - a) >= 0 for a, b in edges)
+    return distance if inside else -distance

@@ -25,6 +25,7 @@ from pydrake.systems.primitives import RandomSource
 
 from quad_drake.control.registry import add_controller
 from quad_drake.forces.optimizer import add_force_optimizer
+from quad_drake.motion.base import motion_signals
 from quad_drake.motion.registry import add_motion
 from quad_drake.plant.model import TRUNK_BODY, add_quadruped
 from quad_drake.plant.sensors import MEASUREMENTS, TRUTH, GroundTruth, QuadrupedSensors
@@ -45,7 +46,7 @@ class QuadrupedStation(Diagram):
     Input port: actuation (N·m, 12): joint torques, actuator order.
     Output ports: those of ``MEASURED_PORTS`` (q, v, F_meas, x_foot,
     xdot_foot, tau_contact, contact, f_ext_W) and ``TRUTH_PORTS`` (p_WB,
-    rpy_WB, p_WF, p_WQ, and tau_applied: the joint torques the plant applied,
+    rpy_WB, p_WF, p_WCoM, v_slip, p_WQ, and tau_applied: the joint torques the plant applied,
     the actuation within the effort limits, N·m); units as in
     ``QuadrupedSensors``, ``GroundTruth`` and ``DisturbanceSource``.
     """
@@ -91,6 +92,8 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     # The ground truth, for logs and tests.
     truth = builder.AddNamedSystem("ground_truth", GroundTruth(handles))
     builder.Connect(plant.get_state_output_port(), truth.plant_state_input)
+    builder.Connect(plant.get_contact_results_output_port(),
+                    truth.contact_results_input)
 
     # The exported outputs: measurements, the sensed push, the truth.
     for name, _ in MEASUREMENTS:
@@ -137,8 +140,9 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
     nominal = scenario.nominal_model
 
     # The desired foot motion, from the belief.
-    motion = add_motion(builder, scenario.motion, nominal)
-    signals["x_des"] = motion.GetOutputPort("x_des")
+    motion = add_motion(builder, scenario.motion, nominal, signals,
+                        scenario.plant_config.time_step or 1e-3)
+    signals.update(motion_signals(motion))
 
     # The force optimizer: desired wrench, sampled problem, network (22).
     optimizer = add_force_optimizer(
@@ -146,6 +150,7 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
         signals, scenario.plant_config.time_step or 1e-3, scenario.push_knowledge,
         scenario.push_observer)
     signals["F_des"] = optimizer.GetOutputPort("F_des")
+    signals["load"] = builder.GetSubsystemByName("stance_load").GetOutputPort("load")
 
     # The controller the scenario's config selects, driving the plant.
     controller = add_controller(builder, scenario.controller, nominal,

@@ -40,8 +40,12 @@ def test_metrics_on_a_hand_made_log():
             "F_meas": np.tile([3.0, 4.0, 70.0], (n, 4)), "F_des": np.tile([0.0, 0.0, 70.0], (n, 4)),
             "rpy_WB": np.column_stack([np.full(n, np.radians(1.0)), np.zeros((n, 2))]),
             "p_WF": np.zeros((n, 12)), "tau": np.full((n, 12), -900.0),
-            "tau_applied": np.full((n, 12), -7.0), "feasible": np.ones(n)}
-    logs["p_WF"][-1, 0] = 0.002
+            "tau_applied": np.full((n, 12), -7.0), "feasible": np.ones(n),
+            "contact": np.ones((n, 4)), "v_slip": np.zeros((n, 4))}
+    # A foot slipping at 2 cm/s for 10 samples of 10 ms: 2 mm, counted from
+    # the slip speed, not from its centre's drift (which also rolls).
+    logs["v_slip"][200:210, 1] = 0.02
+    logs["p_WF"][-1, 0] = 0.05
     logs["feasible"][100:150] = 0.0  # 50 samples of 10 ms
     row = run_metrics(logs, 0.5)
     assert row == pytest.approx({

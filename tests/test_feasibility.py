@@ -23,7 +23,7 @@ def through_ports(W, G, contact, mu=0.6):
     context = system.CreateDefaultContext()
     system.W_input.FixValue(context, W)
     system.G_input.FixValue(context, np.asarray(G).ravel())
-    system.contact_input.FixValue(context, contact)
+    system.load_input.FixValue(context, contact)
     return system.W_output.Eval(context), system.feasible_output.Eval(context)[0]
 
 
@@ -79,7 +79,9 @@ def test_a_push_beyond_the_bounds_keeps_F_des_admissible_and_is_flagged(text):
     logs = result.logs
     assert result.status == "completed" or result.status.startswith("stopped: trunk fell")
     for key, value in logs.items():
-        if key != "F_qp":  # NaN by definition where the QP has no solution
+        # NaN by definition: F_qp where the QP has no solution, the margin
+        # with no foot on the ground.
+        if key not in ("F_qp", "stability_margin"):
             assert np.all(np.isfinite(value)), key
     F = logs["F_des"].reshape(-1, 4, 3)
     assert np.all(F[..., 2] >= 0.0) and np.all(F[..., 2] <= 100.0)

@@ -34,7 +34,7 @@ def fixed_controller(seed):
         "x_foot": x_foot, "xdot_foot": xdot_foot,
         "F_meas": rng.normal(0, 30, 12), "tau_contact": rng.normal(0, 20, 12),
         "F_des": rng.normal(0, 30, 12), "x_des": x_des,
-        "contact": np.array([1.0, 1.0, 1.0, 0.0])}
+        "load": np.array([1.0, 1.0, 1.0, 0.0])}
     for name, value in inputs.items():
         getattr(controller, f"{name}_input").FixValue(context, value)
     x = context.get_continuous_state_vector().CopyToVector()

@@ -30,7 +30,7 @@ def solver_costs(repeats=7, number=200):
     context = network.CreateDefaultContext()
     network.W_input.FixValue(context, problem.W)
     network.G_input.FixValue(context, problem.G.ravel())
-    network.contact_input.FixValue(context, np.ones(4))
+    network.load_input.FixValue(context, np.ones(4))
     context.SetContinuousState(np.random.default_rng(0).normal(
         size=network.num_continuous_states()))
     derivatives = network.AllocateTimeDerivatives()

@@ -41,11 +41,17 @@ controller also integrates the force error the feet can change,
 η̇ = k_I N (F_d − F), and adds −Ĵᵀ η to u, so that constant force errors,
 such as the feet squeezing the ground (internal forces that the position
 loop cannot see), are driven out. N = I − G⁺G projects onto the foot forces
-that exert no net wrench (``quad_drake.statics``; G from the measured stance
-feet): the net wrench is set by the robot's weight and the push, not by the
+that exert no net wrench (``quad_drake.statics``; G from the stance feet of
+the force optimizer's problem): the net wrench is set by the robot's weight and the push, not by the
 legs, so where F_d's net wrench is wrong (a wrong nominal mass, a push
-estimate's error) integrating that part would only wind up. A swing foot's
-η decays at rate k_I.
+estimate's error) integrating that part would only wind up. A foot out of
+the problem (a swing foot, or one down before its planned touchdown) has
+F_d = 0 and its η decays at rate k_I: integrating its F_d − F would push
+an early foot back off the ground.
+
+What adapts when: Θ¹, Θ² (29)–(30) on every leg, in stance and in swing
+(they follow s); θ̂ (41) only in stance, since Z(q, s)ᵀ F vanishes with
+F = 0 in swing; η only on the feet in the force problem.
 
 Inputs never include the plant's parameters: only measured signals, the
 optimizer's F_d, the desired trajectory, and the controller's own state.
@@ -187,8 +193,9 @@ class FuzzyAdaptiveController(LeafSystem):
       tau_contact (N·m): joint-torque-sensor reading Jᵀ F.
       F_des (N): the force optimizer's F_d.
       x_des: [x_d; ẋ_d; ẍ_d] (36), e.g. from ``DesiredFeet``.
-      contact: 4 flags, 1.0 for a foot touching the ground (read by the
-        force integral only).
+      load: (4) each foot's load weight in the force optimizer's problem
+        (``ContactLoad``; read by the force integral only: it acts on the
+        feet with load > 0).
     Output ports:
       tau (N·m): joint torques (12).
       theta_hat (m): the link-length estimate (12), a state output.
@@ -225,11 +232,11 @@ class FuzzyAdaptiveController(LeafSystem):
         self.tau_contact_input = self.DeclareVectorInputPort("tau_contact", NUM_JOINTS)
         self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
         self.x_des_input = self.DeclareVectorInputPort("x_des", 3 * NUM_JOINTS)
-        self.contact_input = self.DeclareVectorInputPort("contact", NUM_LEGS)
+        self.load_input = self.DeclareVectorInputPort("load", NUM_LEGS)
 
         measured_ports = (self.q_input, self.v_input, self.x_foot_input,
                           self.xdot_foot_input, self.F_meas_input,
-                          self.tau_contact_input, self.contact_input)
+                          self.tau_contact_input, self.load_input)
         self._measured = self.DeclareCacheEntry(
             "measured",
             ValueProducer(allocate=Value(object()).Clone, calc=self._calc_measured),
@@ -304,7 +311,7 @@ class FuzzyAdaptiveController(LeafSystem):
         F = self.F_meas_input.Eval(context)
         stance = N = None
         if self._gains.K_force_integral > 0:
-            feet = self.contact_input.Eval(context) > 0.5
+            feet = self.load_input.Eval(context) > 0
             stance = np.repeat(feet, 3)
             N = null_space_projector(
                 (P_BH + self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3))[feet])

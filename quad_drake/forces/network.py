@@ -72,10 +72,13 @@ class ForceOptimizerConfig:
     # Precondition the equality G F = W (see NeuralForceOptimizer); false
     # runs the printed eq. (22).
     precondition: bool = True
+    # Time (s) over which a foot measured down after a late (or unplanned)
+    # touchdown gains its load (``ContactLoad``).
+    touchdown_ramp: float = 0.15
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
-        for name in ("gain", "mu"):
+        for name in ("gain", "mu", "touchdown_ramp"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0):
                 raise ValueError(f"{name}: must be a finite number > 0, got {value}")
@@ -134,24 +137,28 @@ class NeuralForceOptimizer(LeafSystem):
     Input ports:
       W: (r) wrench the feet must supply (N, N·m).
       G: (r·3k) balance matrix, row-major (``grasp_matrix``).
-      contact: (k) 1 for a foot in stance, 0 for a swing foot.
+      load: (k) each foot's load weight ℓ in [0, 1]: 0 for a swing foot,
+        1 in stance; a foot with ℓ > 0 is in the problem, and with
+        ``load_bound`` its normal force is bounded by ℓ · load_bound (N), so
+        that a ramp of ℓ unloads or loads it without a step.
     Output ports:
       F_des: (3k) the network's foot forces, [f_o, f_t, f_n] per foot (N),
         clipped into the admissible set (0 ≤ f_n, the friction model, the
         bounds) so that no transient of the network commands an
         inadmissible force; at the fixed point the clip is inactive.
-        Depends on the state only.
+        Depends on the state (and the load weights with ``load_bound``).
     """
 
     def __init__(self, num_feet=4, mu=0.6, Q=None, b=None, f_min=None,
                  f_max=None, friction="pyramid", gain=DEFAULT_GAIN,
-                 num_wrench_rows=6, precondition=True):
+                 num_wrench_rows=6, precondition=True, load_bound=None):
         super().__init__()
         n, r = 3 * num_feet, num_wrench_rows
         # Validates every field the same way as the reference problem does.
         template = ForceDistributionProblem(
             G=np.zeros((r, n)), W=np.zeros(r), mu=mu, Q=Q, b=b,
-            f_min=f_min, f_max=f_max, friction=friction)
+            f_min=f_min, f_max=f_max, friction=friction,
+            load_bound=None if load_bound is None else np.full(num_feet, load_bound))
         if not (np.isfinite(gain) and gain > 0):
             raise ValueError(f"gain: must be a finite number > 0, got {gain}")
         self._Q, self._b = template.Q, template.b
@@ -171,7 +178,7 @@ class NeuralForceOptimizer(LeafSystem):
         self.DeclareContinuousState(n + self._m + r)
         self.W_input = self.DeclareVectorInputPort("W", r)
         self.G_input = self.DeclareVectorInputPort("G", r * n)
-        self.contact_input = self.DeclareVectorInputPort("contact", num_feet)
+        self.load_input = self.DeclareVectorInputPort("load", num_feet)
         # What changes with the inputs only, not with the state the
         # integrator varies: see ActiveProblem.
         self._active_problem = self.DeclareCacheEntry(
@@ -183,21 +190,25 @@ class NeuralForceOptimizer(LeafSystem):
                     M=np.zeros((n + self._m + r, n + self._m + r)),
                     offset=np.zeros(n + self._m + r))).Clone,
                 calc=self._calc_active_problem),
-            {self.G_input.ticket(), self.contact_input.ticket()})
+            {self.G_input.ticket(), self.load_input.ticket()})
         # ActiveProblem.offset with the preconditioned wrench D W in its λ rows.
         self._offset = self.DeclareCacheEntry(
             "offset",
             ValueProducer(allocate=Value(np.zeros(n + self._m + r)).Clone,
                           calc=self._calc_offset),
-            {self.W_input.ticket(), self.G_input.ticket(), self.contact_input.ticket()})
+            {self.W_input.ticket(), self.G_input.ticket(), self.load_input.ticket()})
+        # With load bounds the clip reads the load weights (a held sample in
+        # a diagram); without, F_des has no direct feedthrough.
         self.F_des_output = self.DeclareVectorOutputPort(
-            "F_des", n, self._calc_F_des, prerequisites_of_calc={self.xc_ticket()})
+            "F_des", n, self._calc_F_des,
+            prerequisites_of_calc={self.xc_ticket()} | (
+                {self.load_input.ticket()} if load_bound is not None else set()))
 
     @classmethod
-    def from_config(cls, config: ForceOptimizerConfig, num_feet=4):
+    def from_config(cls, config: ForceOptimizerConfig, num_feet=4, load_bound=None):
         """The closed-loop network of a scenario."""
         return cls(num_feet=num_feet, gain=config.gain,
-                   precondition=config.precondition,
+                   precondition=config.precondition, load_bound=load_bound,
                    **config.problem_fields(num_feet))
 
     @classmethod
@@ -216,18 +227,24 @@ class NeuralForceOptimizer(LeafSystem):
 
     def _calc_F_des(self, context, output):
         output.SetFromVector(self._admissible(
-            context.get_continuous_state_vector().CopyToVector()[:self._n]))
+            context.get_continuous_state_vector().CopyToVector()[:self._n],
+            self.load_input.Eval(context)))
 
-    def _admissible(self, F) -> np.ndarray:
-        """F clipped per foot: f_n into [max(0, f_min), f_max], then each
-        tangent into the bounds and the friction limit μ_p f_n (the pyramid;
-        the cone scales the tangential force to its radius first)."""
+    def _admissible(self, F, load) -> np.ndarray:
+        """F clipped per foot: f_n into [max(0, f_min), f_max] (and below its
+        load bound), then each tangent into the bounds and the friction
+        limit μ_p f_n (the pyramid; the cone scales the tangential force to
+        its radius first)."""
+        c = self._constraints.c_for_load(load)
         # The common case, already admissible, costs one product.
         if self._constraints.friction == "pyramid" and np.all(
-                self._constraints.A @ F <= self._constraints.c) and np.all(F[2::3] >= 0):
+                self._constraints.A @ F <= c) and np.all(F[2::3] >= 0):
             return F
         f = F.reshape(-1, 3).copy()
-        f[:, 2] = np.clip(f[:, 2], np.maximum(self._f_lo[:, 2], 0.0), self._f_hi[:, 2])
+        f_hi = self._f_hi[:, 2]
+        if len(self._constraints.load_rows):
+            f_hi = np.minimum(f_hi, c[self._constraints.load_rows])
+        f[:, 2] = np.clip(f[:, 2], np.maximum(self._f_lo[:, 2], 0.0), f_hi)
         limit = self._mu_p * f[:, 2]
         if self._constraints.friction == "cone":
             shear = np.hypot(f[:, 0], f[:, 1])
@@ -264,7 +281,7 @@ class NeuralForceOptimizer(LeafSystem):
 
     def _calc_active_problem(self, context, abstract_value):
         n, m, r = self._n, self._m, self._r
-        active = (self.contact_input.Eval(context) > 0.5).astype(float)
+        active = (self.load_input.Eval(context) > 0).astype(float)
         columns, rows, M, offset = self._contact_structure(active)
         G = self.G_input.Eval(context).reshape(r, n) * columns
         D = equality_preconditioner(G) if self._precondition else np.eye(r)
@@ -279,6 +296,12 @@ class NeuralForceOptimizer(LeafSystem):
         p = self._active_problem.Eval(context)
         offset = p.offset.copy()
         offset[self._n + self._m:] = p.D @ self.W_input.Eval(context)
+        constraints = self._constraints
+        if len(constraints.load_rows):
+            # The load rows' −c, at ℓ N for this sample's load weights.
+            rows = self._n + constraints.num_cone_rows + constraints.load_rows
+            offset[rows] = -constraints.c_for_load(
+                self.load_input.Eval(context))[constraints.load_rows]
         abstract_value.set_value(offset)
 
     def DoCalcTimeDerivatives(self, context, derivatives):
@@ -317,7 +340,7 @@ def network_simulator(problem: ForceDistributionProblem, gain=DEFAULT_GAIN,
     context = simulator.get_mutable_context()
     network.W_input.FixValue(context, problem.W)
     network.G_input.FixValue(context, problem.G.ravel())
-    network.contact_input.FixValue(context, np.ones(problem.num_feet))
+    network.load_input.FixValue(context, np.ones(problem.num_feet))
     ApplySimulatorConfig(simulator_config or default_simulator_config(), simulator)
     return simulator, network
 
@@ -346,23 +369,29 @@ def solve_rnn(problem: ForceDistributionProblem, gain=DEFAULT_GAIN,
     return F
 
 
-def reference_forces(config: ForceOptimizerConfig, W, p_CF, contact) -> np.ndarray:
+def reference_forces(config: ForceOptimizerConfig, W, p_CF, load, load_bound=None) -> np.ndarray:
     """``solve_reference`` for each sample of a log (n × 12, N): the QP of
     the network's problem for the same W (n × 6), foot points p_CF (n × 12)
-    and contact flags (n × 4). Rows with no foot in contact, or a wrench the
-    stance feet cannot resist, are NaN."""
+    and load weights (n × 4; the feet with weight > 0, each normal force
+    bounded by its weight × ``load_bound`` when given). Rows with no foot
+    in stance, or a wrench the stance feet cannot resist, are NaN."""
     F_qp = np.full((len(W), 12), np.nan)
     solvers = {}
-    for i, (W_i, p_i, c_i) in enumerate(zip(W, p_CF, contact)):
-        feet = np.flatnonzero(c_i > 0.5)
+    for i, (W_i, p_i, l_i) in enumerate(zip(W, p_CF, load)):
+        feet = np.flatnonzero(l_i > 0)
         if not len(feet):
             continue
         G = grasp_matrix(p_i.reshape(4, 3)[feet])
-        if len(feet) not in solvers:
-            solvers[len(feet)] = ReferenceSolver(ForceDistributionProblem(
-                G=G, W=W_i, **config.problem_fields(len(feet))))
+        k = len(feet)
+        if k not in solvers:
+            problem = ForceDistributionProblem(
+                G=G, W=W_i, load_bound=None if load_bound is None else np.full(k, load_bound),
+                **config.problem_fields(k))
+            solvers[k] = (ReferenceSolver(problem), problem.constraints())
+        solver, constraints = solvers[k]
         try:
-            F = solvers[len(feet)].solve(G, W_i)
+            F = solver.solve(G, W_i, constraints.c_for_load(l_i[feet])
+                             if len(constraints.c) else None)
         except NotResistibleError:
             continue
         F_qp[i].reshape(4, 3)[feet] = F.reshape(-1, 3)

@@ -5,6 +5,7 @@ import numpy as np
 from pydrake.systems.primitives import ZeroOrderHold
 
 from quad_drake.conventions import stance_feet_H, stance_joint_positions
+from quad_drake.forces.contact_load import ContactLoad
 from quad_drake.forces.distribution import (
     ForceDistributionProblem, infeasibility_reason, is_resistible)
 from quad_drake.forces.feasibility import ResistibleWrench
@@ -18,15 +19,18 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
                         signals: dict, plant_step, push_knowledge="measured",
                         observer: PushObserverConfig = PushObserverConfig()):
     """Adds "desired_wrench", its sample-and-holds "sampled_W", "sampled_G",
-    "sampled_p_CF", "sampled_w_ext_C", "sampled_contact", "resistible_wrench" (the sampled W, or
-    the closest wrench the stance feet can supply) and the network
-    "force_optimizer"; returns the network (output ``F_des``).
+    "sampled_p_CF", "sampled_w_ext_C", the feet's load weights "stance_load"
+    (``ContactLoad``), "resistible_wrench" (the sampled W, or the closest
+    wrench the stance feet can supply) and the network "force_optimizer";
+    returns the network (output ``F_des``). A foot's normal force is bounded
+    by its load weight times the nominal weight m g.
 
     The network's problem is sampled and held every ``config.sample_period``
     (every plant step if 0): the network's integrator then sees inputs that
     stay cached, and W, G are computed once per sample. ``signals`` (name ->
     OutputPort) must hold the measured signals (q, x_foot, contact, and
-    f_ext_W when the push is measured). With ``push_knowledge`` "estimated"
+    f_ext_W when the push is measured) and the motion's (load_planned,
+    a_WB_des). With ``push_knowledge`` "estimated"
     a "push_observer" (``PushObserver``) estimates the push wrench."""
     if push_knowledge == "estimated":
         push = builder.AddNamedSystem("push_observer", PushObserver(nominal, observer))
@@ -35,18 +39,22 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
     wrench = builder.AddNamedSystem(
         "desired_wrench", DesiredWrench(nominal, p_BQ, push_knowledge))
     connect_inputs(builder, wrench, signals)
+    load_bound = nominal.total_mass() * nominal.gravity
     network = builder.AddNamedSystem(
-        "force_optimizer", NeuralForceOptimizer.from_config(config))
+        "force_optimizer", NeuralForceOptimizer.from_config(config, load_bound=load_bound))
     resistible = builder.AddNamedSystem(
-        "resistible_wrench", ResistibleWrench(**config.problem_fields()))
+        "resistible_wrench", ResistibleWrench(load_bound=load_bound,
+                                              **config.problem_fields()))
     period = config.sample_period or plant_step
+    load = builder.AddNamedSystem("stance_load", ContactLoad(period, config.touchdown_ramp))
+    connect_inputs(builder, load, signals)
+    builder.Connect(load.load_output, resistible.load_input)
+    builder.Connect(load.load_output, network.load_input)
     for name, source, sinks in (
             ("W", wrench.W_output, [resistible.W_input]),
             ("G", wrench.G_output, [resistible.G_input, network.G_input]),
             ("p_CF", wrench.p_CF_output, []),
-            ("w_ext_C", wrench.w_ext_output, []),
-            ("contact", signals["contact"], [resistible.contact_input,
-                                             network.contact_input])):
+            ("w_ext_C", wrench.w_ext_output, [])):
         hold = builder.AddNamedSystem(f"sampled_{name}", ZeroOrderHold(
             period, source.size()))
         builder.Connect(source, hold.get_input_port())
@@ -66,6 +74,7 @@ def initial_wrench_problem(config: ForceOptimizerConfig, nominal, push_force_W, 
                                                             nominal.foot_radius))
     wrench.x_foot_input.FixValue(context, stance_feet_H(
         nominal.link_lengths[0], nominal.foot_radius).ravel())
+    wrench.a_WB_input.FixValue(context, np.zeros(3))
     if push_knowledge == "measured":
         wrench.f_ext_input.FixValue(context, push_force_W)
     elif push_knowledge == "estimated":

@@ -40,7 +40,8 @@ PUSH_KNOWLEDGE = ("measured", "estimated", "unknown")
 
 
 class DesiredWrench(LeafSystem):
-    """W = −(gravity wrench + push wrench) about the nominal CoM C.
+    """W = m a_d − (gravity wrench + push wrench) about the nominal CoM C,
+    with m the nominal mass and a_d the trunk's planned acceleration.
 
     What the push wrench is depends on ``push_knowledge``: ``measured`` (the
     paper's assumption) takes the force from a sensor at the push's point
@@ -50,6 +51,7 @@ class DesiredWrench(LeafSystem):
     Input ports:
       q (rad): measured joint positions (12).
       x_foot (m): measured foot centres in the hip frames (12).
+      a_WB_des (m/s²): the trunk's planned acceleration (3), the motion's.
       f_ext_W (N, measured only): the measured push force at ``p_BQ``.
       w_ext_C (estimated only): the estimated push wrench [force (N);
         moment about C (N·m)].
@@ -67,10 +69,12 @@ class DesiredWrench(LeafSystem):
                              f"got {push_knowledge!r}")
         self._com = NominalCom(nominal)
         self._p_BQ = np.asarray(p_BQ, dtype=float).reshape(3)
-        self._weight = np.array([0.0, 0.0, -nominal.total_mass() * nominal.gravity])
+        self._mass = nominal.total_mass()
+        self._weight = np.array([0.0, 0.0, -self._mass * nominal.gravity])
         self._foot_bottom = np.array([0.0, 0.0, -nominal.foot_radius])
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
         self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
+        self.a_WB_input = self.DeclareVectorInputPort("a_WB_des", 3)
         # The CoM changes with q only, not with the (time-varying) push.
         self._com_cache = self.DeclareCacheEntry(
             "p_BC", ValueProducer(allocate=Value(np.zeros(3)).Clone,
@@ -104,7 +108,8 @@ class DesiredWrench(LeafSystem):
                 self._push_cache.Eval(context)),
             prerequisites_of_calc={self._push_cache.ticket()})
         self.W_output = self.DeclareVectorOutputPort(
-            "W", 6, self._calc_W, prerequisites_of_calc={self._push_cache.ticket()})
+            "W", 6, self._calc_W, prerequisites_of_calc={self._push_cache.ticket(),
+                                                          self.a_WB_input.ticket()})
         self.G_output = self.DeclareVectorOutputPort(
             "G", 6 * NUM_JOINTS, self._calc_G, prerequisites_of_calc=geometry)
         self.p_CF_output = self.DeclareVectorOutputPort(
@@ -136,7 +141,8 @@ class DesiredWrench(LeafSystem):
 
     def _calc_W(self, context, output):
         w_ext = self._push_cache.Eval(context)
-        output.SetFromVector(-np.concatenate([self._weight + w_ext[:3], w_ext[3:]]))
+        force = self._mass * self.a_WB_input.Eval(context) - self._weight - w_ext[:3]
+        output.SetFromVector(np.concatenate([force, -w_ext[3:]]))
 
     def _calc_G(self, context, output):
         output.SetFromVector(self._geometry_cache.Eval(context)[1].ravel())

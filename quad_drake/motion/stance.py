@@ -3,9 +3,8 @@
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
-
-from quad_drake.conventions import NUM_JOINTS, stance_feet_H
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, stance_feet_H
+from quad_drake.motion.base import MotionSample, MotionSource
 
 
 @dataclass
@@ -21,7 +20,7 @@ class Stance:
             raise ValueError(f"lift: must be finite, got {self.lift}")
         return self
 
-    def make_motion(self, nominal):
+    def make_motion(self, nominal, period=None):
         return DesiredFeet(nominal, lift=self.lift)
 
 
@@ -44,24 +43,22 @@ class Sway:
             raise ValueError(f"frequency: must be > 0, got {self.frequency}")
         return self
 
-    def make_motion(self, nominal):
+    def make_motion(self, nominal, period=None):
         return DesiredFeet(nominal, lift=self.lift, sway_amplitude=self.amplitude,
                            sway_frequency=self.frequency)
 
 
-class DesiredFeet(LeafSystem):
+class DesiredFeet(MotionSource):
     """x_d, ẋ_d, ẍ_d of every foot in its hip frame, about the stance of the
-    nominal model (belief): each foot straight below its hip-link end.
+    nominal model (belief): each foot straight below its hip-link end, all
+    four planned on the ground with their full load.
 
     A trunk sway z_B(t) = A sin(2π f t) moves the feet by −z_B relative to
-    the hips.
-
-    Output ports:
-      x_des: [x_d (m, 12); ẋ_d (m/s, 12); ẍ_d (m/s², 12)], leg-major.
+    the hips and is the trunk's planned acceleration. Ports as
+    ``MotionSource``'s.
     """
 
     def __init__(self, nominal, lift=0.0, sway_amplitude=0.0, sway_frequency=0.5):
-        super().__init__()
         if sway_amplitude < 0 or not sway_frequency > 0:
             raise ValueError("sway_amplitude must be >= 0 and sway_frequency > 0")
         self._x0 = stance_feet_H(nominal.link_lengths[0], nominal.foot_radius).ravel()
@@ -70,19 +67,15 @@ class DesiredFeet(LeafSystem):
         self._omega = 2 * np.pi * sway_frequency
         self._z = np.zeros(NUM_JOINTS)
         self._z[2::3] = 1.0
-        # Without sway the feet hold still: x_des depends on nothing, so it is
-        # computed once instead of at every time step.
-        self.x_des_output = self.DeclareVectorOutputPort(
-            "x_des", 3 * NUM_JOINTS, self._calc,
-            prerequisites_of_calc={self.time_ticket() if self._amplitude > 0
-                                   else self.nothing_ticket()})
+        # Without sway the feet hold still and the sample is computed once.
+        super().__init__(time_varying=self._amplitude > 0)
 
-    def evaluate(self, t):
-        """(x_d, ẋ_d, ẍ_d) at time t (s)."""
+    def evaluate(self, t) -> MotionSample:
         w, A = self._omega, self._amplitude
-        return (self._x0 - A * np.sin(w * t) * self._z,
-                -A * w * np.cos(w * t) * self._z,
-                A * w * w * np.sin(w * t) * self._z)
-
-    def _calc(self, context, output):
-        output.SetFromVector(np.concatenate(self.evaluate(context.get_time())))
+        z_ddot = -A * w * w * np.sin(w * t)
+        return MotionSample(
+            x=self._x0 - A * np.sin(w * t) * self._z,
+            xdot=-A * w * np.cos(w * t) * self._z,
+            xddot=-z_ddot * self._z,
+            contact=np.ones(NUM_LEGS), load=np.ones(NUM_LEGS),
+            a_WB=np.array([0.0, 0.0, z_ddot]))

@@ -99,6 +99,13 @@ MEASUREMENTS = (("q", NUM_JOINTS), ("v", NUM_JOINTS), ("F_meas", NUM_JOINTS),
                 ("tau_contact", NUM_JOINTS), ("contact", NUM_LEGS), ("omega_B", 3))
 
 
+def leg_of_shank(handles) -> dict:
+    """{shank body index: leg index}: the foot sphere is the shank's."""
+    plant = handles.plant
+    return {plant.GetBodyByName(f"{leg}_shank", handles.instance).index(): i
+            for i, leg in enumerate(LEG_NAMES)}
+
+
 class Measurements(_PlantKinematics):
     """Every measured signal in one vector, in the order of MEASUREMENTS.
 
@@ -124,9 +131,7 @@ class Measurements(_PlantKinematics):
         # (foot frame, hip frame, the leg's velocity indices) per leg.
         self._legs = list(zip(self._foot_frames, self._hip_frames,
                               handles.v_index.reshape(NUM_LEGS, 3)))
-        self._leg_of_body = {
-            plant.GetBodyByName(f"{leg}_shank", handles.instance).index(): i
-            for i, leg in enumerate(LEG_NAMES)}
+        self._leg_of_body = leg_of_shank(handles)
         self.measurements_output = self.DeclareVectorOutputPort(
             "measurements", sum(n for _, n in MEASUREMENTS),
             self._calc_measurements, prerequisites_of_calc=tickets)
@@ -247,7 +252,8 @@ class QuadrupedSensors(_Split):
 
 
 # GroundTruth's outputs, in the order of TrueKinematics' vector.
-TRUTH = (("p_WB", 3), ("rpy_WB", 3), ("p_WF", NUM_JOINTS))
+TRUTH = (("p_WB", 3), ("rpy_WB", 3), ("p_WF", NUM_JOINTS), ("p_WCoM", 3),
+         ("v_slip", NUM_LEGS))
 
 
 class TrueKinematics(_PlantKinematics):
@@ -255,9 +261,25 @@ class TrueKinematics(_PlantKinematics):
 
     def __init__(self, handles):
         super().__init__(handles)
+        self._instances = [handles.instance]
+        self.contact_results_input = self.DeclareAbstractInputPort(
+            "contact_results", AbstractValue.Make(ContactResults()))
+        self._leg_of_body = leg_of_shank(handles)
         self.truth_output = self.DeclareVectorOutputPort(
             "truth", sum(n for _, n in TRUTH), self._calc_truth,
-            prerequisites_of_calc={self.plant_state_input.ticket()})
+            prerequisites_of_calc={self.plant_state_input.ticket(),
+                                   self.contact_results_input.ticket()})
+
+    def _slip_speeds(self, context) -> np.ndarray:
+        results = self.contact_results_input.Eval(context)
+        speeds = np.zeros(NUM_LEGS)
+        for i in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(i)
+            for body in (info.bodyA_index(), info.bodyB_index()):
+                leg = self._leg_of_body.get(body)
+                if leg is not None:
+                    speeds[leg] = max(speeds[leg], info.slip_speed())
+        return speeds
 
     def _calc_truth(self, context, output):
         plant = self._plant
@@ -267,18 +289,25 @@ class TrueKinematics(_PlantKinematics):
             [X_WB.translation(), RollPitchYaw(X_WB.rotation()).vector()]
             + [plant.CalcPointsPositions(plant_context, F, _ORIGIN,
                                          plant.world_frame()).ravel()
-               for F in self._foot_frames]))
+               for F in self._foot_frames]
+            + [plant.CalcCenterOfMassPositionInWorld(plant_context, self._instances),
+               self._slip_speeds(context)]))
 
 
 class GroundTruth(_Split):
     """Trunk pose and world foot positions, for logs and tests only.
 
-    Input port:
+    Input ports:
       plant_state: the plant's state [q; v].
+      contact_results: the plant's ``contact_results`` output.
     Output ports:
       p_WB (m): trunk CoM position in the world.
       rpy_WB (rad): trunk roll, pitch, yaw.
       p_WF (m): 12, the four foot centres in the world, leg-major.
+      p_WCoM (m): the whole robot's centre of mass in the world.
+      v_slip (m/s): 4, each foot's slip speed at its ground contact (the
+        contact point's tangential velocity; 0 off the ground). A sphere
+        foot that rolls moves its centre without slipping.
     """
 
     def __init__(self, handles):

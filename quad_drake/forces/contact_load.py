@@ -1,0 +1,53 @@
+"""Each foot's load weight for the force optimizer: the planned schedule
+combined with the measured contact."""
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from quad_drake.conventions import NUM_LEGS
+
+
+class ContactLoad(LeafSystem):
+    """ℓ_i = min(planned load_i, touchdown ramp_i) for a foot measured on the
+    ground, 0 for one off it; sampled every ``period``.
+
+    The planned load (the motion's ``load_planned``) ramps a foot down
+    before its planned lift-off and up after its planned touchdown. The
+    touchdown ramp r_i is 0 through a planned swing and, once the foot is
+    measured down again, rises to 1 in ``ramp_time`` s. So after a late
+    touchdown the foot's load ramps up from the moment it lands, never in a
+    step, and a foot down early waits for its plan. Outside planned swings
+    r_i stays 1: a stance foot that loses contact leaves the problem and
+    rejoins it as soon as it is down, as the measured contact says.
+
+    Input ports:
+      contact (4): 1 for a foot measured on the ground.
+      load_planned (4): the planned load weights in [0, 1].
+    Output port:
+      load (4): ℓ, held between samples (the force optimizer's stance).
+    Discrete state: [r (4); ℓ (4)], r = 1 at the start.
+    """
+
+    def __init__(self, period, ramp_time):
+        super().__init__()
+        if not (period > 0 and ramp_time > 0):
+            raise ValueError("period and ramp_time must be > 0")
+        self._increment = period / ramp_time
+        self.contact_input = self.DeclareVectorInputPort("contact", NUM_LEGS)
+        self.load_planned_input = self.DeclareVectorInputPort("load_planned", NUM_LEGS)
+        self._state = self.DeclareDiscreteState(BasicVector(np.ones(2 * NUM_LEGS)))
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.load_output = self.DeclareVectorOutputPort(
+            "load", NUM_LEGS, lambda context, output: output.SetFromVector(
+                context.get_discrete_state(self._state).value()[NUM_LEGS:]),
+            prerequisites_of_calc={self.discrete_state_ticket(self._state)})
+
+    def _update(self, context, discrete_state):
+        ramp = context.get_discrete_state(self._state).value()[:NUM_LEGS]
+        down = self.contact_input.Eval(context) > 0.5
+        planned = np.clip(self.load_planned_input.Eval(context), 0.0, 1.0)
+        ramp = np.where(planned == 0.0, 0.0,
+                        np.where(down, np.minimum(1.0, ramp + self._increment), ramp))
+        load = np.where(down, np.minimum(planned, ramp), 0.0)
+        discrete_state.get_mutable_vector(self._state).SetFromVector(
+            np.concatenate([ramp, load]))

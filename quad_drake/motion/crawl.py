@@ -1,0 +1,466 @@
+"""The statically stable crawl (paper Sec. III: three- and four-leg support).
+
+Belief side: planned once, from the ``NominalModel``, in the plan frame P
+(the world frame with the trunk's starting point below its origin).
+
+* Legs swing one at a time in McGhee–Frank's lateral sequence RL → FL → RR
+  → FR (towr's walk, OCS2's static walk). The cycle T = step_length /
+  forward_speed is four slots of T/4; each slot is a four-leg phase followed
+  by one leg's swing of (1 − duty_factor) T.
+* Footholds: each foot lands where it will be centred under its hip in the
+  middle of its next stance, from the nominal forward progress
+  x_nom(t) = forward_speed (t − start_time), clipped at the walk's distance;
+  the last step of every leg lands in the four-leg stance at that distance.
+* The trunk's horizontal path is a quadratic program on a 20 ms grid: least
+  acceleration and least lag behind x_nom, subject to the whole robot's
+  (nominal) CoM lying inside the support triangle of the three other feet
+  by ``stability_margin`` from ``load_ramp`` before each lift-off until
+  touchdown — the trunk shifts in the four-leg phase before each swing, as
+  free_gait's ``supportMargin`` asks. The CoM of the legs is included
+  (each leg is 12 % of the robot's mass and swings 0.5 m), by fixed-point
+  iteration through the legs' inverse kinematics.
+* A swing foot moves from lift-off to touchdown along a quintic (zero
+  velocity and acceleration at both ends) and rises by
+  step_height · 64 τ³(1 − τ)³.
+* Each foot's load weight ramps (smoothstep) from 1 to 0 over ``load_ramp``
+  before lift-off and back after touchdown; the force optimizer bounds the
+  foot's normal force by it (``quad_drake.forces.contact_load``).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.solvers import ClarabelSolver, MathematicalProgram
+from pydrake.trajectories import PiecewisePolynomial
+
+from quad_drake.control.kinematics import foot_jacobian, foot_position
+from quad_drake.control.nominal_model import NominalModel
+from quad_drake.conventions import (
+    LEG_NAMES, LEG_SIDES, NUM_LEGS, P_BH, STANCE_HEIGHT, stance_feet_H,
+    stance_joint_positions)
+from quad_drake.forces.wrench import NominalCom
+from quad_drake.motion.base import MotionSample, MotionSource
+from quad_drake.statics import support_margin
+
+# The lateral sequence, leg indices in LEG_NAMES order.
+LEG_ORDER = tuple(LEG_NAMES.index(name) for name in ("RL", "FL", "RR", "FR"))
+# The trunk path's grid (s) and the margin the program keeps beyond
+# ``stability_margin`` (m), for the spline between grid points and the
+# fixed point of the legs' CoM not iterated to the end.
+GRID_STEP = 0.02
+MARGIN_BUFFER = 0.005
+# The path program's weights on the lag behind x_nom and the lateral
+# excursion, (m/s²)² per m², relative to the squared acceleration.
+# Measured over 3 × 3 choices (docs/results.md): heavier lag weights make
+# the trunk surge, heavier lateral ones too, lighter ones sway it wider.
+LAG_WEIGHT = 10.0
+LATERAL_WEIGHT = 10.0
+
+
+@dataclass
+class Crawl:
+    """Walk forward in a statically stable crawl (``motion: !Crawl {...}``)."""
+
+    # Average forward speed of the trunk while walking (m/s).
+    forward_speed: float = 0.1
+    # Fraction of the cycle each foot is on the ground; > 0.75 so that
+    # four-leg phases exist between the swings.
+    duty_factor: float = 0.85
+    # How far each foot moves per cycle (m); the cycle is step_length /
+    # forward_speed.
+    step_length: float = 0.5
+    # Swing foot's rise above the ground (m).
+    step_height: float = 0.1
+    # The CoM's least distance inside the support triangle (m).
+    stability_margin: float = 0.05
+    # Cycles of walking (the trunk advances step_length per cycle).
+    cycles: int = 3
+    # Standing time before the trunk starts to move (s).
+    start_time: float = 1.0
+    # Time over which a foot's load ramps to zero before lift-off and back
+    # after touchdown (s); four times this must fit in the four-leg phases
+    # of half a cycle.
+    load_ramp: float = 0.15
+    # Touchdown search: a foot planned on the ground but not measured down
+    # keeps moving down at this speed (m/s), at most this far (m) below its
+    # foothold. Its swing ended at the ground with zero velocity: a trunk
+    # rocking by a millimetre leaves it just above the ground.
+    search_speed: float = 0.05
+    search_depth: float = 0.02
+
+    def validate(self):
+        for name in ("forward_speed", "step_length", "step_height", "load_ramp",
+                     "search_speed", "search_depth"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value > 0):
+                raise ValueError(f"{name}: must be a finite number > 0, got {value}")
+        if not 0.75 < self.duty_factor < 1.0:
+            raise ValueError(f"duty_factor: must lie in (0.75, 1) so that four-leg "
+                             f"phases exist, got {self.duty_factor}")
+        if not (np.isfinite(self.stability_margin) and self.stability_margin >= 0):
+            raise ValueError(f"stability_margin: must be >= 0, got {self.stability_margin}")
+        if not (isinstance(self.cycles, int) and self.cycles >= 1):
+            raise ValueError(f"cycles: must be an integer >= 1, got {self.cycles}")
+        if not (np.isfinite(self.start_time) and self.start_time >= 0):
+            raise ValueError(f"start_time: must be >= 0, got {self.start_time}")
+        four_leg = (self.duty_factor - 0.75) * 2 * self.cycle_time()
+        if 4 * self.load_ramp > four_leg:
+            raise ValueError(
+                f"load_ramp: four times it ({4 * self.load_ramp:g} s) must fit in the "
+                f"four-leg phases of a half cycle, (duty_factor − 0.75) · 2 · cycle = "
+                f"{four_leg:g} s")
+        return self
+
+    def cycle_time(self) -> float:
+        return self.step_length / self.forward_speed
+
+    def make_motion(self, nominal, period):
+        return CrawlMotion(CrawlPlan(self, nominal), period)
+
+
+@dataclass(frozen=True)
+class Step:
+    """One leg's swing in the plan frame."""
+
+    leg: int
+    lift_off: float
+    touchdown: float
+    # Foot centre at lift-off and at touchdown (m).
+    p_from: np.ndarray
+    p_to: np.ndarray
+
+
+def smoothstep(s):
+    """3 s² − 2 s³ on [0, 1], 0 below and 1 above."""
+    s = np.clip(s, 0.0, 1.0)
+    return s * s * (3.0 - 2.0 * s)
+
+
+def _quintic(tau):
+    """(s, ds/dτ, d²s/dτ²) of 10τ³ − 15τ⁴ + 6τ⁵."""
+    return (tau**3 * (10 - 15 * tau + 6 * tau**2), 30 * tau**2 * (1 - tau)**2,
+            60 * tau * (1 - tau) * (1 - 2 * tau))
+
+
+def _bump(tau):
+    """(b, db/dτ, d²b/dτ²) of 64 τ³ (1 − τ)³: 0 with zero slope and
+    curvature at both ends, 1 at τ = ½."""
+    u = 1 - tau
+    return (64 * tau**3 * u**3, 192 * tau**2 * u**2 * (u - tau),
+            192 * tau * u * (u * u - 3 * tau * u + tau * tau))
+
+
+class CrawlPlan:
+    """The footholds, the swing schedule and the trunk path of a ``Crawl``.
+
+    Attributes: ``steps`` (every swing, in time order), ``walk_time`` (s, the
+    trunk's commanded motion from ``start_time``), ``distance`` (m),
+    ``end_time`` (s, a long four-leg phase after the last touchdown; the four-leg
+    stance from then on).
+    """
+
+    def __init__(self, config: Crawl, nominal: NominalModel):
+        config.validate()
+        self.config = config
+        self._nominal = nominal
+        T = config.cycle_time()
+        self.walk_time = config.cycles * T
+        self.distance = config.forward_speed * self.walk_time
+        L1 = nominal.link_lengths[0]
+        # Foot centres of the stance in the plan frame: the trunk at the origin
+        # at STANCE_HEIGHT.
+        self._stance_P = P_BH + stance_feet_H(L1, nominal.foot_radius) + [
+            0.0, 0.0, STANCE_HEIGHT]
+        self.steps = self._schedule(T)
+        self.end_time = self.steps[-1].touchdown + T / 2
+        self._com = NominalCom(nominal)
+        self._trunk = self._plan_trunk()
+
+    # -- the schedule --------------------------------------------------------
+
+    def x_nominal(self, t):
+        """The trunk's nominal forward progress (m) at t (s)."""
+        c = self.config
+        return c.forward_speed * np.clip(np.asarray(t, float) - c.start_time,
+                                         0.0, self.walk_time)
+
+    def phases(self):
+        """(long, short, swing) durations (s): the four-leg phase before a
+        swing that changes side (RL after FR, RR after FL), the one between
+        two swings of the same side, and a swing. The short phase is the two
+        load ramps; the long ones, where the trunk shifts across, take the
+        rest of the (4 duty_factor − 3) T of four-leg support per cycle."""
+        c = self.config
+        T = c.cycle_time()
+        short = 2 * c.load_ramp
+        return (4 * c.duty_factor - 3) * T / 2 - short, short, (1 - c.duty_factor) * T
+
+    def _schedule(self, T):
+        c = self.config
+        long, short, swing = self.phases()
+        # Lift-off of each slot of a cycle after the cycle's start.
+        lift_offs = np.cumsum([long, swing + short, swing + long, swing + short])
+        # A long four-leg phase first: the trunk's first lateral shift then
+        # has time.
+        first = c.start_time + long
+        feet = self._stance_P.copy()
+        steps, done, j = [], set(), 0
+        while len(done) < NUM_LEGS:
+            leg = LEG_ORDER[j % NUM_LEGS]
+            lift_off = first + (j // NUM_LEGS) * T + lift_offs[j % NUM_LEGS]
+            j += 1
+            if leg in done:
+                continue
+            # Centred under the hip in the middle of the next stance.
+            ahead = float(self.x_nominal(lift_off + swing + c.duty_factor * T / 2))
+            if ahead >= self.distance - 1e-9:
+                ahead = self.distance
+                done.add(leg)
+            p_to = self._stance_P[leg] + [ahead, 0.0, 0.0]
+            steps.append(Step(leg, lift_off, lift_off + swing, feet[leg].copy(), p_to))
+            feet[leg] = p_to
+        return steps
+
+    def footholds_at(self, t):
+        """(feet (4, 3), contact (4)): each foot's current foothold (its
+        last touchdown point, the lift-off point while it swings) and
+        whether it is planned on the ground at t."""
+        feet = self._stance_P.copy()
+        contact = np.ones(NUM_LEGS)
+        for step in self.steps:
+            if step.lift_off > t:
+                break
+            if t < step.touchdown:
+                contact[step.leg] = 0.0
+            else:
+                feet[step.leg] = step.p_to
+        return feet, contact
+
+    # -- the trunk's path ----------------------------------------------------
+
+    def _leg_joint_angles(self, x_H, q0):
+        """Joint angles (n, 12) placing the feet at x_H (n, 4, 3) in the hip
+        frames with the nominal lengths: Newton from q0 (n, 12)."""
+        n = len(x_H)
+        theta = np.tile(self._nominal.theta(), (n, 1))
+        sides = np.tile(LEG_SIDES, n)
+        q = q0.reshape(-1, 3).copy()
+        target = x_H.reshape(-1, 3)
+        for _ in range(8):
+            error = target - foot_position(q, theta, sides)
+            q += np.linalg.solve(foot_jacobian(q, theta, sides), error[:, :, None])[:, :, 0]
+        return q.reshape(n, 12)
+
+    def _com_offsets(self, times, p_PB):
+        """The nominal CoM's horizontal offset from the trunk origin (n, 2)
+        with the trunk at p_PB (n, 2) and the feet as planned."""
+        feet = np.array([self.feet_P(t)[0] for t in times])
+        p_PB3 = np.column_stack([p_PB, np.full(len(times), STANCE_HEIGHT)])
+        x_H = feet - p_PB3[:, None, :] - P_BH[None]
+        q0 = np.tile(stance_joint_positions(self._nominal.link_lengths,
+                                            self._nominal.foot_radius), (len(times), 1))
+        q = self._leg_joint_angles(x_H, q0)
+        return np.array([self._com(q_i)[:2] for q_i in q])
+
+    def _plan_trunk(self):
+        c = self.config
+        t0, t1 = c.start_time, self.end_time
+        count = int(np.ceil((t1 - t0) / GRID_STEP)) + 1
+        times = np.linspace(t0, t1, count)
+        self._grid = times
+        x_nom = self.x_nominal(times)
+        # Support triangles: for each grid time in a constraint window, the
+        # three other feet's contact points.
+        windows = []
+        for step in self.steps:
+            inside = (times >= step.lift_off - c.load_ramp) & (times <= step.touchdown)
+            for i in np.flatnonzero(inside):
+                feet, _ = self.footholds_at(times[i])
+                others = [leg for leg in range(NUM_LEGS) if leg != step.leg]
+                windows.append((i, feet[others, :2]))
+        offsets = np.zeros((count, 2))
+        path = np.column_stack([x_nom, np.zeros(count)])
+        for _ in range(3):
+            path = self._solve_path(times, x_nom, windows, offsets)
+            offsets = self._com_offsets(times, path)
+        self._offsets = offsets
+        return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
+            times, path.T, np.zeros(2), np.zeros(2))
+
+    def _solve_path(self, times, x_nom, windows, offsets):
+        n = len(times)
+        prog = MathematicalProgram()
+        p = prog.NewContinuousVariables(n, 2, "p")
+        # Least acceleration (m/s²)², least lag behind x_nom and least
+        # lateral excursion (m²), per grid point.
+        for axis in range(2):
+            D2 = (np.eye(n, k=0)[:-2] - 2 * np.eye(n, k=1)[:-2] + np.eye(n, k=2)[:-2]) / GRID_STEP**2
+            target = x_nom if axis == 0 else np.zeros(n)
+            weight = LAG_WEIGHT if axis == 0 else LATERAL_WEIGHT
+            Q = D2.T @ D2 + weight * np.eye(n)
+            prog.AddQuadraticCost(2 * Q, -2 * weight * target, p[:, axis], is_convex=True)
+        # At rest at both ends (three equal points: zero velocity and
+        # acceleration).
+        for rows, value in ((slice(0, 3), (0.0, 0.0)), (slice(n - 3, n), (self.distance, 0.0))):
+            for axis in range(2):
+                prog.AddBoundingBoxConstraint(value[axis], value[axis], p[rows, axis])
+        margin = self.config.stability_margin + MARGIN_BUFFER
+        for i, triangle in windows:
+            for a, normal, offset in _inward_edges(triangle):
+                # normal · (p_i + o_i − a) ≥ margin
+                prog.AddLinearConstraint(
+                    normal.reshape(1, 2), [margin + normal @ (a - offsets[i])], [np.inf],
+                    p[i])
+        result = ClarabelSolver().Solve(prog)
+        if not result.is_success():
+            raise ValueError(
+                "crawl: no trunk path keeps the CoM inside the support triangles by "
+                f"stability_margin = {self.config.stability_margin} m; lower it, or "
+                "lengthen the cycle (step_length / forward_speed)")
+        return result.GetSolution(p)
+
+    # -- evaluation ----------------------------------------------------------
+
+    def trunk_P(self, t):
+        """(p, v, a) of the trunk origin in P (3 each; m, m/s, m/s²)."""
+        c = self.config
+        if t <= c.start_time:
+            return np.array([0.0, 0.0, STANCE_HEIGHT]), np.zeros(3), np.zeros(3)
+        if t >= self.end_time:
+            return np.array([self.distance, 0.0, STANCE_HEIGHT]), np.zeros(3), np.zeros(3)
+        traj = self._trunk
+        return (np.append(traj.value(t)[:, 0], STANCE_HEIGHT),
+                np.append(traj.EvalDerivative(t, 1)[:, 0], 0.0),
+                np.append(traj.EvalDerivative(t, 2)[:, 0], 0.0))
+
+    def com_P(self, t):
+        """The nominal whole-robot CoM's horizontal position in P (m, 2)."""
+        p, _, _ = self.trunk_P(t)
+        return p[:2] + self._com_offsets([t], p[None, :2])[0]
+
+    def feet_P(self, t):
+        """(p, v, a) of the foot centres in P (4, 3 each) and the planned
+        contact (4) at t."""
+        feet, contact = self.footholds_at(t)
+        v, a = np.zeros((NUM_LEGS, 3)), np.zeros((NUM_LEGS, 3))
+        for step in self.steps:
+            if step.lift_off <= t < step.touchdown:
+                duration = step.touchdown - step.lift_off
+                tau = (t - step.lift_off) / duration
+                s, ds, dds = _quintic(tau)
+                b, db, ddb = _bump(tau)
+                delta = step.p_to - step.p_from
+                h = np.array([0.0, 0.0, self.config.step_height])
+                feet[step.leg] = step.p_from + s * delta + b * h
+                v[step.leg] = (ds * delta + db * h) / duration
+                a[step.leg] = (dds * delta + ddb * h) / duration**2
+        return feet, v, a, contact
+
+    def load(self, t):
+        """Each foot's planned load weight in [0, 1] at t (4)."""
+        load = np.ones(NUM_LEGS)
+        ramp = self.config.load_ramp
+        for step in self.steps:
+            if step.lift_off - ramp <= t < step.touchdown + ramp:
+                load[step.leg] = (smoothstep((step.lift_off - t) / ramp)
+                                  if t < step.lift_off else
+                                  smoothstep((t - step.touchdown) / ramp))
+        return load
+
+    def sample(self, t) -> MotionSample:
+        p_B, v_B, a_B = self.trunk_P(t)
+        feet, v, a, contact = self.feet_P(t)
+        # Feet relative to the hips, which move with the (level) trunk.
+        return MotionSample(
+            x=(feet - p_B - P_BH).ravel(), xdot=(v - v_B).ravel(),
+            xddot=(a - a_B).ravel(), contact=contact, load=self.load(t), a_WB=a_B)
+
+    def margin(self, t):
+        """The planned CoM's signed distance inside the planned support
+        polygon at t (m)."""
+        feet, _, _, contact = self.feet_P(t)
+        return support_margin(feet[contact > 0.5, :2], self.com_P(t))
+
+
+def _inward_edges(triangle):
+    """(a, unit inward normal, offset) of each edge of a triangle (3, 2)."""
+    centre = triangle.mean(axis=0)
+    edges = []
+    for k in range(3):
+        a, b = triangle[k], triangle[(k + 1) % 3]
+        normal = np.array([a[1] - b[1], b[0] - a[0]])
+        normal /= np.linalg.norm(normal)
+        if normal @ (centre - a) < 0:
+            normal = -normal
+        edges.append((a, normal, normal @ a))
+    return edges
+
+
+class CrawlMotion(MotionSource):
+    """The ``CrawlPlan``'s desired feet, contact, load and trunk
+    acceleration through ``MotionSource``'s ports, with a touchdown search.
+
+    A foot planned on the ground but not measured down is searched for the
+    ground: its target moves down at ``search_speed`` up to
+    ``search_depth`` below the foothold, and stays where the foot touched;
+    the next swing starts from there and fades the offset out. The offset
+    resets at each planned touchdown.
+
+    Input port:
+      contact (4): 1 for a foot measured on the ground.
+    Discrete state: [δ (4): each foot's search offset below its foothold
+    (m); searching (4): 1 while it is moving down], updated every
+    ``period`` s.
+    """
+
+    def __init__(self, plan: CrawlPlan, period):
+        self.plan = plan
+        self._period = float(period)
+        super().__init__(time_varying=True)
+
+    def _declare_feedback(self):
+        self.contact_input = self.DeclareVectorInputPort("contact", NUM_LEGS)
+        self._search = self.DeclareDiscreteState(2 * NUM_LEGS)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
+        return {self.discrete_state_ticket(self._search)}
+
+    def evaluate(self, t) -> MotionSample:
+        return self.plan.sample(t)
+
+    def _update(self, context, discrete_state):
+        c = self.plan.config
+        t = context.get_time()
+        state = context.get_discrete_state(self._search).value()
+        depth, searching = state[:NUM_LEGS].copy(), np.zeros(NUM_LEGS)
+        planned = self.sample(context).contact > 0.5
+        _, before = self.plan.footholds_at(t - self._period)
+        down = self.contact_input.Eval(context) > 0.5
+        for leg in np.flatnonzero(planned):
+            if before[leg] < 0.5:
+                depth[leg] = 0.0  # a planned touchdown since the last update
+            if not down[leg] and depth[leg] < c.search_depth:
+                depth[leg] = min(c.search_depth, depth[leg] + c.search_speed * self._period)
+                searching[leg] = 1.0
+        discrete_state.get_mutable_vector(self._search).SetFromVector(
+            np.concatenate([depth, searching]))
+
+    def _x_des(self, context):
+        sample = self.sample(context)
+        state = context.get_discrete_state(self._search).value()
+        depth, searching = state[:NUM_LEGS], state[NUM_LEGS:]
+        x, xdot, xddot = sample.x.copy(), sample.xdot.copy(), sample.xddot.copy()
+        z = 3 * np.arange(NUM_LEGS) + 2
+        t = context.get_time()
+        # In stance the offset holds (moving down while searching); in a
+        # swing it fades out along the swing's quintic.
+        fade, rate, curvature = np.ones(NUM_LEGS), np.zeros(NUM_LEGS), np.zeros(NUM_LEGS)
+        for step in self.plan.steps:
+            if step.lift_off <= t < step.touchdown:
+                duration = step.touchdown - step.lift_off
+                s, ds, dds = _quintic((t - step.lift_off) / duration)
+                fade[step.leg], rate[step.leg] = 1 - s, -ds / duration
+                curvature[step.leg] = -dds / duration**2
+        x[z] -= depth * fade
+        xdot[z] -= depth * rate + searching * self.plan.config.search_speed
+        xddot[z] -= depth * curvature
+        return x, xdot, xddot

@@ -63,7 +63,7 @@ SIGNALS = (
     Signal("p_CF", 12, "m", "foot contact points relative to the nominal CoM, as sampled for "
            "the network", "sampled_p_CF.y"),
     Signal("stance", 4, "1", "each foot's load weight in the network's problem: 0 out of it, 1 "
-           "in full stance, ramping between (its normal force bounded by the weight × m g)",
+           "in full stance, ramping between (its cost weighted by 1 / the weight)",
            "stance_load.load"),
     Signal("contact_planned", 4, "1", "1 for a foot the motion plans on the ground",
            "motion.contact_planned"),

@@ -167,8 +167,7 @@ def collect_log(built, context, scenario: Scenario) -> dict:
     logs["e_J"] = force_projection_error(
         logs["q"], logs["theta_hat"], logs["F_meas"], logs["tau_contact"])
     logs["F_qp"] = reference_forces(
-        scenario.force_optimizer, logs["W"], logs["p_CF"], logs["stance"],
-        scenario.nominal_model.total_mass() * scenario.nominal_model.gravity)
+        scenario.force_optimizer, logs["W"], logs["p_CF"], logs["stance"])
     logs["w_ext_error"] = logs["w_ext"] - true_push_wrench(logs, scenario.nominal_model)
     logs["stability_margin"] = stability_margins(logs)
     return logs

@@ -23,19 +23,17 @@ def inverse_sqrt_gram(G):
 
 def expected_derivatives(x, G, W, mu, Q, b, f_min, f_max, gain, precondition):
     """Eq. (22) written out, as documented: −2(QF + b), pyramid then upper
-    then lower bound rows, and G̃ = (GGᵀ)^(-1/2) G when preconditioned."""
+    then lower bound rows, and λ̇ = (GGᵀ)⁻¹ (W − GF) when preconditioned."""
     n = G.shape[1]
     mu_p = mu / np.sqrt(2)
     S_i = np.array([[1, 0, -mu_p], [-1, 0, -mu_p], [0, 1, -mu_p], [0, -1, -mu_p]])
     A = np.vstack([np.kron(np.eye(n // 3), S_i), np.eye(n), -np.eye(n)])
     c = np.concatenate([np.zeros(4 * n // 3), f_max, -f_min])
     F, mult, lam = x[:n], x[n:n + len(c)], x[n + len(c):]
-    if precondition:
-        D = inverse_sqrt_gram(G)
-        G, W = D @ G, D @ W
+    P = np.linalg.inv(G @ G.T) if precondition else np.eye(len(W))
     F_dot = -2 * (Q @ F + b) - A.T @ mult + G.T @ lam
     mult_dot = np.maximum(0.0, mult + A @ F - c) - mult
-    lam_dot = W - G @ F
+    lam_dot = P @ (W - G @ F)
     return gain * np.concatenate([F_dot, mult_dot, lam_dot])
 
 
@@ -64,8 +62,11 @@ def test_time_derivatives_are_eq_22(precondition, seed):
         expected_derivatives(x, G, W, 0.6, Q, b, f_min, f_max, 700.0, precondition),
         rtol=1e-10, atol=1e-8)
     # The output is the state's F clipped per foot into the admissible set,
-    # with no feedthrough from any input.
-    assert not system.HasAnyDirectFeedthrough()
+    # with no feedthrough from W or G; the load only zeroes the feet out of
+    # the problem.
+    F_des = system.F_des_output.get_index()
+    assert not system.HasDirectFeedthrough(system.W_input.get_index(), F_des)
+    assert not system.HasDirectFeedthrough(system.G_input.get_index(), F_des)
     F = x[:12].reshape(4, 3)
     f_n = np.clip(F[:, 2], 0.0, np.inf if f_max is None else f_max[2])
     limit = 0.6 / np.sqrt(2) * f_n

@@ -8,24 +8,25 @@ from quad_drake.conventions import NUM_LEGS
 
 
 class ContactLoad(LeafSystem):
-    """ℓ_i = min(planned load_i, touchdown ramp_i) for a foot measured on the
-    ground, 0 for one off it; sampled every ``period``.
+    """ℓ_i = min(planned load_i, contact ramp_i), sampled every ``period``.
 
     The planned load (the motion's ``load_planned``) ramps a foot down
     before its planned lift-off and up after its planned touchdown. The
-    touchdown ramp r_i is 0 through a planned swing and, once the foot is
-    measured down again, rises to 1 in ``ramp_time`` s. So after a late
-    touchdown the foot's load ramps up from the moment it lands, never in a
-    step, and a foot down early waits for its plan. Outside planned swings
-    r_i stays 1: a stance foot that loses contact leaves the problem and
-    rejoins it as soon as it is down, as the measured contact says.
+    contact ramp r_i follows the measured contact at a bounded rate: it
+    rises to 1 in ``ramp_time`` s while the foot is on the ground and falls
+    to 0 as fast while it is off; it is 0 through a planned swing. So after
+    a late touchdown the load ramps up from the moment the foot lands, a
+    foot down early waits for its plan, a foot that chatters on the ground
+    for a few plant steps at touchdown keeps a steady load, and a stance
+    foot that loses contact is unloaded within ``ramp_time``: no step in
+    F_d either way.
 
     Input ports:
       contact (4): 1 for a foot measured on the ground.
       load_planned (4): the planned load weights in [0, 1].
     Output port:
       load (4): ℓ, held between samples (the force optimizer's stance).
-    Discrete state: [r (4); ℓ (4)], r = 1 at the start.
+    Discrete state: [r (4); ℓ (4)], 1 at the start (the robot stands).
     """
 
     def __init__(self, period, ramp_time):
@@ -46,8 +47,8 @@ class ContactLoad(LeafSystem):
         ramp = context.get_discrete_state(self._state).value()[:NUM_LEGS]
         down = self.contact_input.Eval(context) > 0.5
         planned = np.clip(self.load_planned_input.Eval(context), 0.0, 1.0)
-        ramp = np.where(planned == 0.0, 0.0,
-                        np.where(down, np.minimum(1.0, ramp + self._increment), ramp))
-        load = np.where(down, np.minimum(planned, ramp), 0.0)
+        ramp = np.where(planned == 0.0, 0.0, np.clip(
+            ramp + np.where(down, self._increment, -self._increment), 0.0, 1.0))
+        load = np.minimum(planned, ramp)
         discrete_state.get_mutable_vector(self._state).SetFromVector(
             np.concatenate([ramp, load]))

@@ -57,15 +57,10 @@ class InequalityConstraints:
     Friction: the pyramid S F ≤ 0 (4 rows per foot, eq. (11)), or the
     paper's cone Φ_i = √(f_o² + f_t²) − μ_p f_n (one row per foot, eq. (19)).
     Bounds (when given): F − f_max ≤ 0, then f_min − F ≤ 0 (3k rows each).
-    Load bounds (when given): f_n,i − ℓ_i N_i ≤ 0, one row per foot, with the
-    foot's load weight ℓ_i ∈ [0, 1] (``c_for_load``) and its full-load bound
-    N_i (``load_bound``, N): how a foot is unloaded before it lifts off and
-    loaded after it touches down without a step in its force.
     f_n ≥ 0 is implied by either friction model and needs no row.
     """
 
-    def __init__(self, num_feet, mu, f_min=None, f_max=None, friction="pyramid",
-                 load_bound=None):
+    def __init__(self, num_feet, mu, f_min=None, f_max=None, friction="pyramid"):
         self.num_feet = num_feet
         self.mu_p = pyramid_coefficient(mu)
         self.friction = friction
@@ -84,28 +79,12 @@ class InequalityConstraints:
             rows.append(-np.eye(n))
             offsets.append(-np.asarray(f_min, dtype=float))
             feet.append(np.repeat(np.arange(num_feet), 3))
-        start = sum(len(c) for c in offsets)
-        self.load_rows = np.arange(0)
-        if load_bound is not None:
-            rows.append(np.kron(np.eye(num_feet), [[0.0, 0.0, 1.0]]))
-            offsets.append(np.broadcast_to(np.asarray(load_bound, float), num_feet).copy())
-            feet.append(np.arange(num_feet))
-            self.load_rows = start + np.arange(num_feet)
         # Linear rows: A F - c ≤ 0.
         self.A = np.vstack(rows) if rows else np.zeros((0, n))
         self.c = np.concatenate(offsets) if offsets else np.zeros(0)
         cone_feet = np.arange(self.num_cone_rows)
         self.row_foot = np.concatenate([cone_feet] + feet).astype(int)
         self.num_rows = self.num_cone_rows + len(self.c)
-
-    def c_for_load(self, load) -> np.ndarray:
-        """c with each foot's load row at ℓ_i N_i (``load`` (k) in [0, 1]);
-        c itself without load rows."""
-        if not len(self.load_rows):
-            return self.c
-        c = self.c.copy()
-        c[self.load_rows] *= np.clip(load, 0.0, 1.0)
-        return c
 
     def cone_phi(self, F) -> np.ndarray:
         """The cone rows of Φ(F) (N), one per foot; empty for the pyramid."""
@@ -158,8 +137,6 @@ class ForceDistributionProblem:
     b: (3k) linear cost; None → zero.
     f_min, f_max: (3k) per-force bounds (N); None → unbounded.
     friction: "pyramid" (eq. (10)) or "cone" (the paper's Φ of eq. (19)).
-    load_bound: (k) each foot's normal-force bound (N), e.g. its load
-      weight times the full-load bound; None → none.
     """
 
     G: np.ndarray
@@ -170,7 +147,6 @@ class ForceDistributionProblem:
     f_min: np.ndarray | None = None
     f_max: np.ndarray | None = None
     friction: str = "pyramid"
-    load_bound: np.ndarray | None = None
 
     def __post_init__(self):
         G = np.asarray(self.G, dtype=float)
@@ -199,10 +175,6 @@ class ForceDistributionProblem:
         if self.friction not in FRICTION_MODELS:
             raise ValueError(f"friction: expected one of {FRICTION_MODELS}, "
                              f"got {self.friction!r}")
-        if self.load_bound is not None:
-            self.load_bound = _as_array("load_bound", self.load_bound, (n // 3,))
-            if np.any(self.load_bound < 0):
-                raise ValueError("load_bound: must be >= 0")
 
     @property
     def num_feet(self) -> int:
@@ -210,7 +182,7 @@ class ForceDistributionProblem:
 
     def constraints(self) -> InequalityConstraints:
         return InequalityConstraints(self.num_feet, self.mu, self.f_min,
-                                     self.f_max, self.friction, self.load_bound)
+                                     self.f_max, self.friction)
 
     def residuals(self, F):
         """(‖G F − W‖, max Φ(F)): equality residual and worst violation."""
@@ -261,13 +233,13 @@ class ReferenceSolver:
         n = 3 * template.num_feet
         prog = MathematicalProgram()
         self._F = prog.NewContinuousVariables(n, "F")
-        prog.AddQuadraticCost(template.Q, template.b, self._F, is_convex=True)
+        self._cost = prog.AddQuadraticCost(template.Q, template.b, self._F,
+                                           is_convex=True)
         self._equality = prog.AddLinearEqualityConstraint(
             template.G, template.W, self._F)
         constraints = template.constraints()
-        self._linear = None
         if len(constraints.c):
-            self._linear = prog.AddLinearConstraint(
+            prog.AddLinearConstraint(
                 constraints.A, np.full(len(constraints.c), -np.inf),
                 constraints.c, self._F)
         if template.friction == "cone":
@@ -280,22 +252,21 @@ class ReferenceSolver:
         self._prog = prog
         self._solver = ClarabelSolver()
 
-    def solve(self, G=None, W=None, c=None) -> np.ndarray:
+    def solve(self, G=None, W=None, Q=None) -> np.ndarray:
         """The optimal F for (G, W) (the template's when omitted), with the
-        linear rows' offsets ``c`` (the template's when omitted; e.g.
-        ``InequalityConstraints.c_for_load``)."""
+        cost weight Q instead of the template's when given."""
         template = self._template
         G = template.G if G is None else np.asarray(G, dtype=float)
         W = template.W if W is None else np.asarray(W, dtype=float)
         self._equality.evaluator().UpdateCoefficients(G, W)
-        if c is not None:
-            self._linear.evaluator().UpdateUpperBound(c)
+        if Q is not None:
+            self._cost.evaluator().UpdateCoefficients(Q, template.b)
         result = self._solver.Solve(self._prog)
         if not result.is_success():
             problem = ForceDistributionProblem(
                 G=G, W=W, mu=template.mu, Q=template.Q, b=template.b,
                 f_min=template.f_min, f_max=template.f_max,
-                friction=template.friction, load_bound=template.load_bound)
+                friction=template.friction)
             raise NotResistibleError(
                 f"not resistible ({result.get_solution_result()}): "
                 f"{infeasibility_reason(problem)}")

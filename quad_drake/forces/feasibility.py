@@ -38,17 +38,15 @@ class ClosestResistible:
         self._cost = prog.AddQuadraticCost(np.eye(n), np.zeros(n), self._F,
                                            is_convex=True)
         constraints = template.constraints()
-        self._linear = prog.AddLinearConstraint(
-            constraints.A, np.full(len(constraints.c), -np.inf), constraints.c, self._F)
+        prog.AddLinearConstraint(constraints.A, np.full(len(constraints.c), -np.inf),
+                                 constraints.c, self._F)
         self._prog = prog
         self._solver = ClarabelSolver()
         self._n = n
 
-    def solve(self, G, W, c) -> np.ndarray:
-        """F_ls for (G, W) with the linear rows' offsets c."""
+    def solve(self, G, W) -> np.ndarray:
         self._cost.evaluator().UpdateCoefficients(
             G.T @ G + _REGULARIZATION * np.eye(self._n), -G.T @ W)
-        self._linear.evaluator().UpdateUpperBound(c)
         result = self._solver.Solve(self._prog)
         if not result.is_success():
             raise RuntimeError(f"closest resistible wrench: {result.get_solution_result()}")
@@ -63,21 +61,19 @@ class ResistibleWrench(LeafSystem):
     Input ports:
       W: (6) the desired wrench (N, N·m), e.g. sampled ``DesiredWrench.W``.
       G: (6·3k) its balance matrix for all k feet, row-major.
-      load: (k) each foot's load weight ℓ in [0, 1]; a foot with ℓ > 0 is in
-        stance, its normal force bounded by ℓ · ``load_bound`` when given.
+      load: (k) each foot's load weight in [0, 1]; a foot with load > 0 is
+        in stance (``NeuralForceOptimizer``).
     Output ports:
       W: (6) W if resistible by the stance feet, else G F_ls (N, N·m).
       feasible: (1) 1 if W was resistible, 0 if replaced.
     """
 
-    def __init__(self, num_feet=4, mu=0.6, f_min=None, f_max=None, friction="pyramid",
-                 load_bound=None):
+    def __init__(self, num_feet=4, mu=0.6, f_min=None, f_max=None, friction="pyramid"):
         super().__init__()
         if friction != "pyramid":
             raise ValueError("ResistibleWrench: only the pyramid friction model")
         self._k = num_feet
         self._fields = dict(mu=mu, friction=friction)
-        self._load_bound = load_bound
         # The same bounds on every foot (as ForceOptimizerConfig gives), so
         # that one program serves any k stance feet.
         self._bounds = []
@@ -113,24 +109,20 @@ class ResistibleWrench(LeafSystem):
             template = ForceDistributionProblem(
                 G=np.zeros((6, 3 * k)), W=np.zeros(6),
                 f_min=None if f_min is None else np.tile(f_min, k),
-                f_max=None if f_max is None else np.tile(f_max, k),
-                load_bound=None if self._load_bound is None else np.full(k, self._load_bound),
-                **self._fields)
+                f_max=None if f_max is None else np.tile(f_max, k), **self._fields)
             self._solvers[k] = (template.constraints(), ReferenceSolver(template),
                                 ClosestResistible(template))
         return self._solvers[k]
 
     def closest(self, W, G, load):
         """(W or its closest resistible wrench (6), 1.0 or 0.0)."""
-        load = np.asarray(load, dtype=float)
-        feet = np.flatnonzero(load > 0)
+        feet = np.flatnonzero(np.asarray(load) > 0)
         if not len(feet):
             return np.zeros(6), float(np.allclose(W, 0.0))
         columns = (3 * feet[:, None] + np.arange(3)).ravel()
         G = np.asarray(G).reshape(6, 3 * self._k)[:, columns]
         W = np.asarray(W, dtype=float)
         constraints, reference, closest = self._solvers_for(feet)
-        c = constraints.c_for_load(load[feet])
         # Usually the least-norm balancing force is admissible already, which
         # proves W resistible without a solver call.
         try:
@@ -140,13 +132,13 @@ class ResistibleWrench(LeafSystem):
         # With fewer than three feet G has rank < 6 (G Gᵀ may still invert
         # numerically): F0 counts only if it balances W.
         if (F0 is not None and np.abs(G @ F0 - W).max() <= 1e-9 * max(1.0, np.abs(W).max())
-                and np.all(constraints.A @ F0 <= c)):
+                and np.all(constraints.A @ F0 <= constraints.c)):
             return W, 1.0
         try:
-            reference.solve(G, W, c)
+            reference.solve(G, W)
             return W, 1.0
         except NotResistibleError:
-            return G @ closest.solve(G, W, c), 0.0
+            return G @ closest.solve(G, W), 0.0
 
     def _calc_result(self, context, abstract_value):
         W, feasible = self.closest(self.W_input.Eval(context), self.G_input.Eval(context),

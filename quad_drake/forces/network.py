@@ -8,21 +8,24 @@ State x = [F (3k); μ (one per row of Φ); λ (r)], integrated with the plant:
 
 Departures from the printed (22), and why:
 
-1. Preconditioned equality (``precondition=True``, the default): G and W
-   enter as G̃ = D G and W̃ = D W with D = (G Gᵀ)^(-1/2) on the range of G.
-   G F = W and G̃ F = W̃ have the same solutions, so the fixed point is
-   unchanged; but the printed network's slowest mode decays at
-   ≈ Λ σ_min(G)²/2, and for irregular foot layouts σ_min(G) ≈ 0.3–0.7 (short
-   moment arms), a 4–20× slowdown. With G̃ every singular value is 1 and
-   those modes decay at Λ. ``precondition=False`` runs the printed form
-   (compared in ``quad-drake bench force``).
+1. Preconditioned equality (``precondition=True``, the default): the
+   multiplier integrates λ̇ = Λ P (W − G F) with P = (G Gᵀ)⁻¹ on the range
+   of G (identity on its complement). The fixed point is unchanged; but the
+   printed network's slowest mode decays at ≈ Λ σ_min(G)²/2, and for
+   irregular foot layouts σ_min(G) ≈ 0.3–0.7 (short moment arms), a 4–20×
+   slowdown. With P the equality's modes decay at Λ (the dynamics are those
+   of the equality D G F = D W, D = P^½, in the multiplier D⁻¹λ). λ stays
+   the multiplier of G F = W itself, so that it, and Gᵀλ in Ḟ, do not jump
+   when P does, as when a foot joins or leaves the problem.
+   ``precondition=False`` runs the printed form (compared in
+   ``quad-drake bench force``).
 2. The paper writes −2QF − b, the
 gradient of its Lagrangian (19), whose cost is FᵀQF + bᵀF rather than (15)'s
 ½FᵀQF + bᵀF. We use −2(QF + b), twice the gradient of (15), so that the fixed
 point is (15)'s optimum for every b (with multipliers μ/2, λ/2); for the
 paper's b = 0 it is the printed equation. The parenthesis of the μ̇ line is
 also placed where the projection needs it (the paper's max(0, (μ + Φ) − μ)
-is a typo). λ is the multiplier of the (preconditioned) equality.
+is a typo).
 
 Λ (``gain``, 1/s) is the network's own gain, not the sliding gain of Sec. IV.
 The ODE is stiff (eigenvalues up to ≈ 3 Λ, with large imaginary parts), so
@@ -102,11 +105,15 @@ class ForceOptimizerConfig:
 class ActiveProblem:
     """The network's problem for the current feet in stance."""
 
-    # Equality preconditioner (r × r), identity when disabled.
-    D: np.ndarray
+    # The multiplier's rate metric P = (G Gᵀ)⁻¹ (r × r), identity when
+    # preconditioning is disabled.
+    P: np.ndarray
     # 1 for the force entries (3k) and constraint rows (m) of stance feet.
     columns: np.ndarray
     rows: np.ndarray
+    # The rate of each force entry (3k): its foot's load weight ℓ, 0 for a
+    # foot out of the problem.
+    rate: np.ndarray
     # The linear part of (22): [Ḟ; μ + Φ(F); λ̇] = M x + offset, with the
     # wrench rows of offset filled per W (state size square, state size).
     M: np.ndarray
@@ -138,27 +145,28 @@ class NeuralForceOptimizer(LeafSystem):
       W: (r) wrench the feet must supply (N, N·m).
       G: (r·3k) balance matrix, row-major (``grasp_matrix``).
       load: (k) each foot's load weight ℓ in [0, 1]: 0 for a swing foot,
-        1 in stance; a foot with ℓ > 0 is in the problem, and with
-        ``load_bound`` its normal force is bounded by ℓ · load_bound (N), so
-        that a ramp of ℓ unloads or loads it without a step.
+        1 in stance. A foot with ℓ > 0 is in the problem, its cost weighted
+        by 1/ℓ (with Q = I the optimum minimizes Σ |f_i|²/ℓ_i), so that a
+        ramp of ℓ moves the load on or off a foot without a step; the rate
+        of its F is scaled by ℓ, which keeps the stiffness that of Q.
     Output ports:
       F_des: (3k) the network's foot forces, [f_o, f_t, f_n] per foot (N),
         clipped into the admissible set (0 ≤ f_n, the friction model, the
         bounds) so that no transient of the network commands an
         inadmissible force; at the fixed point the clip is inactive.
-        Depends on the state (and the load weights with ``load_bound``).
+        Zero for a foot out of the problem (its state F decays at 2Λ).
+        Depends on the state and the load.
     """
 
     def __init__(self, num_feet=4, mu=0.6, Q=None, b=None, f_min=None,
                  f_max=None, friction="pyramid", gain=DEFAULT_GAIN,
-                 num_wrench_rows=6, precondition=True, load_bound=None):
+                 num_wrench_rows=6, precondition=True):
         super().__init__()
         n, r = 3 * num_feet, num_wrench_rows
         # Validates every field the same way as the reference problem does.
         template = ForceDistributionProblem(
             G=np.zeros((r, n)), W=np.zeros(r), mu=mu, Q=Q, b=b,
-            f_min=f_min, f_max=f_max, friction=friction,
-            load_bound=None if load_bound is None else np.full(num_feet, load_bound))
+            f_min=f_min, f_max=f_max, friction=friction)
         if not (np.isfinite(gain) and gain > 0):
             raise ValueError(f"gain: must be a finite number > 0, got {gain}")
         self._Q, self._b = template.Q, template.b
@@ -185,30 +193,29 @@ class NeuralForceOptimizer(LeafSystem):
             "active_problem",
             ValueProducer(
                 allocate=Value(ActiveProblem(
-                    D=np.eye(r), columns=np.zeros(n),
-                    rows=np.zeros(self._m),
+                    P=np.eye(r), columns=np.zeros(n),
+                    rows=np.zeros(self._m), rate=np.zeros(n),
                     M=np.zeros((n + self._m + r, n + self._m + r)),
                     offset=np.zeros(n + self._m + r))).Clone,
                 calc=self._calc_active_problem),
             {self.G_input.ticket(), self.load_input.ticket()})
-        # ActiveProblem.offset with the preconditioned wrench D W in its λ rows.
+        # ActiveProblem.offset with P W in its λ rows.
         self._offset = self.DeclareCacheEntry(
             "offset",
             ValueProducer(allocate=Value(np.zeros(n + self._m + r)).Clone,
                           calc=self._calc_offset),
             {self.W_input.ticket(), self.G_input.ticket(), self.load_input.ticket()})
-        # With load bounds the clip reads the load weights (a held sample in
-        # a diagram); without, F_des has no direct feedthrough.
+        # F_des reads the load only to zero the feet out of the problem (in a
+        # diagram a held sample, ContactLoad's, so no algebraic loop).
         self.F_des_output = self.DeclareVectorOutputPort(
             "F_des", n, self._calc_F_des,
-            prerequisites_of_calc={self.xc_ticket()} | (
-                {self.load_input.ticket()} if load_bound is not None else set()))
+            prerequisites_of_calc={self.xc_ticket(), self.load_input.ticket()})
 
     @classmethod
-    def from_config(cls, config: ForceOptimizerConfig, num_feet=4, load_bound=None):
+    def from_config(cls, config: ForceOptimizerConfig, num_feet=4):
         """The closed-loop network of a scenario."""
         return cls(num_feet=num_feet, gain=config.gain,
-                   precondition=config.precondition, load_bound=load_bound,
+                   precondition=config.precondition,
                    **config.problem_fields(num_feet))
 
     @classmethod
@@ -226,25 +233,19 @@ class NeuralForceOptimizer(LeafSystem):
         return context.get_continuous_state_vector().CopyToVector()[:self._n]
 
     def _calc_F_des(self, context, output):
-        output.SetFromVector(self._admissible(
-            context.get_continuous_state_vector().CopyToVector()[:self._n],
-            self.load_input.Eval(context)))
+        F = self._admissible(context.get_continuous_state_vector().CopyToVector()[:self._n])
+        output.SetFromVector(F * np.repeat(self.load_input.Eval(context) > 0, 3))
 
-    def _admissible(self, F, load) -> np.ndarray:
-        """F clipped per foot: f_n into [max(0, f_min), f_max] (and below its
-        load bound), then each tangent into the bounds and the friction
-        limit μ_p f_n (the pyramid; the cone scales the tangential force to
-        its radius first)."""
-        c = self._constraints.c_for_load(load)
+    def _admissible(self, F) -> np.ndarray:
+        """F clipped per foot: f_n into [max(0, f_min), f_max], then each
+        tangent into the bounds and the friction limit μ_p f_n (the pyramid;
+        the cone scales the tangential force to its radius first)."""
         # The common case, already admissible, costs one product.
         if self._constraints.friction == "pyramid" and np.all(
-                self._constraints.A @ F <= c) and np.all(F[2::3] >= 0):
+                self._constraints.A @ F <= self._constraints.c) and np.all(F[2::3] >= 0):
             return F
         f = F.reshape(-1, 3).copy()
-        f_hi = self._f_hi[:, 2]
-        if len(self._constraints.load_rows):
-            f_hi = np.minimum(f_hi, c[self._constraints.load_rows])
-        f[:, 2] = np.clip(f[:, 2], np.maximum(self._f_lo[:, 2], 0.0), f_hi)
+        f[:, 2] = np.clip(f[:, 2], np.maximum(self._f_lo[:, 2], 0.0), self._f_hi[:, 2])
         limit = self._mu_p * f[:, 2]
         if self._constraints.friction == "cone":
             shear = np.hypot(f[:, 0], f[:, 1])
@@ -266,8 +267,8 @@ class NeuralForceOptimizer(LeafSystem):
             columns = np.repeat(active, 3)
             rows = active[constraints.row_foot]
             # Every linear part of (22) as one matrix: stance entries of Ḟ
-            # are −2QF − Aᵀ(rows∘μ) + G̃ᵀλ, swing entries −2F; the μ rows
-            # hold the linear part of μ + Φ(F); the λ rows −G̃F (the G̃
+            # are −2QF − Aᵀ(rows∘μ) + Gᵀλ, swing entries −2F; the μ rows
+            # hold the linear part of μ + Φ(F); the λ rows −P G F (the G
             # blocks are filled per G in _calc_active_problem).
             M = np.zeros((n + m + r, n + m + r))
             M[:n, :n] = -2.0 * (columns[:, None] * self._Q + np.diag(1.0 - columns))
@@ -281,27 +282,33 @@ class NeuralForceOptimizer(LeafSystem):
 
     def _calc_active_problem(self, context, abstract_value):
         n, m, r = self._n, self._m, self._r
-        active = (self.load_input.Eval(context) > 0).astype(float)
-        columns, rows, M, offset = self._contact_structure(active)
+        load = np.clip(self.load_input.Eval(context), 0.0, 1.0)
+        columns, rows, M, offset = self._contact_structure((load > 0).astype(float))
         G = self.G_input.Eval(context).reshape(r, n) * columns
         D = equality_preconditioner(G) if self._precondition else np.eye(r)
-        G = D @ G
+        P = D @ D
         M = M.copy()
-        M[:n, n + m:] = columns[:, None] * G.T
-        M[n + m:, :n] = -G
+        rate = columns
+        if np.any((load > 0) & (load < 1)):
+            # Weighted cost ½ Fᵀ S^-½ Q S^-½ F (Σ |f_i|²/ℓ_i for Q = I), its
+            # gradient flow's rate scaled by S = diag(ℓ): the stiffness stays
+            # that of Q (S^½ Q S^-½ is similar to Q).
+            rate = columns * np.repeat(load, 3)
+            root = np.sqrt(np.where(rate > 0, rate, 1.0))
+            M[:n, :n] = -2.0 * (columns[:, None] * (root[:, None] * self._Q / root[None, :])
+                                + np.diag(1.0 - columns))
+            M[:n, n:n + m] *= rate[:, None] / np.where(columns > 0, columns, 1.0)[:, None]
+            offset = offset.copy()
+            offset[:n] = -2.0 * rate * self._b
+        M[:n, n + m:] = rate[:, None] * G.T
+        M[n + m:, :n] = -P @ G
         abstract_value.set_value(ActiveProblem(
-            D=D, columns=columns, rows=rows, M=M, offset=offset))
+            P=P, columns=columns, rows=rows, rate=rate, M=M, offset=offset))
 
     def _calc_offset(self, context, abstract_value):
         p = self._active_problem.Eval(context)
         offset = p.offset.copy()
-        offset[self._n + self._m:] = p.D @ self.W_input.Eval(context)
-        constraints = self._constraints
-        if len(constraints.load_rows):
-            # The load rows' −c, at ℓ N for this sample's load weights.
-            rows = self._n + constraints.num_cone_rows + constraints.load_rows
-            offset[rows] = -constraints.c_for_load(
-                self.load_input.Eval(context))[constraints.load_rows]
+        offset[self._n + self._m:] = p.P @ self.W_input.Eval(context)
         abstract_value.set_value(offset)
 
     def DoCalcTimeDerivatives(self, context, derivatives):
@@ -313,7 +320,7 @@ class NeuralForceOptimizer(LeafSystem):
         if k:
             F, mu_cone = x[:n], x[n:n + k]
             y[n:n + k] += self._constraints.cone_phi(F)
-            y[:n] -= p.columns * self._constraints.cone_gradient_times(
+            y[:n] -= p.rate * self._constraints.cone_gradient_times(
                 F, p.rows[:k] * mu_cone)
         # μ̇ = max(0, μ + Φ(F)) − μ for stance rows, −μ for swing rows.
         y[n:n + m] = p.rows * np.maximum(0.0, y[n:n + m]) - x[n:n + m]
@@ -369,12 +376,19 @@ def solve_rnn(problem: ForceDistributionProblem, gain=DEFAULT_GAIN,
     return F
 
 
-def reference_forces(config: ForceOptimizerConfig, W, p_CF, load, load_bound=None) -> np.ndarray:
+def weighted_cost(Q, load) -> np.ndarray:
+    """S^-½ Q S^-½, S = diag(ℓ) per force entry: the cost weight of the feet
+    in the problem (``load`` (k) > 0) that the network's optimum minimizes."""
+    root = np.sqrt(np.repeat(np.asarray(load, dtype=float), 3))
+    return Q / root[:, None] / root[None, :]
+
+
+def reference_forces(config: ForceOptimizerConfig, W, p_CF, load) -> np.ndarray:
     """``solve_reference`` for each sample of a log (n × 12, N): the QP of
     the network's problem for the same W (n × 6), foot points p_CF (n × 12)
-    and load weights (n × 4; the feet with weight > 0, each normal force
-    bounded by its weight × ``load_bound`` when given). Rows with no foot
-    in stance, or a wrench the stance feet cannot resist, are NaN."""
+    and load weights (n × 4; the feet with weight > 0, their cost weighted
+    as the network's). Rows with no foot in stance, or a wrench the stance
+    feet cannot resist, are NaN."""
     F_qp = np.full((len(W), 12), np.nan)
     solvers = {}
     for i, (W_i, p_i, l_i) in enumerate(zip(W, p_CF, load)):
@@ -384,14 +398,10 @@ def reference_forces(config: ForceOptimizerConfig, W, p_CF, load, load_bound=Non
         G = grasp_matrix(p_i.reshape(4, 3)[feet])
         k = len(feet)
         if k not in solvers:
-            problem = ForceDistributionProblem(
-                G=G, W=W_i, load_bound=None if load_bound is None else np.full(k, load_bound),
-                **config.problem_fields(k))
-            solvers[k] = (ReferenceSolver(problem), problem.constraints())
-        solver, constraints = solvers[k]
+            solvers[k] = ReferenceSolver(ForceDistributionProblem(
+                G=G, W=W_i, **config.problem_fields(k)))
         try:
-            F = solver.solve(G, W_i, constraints.c_for_load(l_i[feet])
-                             if len(constraints.c) else None)
+            F = solvers[k].solve(G, W_i, weighted_cost(np.eye(3 * k), l_i[feet]))
         except NotResistibleError:
             continue
         F_qp[i].reshape(4, 3)[feet] = F.reshape(-1, 3)

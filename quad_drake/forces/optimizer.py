@@ -22,8 +22,8 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
     "sampled_p_CF", "sampled_w_ext_C", the feet's load weights "stance_load"
     (``ContactLoad``), "resistible_wrench" (the sampled W, or the closest
     wrench the stance feet can supply) and the network "force_optimizer";
-    returns the network (output ``F_des``). A foot's normal force is bounded
-    by its load weight times the nominal weight m g.
+    returns the network (output ``F_des``), whose cost weights each foot by
+    the inverse of its load weight.
 
     The network's problem is sampled and held every ``config.sample_period``
     (every plant step if 0): the network's integrator then sees inputs that
@@ -39,12 +39,10 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
     wrench = builder.AddNamedSystem(
         "desired_wrench", DesiredWrench(nominal, p_BQ, push_knowledge))
     connect_inputs(builder, wrench, signals)
-    load_bound = nominal.total_mass() * nominal.gravity
     network = builder.AddNamedSystem(
-        "force_optimizer", NeuralForceOptimizer.from_config(config, load_bound=load_bound))
+        "force_optimizer", NeuralForceOptimizer.from_config(config))
     resistible = builder.AddNamedSystem(
-        "resistible_wrench", ResistibleWrench(load_bound=load_bound,
-                                              **config.problem_fields()))
+        "resistible_wrench", ResistibleWrench(**config.problem_fields()))
     period = config.sample_period or plant_step
     load = builder.AddNamedSystem("stance_load", ContactLoad(period, config.touchdown_ramp))
     connect_inputs(builder, load, signals)

@@ -147,7 +147,7 @@ def _bump(tau):
     curvature at both ends, 1 at τ = ½."""
     u = 1 - tau
     return (64 * tau**3 * u**3, 192 * tau**2 * u**2 * (u - tau),
-            192 * tau * u * (u * u - 3 * tau * u + tau * tau))
+            384 * tau * u * (u * u - 3 * tau * u + tau * tau))
 
 
 class CrawlPlan:

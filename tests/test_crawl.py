@@ -1,0 +1,237 @@
+"""The crawl: its plan (schedule, CoM margin, swing and load profiles), the
+load weights, the load-bounded force problem, and one cycle in closed loop."""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+
+from conftest import named_scenario
+from quad_drake.control.nominal_model import NominalModel
+from quad_drake.conventions import LEG_NAMES, NUM_LEGS, P_BH, stance_feet_H
+from quad_drake.forces.contact_load import ContactLoad
+from quad_drake.forces.distribution import ForceDistributionProblem, ReferenceSolver
+from quad_drake.forces.network import network_simulator, weighted_cost
+from quad_drake.motion.crawl import LEG_ORDER, Crawl, CrawlPlan
+from quad_drake.simulation import simulate
+from quad_drake.statics import grasp_matrix, support_margin
+
+NOMINAL = NominalModel()
+CONFIG = Crawl(stability_margin=0.08)
+
+
+@pytest.fixture(scope="module")
+def plan():
+    return CrawlPlan(CONFIG, NOMINAL)
+
+
+def test_support_margin_is_the_signed_distance_to_the_polygon():
+    square = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
+    assert support_margin(square, [0.0, 0.0]) == pytest.approx(1.0)
+    assert support_margin(square, [0.7, 0.2]) == pytest.approx(0.3)
+    assert support_margin(square, [2.0, 0.0]) == pytest.approx(-1.0)
+    assert support_margin(square, [2.0, 2.0]) == pytest.approx(-np.sqrt(2))
+    # A triangle: the point on the hypotenuse has margin 0.
+    assert support_margin(square[:3], [0.0, 0.0]) == pytest.approx(0.0, abs=1e-15)
+    # Two feet: a segment, minus the distance to it.
+    assert support_margin(square[:2], [0.0, 0.5]) == pytest.approx(-0.5)
+    assert np.isnan(support_margin(np.zeros((0, 2)), [0.0, 0.0]))
+
+
+def test_legs_swing_one_at_a_time_in_the_lateral_sequence(plan):
+    legs = [step.leg for step in plan.steps]
+    names = [LEG_NAMES[leg] for leg in legs]
+    assert names[:4] == ["RL", "FL", "RR", "FR"]
+    assert all(leg == LEG_ORDER[i % 4] for i, leg in enumerate(legs))
+    T = CONFIG.cycle_time()
+    for a, b in zip(plan.steps, plan.steps[1:]):
+        # A four-leg phase between swings, at least the two load ramps long.
+        assert b.lift_off - a.touchdown >= 2 * CONFIG.load_ramp - 1e-12
+    for step in plan.steps:
+        assert step.touchdown - step.lift_off == pytest.approx((1 - CONFIG.duty_factor) * T)
+    # In steady state each foot is on the ground duty_factor of a cycle.
+    steps_RL = [s for s in plan.steps if s.leg == LEG_NAMES.index("RL")]
+    assert steps_RL[1].lift_off - steps_RL[0].lift_off == pytest.approx(T)
+
+
+def test_the_planned_com_is_inside_every_three_leg_support_by_the_margin(plan):
+    # Every 10 ms from each foot's unloading to its touchdown, over the
+    # whole walk (three cycles and the closing steps).
+    worst = np.inf
+    for step in plan.steps:
+        for t in np.arange(step.lift_off - CONFIG.load_ramp, step.touchdown, 0.01):
+            feet, _, _, contact = plan.feet_P(t)
+            others = [leg for leg in range(NUM_LEGS) if leg != step.leg]
+            worst = min(worst, support_margin(feet[others, :2], plan.com_P(t)))
+    assert worst >= CONFIG.stability_margin
+
+
+def test_the_walk_starts_and_ends_in_the_stance_and_advances_the_distance(plan):
+    stance = stance_feet_H(NOMINAL.link_lengths[0]).ravel()
+    for t in (0.0, plan.end_time, plan.end_time + 1.0):
+        sample = plan.sample(t)
+        np.testing.assert_allclose(sample.x, stance, atol=1e-12)
+        np.testing.assert_array_equal(sample.xdot, 0.0)
+        np.testing.assert_array_equal(sample.contact, 1.0)
+        np.testing.assert_array_equal(sample.load, 1.0)
+    assert plan.distance == pytest.approx(CONFIG.forward_speed * CONFIG.cycles
+                                          * CONFIG.cycle_time())
+    np.testing.assert_allclose(plan.trunk_P(plan.end_time)[0][:2], [plan.distance, 0.0])
+    feet, _ = plan.footholds_at(plan.end_time)
+    np.testing.assert_allclose(feet[:, 0] - P_BH[:, 0], plan.distance)
+
+
+def test_the_desired_feet_are_smooth_and_their_rates_are_derivatives(plan):
+    dt = 1e-5
+    times = np.arange(0.5, plan.end_time, 0.0137)
+    for t in times:
+        x, xdot, xddot = (plan.sample(t).x, plan.sample(t).xdot, plan.sample(t).xddot)
+        later, earlier = plan.sample(t + dt), plan.sample(t - dt)
+        np.testing.assert_allclose(xdot, (later.x - earlier.x) / (2 * dt), atol=1e-6)
+        np.testing.assert_allclose(xddot, (later.xdot - earlier.xdot) / (2 * dt), atol=5e-4)
+    # Zero velocity relative to the ground at lift-off and touchdown.
+    for step in plan.steps:
+        for t in (step.lift_off, step.touchdown):
+            _, v, _, _ = plan.feet_P(t)
+            np.testing.assert_allclose(v[step.leg], 0.0, atol=1e-12)
+    # The swing foot reaches step_height at mid-swing, and no stance foot
+    # moves in the plan frame.
+    step = plan.steps[4]
+    feet, v, _, contact = plan.feet_P((step.lift_off + step.touchdown) / 2)
+    assert feet[step.leg, 2] == pytest.approx(NOMINAL.foot_radius + CONFIG.step_height)
+    np.testing.assert_array_equal(v[contact > 0.5], 0.0)
+
+
+def test_a_foot_is_unloaded_before_lift_off_and_loaded_after_touchdown(plan):
+    step = plan.steps[2]
+    ramp = CONFIG.load_ramp
+    loads = [plan.load(t)[step.leg] for t in np.linspace(step.lift_off - ramp,
+                                                         step.lift_off, 50)]
+    assert loads[0] == pytest.approx(1.0) and loads[-1] == 0.0
+    assert np.all(np.diff(loads) <= 0)
+    assert plan.load((step.lift_off + step.touchdown) / 2)[step.leg] == 0.0
+    assert plan.load(step.touchdown + ramp / 2)[step.leg] == pytest.approx(0.5)
+    assert plan.load(step.touchdown + ramp)[step.leg] == 1.0
+
+
+def test_an_unreachable_margin_and_bad_fields_are_clear_errors():
+    with pytest.raises(ValueError, match="stability_margin"):
+        # Beyond the inscribed radius of any support triangle (0.41 m).
+        CrawlPlan(Crawl(stability_margin=0.45), NOMINAL)
+    with pytest.raises(ValueError, match="duty_factor"):
+        Crawl(duty_factor=0.7).validate()
+    with pytest.raises(ValueError, match="load_ramp"):
+        Crawl(load_ramp=0.5).validate()
+    with pytest.raises(ValueError, match="cycles"):
+        Crawl(cycles=0).validate()
+
+
+def load_after(contact_sequence, planned_sequence, period=0.01, ramp=0.05):
+    """ContactLoad's output after each of its samples, the inputs fixed per
+    sample, from the start (r = 1)."""
+    system = ContactLoad(period, ramp)
+    simulator = Simulator(system)
+    context = simulator.get_mutable_context()
+    out = []
+    for k, (contact, planned) in enumerate(zip(contact_sequence, planned_sequence)):
+        system.contact_input.FixValue(context, contact)
+        system.load_planned_input.FixValue(context, planned)
+        simulator.AdvanceTo((k + 0.5) * period)
+        out.append(system.load_output.Eval(context).copy())
+    return np.array(out)
+
+
+def test_contact_load_ramps_feet_in_and_out_at_a_bounded_rate():
+    up, down = np.array([0.0, 1, 1, 1]), np.ones(4)
+    swing, stance = np.array([0.0, 1, 1, 1]), np.ones(4)
+    # Planned touchdown at sample 2; the foot lands late, at sample 5: its
+    # load then rises over the 5 samples of the ramp, from 0.
+    loads = load_after([up] * 5 + [down] * 7, [swing] * 2 + [stance] * 10)
+    np.testing.assert_allclose(loads[:5, 0], 0.0)
+    np.testing.assert_allclose(loads[5:10, 0], [0.2, 0.4, 0.6, 0.8, 1.0])
+    np.testing.assert_allclose(loads[:, 1:], 1.0)
+    # Down early (sample 1) while the plan still swings: no load until the
+    # plan's own ramp (here a step to 0.5 at sample 3), then the lesser.
+    planned = [swing] * 3 + [np.array([0.5, 1, 1, 1])] * 3
+    loads = load_after([up] + [down] * 5, planned)
+    np.testing.assert_allclose(loads[:3, 0], 0.0)
+    np.testing.assert_allclose(loads[3:, 0], [0.2, 0.4, 0.5])
+    # A stance foot that chatters keeps most of its load; one that stays
+    # off the ground is unloaded over the ramp.
+    loads = load_after([down, up, down, up, down], [stance] * 5)
+    np.testing.assert_allclose(loads[:, 0], [1.0, 0.8, 1.0, 0.8, 1.0])
+    loads = load_after([up] * 6, [stance] * 6)
+    np.testing.assert_allclose(loads[:, 0], [0.8, 0.6, 0.4, 0.2, 0.0, 0.0], atol=1e-12)
+
+
+def test_a_load_weight_moves_a_foots_force_continuously_to_zero():
+    feet = P_BH + stance_feet_H(0.4) + [0.0, 0.0, -0.03]
+    G = grasp_matrix(feet - [0.1, -0.1, 0.0])
+    W = np.array([5.0, -3.0, 294.0, 1.0, -2.0, 0.5])
+    solver = ReferenceSolver(ForceDistributionProblem(G=G, W=W, mu=0.6))
+    full = previous = solver.solve()
+    for load in np.linspace(1.0, 0.0, 21)[1:-1]:
+        F = solver.solve(G, W, weighted_cost(np.eye(12), [load, 1.0, 1.0, 1.0]))
+        np.testing.assert_allclose(G @ F, W, atol=1e-6)
+        # Σ |f_i|²/ℓ_i: the foot's share shrinks with ℓ, by at most 10 N per
+        # 5 % step of ℓ (its four-leg share is ≈ 75 N; the steepest part is
+        # near ℓ = 0, where the ramp's smoothstep moves slowest).
+        assert F[2] < previous[2]
+        assert np.abs(F - previous).max() <= 10.0
+        previous = F
+    # At ℓ = 5 % the foot keeps under a fifth of its full-load force.
+    assert np.linalg.norm(previous[:3]) < 0.2 * np.linalg.norm(full[:3])
+    # The network (22) converges to the same weighted optimum.
+    problem = ForceDistributionProblem(G=G, W=W, mu=0.6)
+    simulator, network = network_simulator(problem)
+    network.load_input.FixValue(simulator.get_mutable_context(), [0.3, 1.0, 1.0, 1.0])
+    simulator.AdvanceTo(0.2)
+    np.testing.assert_allclose(
+        network.network_forces(simulator.get_context()),
+        solver.solve(G, W, weighted_cost(np.eye(12), [0.3, 1.0, 1.0, 1.0])), atol=1e-4)
+
+
+@pytest.fixture(scope="module")
+def one_cycle():
+    scenario = named_scenario("crawl", "{motion: !Crawl {cycles: 1, stability_margin: 0.08}}")
+    plan = CrawlPlan(scenario.motion, scenario.nominal_model)
+    scenario.duration = plan.end_time + 0.3
+    return plan, simulate(scenario)
+
+
+def test_one_cycle_walks_the_distance_and_ends_standing(one_cycle):
+    plan, result = one_cycle
+    logs = result.logs
+    assert result.status == "completed"
+    np.testing.assert_array_equal(logs["contact"][-1], 1.0)
+    advanced = logs["p_WB"][-1, 0] - logs["p_WB"][0, 0]
+    assert advanced >= 0.8 * plan.distance
+    # Positive static margin throughout, once the feet are down.
+    assert np.nanmin(logs["stability_margin"][logs["t"] > 0.05]) > 0.0
+    assert np.degrees(np.abs(logs["rpy_WB"][:, :2]).max()) < 3.0
+
+
+def test_three_leg_support_has_a_zero_swing_force_and_balances_the_wrench(one_cycle):
+    _, result = one_cycle
+    logs = result.logs
+    three = (logs["stance"] > 0).sum(axis=1) == 3
+    assert three.sum() > 200  # four swings of 0.75 s at 166 Hz
+    F = logs["F_des"][three].reshape(-1, 4, 3)
+    swing = logs["stance"][three] == 0
+    np.testing.assert_array_equal(F[swing], 0.0)
+    # The other three feet supply W to the network's tracking error (its
+    # RMS is ≈ 0.1 % of the load in the stance scenarios; here W moves
+    # faster: 2 N of 294 N).
+    for F_i, W_i, p_i, s_i in zip(F, logs["W"][three], logs["p_CF"][three],
+                                  logs["stance"][three]):
+        G = grasp_matrix(p_i.reshape(4, 3))
+        assert np.abs(G @ F_i.ravel() - W_i)[:3].max() < 2.0
+
+
+def test_the_desired_force_has_no_step_at_lift_off_or_touchdown(one_cycle):
+    _, result = one_cycle
+    logs = result.logs
+    # A foot carries ≈ 75 N in the stance; unloaded in a step, F_d would
+    # jump by that much in one sample. With the load ramps the largest
+    # change per 6 ms sample stays below 10 N.
+    jump = np.abs(np.diff(logs["F_des"][logs["t"] > 0.5], axis=0)).max()
+    assert jump < 10.0

@@ -125,15 +125,16 @@ tuning:
 
 # The statically stable crawl the paper is framed for (Sec. III): legs
 # swing one at a time (RL, FL, RR, FR) at 0.1 m/s, 0.5 m per cycle, three
-# cycles, three- and four-leg support phases, with `paper_hybrid`'s law
-# and link lengths; no push. The paper's 100 N bound per foot cannot carry
+# cycles (15 s of walking, the four-leg stance again at 20.65 s), three-
+# and four-leg support phases, with `paper_hybrid`'s law and link lengths;
+# no push. The paper's 100 N bound per foot cannot carry
 # this 30 kg robot on three feet (docs/design.md), so the crawl drops the
 # paper's bounds. A stability margin of 8 cm, not the default 5: at 5 cm
 # the third foot of a three-leg support carries 8 % of the weight and
 # briefly lifts as the trunk rocks (docs/results.md).
 crawl: &crawl
   <<: *paper
-  duration: 20.0
+  duration: 21.0
   controller: *hybrid_law
   disturbance:
     amplitude: 0.0

@@ -18,22 +18,18 @@ import sys
 from importlib.resources import files
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from quad_drake.analysis.metrics import METRICS, run_metrics  # noqa: E402
-from quad_drake.control.computed_torque import ComputedTorque  # noqa: E402
-from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive  # noqa: E402
-from quad_drake.control.pd_gravity import PdGravity  # noqa: E402
-from quad_drake.control.task_space_pd import TaskSpacePd  # noqa: E402
-from quad_drake.analysis.figures import save_figure  # noqa: E402
-from quad_drake.files import write_atomically  # noqa: E402
-from quad_drake.simulation import (  # noqa: E402
+from quad_drake.analysis.metrics import METRICS, run_metrics
+from quad_drake.analysis.plotting import plt, save_figure
+from quad_drake.control.computed_torque import ComputedTorque
+from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
+from quad_drake.control.pd_gravity import PdGravity
+from quad_drake.control.task_space_pd import TaskSpacePd
+from quad_drake.files import write_atomically
+from quad_drake.simulation import (
     STATUS_INTERRUPTED, STATUS_TERMINATED, simulate)
-from quad_drake.tuning import load_baselines  # noqa: E402
+from quad_drake.tuning import load_baselines
 
 DEFAULT_BASELINES_FILE = str(files("quad_drake.diagrams").joinpath("baselines.yaml"))
 # Row name -> controller config, where no tuned set exists for the step.

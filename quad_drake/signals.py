@@ -73,6 +73,8 @@ SIGNALS = (
     Signal("w_ext_error", 6, "N, N·m", "w_ext minus the true push's wrench about the same "
            "point (with an estimated push, also the weight the nominal model misses)", None),
     Signal("x_des", 12, "m", "desired foot positions in the hip frames", "motion.x_des"),
+    Signal("p_WB_des", 3, "m", "the motion's planned trunk position (the world frame with the "
+           "trunk's start below its origin)", "motion.p_WB_des"),
     Signal("theta_hat", 12, "m", "the controller's link lengths θ̂, leg-major (L1, L2, L3)",
            "controller.theta_hat"),
     Signal("tau_contact", 12, "N·m", "joint-torque-sensor reading Jᵀ F_meas",

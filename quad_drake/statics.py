@@ -56,7 +56,7 @@ def _cross2(a, b) -> float:
     return float(a[0] * b[1] - a[1] * b[0])
 
 
-def _convex_hull(points) -> np.ndarray:
+def convex_hull(points) -> np.ndarray:
     """The convex hull of 2-D points (k, 2), counter-clockwise (Andrew's
     monotone chain)."""
     pts = sorted(map(tuple, np.asarray(points, dtype=float)))
@@ -88,7 +88,7 @@ def support_margin(feet_xy, p_xy) -> float:
     the polygon is a segment or a point and the margin is minus the distance
     to it; NaN with no foot."""
     p = np.asarray(p_xy, dtype=float)
-    hull = _convex_hull(feet_xy)
+    hull = convex_hull(feet_xy)
     if len(hull) == 0:
         return float("nan")
     if len(hull) == 1:

@@ -84,7 +84,7 @@ def test_the_desired_feet_are_smooth_and_their_rates_are_derivatives(plan):
     dt = 1e-5
     times = np.arange(0.5, plan.end_time, 0.0137)
     for t in times:
-        x, xdot, xddot = (plan.sample(t).x, plan.sample(t).xdot, plan.sample(t).xddot)
+        xdot, xddot = plan.sample(t).xdot, plan.sample(t).xddot
         later, earlier = plan.sample(t + dt), plan.sample(t - dt)
         np.testing.assert_allclose(xdot, (later.x - earlier.x) / (2 * dt), atol=1e-6)
         np.testing.assert_allclose(xddot, (later.xdot - earlier.xdot) / (2 * dt), atol=5e-4)

@@ -10,22 +10,18 @@
 * fig6_joint_velocities_legs12.png, fig7_joint_velocities_legs34.png;
 * fig8_torques_legs12.png, fig9_torques_legs34.png;
 * fig10_theta_hat.png: θ̂(t) against the paper's link lengths;
-* fig11_network_vs_qp.png: |F_des − F_qp| per leg.
+* fig11_network_vs_qp.png: |F_des − F_qp| per leg;
+* for a walk, the gait figures of ``quad_drake.analysis.gait``.
 """
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from quad_drake.analysis.gait import write_gait_figures
+from quad_drake.analysis.plotting import LEG_TITLES, plt, save_figure
+from quad_drake.conventions import JOINT_SUFFIXES, LEG_NAMES, LEG_SIDES
 
-from quad_drake.conventions import JOINT_SUFFIXES, LEG_NAMES, LEG_SIDES  # noqa: E402
-from quad_drake.files import atomic_path  # noqa: E402
-
-LEG_TITLES = {"FL": "leg 1 (front left)", "FR": "leg 2 (front right)",
-              "RL": "leg 3 (rear left)", "RR": "leg 4 (rear right)"}
 PAPER_LENGTHS = (0.4, 1.0, 1.0)
 COMPONENTS = ("f_o", "f_t", "f_n")
 
@@ -38,15 +34,6 @@ def _leg_grid(legs, rows, title):
         axes[0, column].set_title(LEG_TITLES[LEG_NAMES[leg]])
         axes[-1, column].set_xlabel("time (s)")
     return fig, axes
-
-
-def save_figure(fig, path, dpi=110):
-    """``fig`` as a PNG at ``path``, written atomically, then closed."""
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=dpi, format="png")
-    plt.close(fig)
-    return path
 
 
 def forces_figure(log, legs, path, number):
@@ -144,4 +131,4 @@ def write_figures(log, out_dir) -> list:
         ]
     written.append(theta_figure(log, out_dir / "fig10_theta_hat.png"))
     written.append(network_error_figure(log, out_dir / "fig11_network_vs_qp.png"))
-    return written
+    return written + write_gait_figures(log, out_dir)

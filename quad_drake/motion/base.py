@@ -9,7 +9,7 @@ from pydrake.systems.framework import LeafSystem, ValueProducer
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 
 # The output ports of every motion, which a diagram hands on by name.
-MOTION_PORTS = ("x_des", "contact_planned", "load_planned", "a_WB_des")
+MOTION_PORTS = ("x_des", "contact_planned", "load_planned", "a_WB_des", "p_WB_des")
 
 
 def motion_signals(motion) -> dict:
@@ -33,6 +33,9 @@ class MotionSample:
     load: np.ndarray
     # The trunk's planned acceleration in the world (m/s², 3).
     a_WB: np.ndarray
+    # The trunk's planned position in the plan frame, the world frame with
+    # the trunk's start below its origin (m, 3).
+    p_WB: np.ndarray
 
 
 class MotionSource(LeafSystem):
@@ -43,6 +46,7 @@ class MotionSource(LeafSystem):
       contact_planned (4): 1 for a foot planned on the ground.
       load_planned (4): each foot's planned load weight in [0, 1].
       a_WB_des (m/s², 3): the trunk's planned acceleration.
+      p_WB_des (m, 3): the trunk's planned position (for logs and figures).
 
     A motion that does not change with time (``time_varying`` false) is
     evaluated once, not at every step. A motion with feedback declares its
@@ -64,7 +68,8 @@ class MotionSource(LeafSystem):
             prerequisites_of_calc=prerequisites | feedback)
         for name, size, field in (("contact_planned", NUM_LEGS, "contact"),
                                   ("load_planned", NUM_LEGS, "load"),
-                                  ("a_WB_des", 3, "a_WB")):
+                                  ("a_WB_des", 3, "a_WB"),
+                                  ("p_WB_des", 3, "p_WB")):
             self.DeclareVectorOutputPort(
                 name, size, lambda context, output, field=field: output.SetFromVector(
                     getattr(self._sample.Eval(context), field)),

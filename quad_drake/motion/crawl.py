@@ -267,7 +267,6 @@ class CrawlPlan:
         t0, t1 = c.start_time, self.end_time
         count = int(np.ceil((t1 - t0) / GRID_STEP)) + 1
         times = np.linspace(t0, t1, count)
-        self._grid = times
         x_nom = self.x_nominal(times)
         # Support triangles: for each grid time in a constraint window, the
         # three other feet's contact points.
@@ -278,12 +277,11 @@ class CrawlPlan:
                 feet, _ = self.footholds_at(times[i])
                 others = [leg for leg in range(NUM_LEGS) if leg != step.leg]
                 windows.append((i, feet[others, :2]))
+        # The legs' CoM offset depends on the path: a fixed point, from none.
         offsets = np.zeros((count, 2))
-        path = np.column_stack([x_nom, np.zeros(count)])
         for _ in range(3):
             path = self._solve_path(times, x_nom, windows, offsets)
             offsets = self._com_offsets(times, path)
-        self._offsets = offsets
         return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
             times, path.T, np.zeros(2), np.zeros(2))
 
@@ -292,9 +290,9 @@ class CrawlPlan:
         prog = MathematicalProgram()
         p = prog.NewContinuousVariables(n, 2, "p")
         # Least acceleration (m/s²)², least lag behind x_nom and least
-        # lateral excursion (m²), per grid point.
+        # lateral excursion (m²), per grid point; D2 takes second differences.
+        D2 = (np.eye(n)[:-2] - 2 * np.eye(n, k=1)[:-2] + np.eye(n, k=2)[:-2]) / GRID_STEP**2
         for axis in range(2):
-            D2 = (np.eye(n, k=0)[:-2] - 2 * np.eye(n, k=1)[:-2] + np.eye(n, k=2)[:-2]) / GRID_STEP**2
             target = x_nom if axis == 0 else np.zeros(n)
             weight = LAG_WEIGHT if axis == 0 else LATERAL_WEIGHT
             Q = D2.T @ D2 + weight * np.eye(n)
@@ -373,7 +371,8 @@ class CrawlPlan:
         # Feet relative to the hips, which move with the (level) trunk.
         return MotionSample(
             x=(feet - p_B - P_BH).ravel(), xdot=(v - v_B).ravel(),
-            xddot=(a - a_B).ravel(), contact=contact, load=self.load(t), a_WB=a_B)
+            xddot=(a - a_B).ravel(), contact=contact, load=self.load(t), a_WB=a_B,
+            p_WB=p_B)
 
     def margin(self, t):
         """The planned CoM's signed distance inside the planned support

@@ -3,7 +3,7 @@
 from dataclasses import dataclass
 
 import numpy as np
-from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, stance_feet_H
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, STANCE_HEIGHT, stance_feet_H
 from quad_drake.motion.base import MotionSample, MotionSource
 
 
@@ -78,4 +78,5 @@ class DesiredFeet(MotionSource):
             xdot=-A * w * np.cos(w * t) * self._z,
             xddot=-z_ddot * self._z,
             contact=np.ones(NUM_LEGS), load=np.ones(NUM_LEGS),
-            a_WB=np.array([0.0, 0.0, z_ddot]))
+            a_WB=np.array([0.0, 0.0, z_ddot]),
+            p_WB=np.array([0.0, 0.0, STANCE_HEIGHT + A * np.sin(w * t)]))

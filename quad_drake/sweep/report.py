@@ -14,15 +14,11 @@ import json
 import math
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from quad_drake.analysis.metrics import METRICS  # noqa: E402
-from quad_drake.analysis.figures import save_figure  # noqa: E402
-from quad_drake.files import write_atomically  # noqa: E402
+from quad_drake.analysis.metrics import METRICS
+from quad_drake.analysis.plotting import plt, save_figure
+from quad_drake.files import write_atomically
 
 Z_95 = 1.959963984540054
 

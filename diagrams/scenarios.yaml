@@ -135,7 +135,14 @@ tuning:
 crawl: &crawl
   <<: *paper
   duration: 21.0
-  controller: *hybrid_law
+  # The fuzzy centres widened to the ranges the gait visits: joints up to
+  # 0.51 rad from the stance, rates up to 2.2 rad/s (docs/results.md).
+  controller: &crawl_hybrid_law !FuzzyAdaptive
+    <<: *paper_law
+    K_force_integral: 20.0
+    fuzzy: &crawl_fuzzy
+      q_span: 0.6
+      qdot_span: 2.5
   disturbance:
     amplitude: 0.0
   motion: &crawl_gait !Crawl
@@ -147,7 +154,9 @@ crawl: &crawl
 # `crawl` with the paper's printed law (no integral force feedback).
 crawl_paper_law:
   <<: *crawl
-  controller: *paper_law
+  controller: !FuzzyAdaptive
+    <<: *paper_law
+    fuzzy: *crawl_fuzzy
 
 # `crawl` with the paper's push, 15 sin(2πt) N forward at the rear middle.
 crawl_push:

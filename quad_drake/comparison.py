@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from quad_drake.analysis.metrics import METRICS, run_metrics
+from quad_drake.analysis.metrics import GAIT_METRICS, METRICS, run_metrics
 from quad_drake.analysis.plotting import plt, save_figure
 from quad_drake.control.computed_torque import ComputedTorque
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
@@ -118,4 +118,17 @@ def format_comparison(report, statuses=None) -> str:
                  f"{row['real_time_factor']:.2f}"]
         lines.append(f"| {name}{status} | " + " | ".join(cells) + " |")
     lines += ["", "Columns: " + "; ".join(f"`{k}`: {v}" for k, v in METRICS.items()) + "."]
+    walks = {name: row for name, row in report["controllers"].items()
+             if all(key in row for key in GAIT_METRICS)}
+    if walks:
+        lines += ["", "| controller | " + " | ".join(GAIT_METRICS) + " |",
+                  "|" + "---|" * (len(GAIT_METRICS) + 1)]
+        for name, row in walks.items():
+            cells = [f"{row['distance_m']:.3f}", f"{row['mean_speed_mps']:.4f}",
+                     f"{row['min_stability_margin_m'] * 100:.1f} cm",
+                     f"{row['max_touchdown_force_N']:.0f}", f"{row['force_rms_3leg_N']:.2f}",
+                     f"{row['force_rms_4leg_N']:.2f}"]
+            lines.append(f"| {name} | " + " | ".join(cells) + " |")
+        lines += ["", "Columns: " + "; ".join(f"`{k}`: {v}" for k, v in GAIT_METRICS.items())
+                  + "."]
     return "\n".join(lines)

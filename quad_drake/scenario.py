@@ -89,12 +89,24 @@ class Scenario:
     # The ground's true Coulomb friction (truth; the force optimizer's mu is
     # what the controller believes).
     ground_friction: float = 0.6
-    # Rate of log.npz samples (Hz).
+    # Rate of log.npz samples (Hz), rounded to a whole number of plant steps
+    # (``period_of``).
     log_rate: float = 200.0
-    # Frame rate of the Meshcat recording (frames per simulated second).
+    # Frame rate of the Meshcat recording (frames per simulated second),
+    # rounded the same way.
     recording_rate: float = 32.0
     # The run stops early ("fell") when the trunk CoM drops below this (m).
     fall_height: float = 0.5
+
+    def period_of(self, rate) -> float:
+        """1/rate (s) rounded to a whole number of plant steps (for a
+        discrete plant): an event between two steps would split the fixed
+        steps of the continuous states' integrator, and a recorded run
+        would differ from an unrecorded one."""
+        step = self.plant_config.time_step
+        if not step > 0:
+            return 1.0 / rate
+        return max(1, round(1.0 / (rate * step))) * step
 
     def validate(self) -> "Scenario":
         """Raises ScenarioError naming the first unusable field; each

@@ -201,7 +201,7 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
     # for the logger anyway.
     monitor = _Progress(built, scenario_name, scenario.duration,
                         progress_stream, scenario.fall_height,
-                        check_period=1.0 / scenario.log_rate)
+                        check_period=scenario.period_of(scenario.log_rate))
     simulator.set_monitor(monitor)
     status = "completed"
     wall_start = time.perf_counter()
@@ -253,7 +253,8 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
     out_dir.mkdir(parents=True, exist_ok=True)
     meshcat = start_meshcat() if recording else None
     if meshcat is not None:
-        meshcat.StartRecording(frames_per_second=scenario.recording_rate,
+        meshcat.StartRecording(frames_per_second=1.0 / scenario.period_of(
+                                   scenario.recording_rate),
                                set_visualizations_while_recording=False)
     result = simulate(scenario, meshcat, scenario_name,
                       sys.stderr if progress else None)

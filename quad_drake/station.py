@@ -108,7 +108,7 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     # The Meshcat visualization of a recorded run.
     if meshcat is not None:
         add_visualization(builder, handles, push, meshcat,
-                          1.0 / scenario.recording_rate)
+                          scenario.period_of(scenario.recording_rate))
 
     station = QuadrupedStation()
     builder.BuildInto(station)
@@ -159,7 +159,7 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
                     station.GetInputPort("actuation"))
 
     # The logger of every signal of quad_drake.signals.
-    logger, log_columns = add_logger(builder, 1.0 / scenario.log_rate)
+    logger, log_columns = add_logger(builder, scenario.period_of(scenario.log_rate))
 
     diagram = builder.Build()
     diagram.set_name("quad_drake")

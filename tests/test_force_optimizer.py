@@ -168,7 +168,9 @@ def test_the_networks_problem_is_held_between_samples():
     scenario = named_scenario("paper", "{duration: 0.03, log_rate: 1000.0}")
     logs = simulate(scenario).logs
     W = logs["W"]
-    period = round(scenario.force_optimizer.sample_period / 1e-3)
+    # The log samples every plant step (1000 Hz rounded to the 1.5 ms step).
+    period = round(scenario.force_optimizer.sample_period
+                   / scenario.period_of(scenario.log_rate))
     changes = np.flatnonzero(np.any(np.diff(W, axis=0) != 0, axis=1)) + 1
     # W moves (the push grows), but only once per sample period.
     assert len(changes) >= 4

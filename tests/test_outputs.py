@@ -148,3 +148,16 @@ def test_the_readme_shows_the_signal_table_of_the_code():
 
     readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
     assert markdown_table() in readme
+
+
+def test_a_recorded_run_logs_the_same_as_an_unrecorded_one(tmp_path):
+    # The recording publishes at 32 Hz, which is no whole number of the
+    # 1.5 ms steps: unaligned, its events split the integrator's fixed steps
+    # (q then differed by 3e-6 rad and F_d by 0.35 N after 5 s of `crawl`).
+    text = "{duration: 0.2}"
+    assert main(["simulate", "--scenario_name", "paper", "--scenario_text", text,
+                 "--no-figures", "--out", str(tmp_path)]) == 0
+    recorded = np.load(tmp_path / "paper" / "log.npz")
+    unrecorded = simulate(named_scenario("paper", text)).logs
+    for key in ("q", "F_des", "tau", "theta_hat"):
+        np.testing.assert_array_equal(recorded[key], unrecorded[key], err_msg=key)

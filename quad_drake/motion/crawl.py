@@ -51,8 +51,8 @@ GRID_STEP = 0.02
 MARGIN_BUFFER = 0.005
 # The path program's weights on the lag behind x_nom and the lateral
 # excursion, (m/s²)² per m², relative to the squared acceleration.
-# Measured over 3 × 3 choices (docs/results.md): heavier lag weights make
-# the trunk surge, heavier lateral ones too, lighter ones sway it wider.
+# Chosen among five pairs (docs/results.md): a heavier lag weight sways the
+# trunk wider (33 cm at 100, 1), a heavier lateral one makes it surge.
 LAG_WEIGHT = 10.0
 LATERAL_WEIGHT = 10.0
 

@@ -6,6 +6,7 @@ import pytest
 from pydrake.systems.analysis import Simulator
 
 from conftest import named_scenario
+from quad_drake.analysis.metrics import contact_lost
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import LEG_NAMES, NUM_LEGS, P_BH, stance_feet_H
 from quad_drake.forces.contact_load import ContactLoad
@@ -235,3 +236,14 @@ def test_the_desired_force_has_no_step_at_lift_off_or_touchdown(one_cycle):
     # change per 6 ms sample stays below 10 N.
     jump = np.abs(np.diff(logs["F_des"][logs["t"] > 0.5], axis=0)).max()
     assert jump < 10.0
+
+
+def test_a_walk_loses_contact_only_when_its_support_is_lost(one_cycle):
+    _, result = one_cycle
+    logs = dict(result.logs)
+    # Feet leave the ground by plan; the support polygon kept the CoM.
+    assert (logs["contact"] < 0.5).any()
+    assert not contact_lost(logs)
+    logs["stability_margin"] = logs["stability_margin"].copy()
+    logs["stability_margin"][len(logs["t"]) // 2] = -0.01
+    assert contact_lost(logs)

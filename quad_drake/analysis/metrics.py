@@ -27,8 +27,14 @@ GAIT_METRICS = {
 
 
 def contact_lost(logs, after=0.05) -> bool:
-    """Whether any foot was off the ground after touchdown (``after`` s)."""
-    return bool((logs["contact"][logs["t"] > after] < 0.5).any())
+    """Whether any foot was off the ground after touchdown (``after`` s);
+    for a walk, whose feet leave the ground by plan, whether the support was
+    lost: the true CoM outside the measured support polygon at a sample."""
+    late = logs["t"] > after
+    if "contact_planned" in logs and (logs["contact_planned"] < 0.5).any():
+        margin = logs["stability_margin"][late]
+        return bool(not np.all(margin > 0))
+    return bool((logs["contact"][late] < 0.5).any())
 
 
 def settled(logs, t0=2.0):

@@ -44,7 +44,7 @@ STATUS_INTERRUPTED = "stopped: interrupted by the user (SIGINT)"
 STATUS_TERMINATED = "stopped: terminated (SIGTERM)"
 
 
-class _Progress:
+class RunMonitor:
     """Prints percent done and real-time factor, at most a few times a second;
     ends the run at the first NaN or ±inf in a continuous state (checked at
     every step) or in a logged signal, and if the trunk falls (both checked
@@ -199,7 +199,7 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
     built.diagram.SetRandomContext(context, RandomGenerator(scenario.random_seed))
     # The fall is checked at the log's samples, when the truth is computed
     # for the logger anyway.
-    monitor = _Progress(built, scenario_name, scenario.duration,
+    monitor = RunMonitor(built, scenario_name, scenario.duration,
                         progress_stream, scenario.fall_height,
                         check_period=scenario.period_of(scenario.log_rate))
     simulator.set_monitor(monitor)

@@ -19,14 +19,15 @@ from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController
 from quad_drake.forces.feasibility import ResistibleWrench
 from quad_drake.forces.network import NeuralForceOptimizer
 from quad_drake.forces.wrench import DesiredWrench
-from quad_drake.motion.stance import DesiredFeet
+from quad_drake.forces.contact_load import ContactLoad
+from quad_drake.motion.base import MotionSource
 from quad_drake.plant.disturbance import DisturbanceSource
 from quad_drake.plant.sensors import Measurements, TrueKinematics, _PlantKinematics
 from quad_drake.control.kinematics import joint_statics
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, stance_joint_positions
 from quad_drake.plant.model import add_quadruped
 from quad_drake.scenario import load_scenario
-from quad_drake.simulation import simulate
+from quad_drake.simulation import RunMonitor, simulate
 
 
 def callback_costs(scenario_file, duration=1.0):
@@ -38,8 +39,7 @@ def callback_costs(scenario_file, duration=1.0):
     scenario.duration = duration
     classes = (Measurements, _PlantKinematics, TrueKinematics, DesiredWrench,
                NeuralForceOptimizer, ResistibleWrench, FuzzyAdaptiveController,
-               DisturbanceSource,
-               DesiredFeet)
+               DisturbanceSource, MotionSource, ContactLoad, RunMonitor)
     with timed_callbacks(classes) as totals:
         result = simulate(scenario)
     steps = result.simulated_time / scenario.plant_config.time_step

@@ -31,7 +31,8 @@ def median_time(function, repeats, number):
 
 @contextlib.contextmanager
 def timed_callbacks(classes):
-    """Wraps every ``_calc*`` method and ``DoCalcTimeDerivatives`` of
+    """Wraps every ``_calc*`` and ``_update*`` method, ``DoCalcTimeDerivatives``
+    and ``__call__`` (a monitor) of
     ``classes`` (before the systems are built, as Drake keeps the bound
     methods it is given) and yields {name: [calls, exclusive seconds]}:
     time spent in a callback minus that of the wrapped callbacks it
@@ -59,8 +60,8 @@ def timed_callbacks(classes):
 
     for cls in classes:
         for name, method in list(vars(cls).items()):
-            if callable(method) and (name.startswith("_calc")
-                                     or name == "DoCalcTimeDerivatives"):
+            if callable(method) and (name.startswith(("_calc", "_update"))
+                                     or name in ("DoCalcTimeDerivatives", "__call__")):
                 originals.append((cls, name, method))
                 setattr(cls, name, wrap(cls, name, method))
     try:

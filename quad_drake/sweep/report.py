@@ -105,7 +105,8 @@ def write_report(spec, records, out_dir) -> Path:
     controllers = list(dict.fromkeys(run.controller for run in spec.runs))
     lines = [f"# Sweep `{spec.name}`", "",
              f"{len(records)} of {len(spec.runs)} runs on disk. A run survives if it "
-             "completed with every foot in contact and "
+             "completed with every foot in contact (a walk: with the CoM inside the "
+             "measured support polygon) and "
              + ", ".join(f"{k} ≤ {v:g}" for k, v in spec.success.items()) + ".", "",
              "| controller | survived | median foot RMS (mm) | median force RMS (N) |",
              "|---|---|---|---|"]

@@ -118,6 +118,10 @@ def test_an_unreachable_margin_and_bad_fields_are_clear_errors():
     with pytest.raises(ValueError, match="stability_margin"):
         # Beyond the inscribed radius of any support triangle (0.41 m).
         CrawlPlan(Crawl(stability_margin=0.45), NOMINAL)
+    with pytest.raises(ValueError, match="reach"):
+        CrawlPlan(Crawl(step_length=2.0), NOMINAL)
+    with pytest.raises(ValueError, match="reach"):
+        CrawlPlan(Crawl(step_height=1.2), NOMINAL)
     with pytest.raises(ValueError, match="duty_factor"):
         Crawl(duty_factor=0.7).validate()
     with pytest.raises(ValueError, match="load_ramp"):

@@ -251,12 +251,27 @@ class CrawlPlan:
             q += np.linalg.solve(foot_jacobian(q, theta, sides), error[:, :, None])[:, :, 0]
         return q.reshape(n, 12)
 
+    def _check_reach(self, x_H):
+        """Raises ValueError unless every planned foot (x_H: (n, 4, 3) in
+        the hip frames) is below its hip and within 20–95 % of its leg's
+        length L2 + L3 from the hip link's end."""
+        L1, L2, L3 = self._nominal.link_lengths
+        end = np.column_stack([np.zeros(NUM_LEGS), LEG_SIDES * L1, np.zeros(NUM_LEGS)])
+        reach = np.linalg.norm(x_H - end, axis=2) / (L2 + L3)
+        if x_H[..., 2].max() >= 0 or not 0.2 <= reach.min() <= reach.max() <= 0.95:
+            raise ValueError(
+                f"crawl: a planned foot leaves its leg's reach (from the hip link's end "
+                f"{reach.min():.2f}–{reach.max():.2f} of L2 + L3, at most "
+                f"{x_H[..., 2].max():+.2f} m from the hip height); shorten step_length "
+                f"or step_height")
+
     def _com_offsets(self, times, p_PB):
         """The nominal CoM's horizontal offset from the trunk origin (n, 2)
         with the trunk at p_PB (n, 2) and the feet as planned."""
         feet = np.array([self.feet_P(t)[0] for t in times])
         p_PB3 = np.column_stack([p_PB, np.full(len(times), STANCE_HEIGHT)])
         x_H = feet - p_PB3[:, None, :] - P_BH[None]
+        self._check_reach(x_H)
         q0 = np.tile(stance_joint_positions(self._nominal.link_lengths,
                                             self._nominal.foot_radius), (len(times), 1))
         q = self._leg_joint_angles(x_H, q0)

@@ -64,9 +64,10 @@ class DisturbanceSource(LeafSystem):
       body_poses: the plant's ``body_poses`` output (X_WB of every body).
     Output ports:
       spatial_forces: list of one ``ExternallyAppliedSpatialForce`` for the
-        plant's ``applied_spatial_force`` input; depends on time only.
+        plant's ``applied_spatial_force`` input; depends on time only (on
+        nothing with a zero amplitude).
       f_ext_W (N): the force in the world frame, what a force sensor at the
-        push would measure; depends on time only.
+        push would measure; depends on time only (likewise).
       p_WQ (m): the application point in the world; depends on the body
         poses only (kept apart so the force's samplers never pull poses).
     """
@@ -94,14 +95,18 @@ class DisturbanceSource(LeafSystem):
 
         self.body_poses_input = self.DeclareAbstractInputPort(
             "body_poses", AbstractValue.Make([RigidTransform()]))
+        # Without a push the force is zero at every time: computed once,
+        # not at every plant step.
+        force_ticket = (self.time_ticket() if self._amplitude != 0.0
+                        else self.nothing_ticket())
         self.spatial_forces_output = self.DeclareAbstractOutputPort(
             "spatial_forces",
             lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
             self._calc_spatial_forces,
-            prerequisites_of_calc={self.time_ticket()})
+            prerequisites_of_calc={force_ticket})
         self.f_ext_output = self.DeclareVectorOutputPort(
             "f_ext_W", 3, self._calc_f_ext,
-            prerequisites_of_calc={self.time_ticket()})
+            prerequisites_of_calc={force_ticket})
         self.p_WQ_output = self.DeclareVectorOutputPort(
             "p_WQ", 3, self._calc_p_WQ,
             prerequisites_of_calc={self.body_poses_input.ticket()})

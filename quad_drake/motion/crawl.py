@@ -40,7 +40,6 @@ from quad_drake.conventions import (
     stance_joint_positions)
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.motion.base import MotionSample, MotionSource
-from quad_drake.statics import support_margin
 
 # The lateral sequence, leg indices in LEG_NAMES order.
 LEG_ORDER = tuple(LEG_NAMES.index(name) for name in ("RL", "FL", "RR", "FR"))
@@ -319,7 +318,7 @@ class CrawlPlan:
                 prog.AddBoundingBoxConstraint(value[axis], value[axis], p[rows, axis])
         margin = self.config.stability_margin + MARGIN_BUFFER
         for i, triangle in windows:
-            for a, normal, offset in _inward_edges(triangle):
+            for a, normal in _inward_edges(triangle):
                 # normal · (p_i + o_i − a) ≥ margin
                 prog.AddLinearConstraint(
                     normal.reshape(1, 2), [margin + normal @ (a - offsets[i])], [np.inf],
@@ -389,15 +388,9 @@ class CrawlPlan:
             xddot=(a - a_B).ravel(), contact=contact, load=self.load(t), a_WB=a_B,
             p_WB=p_B)
 
-    def margin(self, t):
-        """The planned CoM's signed distance inside the planned support
-        polygon at t (m)."""
-        feet, _, _, contact = self.feet_P(t)
-        return support_margin(feet[contact > 0.5, :2], self.com_P(t))
-
 
 def _inward_edges(triangle):
-    """(a, unit inward normal, offset) of each edge of a triangle (3, 2)."""
+    """(a point on it, its unit inward normal) of each edge of a triangle (3, 2)."""
     centre = triangle.mean(axis=0)
     edges = []
     for k in range(3):
@@ -406,7 +399,7 @@ def _inward_edges(triangle):
         normal /= np.linalg.norm(normal)
         if normal @ (centre - a) < 0:
             normal = -normal
-        edges.append((a, normal, normal @ a))
+        edges.append((a, normal))
     return edges
 
 

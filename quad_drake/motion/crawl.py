@@ -5,8 +5,9 @@ Belief side: planned once, from the ``NominalModel``, in the plan frame P
 
 * Legs swing one at a time in McGhee–Frank's lateral sequence RL → FL → RR
   → FR (towr's walk, OCS2's static walk). The cycle T = step_length /
-  forward_speed is four slots of T/4; each slot is a four-leg phase followed
-  by one leg's swing of (1 − duty_factor) T.
+  forward_speed holds four swings of (1 − duty_factor) T, each after a
+  four-leg phase: a short one (two load ramps) between the swings of one
+  side, a long one where the trunk shifts across to the other side.
 * Footholds: each foot lands where it will be centred under its hip in the
   middle of its next stance, from the nominal forward progress
   x_nom(t) = forward_speed (t − start_time), clipped at the walk's distance;
@@ -23,8 +24,11 @@ Belief side: planned once, from the ``NominalModel``, in the plan frame P
   velocity and acceleration at both ends) and rises by
   step_height · 64 τ³(1 − τ)³.
 * Each foot's load weight ramps (smoothstep) from 1 to 0 over ``load_ramp``
-  before lift-off and back after touchdown; the force optimizer bounds the
-  foot's normal force by it (``quad_drake.forces.contact_load``).
+  before lift-off and back after touchdown; the force optimizer weights the
+  foot's cost by its inverse (``quad_drake.forces.contact_load``,
+  ``NeuralForceOptimizer``).
+* ``CrawlMotion`` adds a touchdown search: a foot planned down but not
+  measured down keeps moving down.
 """
 
 from dataclasses import dataclass

@@ -112,7 +112,7 @@ def test_wilson_interval_against_known_values():
 
 
 @pytest.mark.parametrize("name", ["push", "kinematic_error", "mass_error", "friction",
-                                  "noise", "scaling", "crawl_push"])
+                                  "noise", "scaling", "crawl_push", "crawl_margin"])
 def test_every_shipped_sweep_resolves_into_valid_runs(name):
     path = SCENARIO_FILE.parent / "sweeps" / f"{name}.yaml"
     spec = load_sweep(path, SCENARIO_FILE)

@@ -164,3 +164,16 @@ crawl_push:
   disturbance:
     amplitude: 15.0
     frequency: 1.0
+
+# `crawl` under the uncertainty of `paper_realistic` (per-leg length errors,
+# a wrong belief of the masses and the trunk CoM, the push estimated,
+# sensor noise; 1 ms step). The belief's CoM is 3 cm off and the trunk
+# rocks more: the margin that keeps the support is 16 cm (at 8 and 12 cm a
+# support foot lifts; docs/results.md).
+crawl_realistic:
+  <<: [*paper_realistic, *crawl]
+  force_optimizer:
+    sample_period: 5.0e-3
+    paper_bounds: false
+  motion: !Crawl
+    stability_margin: 0.16

@@ -109,7 +109,13 @@ def _plot(args):
         return 2
     with np.load(log_path) as data:
         log = dict(data)
-    for path in write_figures(log, Path(args.dir) / "figures"):
+    try:
+        paths = write_figures(log, Path(args.dir) / "figures")
+    except KeyError as e:
+        print(f"quad-drake: {log_path} has no {e}: written by another version of "
+              f"quad_drake; simulate the scenario again", file=sys.stderr)
+        return 2
+    for path in paths:
         print(path)
     return 0
 

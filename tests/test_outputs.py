@@ -128,6 +128,13 @@ def test_plot_rewrites_figures_from_a_saved_log(tmp_path, capsys):
     assert main(["plot", str(out_dir)]) == 0
     assert sorted(p.name for p in (out_dir / "figures").iterdir()) == sorted(FIGURES)
     assert main(["plot", str(tmp_path / "nothing")]) == 2
+    # A log without a key the figures need (an older version's): one line, exit 2.
+    with np.load(out_dir / "log.npz") as data:
+        log = {key: data[key] for key in data.files if key != "F_des"}
+    np.savez(out_dir / "log.npz", **log)
+    capsys.readouterr()
+    assert main(["plot", str(out_dir)]) == 2
+    assert "has no 'F_des'" in capsys.readouterr().err
 
 
 def test_graphviz_writes_the_built_diagram(tmp_path):

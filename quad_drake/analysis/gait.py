@@ -15,14 +15,10 @@ whose motion plans a swing:
 
 import numpy as np
 
+from quad_drake.analysis.metrics import is_walk
 from quad_drake.analysis.plotting import LEG_TITLES, plt, save_figure
 from quad_drake.conventions import LEG_NAMES
 from quad_drake.statics import convex_hull
-
-
-def is_walk(log) -> bool:
-    """Whether the log's motion plans any swing."""
-    return "contact_planned" in log and bool((log["contact_planned"] < 0.5).any())
 
 
 def _intervals(t, flags):

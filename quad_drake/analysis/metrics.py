@@ -26,12 +26,17 @@ GAIT_METRICS = {
 }
 
 
+def is_walk(logs) -> bool:
+    """Whether the log's motion plans any swing."""
+    return "contact_planned" in logs and bool((logs["contact_planned"] < 0.5).any())
+
+
 def contact_lost(logs, after=0.05) -> bool:
     """Whether any foot was off the ground after touchdown (``after`` s);
     for a walk, whose feet leave the ground by plan, whether the support was
     lost: the true CoM outside the measured support polygon at a sample."""
     late = logs["t"] > after
-    if "contact_planned" in logs and (logs["contact_planned"] < 0.5).any():
+    if is_walk(logs):
         margin = logs["stability_margin"][late]
         return bool(not np.all(margin > 0))
     return bool((logs["contact"][late] < 0.5).any())
@@ -63,7 +68,7 @@ def run_metrics(logs, real_time_factor) -> dict:
         "infeasible_time_s": float(np.sum(intervals[logs["feasible"] < 0.5])),
         "real_time_factor": float(real_time_factor),
     }
-    if "contact_planned" in logs and (logs["contact_planned"] < 0.5).any():
+    if is_walk(logs):
         metrics |= gait_metrics(logs)
     return metrics
 

@@ -359,18 +359,22 @@ class CrawlPlan:
         contact (4) at t."""
         feet, contact = self.footholds_at(t)
         v, a = np.zeros((NUM_LEGS, 3)), np.zeros((NUM_LEGS, 3))
-        for step in self.steps:
-            if step.lift_off <= t < step.touchdown:
-                duration = step.touchdown - step.lift_off
-                tau = (t - step.lift_off) / duration
-                s, ds, dds = _quintic(tau)
-                b, db, ddb = _bump(tau)
-                delta = step.p_to - step.p_from
-                h = np.array([0.0, 0.0, self.config.step_height])
-                feet[step.leg] = step.p_from + s * delta + b * h
-                v[step.leg] = (ds * delta + db * h) / duration
-                a[step.leg] = (dds * delta + ddb * h) / duration**2
+        h = np.array([0.0, 0.0, self.config.step_height])
+        for step, tau, duration in self.swings_at(t):
+            s, ds, dds = _quintic(tau)
+            b, db, ddb = _bump(tau)
+            delta = step.p_to - step.p_from
+            feet[step.leg] = step.p_from + s * delta + b * h
+            v[step.leg] = (ds * delta + db * h) / duration
+            a[step.leg] = (dds * delta + ddb * h) / duration**2
         return feet, v, a, contact
+
+    def swings_at(self, t):
+        """(step, progress τ in [0, 1), duration (s)) of each swing under way
+        at t."""
+        return [(step, (t - step.lift_off) / (step.touchdown - step.lift_off),
+                 step.touchdown - step.lift_off)
+                for step in self.steps if step.lift_off <= t < step.touchdown]
 
     def load(self, t):
         """Each foot's planned load weight in [0, 1] at t (4)."""
@@ -465,12 +469,10 @@ class CrawlMotion(MotionSource):
         # In stance the offset holds (moving down while searching); in a
         # swing it fades out along the swing's quintic.
         fade, rate, curvature = np.ones(NUM_LEGS), np.zeros(NUM_LEGS), np.zeros(NUM_LEGS)
-        for step in self.plan.steps:
-            if step.lift_off <= t < step.touchdown:
-                duration = step.touchdown - step.lift_off
-                s, ds, dds = _quintic((t - step.lift_off) / duration)
-                fade[step.leg], rate[step.leg] = 1 - s, -ds / duration
-                curvature[step.leg] = -dds / duration**2
+        for step, tau, duration in self.plan.swings_at(t):
+            s, ds, dds = _quintic(tau)
+            fade[step.leg], rate[step.leg] = 1 - s, -ds / duration
+            curvature[step.leg] = -dds / duration**2
         x[z] -= depth * fade
         xdot[z] -= depth * rate + searching * self.plan.config.search_speed
         xddot[z] -= depth * curvature

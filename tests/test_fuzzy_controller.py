@@ -211,18 +211,46 @@ def test_bad_gains_and_lengths_are_value_errors():
         FuzzyAdaptiveController(stance_joint_positions(), -TRUE_THETA)
 
 
-@pytest.mark.parametrize("seed", range(20))
-def test_the_compiled_kernel_is_the_numpy_reference_to_1e_12(seed):
-    from quad_drake.control.kernels import sliding_terms, sliding_terms_reference
-
-    rng = np.random.default_rng(seed)
+def _sliding_arguments(rng):
+    """Random arguments of ``kernels.sliding_terms``."""
     B = rng.normal(size=(2, 4, 3, 3, 3))
     B[0] += np.eye(3)[None, :, :, None]  # well-conditioned Ĵ
-    args = (B, rng.uniform(0.3, 1.2, (4, 3)), rng.normal(0, 0.3, 36),
+    return (B, rng.uniform(0.3, 1.2, (4, 3)), rng.normal(0, 0.3, 36),
             rng.normal(0, 10, (2, 4, 3)), rng.normal(size=(4, 3)), rng.normal(0, 30, (4, 3, 3)),
             rng.uniform(0, 0.1), rng.uniform(10, 200),
             rng.normal(0, 5, (2, 12, 3)), rng.uniform(1, 30, 2),
             rng.dirichlet(np.ones(3), 12))
-    for compiled, reference in zip(sliding_terms(*args), sliding_terms_reference(*args)):
-        np.testing.assert_allclose(compiled, reference, rtol=1e-12,
-                                   atol=1e-12 * np.abs(reference).max())
+
+
+def _kernel_cases(rng):
+    """(name, arguments) of every compiled kernel of the adaptive law."""
+    from quad_drake.control.kinematics import JACOBIAN_TABLE
+
+    sliding = _sliding_arguments(rng)
+    return [
+        ("sliding_terms", sliding),
+        ("measured_terms", (rng.normal(0, 0.5, 12), rng.normal(0, 2, 12),
+                            rng.normal(0, 0.3, 12), rng.normal(0, 1, 12),
+                            rng.normal(0, 50, 12), np.array([1.0, -1.0, 1.0, -1.0]),
+                            rng.uniform(10, 200), rng.normal(0, 1, (12, 5)),
+                            rng.uniform(0.1, 1), 1e-6, JACOBIAN_TABLE)),
+        ("torque_terms", sliding + (rng.normal(size=(2, 12, 9)), rng.normal(size=(4, 3)),
+                                    rng.normal(0, 50, (4, 3)), rng.normal(0, 5, (4, 3)),
+                                    rng.uniform(1, 200), rng.uniform(0, 20))),
+        ("state_derivatives", sliding + (rng.uniform(1, 200, 2), rng.normal(size=12))),
+    ]
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_the_compiled_kernels_are_the_numpy_references_to_1e_12(seed):
+    from quad_drake.control import kernels
+
+    for name, args in _kernel_cases(np.random.default_rng(seed)):
+        compiled = getattr(kernels, name)(*args)
+        reference = getattr(kernels, name + "_reference")(*args)
+        if isinstance(reference, np.ndarray):
+            compiled, reference = [compiled], [reference]
+        assert len(compiled) == len(reference)
+        for got, expected in zip(compiled, reference):
+            np.testing.assert_allclose(got, expected, rtol=1e-12,
+                                       atol=1e-12 * np.abs(expected).max(), err_msg=name)

@@ -98,6 +98,16 @@ class FuzzyApproximator:
         self._s_rates = np.array([self._s_qdd, self._s_qd])[:, None, None]
 
     @property
+    def angle_centres(self) -> np.ndarray:
+        """Centres of the joint-angle memberships, (J, ν) (rad)."""
+        return self._c_q
+
+    @property
+    def angle_width(self) -> float:
+        """Gaussian width of the joint-angle memberships (rad)."""
+        return self._s_q
+
+    @property
     def rate_centres(self) -> np.ndarray:
         """Centres of the [q̈_r; q̇_r] memberships, (2, J, ν)."""
         return self._c_rates

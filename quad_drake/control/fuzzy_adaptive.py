@@ -64,8 +64,8 @@ from pydrake.common.value import Value
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
-from quad_drake.control.kernels import sliding_terms
-from quad_drake.control.kinematics import jacobian_basis
+from quad_drake.control.kernels import measured_terms, state_derivatives, torque_terms
+from quad_drake.control.kinematics import JACOBIAN_TABLE
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import (
     LEG_SIDES, NUM_JOINTS, NUM_LEGS, P_BH, stance_joint_positions)
@@ -73,7 +73,6 @@ from quad_drake.statics import null_space_projector
 
 # Step of the forward difference for dĴ/dt q̇_r along q̇ (s).
 _JDOT_STEP = 1e-6
-_SIDES_TWICE = np.tile(LEG_SIDES, 2)
 
 
 @dataclass
@@ -132,11 +131,11 @@ class Measured:
 
     B: np.ndarray         # (2, 4, 3, 3, 3) [B; dB/dt], Ĵ = Σ_k θ̂_k B[0, ..., k]
     q_grades: np.ndarray  # (12, ν) normalized fuzzy memberships of q
-    qdot: np.ndarray      # q̇ (rad/s)
-    Lambda_x: np.ndarray  # Λ [x; ẋ] (2, 4, 3, 1) (m/s, m/s²)
+    qdot: np.ndarray      # (4, 3) q̇ (rad/s)
+    Lambda_x: np.ndarray  # Λ [x; ẋ] (2, 4, 3) (m/s, m/s²)
     F: np.ndarray         # (12,) measured foot force (N)
     F_B: np.ndarray       # (4, 3, 3) Fᵀ B: Ĵᵀ F = F_B θ̂ and Z(q, s)ᵀ F = sᵀ F_B
-    tau_contact: np.ndarray  # Jᵀ F from the torque sensors (N·m)
+    tau_contact: np.ndarray  # (4, 3) Jᵀ F from the torque sensors (N·m)
     # With the force integral: the stance columns (12,) and N of the stance
     # feet (3k × 3k) of η̇ = k_I N (F_d − F).
     stance: np.ndarray = None
@@ -152,11 +151,10 @@ class ControllerTerms:
     theta_dot: np.ndarray  # (4, 3) θ̂̇ of (41) (m/s)
     xi: np.ndarray        # (2, 12, ν²) the bases [ξ¹; ξ²] of (27)–(28)
     rates: np.ndarray     # (2, 12) [q̈_r (rad/s²); q̇_r (rad/s)], (24) and its derivative
-    # Filled only for the torque (compute_terms), not for the derivatives:
-    S_hat: np.ndarray = None   # (4, 3) task sliding variable (m/s)
-    Xi_hat: np.ndarray = None  # (12,) fuzzy dynamics estimate (N·m)
-    e_J: np.ndarray = None     # (4, 3) force projection error (N·m)
-    tau: np.ndarray = None     # (12,) joint torques (N·m)
+    S_hat: np.ndarray     # (4, 3) task sliding variable (m/s)
+    Xi_hat: np.ndarray    # (12,) fuzzy dynamics estimate (N·m)
+    e_J: np.ndarray       # (4, 3) force projection error (N·m)
+    tau: np.ndarray       # (12,) joint torques (N·m)
 
     @property
     def qdot_r(self) -> np.ndarray:
@@ -206,8 +204,8 @@ class FuzzyAdaptiveController(LeafSystem):
         super().__init__()
         gains = (gains or FuzzyAdaptive()).validate()
         self._gains = gains
-        # −Γ¹, −Γ² shaped to scale the stacked [Θ̇¹; Θ̇²] (29)–(30).
-        self._gammas = -np.array([gains.gamma1, gains.gamma2])[:, None, None]
+        # Γ¹, Γ² of (29)–(30).
+        self._gammas = np.array([gains.gamma1, gains.gamma2])
         # Ω (1 + K_f) of (41).
         self._theta_rate = gains.omega * (1.0 + gains.K_f)
         # η̇ without the extension.
@@ -269,64 +267,47 @@ class FuzzyAdaptiveController(LeafSystem):
         asks for derivatives at different controller states (and, with the
         plant's update in between, different measurements), so a cache
         would never be hit."""
-        g = self._gains
         m = self._measured.Eval(context)
         x = context.get_continuous_state_vector().CopyToVector()
-        theta_hat = x[self._theta_start:].reshape(NUM_LEGS, 3, 1)
-        terms = self._sliding_terms(context, m, theta_hat)
-        eta = x[2 * self._num_theta:self._theta_start].reshape(NUM_LEGS, 3, 1)
-        F_d = self.F_des_input.Eval(context).reshape(NUM_LEGS, 3, 1)
-        J_hat = terms.J_hat
-        S_hat = J_hat @ terms.s.reshape(NUM_LEGS, 3, 1)
-        Xi_hat = (x[:2 * self._num_theta].reshape(terms.xi.shape) * terms.xi).sum(
-            axis=(0, 2))
-        e_J = m.F_B @ theta_hat - m.tau_contact
-        # −Ĵᵀ (K_x Ŝ + F_d + η) − K_f e_J, then + Ξ̂.
-        task = np.swapaxes(J_hat, 1, 2) @ (g.K_x * S_hat + F_d + eta)
-        terms.S_hat, terms.Xi_hat, terms.e_J = S_hat[..., 0], Xi_hat, e_J[..., 0]
-        terms.tau = Xi_hat - (task + g.K_f * e_J).ravel()
-        return terms
+        n = self._num_theta
+        (J_hat, s, theta_dot, rates, xi, S_hat, Xi_hat, e_J, tau) = torque_terms(
+            *self._sliding_arguments(context, m, x),
+            x[:2 * n].reshape(2, NUM_JOINTS, -1),
+            x[2 * n:self._theta_start].reshape(NUM_LEGS, 3),
+            self.F_des_input.Eval(context).reshape(NUM_LEGS, 3), m.tau_contact,
+            self._gains.K_x, self._gains.K_f)
+        return ControllerTerms(J_hat=J_hat, s=s, theta_dot=theta_dot, xi=xi, rates=rates,
+                               S_hat=S_hat, Xi_hat=Xi_hat, e_J=e_J, tau=tau)
 
-    def _sliding_terms(self, context, m: Measured, theta_hat) -> ControllerTerms:
-        """Ĵ, s and ξ, what both τ and the adaptive laws need, from the
-        measurements ``m`` and the estimate θ̂ (4, 3, 1): q̇_r = Ĵ⁻¹ (ẋ_d −
-        Λ e) and q̈_r = Ĵ⁻¹ (ẍ_d − Λ ė − dĴ/dt q̇_r), where dĴ/dt also moves
-        with θ̂ (θ̂̇ of (41) depends on s, so on q̇_r but not on q̈_r);
-        compiled in ``quad_drake.control.kernels``."""
-        J_hat, s, theta_dot, rates, xi = sliding_terms(
-            m.B, theta_hat.reshape(NUM_LEGS, 3), self.x_des_input.Eval(context),
-            m.Lambda_x.reshape(2, NUM_LEGS, 3), m.qdot.reshape(NUM_LEGS, 3), m.F_B,
-            self._theta_rate, self._gains.Lambda, self._fuzzy.rate_centres,
-            self._fuzzy.rate_widths, m.q_grades)
-        return ControllerTerms(J_hat=J_hat, s=s, theta_dot=theta_dot, xi=xi, rates=rates)
+    def _sliding_arguments(self, context, m: Measured, x):
+        """The arguments of ``kernels.sliding_terms`` (Ĵ, s and ξ, what both
+        τ and the adaptive laws need) from the measurements ``m`` and the
+        state x: q̇_r = Ĵ⁻¹ (ẋ_d − Λ e) and q̈_r = Ĵ⁻¹ (ẍ_d − Λ ė − dĴ/dt
+        q̇_r), where dĴ/dt also moves with θ̂ (θ̂̇ of (41) depends on s, so on
+        q̇_r but not on q̈_r)."""
+        return (m.B, x[self._theta_start:].reshape(NUM_LEGS, 3), self.x_des_input.Eval(context),
+                m.Lambda_x, m.qdot, m.F_B, self._theta_rate, self._gains.Lambda,
+                self._fuzzy.rate_centres, self._fuzzy.rate_widths, m.q_grades)
 
     def _calc_measured(self, context, abstract_value):
         q = self.q_input.Eval(context)
         qdot = self.v_input.Eval(context)
-        # dB/dt by a forward difference along q̇, both bases in one call.
-        B = jacobian_basis(np.concatenate([q, q + _JDOT_STEP * qdot]).reshape(
-            2 * NUM_LEGS, 3), _SIDES_TWICE).reshape(2, NUM_LEGS, 3, 3, 3)
-        B[1] -= B[0]
-        B[1] /= _JDOT_STEP
         F = self.F_meas_input.Eval(context)
+        x_foot = self.x_foot_input.Eval(context)
+        fuzzy = self._fuzzy
+        B, q_grades, F_B, Lambda_x = measured_terms(
+            q, qdot, x_foot, self.xdot_foot_input.Eval(context), F, LEG_SIDES,
+            self._gains.Lambda, fuzzy.angle_centres, fuzzy.angle_width, _JDOT_STEP,
+            JACOBIAN_TABLE)
         stance = N = None
         if self._gains.K_force_integral > 0:
             feet = self.load_input.Eval(context) > 0
             stance = np.repeat(feet, 3)
-            N = null_space_projector(
-                (P_BH + self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3))[feet])
+            N = null_space_projector((P_BH + x_foot.reshape(NUM_LEGS, 3))[feet])
         abstract_value.set_value(Measured(
-            stance=stance, N=N,
-            B=B,
-            q_grades=self._fuzzy.angle_grades(q),
-            qdot=qdot.reshape(NUM_LEGS, 3, 1),
-            Lambda_x=self._gains.Lambda * np.concatenate([
-                self.x_foot_input.Eval(context),
-                self.xdot_foot_input.Eval(context)]).reshape(2, NUM_LEGS, 3, 1),
-            F=F,
-            F_B=(F.reshape(NUM_LEGS, 1, 3) @ B[0].reshape(NUM_LEGS, 3, 9)).reshape(
-                NUM_LEGS, 3, 3),
-            tau_contact=self.tau_contact_input.Eval(context).reshape(NUM_LEGS, 3, 1)))
+            stance=stance, N=N, B=B, q_grades=q_grades, qdot=qdot.reshape(NUM_LEGS, 3),
+            Lambda_x=Lambda_x, F=F, F_B=F_B,
+            tau_contact=self.tau_contact_input.Eval(context).reshape(NUM_LEGS, 3)))
 
     def _calc_tau(self, context, output):
         output.SetFromVector(self.compute_terms(context).tau)
@@ -342,14 +323,10 @@ class FuzzyAdaptiveController(LeafSystem):
         g = self._gains
         m = self._measured.Eval(context)
         x = context.get_continuous_state_vector().CopyToVector()
-        terms = self._sliding_terms(
-            context, m, x[self._theta_start:].reshape(NUM_LEGS, 3, 1))
-        s = terms.s
         eta_dot = self._zero_eta
         if g.K_force_integral > 0:
             eta_dot = -g.K_force_integral * x[2 * self._num_theta:self._theta_start]
             eta_dot[m.stance] = g.K_force_integral * (
                 m.N @ (self.F_des_input.Eval(context) - m.F)[m.stance])
-        derivatives.get_mutable_vector().SetFromVector(np.concatenate([
-            (self._gammas * terms.xi * s[:, None]).ravel(),
-            eta_dot, terms.theta_dot.ravel()]))
+        derivatives.get_mutable_vector().SetFromVector(state_derivatives(
+            *self._sliding_arguments(context, m, x), self._gammas, eta_dot))

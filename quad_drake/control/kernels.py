@@ -1,11 +1,14 @@
 """The adaptive law's per-evaluation arithmetic, compiled.
 
-Each evaluation of the fuzzy adaptive controller (its torque, then its state
-derivatives, every plant step) does the same few dozen operations on 3 × 3
-blocks; as numpy calls they cost their per-call overhead, a few µs each.
-``sliding_terms`` is that arithmetic compiled with numba (cached on disk, so
-only the first run on a machine compiles it); ``sliding_terms_reference`` is
-the numpy statement of the same math, which the tests hold it to (1e-12).
+Each evaluation of the fuzzy adaptive controller (its measured terms once
+per plant step, then its torque and its state derivatives) does the same
+few dozen operations on 3 × 3 blocks; as numpy calls they cost their
+per-call overhead, a few µs each. The kernels here are that arithmetic
+compiled with numba (cached on disk, so only the first run on a machine
+compiles them), one call per callback: ``measured_terms``, ``torque_terms``
+and ``state_derivatives``, the last two built on ``sliding_terms``. Each
+has a ``*_reference``, the numpy statement of the same math, which the
+tests hold it to (1e-12).
 
 Shapes: B (2, 4, 3, 3, 3) = [B; dB/dt] with J = Σ_k θ_k B[..., k];
 θ̂ (4, 3); x_des (36) = [x_d; ẋ_d; ẍ_d]; Λx (2, 4, 3) = Λ [x; ẋ] measured;
@@ -19,6 +22,45 @@ import numba
 import numpy as np
 
 from quad_drake.control.fuzzy import normalized_memberships
+from quad_drake.control.kinematics import jacobian_basis
+
+
+def measured_terms_reference(q, qdot, x_foot, xdot_foot, F, sides, Lambda, q_centres,
+                             q_width, step, table):
+    """The numpy statement of ``measured_terms`` (``jacobian_basis`` holds
+    its own ``table``)."""
+    B = jacobian_basis(np.concatenate([q, q + step * qdot]).reshape(8, 3),
+                       np.tile(sides, 2)).reshape(2, 4, 3, 3, 3)
+    B[1] = (B[1] - B[0]) / step
+    F_B = (F.reshape(4, 1, 3) @ B[0].reshape(4, 3, 9)).reshape(4, 3, 3)
+    Lambda_x = Lambda * np.concatenate([x_foot, xdot_foot]).reshape(2, 4, 3)
+    return B, normalized_memberships(q, q_centres, q_width), F_B, Lambda_x
+
+
+def torque_terms_reference(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
+                           rate_centres, rate_widths, q_grades, Theta, eta, F_d,
+                           tau_contact, K_x, K_f):
+    """The numpy statement of ``torque_terms``."""
+    J_hat, s, theta_dot, rates, xi = sliding_terms_reference(
+        B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda, rate_centres,
+        rate_widths, q_grades)
+    S_hat = np.einsum("lij,lj->li", J_hat, s.reshape(4, 3))
+    Xi_hat = (Theta * xi).sum(axis=(0, 2))
+    e_J = np.einsum("ljk,lk->lj", F_B, theta_hat) - tau_contact
+    task = np.einsum("lji,lj->li", J_hat, K_x * S_hat + F_d + eta)
+    tau = Xi_hat - (task + K_f * e_J).ravel()
+    return J_hat, s, theta_dot, rates, xi, S_hat, Xi_hat, e_J, tau
+
+
+def state_derivatives_reference(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate,
+                                Lambda, rate_centres, rate_widths, q_grades, gammas,
+                                eta_dot):
+    """The numpy statement of ``state_derivatives``."""
+    _, s, theta_dot, _, xi = sliding_terms_reference(
+        B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda, rate_centres,
+        rate_widths, q_grades)
+    return np.concatenate([(-gammas[:, None, None] * xi * s[:, None]).ravel(),
+                           eta_dot, theta_dot.ravel()])
 
 
 def sliding_terms_reference(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
@@ -128,3 +170,139 @@ def sliding_terms(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
                 for b in range(nu):
                     xi[r, joint, a * nu + b] = grades[a] / total * q_grades[joint, b]
     return J_hat, s, theta_dot, rates, xi
+
+
+@numba.njit(cache=True)
+def _grades(u, centres, width, out):
+    """Normalized Gaussian grades of u over ``centres`` (ν) into ``out``,
+    the exponents shifted by the largest (no underflow far from every
+    centre), as ``normalized_memberships``."""
+    largest = -np.inf
+    for a in range(len(centres)):
+        d = (u - centres[a]) / width
+        out[a] = -0.5 * d * d
+        largest = max(largest, out[a])
+    total = 0.0
+    for a in range(len(centres)):
+        out[a] = np.exp(out[a] - largest)
+        total += out[a]
+    for a in range(len(centres)):
+        out[a] /= total
+
+
+@numba.njit(cache=True)
+def _leg_basis(q1, q2, q3, side, table, B):
+    """B (3, 3, 3) of one leg from ``kinematics.JACOBIAN_TABLE``: its
+    15 products f1 f2 of (1, sin q1, cos q1) and (1, sin q2, cos q2,
+    sin q23, cos q23) times the table, L1's column times the side."""
+    # cos x as sin(x + π/2), as ``kinematics._trig_products`` computes it:
+    # dB/dt is a forward difference, which would magnify a last-bit
+    # difference from the reference 1e6 times.
+    half_pi = np.pi / 2
+    f1 = (1.0, np.sin(q1), np.sin(q1 + half_pi))
+    f2 = (1.0, np.sin(q2), np.sin(q2 + half_pi), np.sin(q2 + q3), np.sin(q2 + q3 + half_pi))
+    for e in range(27):
+        B.flat[e] = 0.0
+    for a in range(3):
+        for b in range(5):
+            product = f1[a] * f2[b]
+            row = table[5 * a + b]
+            for e in range(27):
+                B.flat[e] += product * row[e]
+    for i in range(3):
+        B[i, 0, 0] *= side
+
+
+@numba.njit(cache=True)
+def measured_terms(q, qdot, x_foot, xdot_foot, F, sides, Lambda, q_centres, q_width, step,
+                   table):
+    """What the control law needs from the measurements alone: B and dB/dt
+    by a forward difference along q̇ (2, 4, 3, 3, 3), the normalized grades
+    of q (12, ν), F_B (4, 3, 3) and Λ [x; ẋ] (2, 4, 3). ``sides`` (4,),
+    ``q_centres`` (12, ν), ``q_width`` the Gaussian width (rad), ``step``
+    that of the difference, ``table`` ``kinematics.JACOBIAN_TABLE`` (an
+    argument, not a global, so that numba's cache cannot keep an old one);
+    compiled."""
+    B = np.empty((2, 4, 3, 3, 3))
+    shifted = np.empty((3, 3, 3))
+    for leg in range(4):
+        j = 3 * leg
+        _leg_basis(q[j], q[j + 1], q[j + 2], sides[leg], table, B[0, leg])
+        _leg_basis(q[j] + step * qdot[j], q[j + 1] + step * qdot[j + 1],
+                   q[j + 2] + step * qdot[j + 2], sides[leg], table, shifted)
+        for e in range(27):
+            B[1, leg].flat[e] = (shifted.flat[e] - B[0, leg].flat[e]) / step
+    F_B = np.zeros((4, 3, 3))
+    for leg in range(4):
+        for i in range(3):
+            for j in range(3):
+                for k in range(3):
+                    F_B[leg, j, k] += F[3 * leg + i] * B[0, leg, i, j, k]
+    q_grades = np.empty((12, q_centres.shape[1]))
+    for joint in range(12):
+        _grades(q[joint], q_centres[joint], q_width, q_grades[joint])
+    Lambda_x = np.empty((2, 4, 3))
+    for e in range(12):
+        Lambda_x[0].flat[e] = Lambda * x_foot[e]
+        Lambda_x[1].flat[e] = Lambda * xdot_foot[e]
+    return B, q_grades, F_B, Lambda_x
+
+
+@numba.njit(cache=True)
+def torque_terms(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
+                 rate_centres, rate_widths, q_grades, Theta, eta, F_d, tau_contact, K_x,
+                 K_f):
+    """``sliding_terms`` and the torque of (32) with the terms it is made
+    of: Ŝ = Ĵ s (4, 3), Ξ̂ (12), e_J = F_B θ̂ − Jᵀ F (4, 3) and
+    τ = Ξ̂ − Ĵᵀ (K_x Ŝ + F_d + η) − K_f e_J (12); Θ (2, 12, ν²) = [Θ¹; Θ²],
+    η, F_d and ``tau_contact`` (4, 3); compiled."""
+    J_hat, s, theta_dot, rates, xi = sliding_terms(
+        B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda, rate_centres,
+        rate_widths, q_grades)
+    S_hat = np.zeros((4, 3))
+    e_J = np.empty((4, 3))
+    tau = np.empty(12)
+    Xi_hat = np.zeros(12)
+    for joint in range(12):
+        for r in range(2):
+            for a in range(xi.shape[2]):
+                Xi_hat[joint] += Theta[r, joint, a] * xi[r, joint, a]
+    for leg in range(4):
+        for i in range(3):
+            for j in range(3):
+                S_hat[leg, i] += J_hat[leg, i, j] * s[3 * leg + j]
+        force = np.empty(3)
+        for i in range(3):
+            force[i] = K_x * S_hat[leg, i] + F_d[leg, i] + eta[leg, i]
+            projected = 0.0
+            for k in range(3):
+                projected += F_B[leg, i, k] * theta_hat[leg, k]
+            e_J[leg, i] = projected - tau_contact[leg, i]
+        for j in range(3):
+            task = 0.0
+            for i in range(3):
+                task += J_hat[leg, i, j] * force[i]
+            tau[3 * leg + j] = Xi_hat[3 * leg + j] - (task + K_f * e_J[leg, j])
+    return J_hat, s, theta_dot, rates, xi, S_hat, Xi_hat, e_J, tau
+
+
+@numba.njit(cache=True)
+def state_derivatives(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
+                      rate_centres, rate_widths, q_grades, gammas, eta_dot):
+    """The controller's state derivatives [Θ̇¹; Θ̇²; η̇; θ̂̇] with
+    Θ̇ʳ_j = −Γʳ ξʳ_j s_j (29)–(30) (``gammas`` (2,) = [Γ¹, Γ²]), the given
+    η̇ (12) and θ̂̇ of (41); compiled."""
+    _, s, theta_dot, _, xi = sliding_terms(
+        B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda, rate_centres,
+        rate_widths, q_grades)
+    rules = xi.shape[2]
+    n = 2 * 12 * rules
+    out = np.empty(n + 24)
+    for r in range(2):
+        for joint in range(12):
+            for a in range(rules):
+                out[(r * 12 + joint) * rules + a] = -gammas[r] * xi[r, joint, a] * s[joint]
+    for e in range(12):
+        out[n + e] = eta_dot[e]
+        out[n + 12 + e] = theta_dot.flat[e]
+    return out

@@ -54,7 +54,7 @@ _POSITION_TABLE = _table((3, 3), [((1, 0), _C1, _ONE, 1.0), ((2, 0), _S1, _ONE, 
         ((2, k), _C1, _COS[k], -1.0))])
 # B[row, joint, length] = ∂A[row, length]/∂q_joint: L1 moves with q1 only,
 # L2 and L3 with q1 and q2, L3 also with the knee (the same column as q2's).
-_JACOBIAN_TABLE = _table((3, 3, 3), [
+JACOBIAN_TABLE = _table((3, 3, 3), [
     ((1, 0, 0), _S1, _ONE, -1.0), ((2, 0, 0), _C1, _ONE, 1.0)] + [
     entry for k in (1, 2) for entry in (
         ((1, 0, k), _C1, _COS[k], 1.0), ((2, 0, k), _S1, _COS[k], 1.0))] + [
@@ -87,7 +87,7 @@ def jacobian_basis(q, sides=LEG_SIDES):
 
     It also gives the regressor of Property IV.1 without trigonometry:
     Z(q, q̇)[:, :, k] = B[..., k] q̇. ``q`` is (n, 3), ``sides`` (n,)."""
-    B = (_trig_products(q) @ _JACOBIAN_TABLE).reshape(-1, 3, 3, 3)
+    B = (_trig_products(q) @ JACOBIAN_TABLE).reshape(-1, 3, 3, 3)
     B[:, :, 0, 0] *= np.asarray(sides, dtype=float)[:, None]
     return B
 

@@ -87,7 +87,10 @@ class RunMonitor:
         t = root_context.get_time()
         if self.stop_status is not None:
             return EventStatus.ReachedTermination(None, self.stop_status)
-        if not np.all(np.isfinite(root_context.get_continuous_state_vector().CopyToVector())):
+        # One reduction instead of a NaN mask: a NaN or ±inf entry makes the
+        # sum non-finite (so may an overflow of a finite sum; the search
+        # below then finds no entry and the run goes on).
+        if not math.isfinite(root_context.get_continuous_state_vector().CopyToVector().sum()):
             for system in self._stateful:
                 x = system.GetMyContextFromRoot(root_context).get_continuous_state_vector()
                 bad = np.flatnonzero(~np.isfinite(x.CopyToVector()))

@@ -183,3 +183,33 @@ def test_the_gyro_reads_the_trunk_angular_velocity_in_its_frame():
     R_WB = np.array([[np.cos(yaw), -np.sin(yaw), 0], [np.sin(yaw), np.cos(yaw), 0], [0, 0, 1]])
     omega_B = sensors.omega_B_output.Eval(sensors.GetMyContextFromRoot(context))
     np.testing.assert_allclose(omega_B, R_WB.T @ [0.3, -0.2, 0.5], atol=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_the_closed_form_kinematics_is_the_plant_s_to_1e_12(seed):
+    from pydrake.multibody.tree import JacobianWrtVariable
+    from quad_drake.plant.leg_kinematics import LegGeometry, leg_kinematics, trunk_rotation
+    from quad_drake.plant.model import TRUNK_BODY
+
+    handles = add_quadruped(DiagramBuilder())
+    plant = handles.plant
+    geometry = LegGeometry.from_plant(handles)
+    context = plant.CreateDefaultContext()
+    # Any state, the quaternion not normalized (Drake normalizes it).
+    plant.SetPositionsAndVelocities(context, np.random.default_rng(seed).normal(
+        size=plant.num_multibody_states()))
+    state = plant.GetPositionsAndVelocities(context)
+    x, J = leg_kinematics(state[handles.q_index], geometry.offsets)
+    for leg, name in enumerate(LEG_NAMES):
+        F, H = (plant.GetFrameByName(f"{name}_{frame}") for frame in ("foot", "hip_frame"))
+        np.testing.assert_allclose(x[leg], plant.CalcPointsPositions(
+            context, F, np.zeros(3), H)[:, 0], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(J[leg], plant.CalcJacobianTranslationalVelocity(
+            context, JacobianWrtVariable.kV, F, np.zeros(3), H, H)[
+                :, handles.v_index.reshape(4, 3)[leg]], rtol=0, atol=1e-12)
+    trunk = plant.GetBodyByName(TRUNK_BODY)
+    quaternion, omega_WB = geometry.trunk_state(state)
+    np.testing.assert_allclose(trunk_rotation(quaternion), plant.EvalBodyPoseInWorld(
+        context, trunk).rotation().matrix(), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(omega_WB, plant.EvalBodySpatialVelocityInWorld(
+        context, trunk).rotational(), rtol=0, atol=1e-12)

@@ -8,16 +8,17 @@ controller may consume it.
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from pydrake.common.value import AbstractValue, Value
 from pydrake.math import RollPitchYaw
 from pydrake.multibody.plant import ContactResults
-from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.framework import (
     Diagram, DiagramBuilder, LeafSystem, ValueProducer)
 from pydrake.systems.primitives import Selector, SelectorParams
 
 from quad_drake.conventions import LEG_NAMES, NUM_JOINTS, NUM_LEGS
+from quad_drake.plant.leg_kinematics import LegGeometry, leg_kinematics, trunk_rotation
 from quad_drake.plant.model import TRUNK_BODY
 
 
@@ -80,9 +81,6 @@ class _PlantKinematics(LeafSystem):
         self._foot_frames = [
             plant.GetFrameByName(f"{leg}_foot", handles.instance)
             for leg in LEG_NAMES]
-        self._hip_frames = [
-            plant.GetFrameByName(f"{leg}_hip_frame", handles.instance)
-            for leg in LEG_NAMES]
 
     def _calc_plant_context(self, context, abstract_value):
         self._plant.SetPositionsAndVelocities(
@@ -106,31 +104,34 @@ def leg_of_shank(handles) -> dict:
             for i, leg in enumerate(LEG_NAMES)}
 
 
-class Measurements(_PlantKinematics):
+class Measurements(LeafSystem):
     """Every measured signal in one vector, in the order of MEASUREMENTS.
 
-    The signals change together, once per plant step, and share one
-    plant-context update, so one output computes them all."""
+    The signals change together, once per plant step, so one output
+    computes them all: the kinematics in closed form from the plant's state
+    (``quad_drake.plant.leg_kinematics``, no plant context), the forces from
+    the contact results."""
 
     def __init__(self, handles, noise: SensorNoise | None):
-        super().__init__(handles)
-        plant = self._plant
+        super().__init__()
+        plant = handles.plant
         self._q_index = handles.q_index
         self._v_state_index = handles.v_index + plant.num_positions()
+        self._geometry = LegGeometry.from_plant(handles)
+        self.plant_state_input = self.DeclareVectorInputPort(
+            "plant_state", plant.num_multibody_states())
         self.contact_results_input = self.DeclareAbstractInputPort(
             "contact_results", AbstractValue.Make(ContactResults()))
         tickets = {self.plant_state_input.ticket(),
                    self.contact_results_input.ticket()}
         # Additive noise on [q; v; F; ω_B].
         self._noise_stds = None
+        self._no_noise = np.zeros(len(SensorNoise().stds()))
         if noise is not None and noise.any():
             self._noise_stds = noise.stds()
             self.noise_input = self.DeclareVectorInputPort(
                 "noise", len(self._noise_stds))
             tickets.add(self.noise_input.ticket())
-        # (foot frame, hip frame, the leg's velocity indices) per leg.
-        self._legs = list(zip(self._foot_frames, self._hip_frames,
-                              handles.v_index.reshape(NUM_LEGS, 3)))
         self._leg_of_body = leg_of_shank(handles)
         self.measurements_output = self.DeclareVectorOutputPort(
             "measurements", sum(n for _, n in MEASUREMENTS),
@@ -153,36 +154,64 @@ class Measurements(_PlantKinematics):
         return forces
 
     def _calc_measurements(self, context, output):
-        plant = self._plant
-        plant_context = self.plant_context(context)
         state = self.plant_state_input.Eval(context)
-        x = np.empty((NUM_LEGS, 3))
-        # Each leg's 3 × 3 block of its foot Jacobian (the others are zero:
-        # the foot moves relative to its hip frame with its own joints only).
-        J = np.empty((NUM_LEGS, 3, 3))
-        for leg, (F, H, columns) in enumerate(self._legs):
-            x[leg] = plant.CalcPointsPositions(plant_context, F, _ORIGIN, H)[:, 0]
-            J[leg] = plant.CalcJacobianTranslationalVelocity(
-                plant_context, JacobianWrtVariable.kV, F, _ORIGIN, H, H)[:, columns]
-        forces = self._foot_forces(context)
-        trunk = self._trunk_frame.body()
-        # The hip frames are trunk-aligned; rotate world forces into them.
-        R_WB = plant.EvalBodyPoseInWorld(plant_context, trunk).rotation().matrix()
-        omega_B = R_WB.T @ plant.EvalBodySpatialVelocityInWorld(
-            plant_context, trunk).rotational()
-        q, v = state[self._q_index], state[self._v_state_index]
-        contact = forces.any(axis=1)
+        geometry = self._geometry
+        noise = self._no_noise
         if self._noise_stds is not None:
             noise = self._noise_stds * self.noise_input.Eval(context)
-            dq, dv = noise[:NUM_JOINTS], noise[NUM_JOINTS:2 * NUM_JOINTS]
-            # To first order, what the encoders' noise does to the feet.
-            x += (J @ dq.reshape(NUM_LEGS, 3, 1))[..., 0]
-            q, v = q + dq, v + dv
-            forces = forces + noise[2 * NUM_JOINTS:3 * NUM_JOINTS].reshape(NUM_LEGS, 3)
-            omega_B = omega_B + noise[3 * NUM_JOINTS:]
-        output.SetFromVector(np.concatenate([
-            q, v, forces.ravel(), x.ravel(), (J @ v.reshape(NUM_LEGS, 3, 1)).ravel(),
-            ((forces @ R_WB)[:, None, :] @ J).ravel(), contact, omega_B]))
+        output.SetFromVector(measurement_vector(
+            state[self._q_index], state[self._v_state_index], self._foot_forces(context),
+            geometry.offsets, *geometry.trunk_state(state), noise))
+
+
+@numba.njit(cache=True)
+def measurement_vector(q, v, forces, offsets, quaternion, omega_WB, noise):
+    """The measurements vector (MEASUREMENTS' order) from the true leg
+    joints (12), the feet's forces (4, 3, world frame), the legs' geometry
+    (``LegGeometry.offsets``), the trunk's quaternion and ω_WB, and the
+    additive noise [q; v; F; ω_B] (39; zeros for none): the encoders'
+    noise reaches the feet to first order, through the true J; the contact
+    flags are the noise-free forces'. Compiled."""
+    x, J = leg_kinematics(q, offsets)
+    R_WB = trunk_rotation(quaternion)
+    out = np.empty(79)
+    for leg in range(4):
+        touching = False
+        for i in range(3):
+            touching = touching or forces[leg, i] != 0.0
+        out[72 + leg] = 1.0 if touching else 0.0
+    for leg in range(4):
+        for i in range(3):
+            e = 3 * leg + i
+            out[e] = q[e] + noise[e]
+            out[12 + e] = v[e] + noise[12 + e]
+            out[24 + e] = forces[leg, i] + noise[24 + e]
+    for leg in range(4):
+        for i in range(3):
+            e = 3 * leg + i
+            position = x[leg, i]
+            velocity = 0.0
+            for j in range(3):
+                position += J[leg, i, j] * noise[3 * leg + j]
+                velocity += J[leg, i, j] * out[12 + 3 * leg + j]
+            out[36 + e] = position
+            out[48 + e] = velocity
+        # The hip frames are trunk-aligned: Jᵀ (R_WBᵀ F).
+        force_B = np.zeros(3)
+        for i in range(3):
+            for k in range(3):
+                force_B[i] += R_WB[k, i] * out[24 + 3 * leg + k]
+        for j in range(3):
+            torque = 0.0
+            for i in range(3):
+                torque += J[leg, i, j] * force_B[i]
+            out[60 + 3 * leg + j] = torque
+    for i in range(3):
+        rate = 0.0
+        for k in range(3):
+            rate += R_WB[k, i] * omega_WB[k]
+        out[76 + i] = rate + noise[36 + i]
+    return out
 
 
 class _Split(Diagram):
@@ -243,8 +272,8 @@ class QuadrupedSensors(_Split):
         gyro, the IMU's part the estimators use).
 
     A diagram of ``Measurements``, which computes every signal in one
-    vector (one plant-context update per plant step), and the ``Selector``
-    that splits it.
+    vector (the kinematics in closed form, one compiled call per plant
+    step), and the ``Selector`` that splits it.
     """
 
     def __init__(self, handles, noise: SensorNoise | None = None):

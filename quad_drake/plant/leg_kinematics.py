@@ -1,0 +1,161 @@
+"""The plant's own leg and trunk kinematics in closed form (truth side).
+
+The sensors need, every plant step, each foot's position p_HF in its hip
+frame H and the leg's 3 × 3 Jacobian, and the trunk's rotation and angular
+velocity. Asking the plant costs a plant-context update, a kinematics pass
+over every body, and ten queries through the bindings; the legs' geometry
+is simple enough to evaluate directly: in H, a foot is
+
+    p_HF = p₀ + R_x(q1) [p₁ + R_y(q2) (p₂ + R_y(q3) p₃)]
+
+with p₀ the hip ab/ad joint, p₁ … p₃ the offsets from joint to joint to
+the foot, all read from the plant itself at q = 0 (``LegGeometry.from_plant``,
+which refuses a plant of any other structure). Its Jacobian's columns are
+each joint's axis crossed with the foot's offset from that joint. The
+trunk's rotation is that of the floating base's quaternion (normalized,
+as Drake does) and its angular velocity the first three of its
+velocities (in the world frame). ``tests/test_sensors.py`` holds every
+quantity to the plant's own to 1e-12.
+
+These are the plant's true lengths: only the sensors (truth) use them; the
+controller's kinematics with its estimate is ``quad_drake.control.kinematics``.
+"""
+
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from quad_drake.conventions import LEG_NAMES, NUM_LEGS
+from quad_drake.plant.model import TRUNK_BODY
+
+_AXES = (np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]), np.array([0.0, 1.0, 0.0]))
+_JOINTS = ("hip_abad", "hip_pitch", "knee")
+_ZERO = np.zeros(3)
+
+
+@dataclass
+class LegGeometry:
+    """What the closed form needs of a plant."""
+
+    # (4, 4, 3) per leg: p₀ (the ab/ad joint in H), p₁, p₂, p₃ (m).
+    offsets: np.ndarray
+    # Indices in the plant's state [q; v] of the trunk's quaternion
+    # (w, x, y, z) and of its angular velocity ω_WB (world frame); None for
+    # a trunk welded to the world (the test rig), whose quaternion is then
+    # ``welded_quaternion`` and ω_WB zero.
+    quaternion_index: np.ndarray | None
+    omega_index: np.ndarray | None
+    welded_quaternion: np.ndarray | None = None
+
+    def trunk_state(self, state):
+        """The trunk's quaternion (w, x, y, z) and ω_WB (rad/s) in a plant
+        state [q; v]."""
+        if self.quaternion_index is None:
+            return self.welded_quaternion, _ZERO
+        return state[self.quaternion_index], state[self.omega_index]
+
+    @classmethod
+    def from_plant(cls, handles) -> "LegGeometry":
+        """Reads the offsets from ``handles.plant`` at q = 0; ValueError if a
+        leg is not an x, y, y chain of revolute joints whose frames are
+        aligned with its hip frame, or the trunk is not a free body."""
+        plant = handles.plant
+        context = plant.CreateDefaultContext()
+        q = plant.GetPositions(context)
+        q[handles.q_index] = 0.0
+        plant.SetPositions(context, q)
+        trunk = plant.GetBodyByName(TRUNK_BODY, handles.instance)
+        if handles.weld_trunk:
+            welded = plant.EvalBodyPoseInWorld(context, trunk).rotation().ToQuaternion()
+        elif not (trunk.is_floating_base_body() and trunk.has_quaternion_dofs()):
+            raise ValueError("closed-form sensors need a free trunk with a quaternion "
+                             "or one welded to the world")
+        offsets = np.empty((NUM_LEGS, 4, 3))
+        for leg, name in enumerate(LEG_NAMES):
+            H = plant.GetFrameByName(f"{name}_hip_frame", handles.instance)
+            points = []
+            for joint_name, axis in zip(_JOINTS, _AXES):
+                joint = plant.GetJointByName(f"{name}_{joint_name}", handles.instance)
+                frame = joint.frame_on_child()
+                X_HJ = frame.CalcPose(context, H)
+                if (joint.type_name() != "revolute"
+                        or not np.allclose(X_HJ.rotation().matrix(), np.eye(3), atol=1e-12)
+                        or not np.allclose(joint.revolute_axis(), axis, atol=1e-12)):
+                    raise ValueError(f"closed-form sensors: {joint.name()} is not a revolute "
+                                     f"joint about {axis} aligned with {H.name()}")
+                points.append(X_HJ.translation())
+            points.append(plant.GetFrameByName(f"{name}_foot", handles.instance)
+                          .CalcPose(context, H).translation())
+            offsets[leg] = np.vstack([points[0], np.diff(points, axis=0)])
+        if handles.weld_trunk:
+            return cls(offsets=offsets, quaternion_index=None, omega_index=None,
+                       welded_quaternion=welded.wxyz())
+        num_q = plant.num_positions()
+        return cls(offsets=offsets,
+                   quaternion_index=trunk.floating_positions_start() + np.arange(4),
+                   omega_index=num_q + trunk.floating_velocities_start_in_v() + np.arange(3))
+
+
+@numba.njit(cache=True)
+def _cross(a, b, out):
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
+
+
+@numba.njit(cache=True)
+def leg_kinematics(q, offsets):
+    """p_HF (4, 3) (m) and each leg's Jacobian ∂p_HF/∂q_leg (4, 3, 3)
+    (m/rad) at the leg joint angles ``q`` (12, leg-major) for
+    ``LegGeometry.offsets``; compiled."""
+    x = np.empty((4, 3))
+    J = np.empty((4, 3, 3))
+    column = np.empty(3)
+    for leg in range(4):
+        p0, p1, p2, p3 = offsets[leg, 0], offsets[leg, 1], offsets[leg, 2], offsets[leg, 3]
+        s1, c1 = np.sin(q[3 * leg]), np.cos(q[3 * leg])
+        s2, c2 = np.sin(q[3 * leg + 1]), np.cos(q[3 * leg + 1])
+        s3, c3 = np.sin(q[3 * leg + 2]), np.cos(q[3 * leg + 2])
+        # In the pitch joint's frame: the knee's and the foot's offsets.
+        knee = np.array([p2[0], p2[1], p2[2]])
+        shank = np.array([c3 * p3[0] + s3 * p3[2], p3[1], -s3 * p3[0] + c3 * p3[2]])
+        foot = knee + shank
+        # R_y(q2) of both, then + p₁, then R_x(q1).
+        knee_2 = np.array([c2 * knee[0] + s2 * knee[2], knee[1], -s2 * knee[0] + c2 * knee[2]])
+        foot_2 = np.array([c2 * foot[0] + s2 * foot[2], foot[1], -s2 * foot[0] + c2 * foot[2]])
+        points = np.empty((3, 3))  # pitch joint, knee, foot relative to p₀, in H
+        for row, v in enumerate((p1, p1 + knee_2, p1 + foot_2)):
+            points[row, 0] = v[0]
+            points[row, 1] = c1 * v[1] - s1 * v[2]
+            points[row, 2] = s1 * v[1] + c1 * v[2]
+        for i in range(3):
+            x[leg, i] = p0[i] + points[2, i]
+        axis_1 = np.array([1.0, 0.0, 0.0])
+        axis_2 = np.array([0.0, c1, s1])  # R_x(q1) e_y, the pitch and knee axis
+        _cross(axis_1, points[2], column)
+        J[leg, :, 0] = column
+        _cross(axis_2, points[2] - points[0], column)
+        J[leg, :, 1] = column
+        _cross(axis_2, points[2] - points[1], column)
+        J[leg, :, 2] = column
+    return x, J
+
+
+@numba.njit(cache=True)
+def trunk_rotation(quaternion):
+    """R_WB of a quaternion (w, x, y, z), normalized first (3, 3);
+    compiled."""
+    w, a, b, c = quaternion[0], quaternion[1], quaternion[2], quaternion[3]
+    s = 2.0 / (w * w + a * a + b * b + c * c)
+    R = np.empty((3, 3))
+    R[0, 0] = 1.0 - s * (b * b + c * c)
+    R[0, 1] = s * (a * b - w * c)
+    R[0, 2] = s * (a * c + w * b)
+    R[1, 0] = s * (a * b + w * c)
+    R[1, 1] = 1.0 - s * (a * a + c * c)
+    R[1, 2] = s * (b * c - w * a)
+    R[2, 0] = s * (a * c - w * b)
+    R[2, 1] = s * (b * c + w * a)
+    R[2, 2] = 1.0 - s * (a * a + b * b)
+    return R

@@ -175,3 +175,28 @@ def test_the_networks_problem_is_held_between_samples():
     # W moves (the push grows), but only once per sample period.
     assert len(changes) >= 4
     np.testing.assert_array_equal(np.diff(changes), period)
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_the_compiled_network_kernels_are_the_numpy_references_to_1e_12(seed):
+    from quad_drake.forces.network import (
+        masked_if_admissible, masked_if_admissible_reference, network_rates,
+        network_rates_reference)
+
+    rng = np.random.default_rng(seed)
+    n, m, r = 12, 20, 6
+    size = n + m + r
+    M, x, offset = rng.normal(size=(size, size)), rng.normal(size=size), rng.normal(size=size)
+    rows, gain = (rng.random(m) > 0.3).astype(float), rng.uniform(1, 100)
+    expected = network_rates_reference(M, x, offset, rows, n, gain)
+    np.testing.assert_allclose(network_rates(M, x, offset, rows, n, gain), expected,
+                               rtol=1e-12, atol=1e-12 * np.abs(expected).max())
+    # Admissible (A F ≤ c with slack, f_n ≥ 0) and not, with feet unloaded.
+    A = rng.normal(size=(m, n))
+    load = np.where(rng.random(4) > 0.3, rng.random(4), 0.0)
+    for c in (A @ x[:n] + 1.0, A @ x[:n] - 1.0):
+        x[2:n:3] = np.abs(x[2:n:3])
+        got, want = np.full(n, np.nan), np.full(n, np.nan)
+        assert (masked_if_admissible(x, n, A, c, load, got)
+                == masked_if_admissible_reference(x, n, A, c, load, want))
+        np.testing.assert_array_equal(got, want)

@@ -35,6 +35,7 @@ integrator measurements behind the defaults.
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
@@ -233,17 +234,20 @@ class NeuralForceOptimizer(LeafSystem):
         return context.get_continuous_state_vector().CopyToVector()[:self._n]
 
     def _calc_F_des(self, context, output):
-        F = self._admissible(context.get_continuous_state_vector().CopyToVector()[:self._n])
-        output.SetFromVector(F * np.repeat(self.load_input.Eval(context) > 0, 3))
+        x = context.get_continuous_state_vector().CopyToVector()
+        load = self.load_input.Eval(context)
+        constraints = self._constraints
+        F_des = np.empty(self._n)
+        # The common case, already admissible, is one compiled call.
+        if not (constraints.friction == "pyramid" and masked_if_admissible(
+                x, self._n, constraints.A, constraints.c, load, F_des)):
+            F_des = self._admissible(x[:self._n]) * np.repeat(load > 0, 3)
+        output.SetFromVector(F_des)
 
     def _admissible(self, F) -> np.ndarray:
         """F clipped per foot: f_n into [max(0, f_min), f_max], then each
         tangent into the bounds and the friction limit μ_p f_n (the pyramid;
         the cone scales the tangential force to its radius first)."""
-        # The common case, already admissible, costs one product.
-        if self._constraints.friction == "pyramid" and np.all(
-                self._constraints.A @ F <= self._constraints.c) and np.all(F[2::3] >= 0):
-            return F
         f = F.reshape(-1, 3).copy()
         f[:, 2] = np.clip(f[:, 2], np.maximum(self._f_lo[:, 2], 0.0), self._f_hi[:, 2])
         limit = self._mu_p * f[:, 2]
@@ -315,17 +319,76 @@ class NeuralForceOptimizer(LeafSystem):
         x = context.get_continuous_state_vector().CopyToVector()
         n, m = self._n, self._m
         p = self._active_problem.Eval(context)
-        y = p.M @ x + self._offset.Eval(context)
         k = self._constraints.num_cone_rows
-        if k:
-            F, mu_cone = x[:n], x[n:n + k]
-            y[n:n + k] += self._constraints.cone_phi(F)
-            y[:n] -= p.rate * self._constraints.cone_gradient_times(
-                F, p.rows[:k] * mu_cone)
-        # μ̇ = max(0, μ + Φ(F)) − μ for stance rows, −μ for swing rows.
-        y[n:n + m] = p.rows * np.maximum(0.0, y[n:n + m]) - x[n:n + m]
-        y *= self._gain
-        derivatives.get_mutable_vector().SetFromVector(y)
+        if not k:
+            derivatives.get_mutable_vector().SetFromVector(network_rates(
+                p.M, x, self._offset.Eval(context), p.rows, n, self._gain))
+            return
+        y = p.M @ x + self._offset.Eval(context)
+        F, mu_cone = x[:n], x[n:n + k]
+        y[n:n + k] += self._constraints.cone_phi(F)
+        y[:n] -= p.rate * self._constraints.cone_gradient_times(F, p.rows[:k] * mu_cone)
+        derivatives.get_mutable_vector().SetFromVector(
+            _rates_from_linear_part(y, x, p.rows, n, self._gain))
+
+
+def _rates_from_linear_part(y, x, rows, n, gain):
+    """(22)'s rates from y = [Ḟ/Λ; μ + Φ(F); λ̇/Λ]: μ̇ = max(0, μ + Φ(F)) − μ
+    for stance rows, −μ for swing rows (``rows`` 0)."""
+    m = len(rows)
+    y[n:n + m] = rows * np.maximum(0.0, y[n:n + m]) - x[n:n + m]
+    return gain * y
+
+
+def network_rates_reference(M, x, offset, rows, n, gain):
+    """The numpy statement of ``network_rates``."""
+    return _rates_from_linear_part(M @ x + offset, x, rows, n, gain)
+
+
+@numba.njit(cache=True)
+def network_rates(M, x, offset, rows, n, gain):
+    """The state derivatives of (22) with pyramid friction (linear Φ):
+    Λ (M x + offset) with the μ rows projected; compiled."""
+    y = np.empty(len(x))
+    for i in range(len(x)):
+        acc = offset[i]
+        for j in range(len(x)):
+            acc += M[i, j] * x[j]
+        y[i] = acc
+    for i in range(len(rows)):
+        y[n + i] = rows[i] * max(0.0, y[n + i]) - x[n + i]
+    for i in range(len(x)):
+        y[i] *= gain
+    return y
+
+
+def masked_if_admissible_reference(x, n, A, c, load, out):
+    """The numpy statement of ``masked_if_admissible``."""
+    F = x[:n]
+    if not (np.all(A @ F <= c) and np.all(F[2::3] >= 0)):
+        return False
+    out[:] = F * np.repeat(load > 0, 3)
+    return True
+
+
+@numba.njit(cache=True)
+def masked_if_admissible(x, n, A, c, load, out):
+    """If the network's F = x[:n] is admissible (A F ≤ c, every f_n ≥ 0),
+    writes F with the feet of zero load zeroed into ``out`` and returns
+    True; else returns False and leaves ``out``; compiled."""
+    for i in range(len(c)):
+        acc = 0.0
+        for j in range(n):
+            acc += A[i, j] * x[j]
+        if not acc <= c[i]:
+            return False
+    for foot in range(n // 3):
+        if not x[3 * foot + 2] >= 0.0:
+            return False
+    for foot in range(n // 3):
+        for i in range(3):
+            out[3 * foot + i] = x[3 * foot + i] if load[foot] > 0.0 else 0.0
+    return True
 
 
 def default_simulator_config(max_step_size=1e-3) -> SimulatorConfig:

@@ -38,6 +38,7 @@ def test_bench_speed_quick_compares_with_the_zero_work_diagram(tmp_path):
     # The plant alone stands and costs less than the whole diagram.
     for run in saved["plant_alone"].values():
         assert abs(run["trunk_height_m"] - 1.0) < 0.05 and run["us_per_step"] > 0
+        assert run["contacts_at_end"] == 4
     assert saved["wall_ratio_paper_to_plant"] > 1.0
     assert saved["wall_ratio_paper_to_plant_1ms"] > 1.0
     # The cache makes the kernel's first call cheaper than compiling it.

@@ -166,3 +166,29 @@ def test_in_the_stance_no_link_comes_within_10cm_of_another_legs():
     q[handles.q_index] = crossed.ravel()
     plant.SetPositions(context, q)
     assert smallest_distance_between_legs(plant, context) < 0.05
+
+
+def test_joint_pd_gains_arm_drakes_pd_on_every_actuator_and_hold_the_stance():
+    from pydrake.systems.analysis import Simulator
+    from quad_drake.conventions import NUM_JOINTS
+
+    builder = DiagramBuilder()
+    handles = add_quadruped(builder, joint_pd_gains=(3000.0, 100.0))
+    plant = handles.plant
+    gains = [plant.get_joint_actuator(index).get_controller_gains()
+             for index in plant.GetJointActuatorIndices(handles.instance)]
+    assert len(gains) == NUM_JOINTS and all((g.p, g.d) == (3000.0, 100.0) for g in gains)
+    # Without feed-forward the PD alone holds the legs near the stance
+    # (unarmed, the legs fold and the trunk drops onto the ground).
+    builder.ExportInput(plant.get_actuation_input_port(), "u")
+    builder.ExportInput(plant.get_desired_state_input_port(handles.instance), "x_d")
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    diagram.get_input_port(0).FixValue(context, np.zeros(NUM_JOINTS))
+    diagram.get_input_port(1).FixValue(context, np.concatenate(
+        [stance_joint_positions(), np.zeros(NUM_JOINTS)]))
+    simulator.AdvanceTo(1.0)
+    plant_context = plant.GetMyContextFromRoot(context)
+    assert abs(plant.GetPositions(plant_context)[6] - 1.0) < 0.05
+    assert plant.get_contact_results_output_port().Eval(plant_context).num_point_pair_contacts() == 4

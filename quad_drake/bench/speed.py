@@ -103,7 +103,7 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
         "wall_ratio_paper_to_zero_work": wall_per_s["paper"] / wall_per_s["zero_work"],
         "wall_ratio_paper_to_joint_pd": wall_per_s["paper"] / wall_per_s["joint_pd"],
         "plant_alone": plant,
-        "jit": jit_warmup(),
+        "jit": jit_warmup(scenario_file),
         "wall_ratio_paper_to_plant": wall_per_s["paper"] / plant["1.5ms"]["wall_per_simulated_s"],
         "wall_ratio_paper_to_plant_1ms": (wall_per_s["paper_1ms"]
                                           / plant["1ms"]["wall_per_simulated_s"]),
@@ -148,7 +148,8 @@ def format_speed_report(report) -> str:
               f"| {costs['rest_us_per_step']:.0f} |",
               f"| **wall time per plant step** | | **{costs['wall_us_per_step']:.0f}** |"]
     lines += ["", f"Peak memory (resident): {report['peak_memory_MiB']:.0f} MiB",
-              f"Compiled kernel, import and first call in a fresh process: "
+              f"The first 10 ms of paper in a fresh process, imports and "
+              f"compilation included: "
               f"{report['jit']['first_call_without_cache_s']:.2f} s without numba's cache, "
               f"{report['jit']['first_call_with_cache_s']:.2f} s with it"]
     return "\n".join(lines)
@@ -208,34 +209,34 @@ def plant_alone(scenario_file, duration, time_step):
     start = time.perf_counter()
     simulator.AdvanceTo(duration)
     wall = time.perf_counter() - start
-    p_WB = plant.GetPositions(plant.GetMyContextFromRoot(context))[4:7]
+    plant_context = plant.GetMyContextFromRoot(context)
+    p_WB = plant.GetPositions(plant_context)[4:7]
+    contacts = plant.get_contact_results_output_port().Eval(plant_context)
     return {"time_step": time_step, "wall_per_simulated_s": wall / duration,
-            "us_per_step": 1e6 * wall / (duration / time_step), "trunk_height_m": float(p_WB[2])}
+            "us_per_step": 1e6 * wall / (duration / time_step), "trunk_height_m": float(p_WB[2]),
+            "contacts_at_end": contacts.num_point_pair_contacts()}
 
 
 _JIT_PROBE = """
 import time
-import numpy as np
 start = time.perf_counter()
-from quad_drake.control.kernels import sliding_terms
-rng = np.random.default_rng(0)
-B = rng.normal(size=(2, 4, 3, 3, 3))
-B[0] += np.eye(3)[None, :, :, None]
-args = (B, rng.uniform(0.3, 1.2, (4, 3)), rng.normal(0, 0.3, 36), rng.normal(0, 10, (2, 4, 3)),
-        rng.normal(size=(4, 3)), rng.normal(0, 30, (4, 3, 3)), 0.01, 100.0,
-        rng.normal(0, 5, (2, 12, 3)), np.array([20.0, 2.0]), rng.dirichlet(np.ones(3), 12))
-sliding_terms(*args)
+from quad_drake.scenario import load_scenario
+from quad_drake.simulation import simulate
+scenario = load_scenario({file!r}, "paper", "{{duration: 0.01}}")
+simulate(scenario)
 print(time.perf_counter() - start)
 """
 
 
-def jit_warmup():
-    """Import and first call of the compiled kernel in a fresh process (s):
-    with an empty numba cache (a fresh machine) and then with the cache it
-    left."""
+def jit_warmup(scenario_file):
+    """The first 10 ms of ``paper`` in a fresh process, imports included,
+    which compiles every kernel a run uses (s): with an empty numba cache (a
+    fresh machine) and then with the cache it left."""
+    probe = _JIT_PROBE.format(file=str(scenario_file))
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        times = [float(subprocess.run([sys.executable, "-c", _JIT_PROBE], env=env,
-                                      capture_output=True, text=True, check=True).stdout)
+        times = [float(subprocess.run([sys.executable, "-c", probe], env=env,
+                                      capture_output=True, text=True, check=True
+                                      ).stdout.split()[-1])
                  for _ in range(2)]
     return {"first_call_without_cache_s": times[0], "first_call_with_cache_s": times[1]}

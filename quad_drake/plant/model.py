@@ -20,7 +20,7 @@ from pydrake.geometry import (
 )
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.tree import PdControllerGains
+from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
 from pydrake.multibody.plant import (
     AddMultibodyPlant,
     CoulombFriction,
@@ -104,8 +104,10 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
     if joint_pd_gains is not None:
         # Drake's own joint PD in the plant (the benchmark's plant alone):
         # τ = Kp (q_d − q) + Kd (v_d − v) + actuation input.
-        for index in plant.GetJointActuatorIndices(instance):
-            plant.get_joint_actuator(index).set_controller_gains(
+        # (GetJointActuatorIndices lists none before Finalize: every
+        # actuator of the plant is the robot's.)
+        for k in range(plant.num_actuators()):
+            plant.get_mutable_joint_actuator(JointActuatorIndex(k)).set_controller_gains(
                 PdControllerGains(p=joint_pd_gains[0], d=joint_pd_gains[1]))
     plant.Finalize()
     if not weld_trunk:

@@ -1,6 +1,7 @@
 """Statics of point feet: the grasp matrix G, which maps the foot forces to
 the wrench they exert about a reference point (paper eqs. (12)–(14))."""
 
+import numba
 import numpy as np
 
 
@@ -16,6 +17,22 @@ def skew(p) -> np.ndarray:
     S = np.zeros((len(p), 9))
     S[:, _SKEW_ENTRIES] = p[:, _SKEW_COMPONENTS] * _SKEW_SIGNS
     return S.reshape(-1, 3, 3)
+
+
+@numba.njit(cache=True)
+def flat_grasp_matrix(p_RF) -> np.ndarray:
+    """``grasp_matrix(p_RF)`` on flat ground (contact frames the world's),
+    for a (k, 3) array; compiled (the force optimizer's per-sample G)."""
+    k = p_RF.shape[0]
+    G = np.zeros((6, 3 * k))
+    for foot in range(k):
+        x, y, z = p_RF[foot, 0], p_RF[foot, 1], p_RF[foot, 2]
+        c = 3 * foot
+        G[0, c] = G[1, c + 1] = G[2, c + 2] = 1.0
+        G[3, c + 1], G[3, c + 2] = -z, y
+        G[4, c], G[4, c + 2] = z, -x
+        G[5, c], G[5, c + 1] = -y, x
+    return G
 
 
 def grasp_matrix(p_RF, R_WC=None) -> np.ndarray:

@@ -93,3 +93,36 @@ def test_a_push_beyond_the_bounds_keeps_F_des_admissible_and_is_flagged(text):
     beyond = (push > 125.0) & (t < 0.3)
     if beyond.any():
         assert np.all(logs["feasible"][beyond] == 0.0)
+
+
+@pytest.mark.parametrize("feet", [1, 2, 3, 4])
+def test_the_compiled_flat_ground_grasp_matrix_is_grasp_matrix(feet):
+    from quad_drake.statics import flat_grasp_matrix
+
+    p_RF = np.random.default_rng(feet).normal(0, 1, (feet, 3))
+    np.testing.assert_array_equal(flat_grasp_matrix(p_RF), grasp_matrix(p_RF))
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_the_compiled_kernels_of_the_sampled_problem_are_the_numpy_references(seed):
+    from quad_drake.forces.contact_load import next_loads, next_loads_reference
+    from quad_drake.forces.distribution import ForceDistributionProblem
+    from quad_drake.forces.feasibility import (
+        least_norm_force_is_admissible, least_norm_force_is_admissible_reference)
+
+    rng = np.random.default_rng(seed)
+    state = rng.uniform(-0.2, 1.2, 8)
+    contact = rng.integers(0, 2, 4).astype(float)
+    planned = np.where(rng.random(4) < 0.3, 0.0, rng.uniform(-0.5, 1.5, 4))
+    np.testing.assert_array_equal(next_loads(state, contact, planned, 0.04),
+                                  next_loads_reference(state, contact, planned, 0.04))
+    # Resistible and not (a large shear), with 4, 3 and 2 feet (rank 5).
+    for feet in (4, 3, 2):
+        G = grasp_matrix(FEET[:feet])
+        constraints = ForceDistributionProblem(
+            G=G, W=np.zeros(6), mu=0.6, f_max=np.tile([30.0, 30.0, 1e4], feet)).constraints()
+        weight = np.array([0.0, 0.0, WEIGHT, 0.0, 0.0, 0.0])
+        for W in (weight + rng.normal(0, 5, 6), weight + [200.0, 0, 0, 0, 0, 0]):
+            assert (least_norm_force_is_admissible(G, W, constraints.A, constraints.c)
+                    == least_norm_force_is_admissible_reference(G, W, constraints.A,
+                                                                constraints.c))

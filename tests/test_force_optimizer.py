@@ -200,3 +200,19 @@ def test_the_compiled_network_kernels_are_the_numpy_references_to_1e_12(seed):
         assert (masked_if_admissible(x, n, A, c, load, got)
                 == masked_if_admissible_reference(x, n, A, c, load, want))
         np.testing.assert_array_equal(got, want)
+
+
+@pytest.mark.parametrize("feet", [1, 2, 3, 4])
+def test_the_compiled_equality_metric_is_the_svd_reference_to_1e_12(feet):
+    from quad_drake.forces.network import (
+        _inverse_if_well_conditioned, equality_metric, equality_metric_reference)
+    from quad_drake.statics import grasp_matrix
+
+    for seed in range(5):
+        p = np.random.default_rng(seed).uniform(-1, 1, (feet, 3))
+        G = grasp_matrix(p)
+        expected = equality_metric_reference(G)
+        np.testing.assert_allclose(equality_metric(G), expected, rtol=0,
+                                   atol=1e-12 * np.abs(expected).max())
+        # Three or more feet: the compiled Cholesky; fewer (rank < 6): the SVD.
+        assert (_inverse_if_well_conditioned(G @ G.T, 1e-9) is not None) == (feet >= 3)

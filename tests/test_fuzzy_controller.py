@@ -224,7 +224,7 @@ def _sliding_arguments(rng):
 
 def _kernel_cases(rng):
     """(name, arguments) of every compiled kernel of the adaptive law."""
-    from quad_drake.control.kinematics import JACOBIAN_TABLE
+    from quad_drake.control.kinematics import JACOBIAN_TABLE, POSITION_TABLE
 
     sliding = _sliding_arguments(rng)
     return [
@@ -238,6 +238,8 @@ def _kernel_cases(rng):
                                     rng.normal(0, 50, (4, 3)), rng.normal(0, 5, (4, 3)),
                                     rng.uniform(1, 200), rng.uniform(0, 20))),
         ("state_derivatives", sliding + (rng.uniform(1, 200, 2), rng.normal(size=12))),
+        ("foot_positions", (rng.normal(0, 1, 12), rng.uniform(0.1, 1.5, (4, 3)),
+                            np.array([1.0, -1.0, 1.0, -1.0]), POSITION_TABLE)),
     ]
 
 

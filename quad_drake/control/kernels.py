@@ -22,7 +22,7 @@ import numba
 import numpy as np
 
 from quad_drake.control.fuzzy import normalized_memberships
-from quad_drake.control.kinematics import jacobian_basis
+from quad_drake.control.kinematics import foot_position, jacobian_basis
 
 
 def measured_terms_reference(q, qdot, x_foot, xdot_foot, F, sides, Lambda, q_centres,
@@ -191,26 +191,56 @@ def _grades(u, centres, width, out):
 
 
 @numba.njit(cache=True)
-def _leg_basis(q1, q2, q3, side, table, B):
-    """B (3, 3, 3) of one leg from ``kinematics.JACOBIAN_TABLE``: its
-    15 products f1 f2 of (1, sin q1, cos q1) and (1, sin q2, cos q2,
-    sin q23, cos q23) times the table, L1's column times the side."""
+def _tabulated(q1, q2, q3, table, out):
+    """``out`` (flat, table's width) = the 15 products f1 f2 of (1, sin q1,
+    cos q1) and (1, sin q2, cos q2, sin q23, cos q23) times a table of
+    ``quad_drake.control.kinematics`` (POSITION_TABLE: A, JACOBIAN_TABLE:
+    B), for a left leg (side +1)."""
     # cos x as sin(x + π/2), as ``kinematics._trig_products`` computes it:
     # dB/dt is a forward difference, which would magnify a last-bit
     # difference from the reference 1e6 times.
     half_pi = np.pi / 2
     f1 = (1.0, np.sin(q1), np.sin(q1 + half_pi))
     f2 = (1.0, np.sin(q2), np.sin(q2 + half_pi), np.sin(q2 + q3), np.sin(q2 + q3 + half_pi))
-    for e in range(27):
-        B.flat[e] = 0.0
+    width = table.shape[1]
+    for e in range(width):
+        out.flat[e] = 0.0
     for a in range(3):
         for b in range(5):
             product = f1[a] * f2[b]
             row = table[5 * a + b]
-            for e in range(27):
-                B.flat[e] += product * row[e]
+            for e in range(width):
+                out.flat[e] += product * row[e]
+
+
+@numba.njit(cache=True)
+def _leg_basis(q1, q2, q3, side, table, B):
+    """B (3, 3, 3) of one leg from ``kinematics.JACOBIAN_TABLE``, L1's
+    column times the side."""
+    _tabulated(q1, q2, q3, table, B)
     for i in range(3):
         B[i, 0, 0] *= side
+
+
+def foot_positions_reference(q, theta, sides, table):
+    """The numpy statement of ``foot_positions`` (``kinematics`` holds its
+    own ``table``)."""
+    return foot_position(q.reshape(4, 3), theta, sides)
+
+
+@numba.njit(cache=True)
+def foot_positions(q, theta, sides, table):
+    """x_i = A(q_i) θ_i (4, 3) (m) for the joints ``q`` (12), lengths θ
+    (4, 3), ``sides`` (4,) and ``kinematics.POSITION_TABLE``; compiled."""
+    x = np.zeros((4, 3))
+    A = np.empty((3, 3))
+    for leg in range(4):
+        _tabulated(q[3 * leg], q[3 * leg + 1], q[3 * leg + 2], table, A)
+        for i in range(3):
+            A[i, 0] *= sides[leg]
+            for k in range(3):
+                x[leg, i] += A[i, k] * theta[leg, k]
+    return x
 
 
 @numba.njit(cache=True)

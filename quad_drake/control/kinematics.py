@@ -48,7 +48,7 @@ def _table(shape, entries) -> np.ndarray:
 
 
 # A[row, length]: L1 lateral, L2 and L3 along the leg through q2 and q23.
-_POSITION_TABLE = _table((3, 3), [((1, 0), _C1, _ONE, 1.0), ((2, 0), _S1, _ONE, 1.0)] + [
+POSITION_TABLE = _table((3, 3), [((1, 0), _C1, _ONE, 1.0), ((2, 0), _S1, _ONE, 1.0)] + [
     entry for k in (1, 2) for entry in (
         ((0, k), _ONE, _SIN[k], -1.0), ((1, k), _S1, _COS[k], 1.0),
         ((2, k), _C1, _COS[k], -1.0))])
@@ -72,7 +72,7 @@ def _trig_products(q) -> np.ndarray:
 
 def kinematic_basis(q, sides=LEG_SIDES):
     """A(q) with x = A θ: shape (n, 3, 3), column j multiplies L_j."""
-    A = (_trig_products(q) @ _POSITION_TABLE).reshape(-1, 3, 3)
+    A = (_trig_products(q) @ POSITION_TABLE).reshape(-1, 3, 3)
     A[:, :, 0] *= np.asarray(sides, dtype=float)[:, None]
     return A
 

@@ -1,6 +1,7 @@
 """Each foot's load weight for the force optimizer: the planned schedule
 combined with the measured contact."""
 
+import numba
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
@@ -44,11 +45,31 @@ class ContactLoad(LeafSystem):
             prerequisites_of_calc={self.discrete_state_ticket(self._state)})
 
     def _update(self, context, discrete_state):
-        ramp = context.get_discrete_state(self._state).value()[:NUM_LEGS]
-        down = self.contact_input.Eval(context) > 0.5
-        planned = np.clip(self.load_planned_input.Eval(context), 0.0, 1.0)
-        ramp = np.where(planned == 0.0, 0.0, np.clip(
-            ramp + np.where(down, self._increment, -self._increment), 0.0, 1.0))
-        load = np.minimum(planned, ramp)
-        discrete_state.get_mutable_vector(self._state).SetFromVector(
-            np.concatenate([ramp, load]))
+        discrete_state.get_mutable_vector(self._state).SetFromVector(next_loads(
+            context.get_discrete_state(self._state).value(),
+            self.contact_input.Eval(context), self.load_planned_input.Eval(context),
+            self._increment))
+
+
+def next_loads_reference(state, contact, planned, increment):
+    """The numpy statement of ``next_loads``."""
+    ramp = state[:NUM_LEGS]
+    planned = np.clip(planned, 0.0, 1.0)
+    ramp = np.where(planned == 0.0, 0.0, np.clip(
+        ramp + np.where(contact > 0.5, increment, -increment), 0.0, 1.0))
+    return np.concatenate([ramp, np.minimum(planned, ramp)])
+
+
+@numba.njit(cache=True)
+def next_loads(state, contact, planned, increment):
+    """[r; ℓ] after one sample from [r; ℓ] (8), the measured contact (4)
+    and the planned loads (4): r moves by ±``increment`` within [0, 1] (0
+    through a planned swing), ℓ = min(planned, r); compiled."""
+    out = np.empty(2 * NUM_LEGS)
+    for foot in range(NUM_LEGS):
+        plan = min(max(planned[foot], 0.0), 1.0)
+        ramp = state[foot] + (increment if contact[foot] > 0.5 else -increment)
+        ramp = 0.0 if plan == 0.0 else min(max(ramp, 0.0), 1.0)
+        out[foot] = ramp
+        out[NUM_LEGS + foot] = min(plan, ramp)
+    return out

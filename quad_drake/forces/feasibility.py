@@ -14,6 +14,7 @@ so that the network converges to the least-squares-closest admissible force
 and flags the sample (``feasible`` = 0).
 """
 
+import numba
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.solvers import ClarabelSolver, MathematicalProgram
@@ -21,6 +22,7 @@ from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from quad_drake.forces.distribution import (
     ForceDistributionProblem, NotResistibleError, ReferenceSolver)
+from quad_drake.numerics import cholesky, cholesky_solve
 
 # δ of the least-squares problem: a tie-break among equally close forces
 # (N⁻¹ scale: it moves the closest wrench by ~1e-6 of |F|).
@@ -125,14 +127,7 @@ class ResistibleWrench(LeafSystem):
         constraints, reference, closest = self._solvers_for(feet)
         # Usually the least-norm balancing force is admissible already, which
         # proves W resistible without a solver call.
-        try:
-            F0 = G.T @ np.linalg.solve(G @ G.T, W)
-        except np.linalg.LinAlgError:
-            F0 = None
-        # With fewer than three feet G has rank < 6 (G Gᵀ may still invert
-        # numerically): F0 counts only if it balances W.
-        if (F0 is not None and np.abs(G @ F0 - W).max() <= 1e-9 * max(1.0, np.abs(W).max())
-                and np.all(constraints.A @ F0 <= constraints.c)):
+        if least_norm_force_is_admissible(G, W, constraints.A, constraints.c):
             return W, 1.0
         try:
             reference.solve(G, W)
@@ -144,3 +139,54 @@ class ResistibleWrench(LeafSystem):
         W, feasible = self.closest(self.W_input.Eval(context), self.G_input.Eval(context),
                                    self.load_input.Eval(context))
         abstract_value.set_value(np.append(W, feasible))
+
+
+def least_norm_force_is_admissible_reference(G, W, A, c) -> bool:
+    """The numpy statement of ``least_norm_force_is_admissible``."""
+    try:
+        F0 = G.T @ np.linalg.solve(G @ G.T, W)
+    except np.linalg.LinAlgError:
+        return False
+    # With fewer than three feet G has rank < 6 (G Gᵀ may still invert
+    # numerically): F0 counts only if it balances W.
+    return bool(np.abs(G @ F0 - W).max() <= 1e-9 * max(1.0, np.abs(W).max())
+                and np.all(A @ F0 <= c))
+
+
+@numba.njit(cache=True)
+def least_norm_force_is_admissible(G, W, A, c) -> bool:
+    """Whether F0 = Gᵀ (G Gᵀ)⁻¹ W (Cholesky; False if G Gᵀ is not positive
+    definite numerically) balances W to 1e-9 and satisfies A F0 ≤ c: a
+    proof that W is resistible. Compiled."""
+    r, n = G.shape
+    S = np.zeros((r, r))
+    for i in range(r):
+        for j in range(r):
+            acc = 0.0
+            for k in range(n):
+                acc += G[i, k] * G[j, k]
+            S[i, j] = acc
+    L = cholesky(S)
+    if L is None:
+        return False
+    y = cholesky_solve(L, W)
+    F0 = np.zeros(n)
+    for k in range(n):
+        for i in range(r):
+            F0[k] += G[i, k] * y[i]
+    scale = 1.0
+    for i in range(r):
+        scale = max(scale, abs(W[i]))
+    for i in range(r):
+        acc = -W[i]
+        for k in range(n):
+            acc += G[i, k] * F0[k]
+        if not abs(acc) <= 1e-9 * scale:
+            return False
+    for i in range(A.shape[0]):
+        acc = 0.0
+        for k in range(n):
+            acc += A[i, k] * F0[k]
+        if not acc <= c[i]:
+            return False
+    return True

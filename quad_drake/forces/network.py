@@ -44,6 +44,7 @@ from pydrake.systems.framework import LeafSystem, ValueProducer
 from quad_drake.forces.distribution import (
     FRICTION_MODELS, PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, NotResistibleError,
     ReferenceSolver)
+from quad_drake.numerics import cholesky, cholesky_inverse
 from quad_drake.statics import grasp_matrix
 
 # Λ_rnn (1/s) of the network as a solver (solve_rnn). (22)'s slowest modes
@@ -131,6 +132,35 @@ def equality_preconditioner(G, rtol=1e-9) -> np.ndarray:
     scale = np.ones(len(U))
     scale[:k] = 1.0 / sigma[:k]
     return (U * scale) @ U.T
+
+
+def equality_metric_reference(G, rtol=1e-9) -> np.ndarray:
+    """P = D D of ``equality_preconditioner``: (G Gᵀ)⁻¹ on the range of G,
+    identity on its complement."""
+    D = equality_preconditioner(G, rtol)
+    return D @ D
+
+
+def equality_metric(G, rtol=1e-9) -> np.ndarray:
+    """``equality_metric_reference``, by a compiled Cholesky inverse of
+    G Gᵀ when that is certainly of full rank by the reference's test (the
+    usual case: three or more feet), else by the reference's SVD."""
+    P = _inverse_if_well_conditioned(G @ G.T, rtol)
+    return equality_metric_reference(G, rtol) if P is None else P
+
+
+@numba.njit(cache=True)
+def _inverse_if_well_conditioned(S, rtol):
+    """S⁻¹ of a symmetric S = G Gᵀ by Cholesky, or None unless
+    λ_min/λ_max > (1e3 rtol)² for certain, i.e. every singular value of G
+    above 1e3 rtol σ_max: λ_max ≤ trace S and λ_min ≥ 1/‖S⁻¹‖_F."""
+    L = cholesky(S)
+    if L is None:
+        return None
+    P = cholesky_inverse(L)
+    if not 1.0 / (np.sqrt(np.sum(P * P)) * np.trace(S)) > (1e3 * rtol) ** 2:
+        return None
+    return P
 
 
 class NeuralForceOptimizer(LeafSystem):
@@ -289,8 +319,7 @@ class NeuralForceOptimizer(LeafSystem):
         load = np.clip(self.load_input.Eval(context), 0.0, 1.0)
         columns, rows, M, offset = self._contact_structure((load > 0).astype(float))
         G = self.G_input.Eval(context).reshape(r, n) * columns
-        D = equality_preconditioner(G) if self._precondition else np.eye(r)
-        P = D @ D
+        P = equality_metric(G) if self._precondition else np.eye(r)
         M = M.copy()
         rate = columns
         if np.any((load > 0) & (load < 1)):

@@ -9,9 +9,10 @@ import numpy as np
 from pydrake.common.value import Value
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from quad_drake.statics import grasp_matrix
-from quad_drake.control.kinematics import LINK_COM_SCALES, foot_position
-from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, P_BH
+from quad_drake.statics import flat_grasp_matrix
+from quad_drake.control.kernels import foot_positions
+from quad_drake.control.kinematics import LINK_COM_SCALES, POSITION_TABLE
+from quad_drake.conventions import LEG_SIDES, NUM_JOINTS, NUM_LEGS, P_BH
 from quad_drake.control.nominal_model import NominalModel
 
 
@@ -32,7 +33,8 @@ class NominalCom:
         self._total_mass = nominal.total_mass()
 
     def __call__(self, q) -> np.ndarray:
-        legs = foot_position(np.reshape(q, (NUM_LEGS, 3)), self._weighted)
+        legs = foot_positions(np.asarray(q, dtype=float).reshape(NUM_JOINTS), self._weighted,
+                              LEG_SIDES, POSITION_TABLE)
         return (self._fixed_moment + legs.sum(axis=0)) / self._total_mass
 
 
@@ -122,7 +124,7 @@ class DesiredWrench(LeafSystem):
         p_BC = self._com_cache.Eval(context)
         x_foot = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
         p_CF = P_BH + x_foot + self._foot_bottom - p_BC
-        abstract_value.set_value((p_CF, grasp_matrix(p_CF)))
+        abstract_value.set_value((p_CF, flat_grasp_matrix(p_CF)))
 
     def _calc_measured_push(self, context, abstract_value):
         p_BC = self._com_cache.Eval(context)

@@ -8,7 +8,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "quad_drake"
 
 # Lowest first; a module may import its own layer and the ones before it.
 LAYERS = (
-    ("conventions", "files", "statics", "wiring"),
+    ("conventions", "files", "numerics", "statics", "wiring"),
     ("plant",),
     ("control",),
     ("forces",),

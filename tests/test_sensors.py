@@ -12,7 +12,7 @@ from pydrake.systems.primitives import RandomSource
 from conftest import named_scenario, plant_foot_in_hip
 from quad_drake.station import build_diagram
 from quad_drake.conventions import LEG_NAMES, stance_joint_positions
-from quad_drake.plant.model import add_quadruped
+from quad_drake.plant.model import TRUNK_BODY, add_quadruped
 from quad_drake.plant.sensors import QuadrupedSensors, SensorNoise
 
 
@@ -188,8 +188,8 @@ def test_the_gyro_reads_the_trunk_angular_velocity_in_its_frame():
 @pytest.mark.parametrize("seed", range(5))
 def test_the_closed_form_kinematics_is_the_plant_s_to_1e_12(seed):
     from pydrake.multibody.tree import JacobianWrtVariable
-    from quad_drake.plant.leg_kinematics import LegGeometry, leg_kinematics, trunk_rotation
-    from quad_drake.plant.model import TRUNK_BODY
+    from quad_drake.plant.leg_kinematics import (
+        LegGeometry, leg_kinematics, robot_com_B, trunk_rotation)
 
     handles = add_quadruped(DiagramBuilder())
     plant = handles.plant
@@ -213,3 +213,33 @@ def test_the_closed_form_kinematics_is_the_plant_s_to_1e_12(seed):
         context, trunk).rotation().matrix(), rtol=0, atol=1e-12)
     np.testing.assert_allclose(omega_WB, plant.EvalBodySpatialVelocityInWorld(
         context, trunk).rotational(), rtol=0, atol=1e-12)
+    # The ground truth's: the robot's centre of mass, in the trunk frame.
+    X_WB = plant.EvalBodyPoseInWorld(context, trunk)
+    np.testing.assert_allclose(geometry.trunk_position(state), X_WB.translation(), atol=1e-12)
+    p_BCoM = robot_com_B(state[handles.q_index], geometry.offsets, geometry.p_BH,
+                         geometry.link_masses, geometry.link_coms, geometry.trunk_mass,
+                         geometry.trunk_com)
+    np.testing.assert_allclose(X_WB @ p_BCoM, plant.CalcCenterOfMassPositionInWorld(
+        context, [handles.instance]), rtol=0, atol=1e-12)
+
+
+def test_ground_truth_is_the_plant_s_own(standing):
+    from pydrake.math import RollPitchYaw
+
+    diagram, handles, _, context = standing
+    plant = handles.plant
+    plant_context = plant.GetMyContextFromRoot(context)
+    truth = diagram.GetSubsystemByName("station").GetSubsystemByName("ground_truth")
+    truth_context = truth.GetMyContextFromRoot(context)
+    X_WB = plant.EvalBodyPoseInWorld(plant_context, plant.GetBodyByName(TRUNK_BODY))
+    np.testing.assert_allclose(truth.p_WB_output.Eval(truth_context), X_WB.translation(),
+                               rtol=0, atol=1e-12)
+    np.testing.assert_allclose(truth.rpy_WB_output.Eval(truth_context),
+                               RollPitchYaw(X_WB.rotation()).vector(), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(truth.p_WF_output.Eval(truth_context), np.concatenate([
+        plant.CalcPointsPositions(plant_context, plant.GetFrameByName(f"{leg}_foot"),
+                                  np.zeros(3), plant.world_frame())[:, 0]
+        for leg in LEG_NAMES]), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(truth.p_WCoM_output.Eval(truth_context),
+                               plant.CalcCenterOfMassPositionInWorld(
+                                   plant_context, [handles.instance]), rtol=0, atol=1e-12)

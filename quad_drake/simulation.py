@@ -71,6 +71,10 @@ class RunMonitor:
         self._logged = built.diagram.GetSubsystemByName("logged_signals")
         self._stateful = [system for system in built.diagram.GetSystems()
                           if system.num_continuous_states()]
+        # The root context of the run and the continuous state vectors of
+        # ``_stateful`` in it, found at the first step.
+        self._root = None
+        self._states = []
 
     def _diverged(self, root_context, t, message):
         self.diverged = (message, t)
@@ -87,12 +91,17 @@ class RunMonitor:
         t = root_context.get_time()
         if self.stop_status is not None:
             return EventStatus.ReachedTermination(None, self.stop_status)
+        if root_context is not self._root:
+            # Each system's own state vector, a contiguous copy (the root's
+            # is a view across systems, copied entry by entry).
+            self._root = root_context
+            self._states = [(system, system.GetMyContextFromRoot(
+                root_context).get_continuous_state_vector()) for system in self._stateful]
         # One reduction instead of a NaN mask: a NaN or ±inf entry makes the
         # sum non-finite (so may an overflow of a finite sum; the search
-        # below then finds no entry and the run goes on).
-        if not math.isfinite(root_context.get_continuous_state_vector().CopyToVector().sum()):
-            for system in self._stateful:
-                x = system.GetMyContextFromRoot(root_context).get_continuous_state_vector()
+        # then finds no entry and the run goes on).
+        for system, x in self._states:
+            if not math.isfinite(x.CopyToVector().sum()):
                 bad = np.flatnonzero(~np.isfinite(x.CopyToVector()))
                 if len(bad):
                     return self._diverged(root_context, t, f"{system.get_name()}: state "
@@ -114,8 +123,9 @@ class RunMonitor:
         self._next_check = (math.floor(t / period + 0.5) + 1) * period
         logged = self._logged.get_output_port().Eval(
             self._logged.GetMyContextFromRoot(root_context))
-        if not np.all(np.isfinite(logged)):
-            column = int(np.flatnonzero(~np.isfinite(logged))[0])
+        bad = [] if math.isfinite(logged.sum()) else np.flatnonzero(~np.isfinite(logged))
+        if len(bad):
+            column = int(bad[0])
             key = next(k for k, c in self._built.log_columns.items()
                        if (c.start <= column < c.stop if isinstance(c, slice) else c == column))
             return self._diverged(root_context, t, f"logged signal {key} "

@@ -16,7 +16,6 @@ import yaml
 
 from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 from pydrake.multibody.plant import MultibodyPlantConfig
-from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.analysis import SimulatorConfig
 
 from quad_drake.control.nominal_model import NominalModel, check_kinematic_error
@@ -143,7 +142,7 @@ class Scenario:
                 raise ScenarioError(f"{name}.{e}") from e
         if not self.weld_trunk:
             # The push as sensed at t = 0 (the body it acts on does not matter).
-            push = self.disturbance.make_source(BodyIndex(0)).force_W(0.0)
+            push = self.disturbance.force_W(0.0)
             try:
                 check_initial_wrench(initial_wrench_problem(
                     self.force_optimizer, self.nominal_model, push, self.disturbance.p_BQ,

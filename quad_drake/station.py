@@ -71,10 +71,10 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     # The push on the trunk, applied to the plant.
     trunk = plant.GetBodyByName(TRUNK_BODY, handles.instance)
     push = builder.AddNamedSystem(
-        "disturbance", scenario.disturbance.make_source(trunk.index()))
-    builder.Connect(plant.get_body_poses_output_port(), push.body_poses_input)
-    builder.Connect(push.spatial_forces_output,
-                    plant.get_applied_spatial_force_input_port())
+        "disturbance", scenario.disturbance.make_source(plant, trunk))
+    builder.Connect(plant.get_state_output_port(), push.plant_state_input)
+    builder.Connect(push.generalized_forces_output,
+                    plant.get_applied_generalized_force_input_port())
 
     # The sensors: what a controller may see, with seeded noise if any,
     # drawn once per plant step (1 ms for a continuous plant).

@@ -3,54 +3,71 @@
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
-from pydrake.multibody.tree import BodyIndex
+from pydrake.multibody.tree import JacobianWrtVariable
+from pydrake.systems.framework import DiagramBuilder
 
 from quad_drake.plant.disturbance import DisturbanceSource
+from quad_drake.plant.model import TRUNK_BODY, add_quadruped
 
 
-def make(**kwargs):
-    system = DisturbanceSource(BodyIndex(1), **kwargs)
-    context = system.CreateDefaultContext()
-    return system, context
+def make(weld_trunk=False, **kwargs):
+    handles = add_quadruped(DiagramBuilder(), weld_trunk=weld_trunk)
+    plant = handles.plant
+    trunk = plant.GetBodyByName(TRUNK_BODY)
+    system = DisturbanceSource(plant, trunk, **kwargs)
+    return plant, trunk, system, system.CreateDefaultContext()
+
+
+def posed_state(plant, trunk, X_WB):
+    """The plant's default state with the trunk at X_WB, and its context."""
+    context = plant.CreateDefaultContext()
+    plant.SetFreeBodyPose(context, trunk, X_WB)
+    return plant.GetPositionsAndVelocities(context), context
 
 
 @pytest.mark.parametrize("t", [0.0, 0.1, 0.25, 0.6, 1.37])
-def test_force_equals_its_formula(t):
+def test_force_equals_its_formula_and_drakes_own_spatial_force(t):
     A, f, phi = 15.0, 1.0, 0.3
     direction = np.array([1.0, 2.0, 0.0])
     p_BQ = np.array([-0.75, 0.0, 0.0])
-    system, context = make(amplitude=A, frequency=f, phase=phi,
-                           direction_W=direction, p_BQ=p_BQ)
+    plant, trunk, system, context = make(amplitude=A, frequency=f, phase=phi,
+                                         direction_W=direction, p_BQ=p_BQ)
     X_WB = RigidTransform(RollPitchYaw(0.1, -0.2, 0.3), [0.5, 0.2, 1.0])
-    system.body_poses_input.FixValue(context, [RigidTransform(), X_WB])
+    state, plant_context = posed_state(plant, trunk, X_WB)
+    system.plant_state_input.FixValue(context, state)
     context.SetTime(t)
     expected = A * np.sin(2 * np.pi * f * t + phi) * direction / np.linalg.norm(direction)
-
-    (force,) = system.spatial_forces_output.Eval(context)
-    assert int(force.body_index) == 1
-    np.testing.assert_allclose(force.p_BoBq_B, p_BQ)
-    np.testing.assert_allclose(force.F_Bq_W.translational(), expected, atol=1e-12)
-    np.testing.assert_allclose(force.F_Bq_W.rotational(), np.zeros(3))
-
     np.testing.assert_allclose(system.f_ext_output.Eval(context), expected, atol=1e-12)
     np.testing.assert_allclose(system.p_WQ_output.Eval(context), X_WB @ p_BQ, atol=1e-12)
+    # The generalized forces are what the force at Q does through the
+    # plant's own Jacobian of Q.
+    J_WQ = plant.CalcJacobianSpatialVelocity(
+        plant_context, JacobianWrtVariable.kV, trunk.body_frame(), p_BQ,
+        plant.world_frame(), plant.world_frame())
+    np.testing.assert_allclose(system.generalized_forces_output.Eval(context),
+                               J_WQ.T @ np.concatenate([np.zeros(3), expected]), atol=1e-12)
 
 
 def test_paper_default_is_15N_forward_at_the_rear_middle():
-    system, context = make()
+    plant, trunk, system, context = make()
     context.SetTime(0.25)
-    (force,) = system.spatial_forces_output.Eval(context)
-    np.testing.assert_allclose(force.F_Bq_W.translational(), [15.0, 0, 0], atol=1e-12)
-    np.testing.assert_allclose(force.p_BoBq_B, [-0.75, 0, 0])
+    np.testing.assert_allclose(system.f_ext_output.Eval(context), [15.0, 0, 0], atol=1e-12)
+    system.plant_state_input.FixValue(context, posed_state(plant, trunk, RigidTransform(
+        [0.0, 0.0, 1.0]))[0])
+    np.testing.assert_allclose(system.p_WQ_output.Eval(context), [-0.75, 0.0, 1.0], atol=1e-12)
 
 
-def test_spatial_forces_do_not_depend_on_the_pose_input():
-    system, context = make()
-    # No pose is fixed: the push itself must not need one (no false loop).
-    system.spatial_forces_output.Eval(context)
+def test_the_force_does_not_depend_on_the_state_and_a_welded_trunk_gets_none():
+    plant, trunk, system, context = make()
+    # No state is fixed: the push itself must not need one (no false loop).
+    system.f_ext_output.Eval(context)
     assert not system.HasDirectFeedthrough(
-        system.body_poses_input.get_index(),
-        system.spatial_forces_output.get_index())
+        system.plant_state_input.get_index(), system.f_ext_output.get_index())
+    plant, trunk, system, context = make(weld_trunk=True)
+    system.plant_state_input.FixValue(context, np.zeros(plant.num_multibody_states()))
+    context.SetTime(0.25)
+    np.testing.assert_array_equal(system.generalized_forces_output.Eval(context), 0.0)
+    np.testing.assert_allclose(system.p_WQ_output.Eval(context), [-0.75, 0.0, 1.0], atol=1e-12)
 
 
 @pytest.mark.parametrize("kwargs", [

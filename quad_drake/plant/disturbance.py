@@ -4,15 +4,15 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform
-from pydrake.multibody.math import SpatialForce
-from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.framework import LeafSystem
 
 from quad_drake.conventions import P_B_REAR_MIDDLE
+from quad_drake.plant.leg_kinematics import trunk_rotation
 
-_ZERO_TORQUE = np.zeros(3)
+
+def _push(t, amplitude, omega, phase, direction_W):
+    """A sin(ω t + φ) d̂ (N)."""
+    return amplitude * math.sin(omega * t + phase) * direction_W
 
 
 @dataclass
@@ -47,32 +47,46 @@ class DisturbanceConfig:
             raise ValueError("direction_W: must not be the zero vector")
         return self
 
-    def make_source(self, body_index):
-        """The ``DisturbanceSource`` of this push on the body ``body_index``."""
+    def force_W(self, t):
+        """f_ext at time t (s), in the world frame (N)."""
+        direction = np.asarray(self.direction_W, dtype=float)
+        return _push(t, self.amplitude, 2.0 * math.pi * self.frequency, self.phase,
+                     direction / np.linalg.norm(direction))
+
+    def make_source(self, plant, body):
+        """The ``DisturbanceSource`` of this push on ``body`` of ``plant``."""
         return DisturbanceSource(
-            body_index, amplitude=self.amplitude, frequency=self.frequency,
+            plant, body, amplitude=self.amplitude, frequency=self.frequency,
             phase=self.phase, direction_W=self.direction_W, p_BQ=self.p_BQ)
 
 
 class DisturbanceSource(LeafSystem):
-    """f_ext(t) = A sin(2π f t + φ) d̂ (N), applied at a point Q of a body B.
+    """f_ext(t) = A sin(2π f t + φ) d̂ (N), applied at a point Q of a body B,
+    the plant's free floating base (or one welded to the world, which the
+    push then cannot move).
 
     The paper's push is 15 sin(2πt) N forward at the trunk's rear-middle
     point, 1 m above the ground in the stance.
 
+    The push reaches the plant as generalized forces: on a free body the
+    force f at Q is the wrench [p_BoQ × f; f] on its floating joint's
+    velocities [ω_WB; v_WBo] (world frame), exactly what Drake makes of an
+    ``ExternallyAppliedSpatialForce`` at Q; a vector port costs a fraction
+    of a list of spatial forces through the bindings, at every plant step.
+
     Input ports:
-      body_poses: the plant's ``body_poses`` output (X_WB of every body).
+      plant_state: the plant's state [q; v].
     Output ports:
-      spatial_forces: list of one ``ExternallyAppliedSpatialForce`` for the
-        plant's ``applied_spatial_force`` input; depends on time only (on
-        nothing with a zero amplitude).
+      generalized_forces: (nv) for the plant's ``applied_generalized_force``
+        input (N, N·m); depends on time and the state (on nothing with a
+        zero amplitude).
       f_ext_W (N): the force in the world frame, what a force sensor at the
         push would measure; depends on time only (likewise).
-      p_WQ (m): the application point in the world; depends on the body
-        poses only (kept apart so the force's samplers never pull poses).
+      p_WQ (m): the application point in the world; depends on the state
+        only (kept apart so the force's samplers never pull the state).
     """
 
-    def __init__(self, body_index, amplitude=15.0, frequency=1.0, phase=0.0,
+    def __init__(self, plant, body, amplitude=15.0, frequency=1.0, phase=0.0,
                  direction_W=(1.0, 0.0, 0.0), p_BQ=(-0.75, 0.0, 0.0)):
         super().__init__()
         direction_W = np.asarray(direction_W, dtype=float)
@@ -83,48 +97,68 @@ class DisturbanceSource(LeafSystem):
         if not (np.isfinite(amplitude) and np.isfinite(frequency)
                 and np.isfinite(phase)):
             raise ValueError("amplitude, frequency and phase must be finite")
-        self._body_index = body_index
         self._amplitude = float(amplitude)
         self._omega = 2.0 * np.pi * float(frequency)
         self._phase = float(phase)
         self._direction_W = direction_W / norm
         self._p_BQ = np.asarray(p_BQ, dtype=float).reshape(3)
-        self._applied_force = ExternallyAppliedSpatialForce()
-        self._applied_force.body_index = body_index
-        self._applied_force.p_BoBq_B = self._p_BQ
-
-        self.body_poses_input = self.DeclareAbstractInputPort(
-            "body_poses", AbstractValue.Make([RigidTransform()]))
+        self._num_velocities = plant.num_velocities()
+        # Where the body's pose and its wrench are in the plant's state and
+        # velocities; a welded body's fixed pose instead.
+        self._welded_X_WB = None
+        if body.is_floating_base_body() and body.has_quaternion_dofs():
+            start = body.floating_positions_start()
+            self._quaternion_index = start + np.arange(4)
+            self._position_index = start + 4 + np.arange(3)
+            self._wrench_start = body.floating_velocities_start_in_v()
+        elif body.index() in [b.index() for b in plant.GetBodiesWeldedTo(plant.world_body())]:
+            self._welded_X_WB = plant.EvalBodyPoseInWorld(plant.CreateDefaultContext(), body)
+        else:
+            raise ValueError(f"DisturbanceSource: {body.name()} is neither a free body "
+                             f"with a quaternion nor welded to the world")
+        self.plant_state_input = self.DeclareVectorInputPort(
+            "plant_state", plant.num_multibody_states())
         # Without a push the force is zero at every time: computed once,
         # not at every plant step.
-        force_ticket = (self.time_ticket() if self._amplitude != 0.0
-                        else self.nothing_ticket())
-        self.spatial_forces_output = self.DeclareAbstractOutputPort(
-            "spatial_forces",
-            lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
-            self._calc_spatial_forces,
-            prerequisites_of_calc={force_ticket})
+        pushed = self._amplitude != 0.0
+        force_ticket = self.time_ticket() if pushed else self.nothing_ticket()
+        self.generalized_forces_output = self.DeclareVectorOutputPort(
+            "generalized_forces", self._num_velocities, self._calc_generalized_forces,
+            prerequisites_of_calc=({self.time_ticket(), self.plant_state_input.ticket()}
+                                   if pushed else {self.nothing_ticket()}))
         self.f_ext_output = self.DeclareVectorOutputPort(
             "f_ext_W", 3, self._calc_f_ext,
             prerequisites_of_calc={force_ticket})
         self.p_WQ_output = self.DeclareVectorOutputPort(
             "p_WQ", 3, self._calc_p_WQ,
-            prerequisites_of_calc={self.body_poses_input.ticket()})
+            prerequisites_of_calc={self.plant_state_input.ticket()})
 
     def force_W(self, t):
         """f_ext at time t (s), in the world frame (N)."""
-        return (self._amplitude * math.sin(self._omega * t + self._phase)
-                * self._direction_W)
+        return _push(t, self._amplitude, self._omega, self._phase, self._direction_W)
 
-    def _calc_spatial_forces(self, context, output):
-        # set_value copies the template, so its force can be overwritten.
-        force = self._applied_force
-        force.F_Bq_W = SpatialForce(_ZERO_TORQUE, self.force_W(context.get_time()))
-        output.set_value([force])
+    def _p_BoQ_W(self, state):
+        """The lever arm R_WB p_BQ (m) and the body's origin p_WBo (m)."""
+        if self._welded_X_WB is not None:
+            X_WB = self._welded_X_WB
+            return X_WB.rotation() @ self._p_BQ, X_WB.translation()
+        return (trunk_rotation(state[self._quaternion_index]) @ self._p_BQ,
+                state[self._position_index])
+
+    def _calc_generalized_forces(self, context, output):
+        tau = np.zeros(self._num_velocities)
+        if self._welded_X_WB is None and self._amplitude != 0.0:
+            f = self.force_W(context.get_time())
+            r, _ = self._p_BoQ_W(self.plant_state_input.Eval(context))
+            start = self._wrench_start
+            tau[start:start + 3] = (r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2],
+                                    r[0] * f[1] - r[1] * f[0])
+            tau[start + 3:start + 6] = f
+        output.SetFromVector(tau)
 
     def _calc_f_ext(self, context, output):
         output.SetFromVector(self.force_W(context.get_time()))
 
     def _calc_p_WQ(self, context, output):
-        X_WB = self.body_poses_input.Eval(context)[int(self._body_index)]
-        output.SetFromVector(X_WB @ self._p_BQ)
+        r, p_WBo = self._p_BoQ_W(self.plant_state_input.Eval(context))
+        output.SetFromVector(p_WBo + r)

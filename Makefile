@@ -10,8 +10,13 @@ $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
 
+# The install ends with a 10 ms run of `paper`, which compiles the numba
+# kernels into their on-disk cache (about 12 s, once), so that no later run
+# pays for it.
 $(STAMP): $(BIN)/python pyproject.toml
 	$(BIN)/pip install --quiet -e ".[test]"
+	$(BIN)/quad-drake simulate --scenario_name paper --scenario_text "{duration: 0.01}" \
+		--no-figures --no-recording --out $(VENV)/compile-kernels > /dev/null
 	touch $(STAMP)
 
 install: $(STAMP)

@@ -188,8 +188,7 @@ def test_the_gyro_reads_the_trunk_angular_velocity_in_its_frame():
 @pytest.mark.parametrize("seed", range(5))
 def test_the_closed_form_kinematics_is_the_plant_s_to_1e_12(seed):
     from pydrake.multibody.tree import JacobianWrtVariable
-    from quad_drake.plant.leg_kinematics import (
-        LegGeometry, leg_kinematics, robot_com_B, trunk_rotation)
+    from quad_drake.plant.leg_kinematics import LegGeometry, leg_kinematics, trunk_rotation
 
     handles = add_quadruped(DiagramBuilder())
     plant = handles.plant
@@ -213,14 +212,6 @@ def test_the_closed_form_kinematics_is_the_plant_s_to_1e_12(seed):
         context, trunk).rotation().matrix(), rtol=0, atol=1e-12)
     np.testing.assert_allclose(omega_WB, plant.EvalBodySpatialVelocityInWorld(
         context, trunk).rotational(), rtol=0, atol=1e-12)
-    # The ground truth's: the robot's centre of mass, in the trunk frame.
-    X_WB = plant.EvalBodyPoseInWorld(context, trunk)
-    np.testing.assert_allclose(geometry.trunk_position(state), X_WB.translation(), atol=1e-12)
-    p_BCoM = robot_com_B(state[handles.q_index], geometry.offsets, geometry.p_BH,
-                         geometry.link_masses, geometry.link_coms, geometry.trunk_mass,
-                         geometry.trunk_com)
-    np.testing.assert_allclose(X_WB @ p_BCoM, plant.CalcCenterOfMassPositionInWorld(
-        context, [handles.instance]), rtol=0, atol=1e-12)
 
 
 def test_ground_truth_is_the_plant_s_own(standing):

@@ -22,7 +22,7 @@ from quad_drake.forces.wrench import DesiredWrench
 from quad_drake.forces.contact_load import ContactLoad
 from quad_drake.motion.base import MotionSource
 from quad_drake.plant.disturbance import DisturbanceSource
-from quad_drake.plant.sensors import Measurements, TrueKinematics
+from quad_drake.plant.sensors import Measurements, TrueKinematics, _PlantKinematics
 from quad_drake.control.kinematics import joint_statics
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, stance_joint_positions
 from quad_drake.plant.model import add_quadruped
@@ -37,7 +37,7 @@ def callback_costs(scenario_file, duration=1.0):
     callback timed (the timing adds a little to each)."""
     scenario = load_scenario(scenario_file, "paper", "{}")
     scenario.duration = duration
-    classes = (Measurements, TrueKinematics, DesiredWrench,
+    classes = (Measurements, _PlantKinematics, TrueKinematics, DesiredWrench,
                NeuralForceOptimizer, ResistibleWrench, FuzzyAdaptiveController,
                DisturbanceSource, MotionSource, ContactLoad, RunMonitor)
     with timed_callbacks(classes) as totals:

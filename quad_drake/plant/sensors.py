@@ -10,16 +10,16 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.math import RollPitchYaw, RotationMatrix
+from pydrake.common.value import AbstractValue, Value
+from pydrake.math import RollPitchYaw
 from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import (
-    Diagram, DiagramBuilder, LeafSystem)
+    Diagram, DiagramBuilder, LeafSystem, ValueProducer)
 from pydrake.systems.primitives import Selector, SelectorParams
 
 from quad_drake.conventions import LEG_NAMES, NUM_JOINTS, NUM_LEGS
-from quad_drake.plant.leg_kinematics import (
-    LegGeometry, leg_kinematics, robot_com_B, trunk_rotation)
+from quad_drake.plant.leg_kinematics import LegGeometry, leg_kinematics, trunk_rotation
+from quad_drake.plant.model import TRUNK_BODY
 
 
 @dataclass
@@ -54,6 +54,41 @@ class SensorNoise:
         gyro (3)]."""
         return np.concatenate([np.repeat([self.q_std, self.v_std, self.force_std],
                                          NUM_JOINTS), np.full(3, self.gyro_std)])
+
+
+_ORIGIN = np.zeros(3)
+
+
+class _PlantKinematics(LeafSystem):
+    """Keeps a plant context, updated from the ``plant_state`` input, in a
+    cache entry (never an attribute, so that one system serves any number of
+    contexts)."""
+
+    def __init__(self, handles):
+        super().__init__()
+        self._plant = handles.plant
+        plant = self._plant
+        self.plant_state_input = self.DeclareVectorInputPort(
+            "plant_state", plant.num_multibody_states())
+        self._plant_context_cache = self.DeclareCacheEntry(
+            "plant_context",
+            ValueProducer(
+                allocate=Value(plant.CreateDefaultContext()).Clone,
+                calc=self._calc_plant_context),
+            {self.plant_state_input.ticket()})
+        self._trunk_frame = plant.GetBodyByName(
+            TRUNK_BODY, handles.instance).body_frame()
+        self._foot_frames = [
+            plant.GetFrameByName(f"{leg}_foot", handles.instance)
+            for leg in LEG_NAMES]
+
+    def _calc_plant_context(self, context, abstract_value):
+        self._plant.SetPositionsAndVelocities(
+            abstract_value.get_mutable_value(),
+            self.plant_state_input.Eval(context))
+
+    def plant_context(self, context):
+        return self._plant_context_cache.Eval(context)
 
 
 # QuadrupedSensors' outputs, in the order of the measurements vector.
@@ -250,16 +285,12 @@ TRUTH = (("p_WB", 3), ("rpy_WB", 3), ("p_WF", NUM_JOINTS), ("p_WCoM", 3),
          ("v_slip", NUM_LEGS))
 
 
-class TrueKinematics(LeafSystem):
-    """GroundTruth's signals in one vector, in the order of TRUTH; the
-    kinematics in closed form from the plant's state, as the sensors'."""
+class TrueKinematics(_PlantKinematics):
+    """GroundTruth's signals in one vector, in the order of TRUTH."""
 
     def __init__(self, handles):
-        super().__init__()
-        self._geometry = LegGeometry.from_plant(handles)
-        self._q_index = handles.q_index
-        self.plant_state_input = self.DeclareVectorInputPort(
-            "plant_state", handles.plant.num_multibody_states())
+        super().__init__(handles)
+        self._instances = [handles.instance]
         self.contact_results_input = self.DeclareAbstractInputPort(
             "contact_results", AbstractValue.Make(ContactResults()))
         self._leg_of_body = leg_of_shank(handles)
@@ -280,19 +311,16 @@ class TrueKinematics(LeafSystem):
         return speeds
 
     def _calc_truth(self, context, output):
-        state = self.plant_state_input.Eval(context)
-        g = self._geometry
-        quaternion, _ = g.trunk_state(state)
-        R_WB = trunk_rotation(quaternion)
-        p_WB = g.trunk_position(state)
-        q = state[self._q_index]
-        x, _ = leg_kinematics(q, g.offsets)
-        p_BCoM = robot_com_B(q, g.offsets, g.p_BH, g.link_masses, g.link_coms,
-                             g.trunk_mass, g.trunk_com)
-        output.SetFromVector(np.concatenate([
-            p_WB, RollPitchYaw(RotationMatrix(R_WB)).vector(),
-            (p_WB + (g.p_BH + x) @ R_WB.T).ravel(), p_WB + R_WB @ p_BCoM,
-            self._slip_speeds(context)]))
+        plant = self._plant
+        plant_context = self.plant_context(context)
+        X_WB = plant.EvalBodyPoseInWorld(plant_context, self._trunk_frame.body())
+        output.SetFromVector(np.concatenate(
+            [X_WB.translation(), RollPitchYaw(X_WB.rotation()).vector()]
+            + [plant.CalcPointsPositions(plant_context, F, _ORIGIN,
+                                         plant.world_frame()).ravel()
+               for F in self._foot_frames]
+            + [plant.CalcCenterOfMassPositionInWorld(plant_context, self._instances),
+               self._slip_speeds(context)]))
 
 
 class GroundTruth(_Split):

@@ -21,8 +21,9 @@ def skew(p) -> np.ndarray:
 
 @numba.njit(cache=True)
 def flat_grasp_matrix(p_RF) -> np.ndarray:
-    """``grasp_matrix(p_RF)`` on flat ground (contact frames the world's),
-    for a (k, 3) array; compiled (the force optimizer's per-sample G)."""
+    """``grasp_matrix`` on flat ground (contact frames the world's): G = [I
+    I …; [p_1]× [p_2]× …] for a (k, 3) array; compiled (the force
+    optimizer's per-sample G)."""
     k = p_RF.shape[0]
     G = np.zeros((6, 3 * k))
     for foot in range(k):
@@ -47,11 +48,7 @@ def grasp_matrix(p_RF, R_WC=None) -> np.ndarray:
         raise ValueError(f"p_RF: expected shape (k, 3), got {p_RF.shape}")
     k = len(p_RF)
     if R_WC is None:
-        # Flat ground: G = [I I …; [p_1]× [p_2]× …], built without products.
-        G = np.empty((6, k, 3))
-        G[:3] = np.eye(3)[:, None, :]
-        G[3:] = skew(p_RF).transpose(1, 0, 2)
-        return G.reshape(6, 3 * k)
+        return flat_grasp_matrix(p_RF)
     R = np.asarray(R_WC, dtype=float)
     if R.shape != (k, 3, 3):
         raise ValueError(f"R_WC: expected shape ({k}, 3, 3), got {R.shape}")

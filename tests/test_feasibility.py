@@ -96,11 +96,10 @@ def test_a_push_beyond_the_bounds_keeps_F_des_admissible_and_is_flagged(text):
 
 
 @pytest.mark.parametrize("feet", [1, 2, 3, 4])
-def test_the_compiled_flat_ground_grasp_matrix_is_grasp_matrix(feet):
-    from quad_drake.statics import flat_grasp_matrix
-
+def test_the_flat_ground_grasp_matrix_is_that_of_world_aligned_contact_frames(feet):
     p_RF = np.random.default_rng(feet).normal(0, 1, (feet, 3))
-    np.testing.assert_array_equal(flat_grasp_matrix(p_RF), grasp_matrix(p_RF))
+    np.testing.assert_array_equal(grasp_matrix(p_RF),
+                                  grasp_matrix(p_RF, np.tile(np.eye(3), (feet, 1, 1))))
 
 
 @pytest.mark.parametrize("seed", range(10))

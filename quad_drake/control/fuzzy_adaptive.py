@@ -239,18 +239,16 @@ class FuzzyAdaptiveController(LeafSystem):
             "measured",
             ValueProducer(allocate=Value(object()).Clone, calc=self._calc_measured),
             {port.ticket() for port in measured_ports})
-        # The terms of (32) at one instant, which τ and e_J share (they are
-        # logged together; the plant's step asks for τ alone).
-        self._terms = self.DeclareCacheEntry(
-            "terms", ValueProducer(allocate=Value(object()).Clone, calc=self._calc_terms),
-            {self.all_input_ports_ticket(), self.xc_ticket()})
         self.tau_output = self.DeclareVectorOutputPort(
-            "tau", NUM_JOINTS, self._calc_tau, prerequisites_of_calc={self._terms.ticket()})
+            "tau", NUM_JOINTS, self._calc_tau,
+            prerequisites_of_calc={self.all_input_ports_ticket(), self.xc_ticket()})
         self.theta_hat_output = self.DeclareVectorOutputPort(
             "theta_hat", NUM_JOINTS, self._calc_theta_hat,
             prerequisites_of_calc={self.xc_ticket()})
+        # e_J = Ĵᵀ F − Jᵀ F = F_B θ̂ − Jᵀ F needs the measurements and θ̂ only.
         self.e_J_output = self.DeclareVectorOutputPort(
-            "e_J", NUM_JOINTS, self._calc_e_J, prerequisites_of_calc={self._terms.ticket()})
+            "e_J", NUM_JOINTS, self._calc_e_J,
+            prerequisites_of_calc={self._measured.ticket(), self.xc_ticket()})
 
     @property
     def fuzzy(self) -> FuzzyApproximator:
@@ -264,8 +262,12 @@ class FuzzyAdaptiveController(LeafSystem):
                 x[2 * n + NUM_JOINTS:].reshape(NUM_LEGS, 3))
 
     def compute_terms(self, context) -> ControllerTerms:
-        """The control law's intermediate quantities at ``context``
-        (computed anew; the outputs share them through a cache entry)."""
+        """The control law's intermediate quantities at ``context``.
+
+        Not cached: in simulation the plant samples τ and the integrator
+        asks for derivatives at different controller states (and, with the
+        plant's update in between, different measurements), so a cache
+        would never be hit."""
         m = self._measured.Eval(context)
         x = context.get_continuous_state_vector().CopyToVector()
         n = self._num_theta
@@ -308,18 +310,18 @@ class FuzzyAdaptiveController(LeafSystem):
             Lambda_x=Lambda_x, F=F, F_B=F_B,
             tau_contact=self.tau_contact_input.Eval(context).reshape(NUM_LEGS, 3)))
 
-    def _calc_terms(self, context, abstract_value):
-        abstract_value.set_value(self.compute_terms(context))
-
     def _calc_tau(self, context, output):
-        output.SetFromVector(self._terms.Eval(context).tau)
+        output.SetFromVector(self.compute_terms(context).tau)
 
     def _calc_theta_hat(self, context, output):
         x = context.get_continuous_state_vector().CopyToVector()
         output.SetFromVector(x[self._theta_start:])
 
     def _calc_e_J(self, context, output):
-        output.SetFromVector(self._terms.Eval(context).e_J.ravel())
+        m = self._measured.Eval(context)
+        theta_hat = context.get_continuous_state_vector().CopyToVector()[self._theta_start:]
+        output.SetFromVector((np.einsum("ljk,lk->lj", m.F_B, theta_hat.reshape(NUM_LEGS, 3))
+                              - m.tau_contact).ravel())
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         g = self._gains

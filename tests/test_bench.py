@@ -36,11 +36,16 @@ def test_bench_speed_quick_compares_with_the_zero_work_diagram(tmp_path):
     assert saved["runs"]["joint_pd"]["status"] == "completed"
     assert saved["wall_ratio_paper_to_joint_pd"] > 1.0
     # The plant alone stands and costs less than the whole diagram.
-    for run in saved["plant_alone"].values():
-        assert abs(run["trunk_height_m"] - 1.0) < 0.05 and run["us_per_step"] > 0
-        assert run["contacts_at_end"] == 4
-    assert saved["wall_ratio_paper_to_plant"] > 1.0
-    assert saved["wall_ratio_paper_to_plant_1ms"] > 1.0
+    # ... twice at each step, the ratio the larger of the two.
+    for runs in saved["plant_alone"].values():
+        assert len(runs) == 2
+        for run in runs:
+            assert abs(run["trunk_height_m"] - 1.0) < 0.05 and run["us_per_step"] > 0
+            assert run["contacts_at_end"] == 4
+    for key in ("wall_ratio_paper_to_plant", "wall_ratio_paper_to_plant_1ms"):
+        assert len(saved[f"{key}_each"]) == 2 and min(saved[f"{key}_each"]) > 1.0
+        assert saved[key] == max(saved[f"{key}_each"])
+    assert saved["runs"]["paper_again"]["status"] == "completed"
     # The cache makes the kernel's first call cheaper than compiling it.
     jit = saved["jit"]
     assert 0 < jit["first_call_with_cache_s"] < jit["first_call_without_cache_s"]

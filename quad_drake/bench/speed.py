@@ -53,11 +53,35 @@ def callback_costs(scenario_file, duration=1.0):
             "rest_us_per_step": 1e6 * result.wall_time / steps - python}
 
 
+# The paper's diagram at a 1 ms plant step.
+PAPER_1MS = ("{plant_config: {time_step: 1.0e-3}, simulator_config: {max_step_size: 1.0e-3}, "
+             "force_optimizer: {sample_period: 5.0e-3}, log_rate: 200.0}")
+
+
+def _timed_run(scenario_file, text, duration, progress, label) -> dict:
+    """One ``paper`` run with ``text`` applied, no recording."""
+    scenario = load_scenario(scenario_file, "paper", text)
+    scenario.duration = duration
+    # As the zero-work trunk sinks, the feet's wrench problem loses all
+    # meaning and the force network's state grows without bound (to
+    # overflow after ~8 s); the timing does not depend on its values.
+    with (np.errstate(over="ignore", invalid="ignore") if "ZeroTorque" in text
+          else contextlib.nullcontext()):
+        result = simulate(scenario)
+    run = {"status": result.status, "simulated_time": result.simulated_time,
+           "wall_time": result.wall_time,
+           "real_time_factor": result.simulated_time / result.wall_time}
+    progress.write(f"  {label}: {run['real_time_factor']:.2f} × real time\n")
+    return run
+
+
 def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
     """Real-time factor of ``paper`` (no recording) and its wall time over
-    that of the same diagram with a zero-work controller, in one run, with
-    the joint-PD baseline's diagram between them; the fuzzy rule-reduction
-    costs; the process's peak memory."""
+    that of the same diagram with a zero-work controller and with the
+    joint-PD baseline, in one run; its wall time over that of the plant
+    alone at 1.5 ms and 1 ms, each measured twice (a paper run, then the
+    plant alone, twice over); the Python callbacks' costs; the fuzzy
+    rule-reduction costs; the first run's compilation; peak memory."""
     duration = 0.5 if quick else 10.0
     runs = {}
     for label, text in (("paper", "{}"),
@@ -69,28 +93,23 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
                         # Without torque the legs fold and, as only the feet
                         # collide, the trunk sinks through the ground; the
                         # timing run goes on to the end regardless.
-                        ("zero_work", "{controller: !ZeroTorque {}, fall_height: -1.0e9}"),
-                        # The paper's diagram at a 1 ms plant step.
-                        ("paper_1ms", "{plant_config: {time_step: 1.0e-3}, simulator_config: "
-                                      "{max_step_size: 1.0e-3}, force_optimizer: "
-                                      "{sample_period: 5.0e-3}, log_rate: 200.0}")):
-        scenario = load_scenario(scenario_file, "paper", text)
-        scenario.duration = duration
-        # As the zero-work trunk sinks, the feet's wrench problem loses all
-        # meaning and the force network's state grows without bound (to
-        # overflow after ~8 s); the timing does not depend on its values.
-        with (np.errstate(over="ignore", invalid="ignore") if label == "zero_work"
-              else contextlib.nullcontext()):
-            result = simulate(scenario)
-        runs[label] = {"status": result.status, "simulated_time": result.simulated_time,
-                       "wall_time": result.wall_time,
-                       "real_time_factor": result.simulated_time / result.wall_time}
-        progress.write(f"  {label}: {runs[label]['real_time_factor']:.2f} × real time\n")
+                        ("zero_work", "{controller: !ZeroTorque {}, fall_height: -1.0e9}")):
+        runs[label] = _timed_run(scenario_file, text, duration, progress, label)
+    steps = (("1.5ms", 1.5e-3, "paper", "{}"), ("1ms", 1e-3, "paper_1ms", PAPER_1MS))
+    plant = {step_label: [] for step_label, *_ in steps}
+    ratios = {step_label: [] for step_label, *_ in steps}
+    for repeat in range(2):
+        for step_label, step, label, text in steps:
+            name = label if repeat == 0 else f"{label}_again"
+            runs[name] = _timed_run(scenario_file, text, duration, progress, name)
+            alone = plant_alone(scenario_file, duration, step)
+            progress.write(f"  the plant alone, {step_label}: {alone['us_per_step']:.0f} µs "
+                           f"per step\n")
+            plant[step_label].append(alone)
+            ratios[step_label].append(runs[name]["wall_time"] / runs[name]["simulated_time"]
+                                      / alone["wall_per_simulated_s"])
     wall_per_s = {label: run["wall_time"] / run["simulated_time"]
                   for label, run in runs.items()}
-    progress.write("  the plant alone ...\n")
-    plant = {label: plant_alone(scenario_file, duration, step)
-             for label, step in (("1.5ms", 1.5e-3), ("1ms", 1e-3))}
     progress.write("  fuzzy rule bases ...\n")
     report = {
         "date": time.strftime("%Y-%m-%d"), "quick": quick, "duration": duration,
@@ -104,9 +123,12 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
         "wall_ratio_paper_to_joint_pd": wall_per_s["paper"] / wall_per_s["joint_pd"],
         "plant_alone": plant,
         "jit": jit_warmup(scenario_file),
-        "wall_ratio_paper_to_plant": wall_per_s["paper"] / plant["1.5ms"]["wall_per_simulated_s"],
-        "wall_ratio_paper_to_plant_1ms": (wall_per_s["paper_1ms"]
-                                          / plant["1ms"]["wall_per_simulated_s"]),
+        # Each pair (a paper run and the plant alone right after it), and the
+        # larger of the two, which a target is judged on.
+        "wall_ratio_paper_to_plant_each": ratios["1.5ms"],
+        "wall_ratio_paper_to_plant": max(ratios["1.5ms"]),
+        "wall_ratio_paper_to_plant_1ms_each": ratios["1ms"],
+        "wall_ratio_paper_to_plant_1ms": max(ratios["1ms"]),
     }
     return save_report(report, out_dir, "bench_speed")
 
@@ -122,14 +144,17 @@ def format_speed_report(report) -> str:
                  f"**{report['wall_ratio_paper_to_zero_work']:.2f}** |")
     lines.append(f"| wall time ratio paper / joint PD | | "
                  f"{report['wall_ratio_paper_to_joint_pd']:.2f} |")
-    for label, run in report["plant_alone"].items():
-        lines.append(f"| the plant alone, {label} step ({run['us_per_step']:.0f} µs per step) "
-                     f"| {1 / run['wall_per_simulated_s']:.2f} | "
-                     f"{run['wall_per_simulated_s']:.2f} |")
-    lines.append(f"| **wall time ratio paper / plant alone, 1.5 ms** | | "
-                 f"**{report['wall_ratio_paper_to_plant']:.2f}** |")
-    lines.append(f"| wall time ratio paper / plant alone, 1 ms | | "
-                 f"{report['wall_ratio_paper_to_plant_1ms']:.2f} |")
+    for label, alone in report["plant_alone"].items():
+        for k, run in enumerate(alone, 1):
+            lines.append(f"| the plant alone, {label} step, run {k} "
+                         f"({run['us_per_step']:.0f} µs per step) "
+                         f"| {1 / run['wall_per_simulated_s']:.2f} | "
+                         f"{run['wall_per_simulated_s']:.2f} |")
+    for key, label in (("wall_ratio_paper_to_plant", "1.5 ms"),
+                       ("wall_ratio_paper_to_plant_1ms", "1 ms")):
+        each = ", ".join(f"{ratio:.2f}" for ratio in report[f"{key}_each"])
+        lines.append(f"| **wall time ratio paper / plant alone, {label}** (runs {each}) | | "
+                     f"**{report[key]:.2f}** |")
     lines += ["", "| ν | rules per joint, decomposed 2ν² | full ν³ | decomposed (µs) "
               "| full (µs) | full / decomposed |", "|---|---|---|---|---|---|"]
     for row in report["fuzzy_rules"]:

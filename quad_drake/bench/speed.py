@@ -84,16 +84,15 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
     rule-reduction costs; the first run's compilation; peak memory."""
     duration = 0.5 if quick else 10.0
     runs = {}
-    for label, text in (("paper", "{}"),
-                        # A controller that keeps the robot standing (so the
-                        # plant's contact solve costs what it costs under
-                        # `paper`) for little work of its own: the floor that
-                        # the adaptive law adds its cost to.
-                        ("joint_pd", "{controller: !PdGravity {}}"),
-                        # Without torque the legs fold and, as only the feet
-                        # collide, the trunk sinks through the ground; the
-                        # timing run goes on to the end regardless.
-                        ("zero_work", "{controller: !ZeroTorque {}, fall_height: -1.0e9}")):
+    for label, text in (
+            # A controller that keeps the robot standing (so the plant's
+            # contact solve costs what it costs under `paper`) for little work
+            # of its own: the floor that the adaptive law adds its cost to.
+            ("joint_pd", "{controller: !PdGravity {}}"),
+            # Without torque the legs fold and, as only the feet collide, the
+            # trunk sinks through the ground; the timing run goes on to the
+            # end regardless.
+            ("zero_work", "{controller: !ZeroTorque {}, fall_height: -1.0e9}")):
         runs[label] = _timed_run(scenario_file, text, duration, progress, label)
     steps = (("1.5ms", 1.5e-3, "paper", "{}"), ("1ms", 1e-3, "paper_1ms", PAPER_1MS))
     plant = {step_label: [] for step_label, *_ in steps}

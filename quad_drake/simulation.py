@@ -97,12 +97,13 @@ class RunMonitor:
             self._root = root_context
             self._states = [(system, system.GetMyContextFromRoot(
                 root_context).get_continuous_state_vector()) for system in self._stateful]
-        # One reduction instead of a NaN mask: a NaN or ±inf entry makes the
-        # sum non-finite (so may an overflow of a finite sum; the search
-        # then finds no entry and the run goes on).
+        # One product instead of a NaN mask: a NaN or ±inf entry makes x·x
+        # non-finite (so may an entry above 1e154; the search then finds no
+        # entry and the run goes on).
         for system, x in self._states:
-            if not math.isfinite(x.CopyToVector().sum()):
-                bad = np.flatnonzero(~np.isfinite(x.CopyToVector()))
+            values = x.CopyToVector()
+            if not math.isfinite(values.dot(values)):
+                bad = np.flatnonzero(~np.isfinite(values))
                 if len(bad):
                     return self._diverged(root_context, t, f"{system.get_name()}: state "
                                           f"entry {bad[0]} of {x.size()} is {x[bad[0]]}")
@@ -123,7 +124,8 @@ class RunMonitor:
         self._next_check = (math.floor(t / period + 0.5) + 1) * period
         logged = self._logged.get_output_port().Eval(
             self._logged.GetMyContextFromRoot(root_context))
-        bad = [] if math.isfinite(logged.sum()) else np.flatnonzero(~np.isfinite(logged))
+        bad = ([] if math.isfinite(logged.dot(logged))
+               else np.flatnonzero(~np.isfinite(logged)))
         if len(bad):
             column = int(bad[0])
             key = next(k for k, c in self._built.log_columns.items()

@@ -316,13 +316,14 @@ class NeuralForceOptimizer(LeafSystem):
 
     def _calc_active_problem(self, context, abstract_value):
         n, m, r = self._n, self._m, self._r
-        load = np.clip(self.load_input.Eval(context), 0.0, 1.0)
+        # (ndarray methods: numpy's function wrappers cost µs per call here.)
+        load = self.load_input.Eval(context).clip(0.0, 1.0)
         columns, rows, M, offset = self._contact_structure((load > 0).astype(float))
         G = self.G_input.Eval(context).reshape(r, n) * columns
         P = equality_metric(G) if self._precondition else np.eye(r)
         M = M.copy()
         rate = columns
-        if np.any((load > 0) & (load < 1)):
+        if ((load > 0) & (load < 1)).any():
             # Weighted cost ½ Fᵀ S^-½ Q S^-½ F (Σ |f_i|²/ℓ_i for Q = I), its
             # gradient flow's rate scaled by S = diag(ℓ): the stiffness stays
             # that of Q (S^½ Q S^-½ is similar to Q).

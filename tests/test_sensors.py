@@ -234,3 +234,29 @@ def test_ground_truth_is_the_plant_s_own(standing):
     np.testing.assert_allclose(truth.p_WCoM_output.Eval(truth_context),
                                plant.CalcCenterOfMassPositionInWorld(
                                    plant_context, [handles.instance]), rtol=0, atol=1e-12)
+
+
+def test_the_measurement_kernel_writes_the_layout_of_MEASUREMENTS():
+    from quad_drake.plant.leg_kinematics import LegGeometry, leg_kinematics, trunk_rotation
+    from quad_drake.plant.sensors import MEASUREMENTS, measurement_vector
+
+    geometry = LegGeometry.from_plant(add_quadruped(DiagramBuilder()))
+    rng = np.random.default_rng(0)
+    q, v = rng.normal(size=12), rng.normal(size=12)
+    forces = rng.normal(size=(4, 3))
+    forces[2] = 0.0  # a foot in the air
+    quaternion, omega_WB = rng.normal(size=4), rng.normal(size=3)
+    out = measurement_vector(q, v, forces, geometry.offsets, quaternion, omega_WB,
+                             np.zeros(39))
+    x, J = leg_kinematics(q, geometry.offsets)
+    R_WB = trunk_rotation(quaternion)
+    expected = {"q": q, "v": v, "F_meas": forces.ravel(), "x_foot": x.ravel(),
+                "xdot_foot": np.einsum("lij,lj->li", J, v.reshape(4, 3)).ravel(),
+                "tau_contact": np.einsum("lij,li->lj", J, forces @ R_WB).ravel(),
+                "contact": [1.0, 1.0, 0.0, 1.0], "omega_B": R_WB.T @ omega_WB}
+    start = 0
+    for name, size in MEASUREMENTS:
+        np.testing.assert_allclose(out[start:start + size], expected[name], rtol=0,
+                                   atol=1e-12, err_msg=name)
+        start += size
+    assert start == len(out)

@@ -227,6 +227,9 @@ def _kernel_cases(rng):
     from quad_drake.control.kinematics import JACOBIAN_TABLE, POSITION_TABLE
 
     sliding = _sliding_arguments(rng)
+    torque = sliding + (rng.normal(size=(2, 12, 9)), rng.normal(size=(4, 3)),
+                        rng.normal(0, 50, (4, 3)), rng.normal(0, 5, (4, 3)),
+                        rng.uniform(1, 200), rng.uniform(0, 20))
     return [
         ("sliding_terms", sliding),
         ("measured_terms", (rng.normal(0, 0.5, 12), rng.normal(0, 2, 12),
@@ -234,9 +237,8 @@ def _kernel_cases(rng):
                             rng.normal(0, 50, 12), np.array([1.0, -1.0, 1.0, -1.0]),
                             rng.uniform(10, 200), rng.normal(0, 1, (12, 5)),
                             rng.uniform(0.1, 1), 1e-6, JACOBIAN_TABLE)),
-        ("torque_terms", sliding + (rng.normal(size=(2, 12, 9)), rng.normal(size=(4, 3)),
-                                    rng.normal(0, 50, (4, 3)), rng.normal(0, 5, (4, 3)),
-                                    rng.uniform(1, 200), rng.uniform(0, 20))),
+        ("torque_terms", torque),
+        ("torque", torque),
         ("state_derivatives", sliding + (rng.uniform(1, 200, 2), rng.normal(size=12))),
         ("foot_positions", (rng.normal(0, 1, 12), rng.uniform(0.1, 1.5, (4, 3)),
                             np.array([1.0, -1.0, 1.0, -1.0]), POSITION_TABLE)),

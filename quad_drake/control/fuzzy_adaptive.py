@@ -64,7 +64,8 @@ from pydrake.common.value import Value
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
-from quad_drake.control.kernels import measured_terms, state_derivatives, torque_terms
+from quad_drake.control.kernels import (
+    measured_terms, state_derivatives, torque, torque_terms)
 from quad_drake.control.kinematics import JACOBIAN_TABLE
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import (
@@ -270,15 +271,19 @@ class FuzzyAdaptiveController(LeafSystem):
         would never be hit."""
         m = self._measured.Eval(context)
         x = context.get_continuous_state_vector().CopyToVector()
-        n = self._num_theta
         (J_hat, s, theta_dot, rates, xi, S_hat, Xi_hat, e_J, tau) = torque_terms(
-            *self._sliding_arguments(context, m, x),
+            *self._torque_arguments(context, m, x))
+        return ControllerTerms(J_hat=J_hat, s=s, theta_dot=theta_dot, xi=xi, rates=rates,
+                               S_hat=S_hat, Xi_hat=Xi_hat, e_J=e_J, tau=tau)
+
+    def _torque_arguments(self, context, m: Measured, x):
+        """The arguments of ``kernels.torque_terms`` and ``kernels.torque``."""
+        n = self._num_theta
+        return self._sliding_arguments(context, m, x) + (
             x[:2 * n].reshape(2, NUM_JOINTS, -1),
             x[2 * n:self._theta_start].reshape(NUM_LEGS, 3),
             self.F_des_input.Eval(context).reshape(NUM_LEGS, 3), m.tau_contact,
             self._gains.K_x, self._gains.K_f)
-        return ControllerTerms(J_hat=J_hat, s=s, theta_dot=theta_dot, xi=xi, rates=rates,
-                               S_hat=S_hat, Xi_hat=Xi_hat, e_J=e_J, tau=tau)
 
     def _sliding_arguments(self, context, m: Measured, x):
         """The arguments of ``kernels.sliding_terms`` (Ĵ, s and ξ, what both
@@ -311,7 +316,9 @@ class FuzzyAdaptiveController(LeafSystem):
             tau_contact=self.tau_contact_input.Eval(context).reshape(NUM_LEGS, 3)))
 
     def _calc_tau(self, context, output):
-        output.SetFromVector(self.compute_terms(context).tau)
+        m = self._measured.Eval(context)
+        x = context.get_continuous_state_vector().CopyToVector()
+        output.SetFromVector(torque(*self._torque_arguments(context, m, x)))
 
     def _calc_theta_hat(self, context, output):
         x = context.get_continuous_state_vector().CopyToVector()

@@ -5,8 +5,9 @@ per plant step, then its torque and its state derivatives) does the same
 few dozen operations on 3 × 3 blocks; as numpy calls they cost their
 per-call overhead, a few µs each. The kernels here are that arithmetic
 compiled with numba (cached on disk, so only the first run on a machine
-compiles them), one call per callback: ``measured_terms``, ``torque_terms``
-and ``state_derivatives``, the last two built on ``sliding_terms``. Each
+compiles them), one call per callback: ``measured_terms``, ``torque`` (or
+``torque_terms`` with every term) and ``state_derivatives``, built on
+``sliding_terms``. Each
 has a ``*_reference``, the numpy statement of the same math, which the
 tests hold it to (1e-12).
 
@@ -52,6 +53,11 @@ def torque_terms_reference(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate,
     return J_hat, s, theta_dot, rates, xi, S_hat, Xi_hat, e_J, tau
 
 
+def torque_reference(*args):
+    """The numpy statement of ``torque``."""
+    return torque_terms_reference(*args)[8]
+
+
 def state_derivatives_reference(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate,
                                 Lambda, rate_centres, rate_widths, q_grades, gammas,
                                 eta_dot):
@@ -83,10 +89,9 @@ def sliding_terms_reference(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate
 
 
 @numba.njit(cache=True)
-def _inverse3(J):
-    """The inverse of a 3 × 3 matrix by its adjugate (numba's np.linalg
+def _inverse3(J, inv):
+    """``inv`` = J⁻¹ for a 3 × 3 J, by its adjugate (numba's np.linalg
     needs SciPy's LAPACK)."""
-    inv = np.empty((3, 3))
     inv[0, 0] = J[1, 1] * J[2, 2] - J[1, 2] * J[2, 1]
     inv[0, 1] = J[0, 2] * J[2, 1] - J[0, 1] * J[2, 2]
     inv[0, 2] = J[0, 1] * J[1, 2] - J[0, 2] * J[1, 1]
@@ -97,45 +102,52 @@ def _inverse3(J):
     inv[2, 1] = J[0, 1] * J[2, 0] - J[0, 0] * J[2, 1]
     inv[2, 2] = J[0, 0] * J[1, 1] - J[0, 1] * J[1, 0]
     det = J[0, 0] * inv[0, 0] + J[0, 1] * inv[1, 0] + J[0, 2] * inv[2, 0]
-    return inv / det
+    for i in range(3):
+        for j in range(3):
+            inv[i, j] /= det
 
 
 @numba.njit(cache=True)
-def _mv3(A, x):
-    """A x for 3 × 3 A."""
-    y = np.zeros(3)
+def _mv3(A, x, y):
+    """``y`` = A x for 3 × 3 A."""
     for i in range(3):
+        acc = 0.0
         for j in range(3):
-            y[i] += A[i, j] * x[j]
-    return y
+            acc += A[i, j] * x[j]
+        y[i] = acc
 
 
 @numba.njit(cache=True)
 def sliding_terms(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
                   rate_centres, rate_widths, q_grades):
-    """Ĵ, s, θ̂̇, [q̈_r; q̇_r] and ξ; compiled (module docstring)."""
+    """Ĵ, s, θ̂̇, [q̈_r; q̇_r] and ξ; compiled (module docstring). Its
+    scratch arrays are allocated once per call, not per leg."""
     nu = q_grades.shape[1]
     J_hat = np.zeros((4, 3, 3))
     s = np.empty(12)
     theta_dot = np.empty((4, 3))
     rates = np.empty((2, 12))
+    J_dot = np.empty((3, 3))
+    J_inv = np.empty((3, 3))
+    t0 = np.empty(3)
+    t1 = np.empty(3)
+    qdot_r = np.empty(3)
+    product = np.empty(3)
+    qddot_r = np.empty(3)
     for leg in range(4):
-        J = np.zeros((3, 3))
-        J_dot = np.zeros((3, 3))
+        J = J_hat[leg]
         for i in range(3):
             for j in range(3):
+                J_dot[i, j] = 0.0
                 for k in range(3):
                     J[i, j] += B[0, leg, i, j, k] * theta_hat[leg, k]
                     J_dot[i, j] += B[1, leg, i, j, k] * theta_hat[leg, k]
-        J_hat[leg] = J
-        J_inv = _inverse3(J)
-        t0 = np.empty(3)
-        t1 = np.empty(3)
+        _inverse3(J, J_inv)
         for i in range(3):
             t0[i] = x_des[12 + 3 * leg + i] + Lambda * x_des[3 * leg + i] - Lambda_x[0, leg, i]
             t1[i] = (x_des[24 + 3 * leg + i] + Lambda * x_des[12 + 3 * leg + i]
                      - Lambda_x[1, leg, i])
-        qdot_r = _mv3(J_inv, t0)
+        _mv3(J_inv, t0, qdot_r)
         for i in range(3):
             s[3 * leg + i] = qdot[leg, i] - qdot_r[i]
         for k in range(3):
@@ -147,7 +159,10 @@ def sliding_terms(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
             for j in range(3):
                 for k in range(3):
                     J_dot[i, j] += B[0, leg, i, j, k] * theta_dot[leg, k]
-        qddot_r = _mv3(J_inv, t1 - _mv3(J_dot, qdot_r))
+        _mv3(J_dot, qdot_r, product)
+        for i in range(3):
+            product[i] = t1[i] - product[i]
+        _mv3(J_inv, product, qddot_r)
         for i in range(3):
             rates[0, 3 * leg + i] = qddot_r[i]
             rates[1, 3 * leg + i] = qdot_r[i]
@@ -155,20 +170,10 @@ def sliding_terms(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
     grades = np.empty(nu)
     for r in range(2):
         for joint in range(12):
-            # Normalized Gaussian grades with the exponents shifted by the
-            # largest (no underflow far from every centre).
-            largest = -np.inf
-            for a in range(nu):
-                d = (rates[r, joint] - rate_centres[r, joint, a]) / rate_widths[r]
-                grades[a] = -0.5 * d * d
-                largest = max(largest, grades[a])
-            total = 0.0
-            for a in range(nu):
-                grades[a] = np.exp(grades[a] - largest)
-                total += grades[a]
+            _grades(rates[r, joint], rate_centres[r, joint], rate_widths[r], grades)
             for a in range(nu):
                 for b in range(nu):
-                    xi[r, joint, a * nu + b] = grades[a] / total * q_grades[joint, b]
+                    xi[r, joint, a * nu + b] = grades[a] * q_grades[joint, b]
     return J_hat, s, theta_dot, rates, xi
 
 
@@ -314,6 +319,16 @@ def torque_terms(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
                 task += J_hat[leg, i, j] * force[i]
             tau[3 * leg + j] = Xi_hat[3 * leg + j] - (task + K_f * e_J[leg, j])
     return J_hat, s, theta_dot, rates, xi, S_hat, Xi_hat, e_J, tau
+
+
+@numba.njit(cache=True)
+def torque(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda, rate_centres,
+           rate_widths, q_grades, Theta, eta, F_d, tau_contact, K_x, K_f):
+    """τ of ``torque_terms`` alone (12) (the plant's input, every step:
+    the other terms are not handed to Python); compiled."""
+    return torque_terms(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
+                        rate_centres, rate_widths, q_grades, Theta, eta, F_d, tau_contact,
+                        K_x, K_f)[8]
 
 
 @numba.njit(cache=True)

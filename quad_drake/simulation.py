@@ -24,7 +24,6 @@ import numpy as np
 from pydrake.common import RandomGenerator
 from pydrake.math import RollPitchYaw
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
-from pydrake.systems.framework import EventStatus
 
 from quad_drake.analysis.figures import write_figures
 from quad_drake.analysis.metrics import run_metrics
@@ -45,12 +44,13 @@ STATUS_TERMINATED = "stopped: terminated (SIGTERM)"
 
 
 class RunMonitor:
-    """Prints percent done and real-time factor, at most a few times a second;
-    ends the run at the first NaN or ±inf in a continuous state (checked at
-    every step) or in a logged signal, and if the trunk falls (both checked
-    every ``check_period`` of simulated time, the log's samples, so that the
-    time of a fall does not depend on the machine's speed); and at the
-    first step after SIGINT or SIGTERM (``signalled``)."""
+    """The checks a run makes between the simulator's advances, every
+    ``check_period`` of simulated time (the log's samples, so that the time
+    of a fall or a divergence does not depend on the machine's speed; no
+    Python call per plant step): percent done and real-time factor, at most
+    a few times a second; a NaN or ±inf in a continuous state or a logged
+    signal (``diverged``); the trunk's fall (``fell_at``); SIGINT or
+    SIGTERM (``signalled``)."""
 
     def __init__(self, built, name, duration, stream, fall_height, check_period):
         self._built = built
@@ -59,8 +59,7 @@ class RunMonitor:
         self._duration = duration
         self._stream = stream
         self._fall_height = fall_height
-        self._check_period = check_period
-        self._next_check = 0.0
+        self.check_period = check_period
         self._start = time.perf_counter()
         self._next_print = self._start
         self.fell_at = None
@@ -71,42 +70,49 @@ class RunMonitor:
         self._logged = built.diagram.GetSubsystemByName("logged_signals")
         self._stateful = [system for system in built.diagram.GetSystems()
                           if system.num_continuous_states()]
-        # The root context of the run and the continuous state vectors of
-        # ``_stateful`` in it, found at the first step.
-        self._root = None
-        self._states = []
-
-    def _diverged(self, root_context, t, message):
-        self.diverged = (message, t)
-        return EventStatus.ReachedTermination(None, f"diverged: {message}")
 
     def signalled(self, signum, frame):
-        """A signal handler: the run stops at the next step. Raising from
+        """A signal handler: the run stops at the next check. Raising from
         the handler instead would surface inside whatever callback runs
         (a compiled kernel turns it into a SystemError)."""
         self.stop_status = (STATUS_INTERRUPTED if signum == signal.SIGINT
                             else STATUS_TERMINATED)
 
-    def __call__(self, root_context):
+    def __call__(self, root_context) -> bool:
+        """The checks at ``root_context``; True if the run must end (why:
+        ``stop_status``, ``diverged`` or ``fell_at``)."""
         t = root_context.get_time()
         if self.stop_status is not None:
-            return EventStatus.ReachedTermination(None, self.stop_status)
-        if root_context is not self._root:
-            # Each system's own state vector, a contiguous copy (the root's
-            # is a view across systems, copied entry by entry).
-            self._root = root_context
-            self._states = [(system, system.GetMyContextFromRoot(
-                root_context).get_continuous_state_vector()) for system in self._stateful]
-        # One product instead of a NaN mask: a NaN or ±inf entry makes x·x
-        # non-finite (so may an entry above 1e154; the search then finds no
-        # entry and the run goes on).
-        for system, x in self._states:
+            return True
+        for system in self._stateful:
+            x = system.GetMyContextFromRoot(root_context).get_continuous_state_vector()
             values = x.CopyToVector()
+            # One product instead of a NaN mask: a NaN or ±inf entry makes
+            # x·x non-finite (so may an entry above 1e154; the search then
+            # finds no entry and the run goes on).
             if not math.isfinite(values.dot(values)):
                 bad = np.flatnonzero(~np.isfinite(values))
                 if len(bad):
-                    return self._diverged(root_context, t, f"{system.get_name()}: state "
-                                          f"entry {bad[0]} of {x.size()} is {x[bad[0]]}")
+                    self.diverged = (f"{system.get_name()}: state entry {bad[0]} of "
+                                     f"{x.size()} is {values[bad[0]]}", t)
+                    return True
+        logged = self._logged.get_output_port().Eval(
+            self._logged.GetMyContextFromRoot(root_context))
+        bad = ([] if math.isfinite(logged.dot(logged))
+               else np.flatnonzero(~np.isfinite(logged)))
+        if len(bad):
+            column = int(bad[0])
+            key = next(k for k, c in self._built.log_columns.items()
+                       if (c.start <= column < c.stop if isinstance(c, slice) else c == column))
+            self.diverged = (f"logged signal {key} ({SIGNALS_BY_KEY[key].source}) is "
+                             f"{logged[column]}", t)
+            return True
+        station = self._station
+        p_WB = station.GetOutputPort("p_WB").Eval(
+            station.GetMyContextFromRoot(root_context))
+        if p_WB[2] < self._fall_height:
+            self.fell_at = t
+            return True
         if self._stream is not None:
             now = time.perf_counter()
             if now >= self._next_print:
@@ -117,31 +123,21 @@ class RunMonitor:
                     f"t = {t:6.2f} / {self._duration:.2f} s  "
                     f"real-time factor {rtf:5.2f}")
                 self._stream.flush()
-        # On the grid k·period (the log's sample times), to within rounding.
-        if t < self._next_check - 1e-9:
-            return EventStatus.DidNothing()
-        period = self._check_period
-        self._next_check = (math.floor(t / period + 0.5) + 1) * period
-        logged = self._logged.get_output_port().Eval(
-            self._logged.GetMyContextFromRoot(root_context))
-        bad = ([] if math.isfinite(logged.dot(logged))
-               else np.flatnonzero(~np.isfinite(logged)))
-        if len(bad):
-            column = int(bad[0])
-            key = next(k for k, c in self._built.log_columns.items()
-                       if (c.start <= column < c.stop if isinstance(c, slice) else c == column))
-            return self._diverged(root_context, t, f"logged signal {key} "
-                                  f"({SIGNALS_BY_KEY[key].source}) is {logged[column]}")
-        station = self._station
-        p_WB = station.GetOutputPort("p_WB").Eval(
-            station.GetMyContextFromRoot(root_context))
-        if p_WB[2] < self._fall_height:
-            self.fell_at = t
-            return EventStatus.ReachedTermination(
-                None, f"trunk fell below {self._fall_height} m")
-        return EventStatus.DidNothing()
+        return False
 
 
+def advance_checked(simulator, monitor: RunMonitor, duration):
+    """``simulator.AdvanceTo(duration)`` in steps of ``monitor.check_period``
+    (at k · period, the log's own sample times, so that no plant step is
+    split), running ``monitor`` after each until it asks to stop."""
+    context = simulator.get_context()
+    period = monitor.check_period
+    k = math.floor(context.get_time() / period) + 1
+    while context.get_time() < duration:
+        simulator.AdvanceTo(min(k * period, duration))
+        k += 1
+        if monitor(context):
+            return
 
 
 def force_projection_error(q, theta_hat, F, tau_contact) -> np.ndarray:
@@ -171,12 +167,19 @@ def stability_margins(logs) -> np.ndarray:
                      zip(feet, logs["contact"], logs["p_WCoM"])])
 
 
-def collect_log(built, context, scenario: Scenario) -> dict:
+def collect_log(built, context, scenario: Scenario, diverged=False) -> dict:
     """The logger's samples, and the derived signals, keyed as
-    ``quad_drake.signals.SIGNALS``."""
+    ``quad_drake.signals.SIGNALS``; for a ``diverged`` run, the samples
+    before the first with a non-finite value (the divergence is found at
+    a sample, after the logger took it)."""
     log = built.logger.FindLog(context)
     data = log.data().T
-    logs = {"t": log.sample_times().copy()}
+    times = log.sample_times()
+    if diverged:
+        finite = np.isfinite(data).all(axis=1)
+        end = len(data) if finite.all() else int(np.argmin(finite))
+        data, times = data[:end], times[:end]
+    logs = {"t": times.copy()}
     for key, columns in built.log_columns.items():
         logs[key] = data[:, columns].copy()
     logs["e_J"] = force_projection_error(
@@ -217,7 +220,6 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
     monitor = RunMonitor(built, scenario_name, scenario.duration,
                         progress_stream, scenario.fall_height,
                         check_period=scenario.period_of(scenario.log_rate))
-    simulator.set_monitor(monitor)
     status = "completed"
     wall_start = time.perf_counter()
     # Ctrl-C (also for a run started in the background, where the shell
@@ -229,7 +231,7 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
                     signal.signal(signal.SIGTERM, monitor.signalled))
     try:
         simulator.Initialize()
-        simulator.AdvanceTo(scenario.duration)
+        advance_checked(simulator, monitor, scenario.duration)
         if monitor.stop_status is not None:
             status = monitor.stop_status
         elif monitor.fell_at is not None:
@@ -240,6 +242,12 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
             status = f"diverged: {message} at t = {t:.4f} s"
     except RuntimeError as e:
         status = f"stopped: {e}"
+        # A non-finite state that reached the plant before the next check
+        # (Drake refuses a NaN actuation): name the system it came from.
+        monitor(context)
+        if monitor.diverged is not None:
+            message, t = monitor.diverged
+            status = f"diverged: {message} at t = {t:.4f} s ({e})"
     except Exception as e:
         # An error raised inside a Python system reaches here with its own
         # type; the run still ends with its log saved.
@@ -252,7 +260,8 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
     if progress_stream is not None:
         progress_stream.write("\n")
     return SimulationResult(
-        built=built, context=context, logs=collect_log(built, context, scenario),
+        built=built, context=context,
+        logs=collect_log(built, context, scenario, diverged=monitor.diverged is not None),
         status=status, simulated_time=context.get_time(), wall_time=wall_time)
 
 

@@ -168,3 +168,29 @@ def test_a_recorded_run_logs_the_same_as_an_unrecorded_one(tmp_path):
     unrecorded = simulate(named_scenario("paper", text)).logs
     for key in ("q", "F_des", "tau", "theta_hat"):
         np.testing.assert_array_equal(recorded[key], unrecorded[key], err_msg=key)
+
+
+def test_the_checks_between_advances_leave_the_run_as_one_advance_would(tmp_path):
+    # simulate() advances a log period at a time and checks in between; the
+    # same diagram advanced in one call must log the very same numbers, for
+    # the paper's step and a 1 ms one (log periods of 4 and 5 steps).
+    from pydrake.common import RandomGenerator
+    from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+
+    from quad_drake.simulation import collect_log
+    from quad_drake.station import build_diagram
+
+    for text in ("{duration: 0.2}", "{duration: 0.2, plant_config: {time_step: 1.0e-3}, "
+                 "simulator_config: {max_step_size: 1.0e-3}, log_rate: 200.0}"):
+        scenario = named_scenario("paper", text)
+        checked = simulate(scenario).logs
+        built = build_diagram(scenario)
+        simulator = Simulator(built.diagram)
+        ApplySimulatorConfig(scenario.simulator_config, simulator)
+        context = simulator.get_mutable_context()
+        built.diagram.SetRandomContext(context, RandomGenerator(scenario.random_seed))
+        simulator.Initialize()
+        simulator.AdvanceTo(scenario.duration)
+        whole = collect_log(built, context, scenario)
+        for key in ("t", "q", "F_des", "tau", "theta_hat", "F_meas"):
+            np.testing.assert_array_equal(checked[key], whole[key], err_msg=f"{text}: {key}")

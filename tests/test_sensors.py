@@ -207,7 +207,7 @@ def test_the_closed_form_kinematics_is_the_plant_s_to_1e_12(seed):
             context, JacobianWrtVariable.kV, F, np.zeros(3), H, H)[
                 :, handles.v_index.reshape(4, 3)[leg]], rtol=0, atol=1e-12)
     trunk = plant.GetBodyByName(TRUNK_BODY)
-    quaternion, omega_WB = geometry.trunk_state(state)
+    quaternion, omega_WB = geometry.trunk.quaternion(state), geometry.trunk.omega(state)
     np.testing.assert_allclose(trunk_rotation(quaternion), plant.EvalBodyPoseInWorld(
         context, trunk).rotation().matrix(), rtol=0, atol=1e-12)
     np.testing.assert_allclose(omega_WB, plant.EvalBodySpatialVelocityInWorld(

@@ -7,7 +7,7 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from quad_drake.conventions import P_B_REAR_MIDDLE
-from quad_drake.plant.leg_kinematics import trunk_rotation
+from quad_drake.plant.leg_kinematics import BodyState, trunk_rotation
 
 
 def _push(t, amplitude, omega, phase, direction_W):
@@ -104,18 +104,11 @@ class DisturbanceSource(LeafSystem):
         self._p_BQ = np.asarray(p_BQ, dtype=float).reshape(3)
         self._num_velocities = plant.num_velocities()
         # Where the body's pose and its wrench are in the plant's state and
-        # velocities; a welded body's fixed pose instead.
-        self._welded_X_WB = None
-        if body.is_floating_base_body() and body.has_quaternion_dofs():
-            start = body.floating_positions_start()
-            self._quaternion_index = start + np.arange(4)
-            self._position_index = start + 4 + np.arange(3)
-            self._wrench_start = body.floating_velocities_start_in_v()
-        elif body.index() in [b.index() for b in plant.GetBodiesWeldedTo(plant.world_body())]:
-            self._welded_X_WB = plant.EvalBodyPoseInWorld(plant.CreateDefaultContext(), body)
-        else:
-            raise ValueError(f"DisturbanceSource: {body.name()} is neither a free body "
-                             f"with a quaternion nor welded to the world")
+        # velocities (ValueError unless free or welded).
+        try:
+            self._body = BodyState.of(plant, body)
+        except ValueError as e:
+            raise ValueError(f"DisturbanceSource: {e}") from e
         self.plant_state_input = self.DeclareVectorInputPort(
             "plant_state", plant.num_multibody_states())
         # Without a push the force is zero at every time: computed once,
@@ -139,18 +132,15 @@ class DisturbanceSource(LeafSystem):
 
     def _p_BoQ_W(self, state):
         """The lever arm R_WB p_BQ (m) and the body's origin p_WBo (m)."""
-        if self._welded_X_WB is not None:
-            X_WB = self._welded_X_WB
-            return X_WB.rotation() @ self._p_BQ, X_WB.translation()
-        return (trunk_rotation(state[self._quaternion_index]) @ self._p_BQ,
-                state[self._position_index])
+        return (trunk_rotation(self._body.quaternion(state)) @ self._p_BQ,
+                self._body.position(state))
 
     def _calc_generalized_forces(self, context, output):
         tau = np.zeros(self._num_velocities)
-        if self._welded_X_WB is None and self._amplitude != 0.0:
+        start = self._body.velocity_start
+        if start is not None and self._amplitude != 0.0:
             f = self.force_W(context.get_time())
             r, _ = self._p_BoQ_W(self.plant_state_input.Eval(context))
-            start = self._wrench_start
             tau[start:start + 3] = (r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2],
                                     r[0] * f[1] - r[1] * f[0])
             tau[start + 3:start + 6] = f

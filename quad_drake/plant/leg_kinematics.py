@@ -35,42 +35,76 @@ _ZERO = np.zeros(3)
 
 
 @dataclass
+class BodyState:
+    """Where a body's pose and angular velocity are in its plant's state
+    [q; v]: a free body's quaternion (w, x, y, z), origin p_WBo and ω_WB
+    (world frame), and the start of its [ω; v] in the velocities; a body
+    welded to the world (the test rig) has its fixed pose and ω_WB = 0."""
+
+    quaternion_index: np.ndarray | None
+    position_index: np.ndarray | None
+    omega_index: np.ndarray | None
+    # Index in v of the free body's ω_WB, where its wrench [τ; f] enters
+    # the generalized forces; None if welded.
+    velocity_start: int | None
+    # [quaternion; p_WBo] of a welded body, else None.
+    welded_pose: np.ndarray | None
+
+    @classmethod
+    def of(cls, plant, body) -> "BodyState":
+        """ValueError unless ``body`` is a free body with a quaternion or
+        welded to the world."""
+        if body.is_floating_base_body() and body.has_quaternion_dofs():
+            start = body.floating_positions_start()
+            velocity_start = body.floating_velocities_start_in_v()
+            return cls(quaternion_index=start + np.arange(4),
+                       position_index=start + 4 + np.arange(3),
+                       omega_index=plant.num_positions() + velocity_start + np.arange(3),
+                       velocity_start=velocity_start, welded_pose=None)
+        if body.index() in [b.index() for b in plant.GetBodiesWeldedTo(plant.world_body())]:
+            X_WB = plant.EvalBodyPoseInWorld(plant.CreateDefaultContext(), body)
+            return cls(quaternion_index=None, position_index=None, omega_index=None,
+                       velocity_start=None, welded_pose=np.concatenate(
+                           [X_WB.rotation().ToQuaternion().wxyz(), X_WB.translation()]))
+        raise ValueError(f"{body.name()} is neither a free body with a quaternion nor "
+                         f"welded to the world")
+
+    def quaternion(self, state):
+        """The body's quaternion (w, x, y, z) in the state."""
+        return self.welded_pose[:4] if self.welded_pose is not None else state[
+            self.quaternion_index]
+
+    def position(self, state):
+        """p_WBo (m) in the state."""
+        return self.welded_pose[4:] if self.welded_pose is not None else state[
+            self.position_index]
+
+    def omega(self, state):
+        """ω_WB (rad/s) in the state."""
+        return _ZERO if self.welded_pose is not None else state[self.omega_index]
+
+
+@dataclass
 class LegGeometry:
     """What the closed form needs of a plant."""
 
     # (4, 4, 3) per leg: p₀ (the ab/ad joint in H), p₁, p₂, p₃ (m).
     offsets: np.ndarray
-    # Indices in the plant's state [q; v] of the trunk's quaternion
-    # (w, x, y, z) and of its angular velocity ω_WB (world frame); None for
-    # a trunk welded to the world (the test rig), whose quaternion is then
-    # ``welded_quaternion`` and ω_WB zero.
-    quaternion_index: np.ndarray | None
-    omega_index: np.ndarray | None
-    welded_quaternion: np.ndarray | None = None
-
-    def trunk_state(self, state):
-        """The trunk's quaternion (w, x, y, z) and ω_WB (rad/s) in a plant
-        state [q; v]."""
-        if self.quaternion_index is None:
-            return self.welded_quaternion, _ZERO
-        return state[self.quaternion_index], state[self.omega_index]
+    # Where the trunk's pose and angular velocity are in the plant's state.
+    trunk: BodyState
 
     @classmethod
     def from_plant(cls, handles) -> "LegGeometry":
         """Reads the offsets from ``handles.plant`` at q = 0; ValueError if a
         leg is not an x, y, y chain of revolute joints whose frames are
-        aligned with its hip frame, or the trunk is not a free body."""
+        aligned with its hip frame, or the trunk is neither free nor
+        welded (``BodyState.of``)."""
         plant = handles.plant
         context = plant.CreateDefaultContext()
         q = plant.GetPositions(context)
         q[handles.q_index] = 0.0
         plant.SetPositions(context, q)
-        trunk = plant.GetBodyByName(TRUNK_BODY, handles.instance)
-        if handles.weld_trunk:
-            welded = plant.EvalBodyPoseInWorld(context, trunk).rotation().ToQuaternion()
-        elif not (trunk.is_floating_base_body() and trunk.has_quaternion_dofs()):
-            raise ValueError("closed-form sensors need a free trunk with a quaternion "
-                             "or one welded to the world")
+        trunk = BodyState.of(plant, plant.GetBodyByName(TRUNK_BODY, handles.instance))
         offsets = np.empty((NUM_LEGS, 4, 3))
         for leg, name in enumerate(LEG_NAMES):
             H = plant.GetFrameByName(f"{name}_hip_frame", handles.instance)
@@ -88,13 +122,7 @@ class LegGeometry:
             points.append(plant.GetFrameByName(f"{name}_foot", handles.instance)
                           .CalcPose(context, H).translation())
             offsets[leg] = np.vstack([points[0], np.diff(points, axis=0)])
-        if handles.weld_trunk:
-            return cls(offsets=offsets, quaternion_index=None, omega_index=None,
-                       welded_quaternion=welded.wxyz())
-        num_q = plant.num_positions()
-        return cls(offsets=offsets,
-                   quaternion_index=trunk.floating_positions_start() + np.arange(4),
-                   omega_index=num_q + trunk.floating_velocities_start_in_v() + np.arange(3))
+        return cls(offsets=offsets, trunk=trunk)
 
 
 @numba.njit(cache=True)

@@ -161,7 +161,8 @@ class Measurements(LeafSystem):
             noise = self._noise_stds * self.noise_input.Eval(context)
         output.SetFromVector(measurement_vector(
             state[self._q_index], state[self._v_state_index], self._foot_forces(context),
-            geometry.offsets, *geometry.trunk_state(state), noise))
+            geometry.offsets, geometry.trunk.quaternion(state), geometry.trunk.omega(state),
+            noise))
 
 
 @numba.njit(cache=True)

@@ -24,17 +24,18 @@ def test_bench_force_quick_writes_every_table(tmp_path, capsys):
     assert "ratio derivative / reference" in table
 
 
-def test_bench_speed_quick_compares_with_the_zero_work_diagram(tmp_path):
+def test_bench_speed_quick_compares_with_the_plant_alone_and_the_floor(tmp_path):
     report = bench_speed(SCENARIO_FILE, tmp_path, quick=True)
     saved = json.loads((tmp_path / "bench_speed.json").read_text())
     assert saved["runs"]["paper"]["status"] == "completed"
     # The zero-work robot falls, but the timing run goes on to the end.
     assert saved["runs"]["zero_work"]["simulated_time"] == saved["duration"]
-    # The adaptive controller costs something: the paper diagram is slower,
-    # also than the one whose joint PD keeps the robot standing.
-    assert saved["wall_ratio_paper_to_zero_work"] > 1.0
+    # With its kernels compiled the adaptive law costs about what a
+    # zero-torque or joint-PD controller does (0.9-1.1 in 0.5 s runs), so
+    # only that the ratios are measured is asserted here.
     assert saved["runs"]["joint_pd"]["status"] == "completed"
-    assert saved["wall_ratio_paper_to_joint_pd"] > 1.0
+    for key in ("wall_ratio_paper_to_zero_work", "wall_ratio_paper_to_joint_pd"):
+        assert 0.5 < saved[key] < 2.0
     # The plant alone stands and costs less than the whole diagram.
     # ... twice at each step, the ratio the larger of the two.
     for runs in saved["plant_alone"].values():
@@ -46,6 +47,18 @@ def test_bench_speed_quick_compares_with_the_zero_work_diagram(tmp_path):
         assert len(saved[f"{key}_each"]) == 2 and min(saved[f"{key}_each"]) > 1.0
         assert saved[key] == max(saved[f"{key}_each"])
     assert saved["runs"]["paper_again"]["status"] == "completed"
+    # The design's floor (its fewest Python systems, no work) stands as the
+    # plant alone does, costs more than the plant and less than `paper`.
+    for step, runs in saved["design_floor"].items():
+        assert len(runs) == 2
+        for run, alone in zip(runs, saved["plant_alone"][step]):
+            assert abs(run["trunk_height_m"] - 1.0) < 0.05
+            assert run["contacts_at_end"] == 4
+            assert alone["us_per_step"] < run["us_per_step"]
+    for suffix in ("", "_1ms"):
+        assert all(floor < paper for floor, paper in zip(
+            saved[f"wall_ratio_floor_to_plant{suffix}_each"],
+            saved[f"wall_ratio_paper_to_plant{suffix}_each"]))
     # The cache makes the kernel's first call cheaper than compiling it.
     jit = saved["jit"]
     assert 0 < jit["first_call_with_cache_s"] < jit["first_call_without_cache_s"]

@@ -10,10 +10,9 @@ import tempfile
 import time
 
 import numpy as np
-from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
 
 from quad_drake.bench.timing import median_time, save_report, timed_callbacks
+from quad_drake.bench.yardsticks import design_floor, plant_alone
 from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController
 from quad_drake.forces.feasibility import ResistibleWrench
@@ -23,9 +22,6 @@ from quad_drake.forces.contact_load import ContactLoad
 from quad_drake.motion.base import MotionSource
 from quad_drake.plant.disturbance import DisturbanceSource
 from quad_drake.plant.sensors import Measurements, TrueKinematics, _PlantKinematics
-from quad_drake.control.kinematics import joint_statics
-from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, stance_joint_positions
-from quad_drake.plant.model import add_quadruped
 from quad_drake.scenario import load_scenario
 from quad_drake.simulation import RunMonitor, simulate
 
@@ -81,7 +77,8 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
     joint-PD baseline, in one run; its wall time over that of the plant
     alone at 1.5 ms and 1 ms, each measured twice (a paper run, then the
     plant alone, twice over); the Python callbacks' costs; the fuzzy
-    rule-reduction costs; the first run's compilation; peak memory."""
+    rule-reduction costs; the first run's compilation; peak memory. With
+    each plant-alone run, the design's floor (``yardsticks.design_floor``)."""
     duration = 0.5 if quick else 10.0
     runs = {}
     for label, text in (
@@ -96,17 +93,23 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
         runs[label] = _timed_run(scenario_file, text, duration, progress, label)
     steps = (("1.5ms", 1.5e-3, "paper", "{}"), ("1ms", 1e-3, "paper_1ms", PAPER_1MS))
     plant = {step_label: [] for step_label, *_ in steps}
+    floor = {step_label: [] for step_label, *_ in steps}
     ratios = {step_label: [] for step_label, *_ in steps}
+    floor_ratios = {step_label: [] for step_label, *_ in steps}
     for repeat in range(2):
         for step_label, step, label, text in steps:
             name = label if repeat == 0 else f"{label}_again"
             runs[name] = _timed_run(scenario_file, text, duration, progress, name)
             alone = plant_alone(scenario_file, duration, step)
+            least = design_floor(scenario_file, duration, step)
             progress.write(f"  the plant alone, {step_label}: {alone['us_per_step']:.0f} µs "
-                           f"per step\n")
+                           f"per step; the design's floor {least['us_per_step']:.0f} µs\n")
             plant[step_label].append(alone)
+            floor[step_label].append(least)
             ratios[step_label].append(runs[name]["wall_time"] / runs[name]["simulated_time"]
                                       / alone["wall_per_simulated_s"])
+            floor_ratios[step_label].append(least["wall_per_simulated_s"]
+                                            / alone["wall_per_simulated_s"])
     wall_per_s = {label: run["wall_time"] / run["simulated_time"]
                   for label, run in runs.items()}
     progress.write("  fuzzy rule bases ...\n")
@@ -128,6 +131,12 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
         "wall_ratio_paper_to_plant": max(ratios["1.5ms"]),
         "wall_ratio_paper_to_plant_1ms_each": ratios["1ms"],
         "wall_ratio_paper_to_plant_1ms": max(ratios["1ms"]),
+        # The design's fewest Python systems doing no work
+        # (``yardsticks.design_floor``), over the plant alone after it: what
+        # the crossings cost before the method does anything.
+        "design_floor": floor,
+        "wall_ratio_floor_to_plant_each": floor_ratios["1.5ms"],
+        "wall_ratio_floor_to_plant_1ms_each": floor_ratios["1ms"],
     }
     return save_report(report, out_dir, "bench_speed")
 
@@ -149,11 +158,22 @@ def format_speed_report(report) -> str:
                          f"({run['us_per_step']:.0f} µs per step) "
                          f"| {1 / run['wall_per_simulated_s']:.2f} | "
                          f"{run['wall_per_simulated_s']:.2f} |")
+    for label, least in report["design_floor"].items():
+        for k, run in enumerate(least, 1):
+            lines.append(f"| the design's floor (no work), {label} step, run {k} "
+                         f"({run['us_per_step']:.0f} µs per step) "
+                         f"| {1 / run['wall_per_simulated_s']:.2f} | "
+                         f"{run['wall_per_simulated_s']:.2f} |")
     for key, label in (("wall_ratio_paper_to_plant", "1.5 ms"),
                        ("wall_ratio_paper_to_plant_1ms", "1 ms")):
         each = ", ".join(f"{ratio:.2f}" for ratio in report[f"{key}_each"])
         lines.append(f"| **wall time ratio paper / plant alone, {label}** (runs {each}) | | "
                      f"**{report[key]:.2f}** |")
+    for key, label in (("wall_ratio_floor_to_plant", "1.5 ms"),
+                       ("wall_ratio_floor_to_plant_1ms", "1 ms")):
+        each = ", ".join(f"{ratio:.2f}" for ratio in report[f"{key}_each"])
+        lines.append(f"| wall time ratio design's floor / plant alone, {label} (runs {each}) "
+                     f"| | {max(report[f'{key}_each']):.2f} |")
     lines += ["", "| ν | rules per joint, decomposed 2ν² | full ν³ | decomposed (µs) "
               "| full (µs) | full / decomposed |", "|---|---|---|---|---|---|"]
     for row in report["fuzzy_rules"]:
@@ -204,41 +224,6 @@ def fuzzy_rule_costs(nus=(3, 5, 7), repeats=7, number=200):
                      "rules_full": fls.rules_full, "decomposed_s": t_dec,
                      "full_s": t_full, "ratio_full_to_decomposed": t_full / t_dec})
     return rows
-
-
-def plant_alone(scenario_file, duration, time_step):
-    """Wall time per simulated second of the `paper` plant alone (s/s), and
-    per step (µs): the same plant and contact, standing on its four feet
-    under Drake's built-in joint PD about the stance with the stance torques
-    (legs' weight and the feet's share of the trunk's) as a constant
-    feed-forward, and no Python system at all."""
-    scenario = load_scenario(scenario_file, "paper", "{}")
-    scenario.plant_config.time_step = time_step
-    builder = DiagramBuilder()
-    handles = add_quadruped(builder, scenario.plant_config, joint_pd_gains=(3000.0, 100.0))
-    plant = handles.plant
-    nominal = scenario.nominal_model
-    q_stance = stance_joint_positions(nominal.link_lengths, nominal.foot_radius)
-    load = np.tile([0.0, 0.0, nominal.total_mass() * nominal.gravity / NUM_LEGS], (NUM_LEGS, 1))
-    feed_forward = joint_statics(q_stance.reshape(NUM_LEGS, 3), nominal.theta(),
-                                 nominal.link_masses, [0.0, 0.0, -nominal.gravity], -load)
-    builder.ExportInput(plant.get_actuation_input_port(handles.instance), "u")
-    builder.ExportInput(plant.get_desired_state_input_port(handles.instance), "x_d")
-    diagram = builder.Build()
-    simulator = Simulator(diagram)
-    context = simulator.get_mutable_context()
-    diagram.get_input_port(0).FixValue(context, feed_forward.ravel())
-    diagram.get_input_port(1).FixValue(context, np.concatenate([q_stance, np.zeros(NUM_JOINTS)]))
-    simulator.Initialize()
-    start = time.perf_counter()
-    simulator.AdvanceTo(duration)
-    wall = time.perf_counter() - start
-    plant_context = plant.GetMyContextFromRoot(context)
-    p_WB = plant.GetPositions(plant_context)[4:7]
-    contacts = plant.get_contact_results_output_port().Eval(plant_context)
-    return {"time_step": time_step, "wall_per_simulated_s": wall / duration,
-            "us_per_step": 1e6 * wall / (duration / time_step), "trunk_height_m": float(p_WB[2]),
-            "contacts_at_end": contacts.num_point_pair_contacts()}
 
 
 _JIT_PROBE = """

@@ -4,7 +4,9 @@ import numpy as np
 from pydrake.geometry import Cylinder, Meshcat, MeshcatParams, MeshcatVisualizer, MeshcatVisualizerParams, Rgba, Sphere
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.meshcat import ContactVisualizer, ContactVisualizerParams
-from pydrake.systems.framework import EventStatus, LeafSystem
+from pydrake.systems.framework import EventStatus
+
+from quad_drake.framework import WitnessFreeLeafSystem
 
 
 def start_meshcat() -> Meshcat:
@@ -12,7 +14,7 @@ def start_meshcat() -> Meshcat:
     return Meshcat(MeshcatParams(host="localhost"))
 
 
-class PushArrowVisualizer(LeafSystem):
+class PushArrowVisualizer(WitnessFreeLeafSystem):
     """Draws f_ext as a red arrow whose tip is at the application point.
 
     Input ports:

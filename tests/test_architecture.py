@@ -8,7 +8,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "quad_drake"
 
 # Lowest first; a module may import its own layer and the ones before it.
 LAYERS = (
-    ("conventions", "files", "numerics", "statics", "wiring"),
+    ("conventions", "files", "framework", "numerics", "statics", "wiring"),
     ("plant",),
     ("control",),
     ("forces",),
@@ -56,7 +56,8 @@ def test_every_module_is_in_a_layer_and_imports_only_lower_layers():
 
 
 def test_truth_does_not_import_the_belief():
-    # The plant, its sensors and the push never read the controllers' model.
+    # The plant, its sensors and the push never read the controllers' model
+    # (they may use the systems' base class).
     for path in (PACKAGE / "plant").rglob("*.py"):
         for module in imports(path):
-            assert top_level(module) in ("conventions", "plant"), (path, module)
+            assert top_level(module) in ("conventions", "framework", "plant"), (path, module)

@@ -19,8 +19,9 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import ContactResults
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
-from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.framework import DiagramBuilder
 
+from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.kinematics import joint_statics
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, stance_joint_positions
 from quad_drake.forces.network import NeuralForceOptimizer
@@ -83,7 +84,7 @@ def _stance(scenario):
     return q_stance, feed_forward.ravel()
 
 
-class _Push(LeafSystem):
+class _Push(WitnessFreeLeafSystem):
     """The push's force on the trunk's translational velocities; reads the
     plant's state, as ``DisturbanceSource`` does."""
 
@@ -105,7 +106,7 @@ class _Push(LeafSystem):
         output.SetFromVector(tau)
 
 
-class _Sensors(LeafSystem):
+class _Sensors(WitnessFreeLeafSystem):
     """Reads the plant's state and contact results; the measurements vector
     with q and v copied, the rest zero."""
 
@@ -133,7 +134,7 @@ class _Sensors(LeafSystem):
         output.SetFromVector(measurements)
 
 
-class _Optimizer(LeafSystem):
+class _Optimizer(WitnessFreeLeafSystem):
     """Continuous state of the force network's size, at rest; F its first
     12 entries."""
 
@@ -153,7 +154,7 @@ class _Optimizer(LeafSystem):
         derivatives.get_mutable_vector().SetFromVector(np.zeros_like(x))
 
 
-class _Controller(LeafSystem):
+class _Controller(WitnessFreeLeafSystem):
     """Continuous state of the adaptive controller's size, at rest; τ the
     stance torques plus the joint PD about the stance."""
 

@@ -22,8 +22,9 @@ import numpy as np
 from pydrake.common.value import Value
 from pydrake.math import RigidTransform
 from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
-from pydrake.systems.framework import DiagramBuilder, LeafSystem, ValueProducer
+from pydrake.systems.framework import DiagramBuilder, ValueProducer
 
+from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.conventions import LEG_NAMES, NUM_JOINTS, NUM_LEGS, PAPER_LINK_LENGTHS
 from quad_drake.plant.model import add_quadruped
 from quad_drake.control.nominal_model import check_kinematic_error
@@ -92,7 +93,7 @@ def scaled_model(mass_scale=1.0, length_scale=1.0):
     return handles, context
 
 
-class ComputedTorqueController(LeafSystem):
+class ComputedTorqueController(WitnessFreeLeafSystem):
     """The ports of ``FuzzyAdaptiveController``'s core, τ from a model.
 
     Input ports: q, v, x_foot, xdot_foot, F_des (12 each), x_des (36).

@@ -61,8 +61,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.common.value import Value
-from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+from pydrake.systems.framework import BasicVector, ValueProducer
 
+from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
 from quad_drake.control.kernels import (
     measured_terms, state_derivatives, torque, torque_terms)
@@ -178,7 +179,7 @@ class ControllerTerms:
         return self.xi[1]
 
 
-class FuzzyAdaptiveController(LeafSystem):
+class FuzzyAdaptiveController(WitnessFreeLeafSystem):
     """Eq. (32) with adaptive laws (29), (30), (41); see the module docstring.
 
     Continuous state: [Θ¹ (12·ν²); Θ² (12·ν²); η (12, N); θ̂ (12, m)], Θ

@@ -3,8 +3,8 @@
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
 
+from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.kinematics import joint_statics
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, stance_joint_positions
 from quad_drake.control.nominal_model import NominalModel
@@ -35,7 +35,7 @@ class PdGravity:
             nominal, stance_joint_positions(theta, nominal.foot_radius), self, theta)
 
 
-class JointPdGravityController(LeafSystem):
+class JointPdGravityController(WitnessFreeLeafSystem):
     """τ = Kp (q_ref − q) − Kd q̇ − τ_g(q; nominal) − Ĵ(q; θ_nom)ᵀ F_des.
 
     The feed-forward holds the legs' own weight (``leg_gravity_torque``) and

@@ -6,8 +6,8 @@ with a force feed-forward."""
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
 
+from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.kinematics import joint_statics
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
@@ -36,7 +36,7 @@ class TaskSpacePd:
         return TaskSpacePdController(nominal, nominal.believed_lengths(kinematic_error), self)
 
 
-class TaskSpacePdController(LeafSystem):
+class TaskSpacePdController(WitnessFreeLeafSystem):
     """τ = Ĵᵀ (K_p (x_d − x) + K_d (ẋ_d − ẋ)) − τ_g(q; nominal) − Ĵᵀ F_des,
     Ĵ = J(q; θ) with the believed lengths θ, per leg in its hip frame.
 

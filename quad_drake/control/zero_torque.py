@@ -3,8 +3,8 @@
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
 
+from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.conventions import NUM_JOINTS
 from quad_drake.wiring import declare_constant_output
 
@@ -21,7 +21,7 @@ class ZeroTorque:
         return ZeroTorqueController(nominal.theta().ravel())
 
 
-class ZeroTorqueController(LeafSystem):
+class ZeroTorqueController(WitnessFreeLeafSystem):
     """τ = 0, with the ports every controller has.
 
     Input ports: q, v, F_des (12 each; ignored).

@@ -3,12 +3,13 @@ combined with the measured contact."""
 
 import numba
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector
 
+from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.conventions import NUM_LEGS
 
 
-class ContactLoad(LeafSystem):
+class ContactLoad(WitnessFreeLeafSystem):
     """ℓ_i = min(planned load_i, contact ramp_i), sampled every ``period``.
 
     The planned load (the motion's ``load_planned``) ramps a foot down

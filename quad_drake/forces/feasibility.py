@@ -18,8 +18,9 @@ import numba
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.solvers import ClarabelSolver, MathematicalProgram
-from pydrake.systems.framework import LeafSystem, ValueProducer
+from pydrake.systems.framework import ValueProducer
 
+from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.forces.distribution import (
     ForceDistributionProblem, NotResistibleError, ReferenceSolver)
 from quad_drake.numerics import cholesky, cholesky_solve
@@ -55,7 +56,7 @@ class ClosestResistible:
         return result.GetSolution(self._F)
 
 
-class ResistibleWrench(LeafSystem):
+class ResistibleWrench(WitnessFreeLeafSystem):
     """W, or the closest wrench the stance feet can supply.
 
     Only the pyramid friction model is supported (the cone's Φ is not linear).

@@ -39,8 +39,9 @@ import numba
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
-from pydrake.systems.framework import LeafSystem, ValueProducer
+from pydrake.systems.framework import ValueProducer
 
+from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.forces.distribution import (
     FRICTION_MODELS, PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, NotResistibleError,
     ReferenceSolver)
@@ -163,7 +164,7 @@ def _inverse_if_well_conditioned(S, rtol):
     return P
 
 
-class NeuralForceOptimizer(LeafSystem):
+class NeuralForceOptimizer(WitnessFreeLeafSystem):
     """Tracks the optimum of (15)–(18) as W and G change, eq. (22).
 
     The problem structure (number of feet k, μ, Q, b, bounds, friction

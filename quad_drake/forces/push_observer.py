@@ -38,8 +38,9 @@ by default (at 1 Hz: 11 % gain loss, 28° lag).
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector
 
+from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.kinematics import LINK_COM_SCALES, foot_position
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, P_BH, stance_joint_positions
 from quad_drake.forces.wrench import NominalCom
@@ -80,7 +81,7 @@ def nominal_inertia(nominal) -> np.ndarray:
                          - r[:, :, None] * r[:, None, :])
 
 
-class PushObserver(LeafSystem):
+class PushObserver(WitnessFreeLeafSystem):
     """ŵ, the external wrench about the nominal CoM; see the module docstring.
 
     Continuous state: z (6), the integral of the known rate of momentum.

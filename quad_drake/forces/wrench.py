@@ -7,8 +7,9 @@ controller measures no orientation.
 
 import numpy as np
 from pydrake.common.value import Value
-from pydrake.systems.framework import LeafSystem, ValueProducer
+from pydrake.systems.framework import ValueProducer
 
+from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.statics import flat_grasp_matrix
 from quad_drake.control.kernels import foot_positions
 from quad_drake.control.kinematics import LINK_COM_SCALES, POSITION_TABLE
@@ -41,7 +42,7 @@ class NominalCom:
 PUSH_KNOWLEDGE = ("measured", "estimated", "unknown")
 
 
-class DesiredWrench(LeafSystem):
+class DesiredWrench(WitnessFreeLeafSystem):
     """W = m a_d − (gravity wrench + push wrench) about the nominal CoM C,
     with m the nominal mass and a_d the trunk's planned acceleration.
 

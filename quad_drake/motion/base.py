@@ -4,8 +4,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.common.value import Value
-from pydrake.systems.framework import LeafSystem, ValueProducer
+from pydrake.systems.framework import ValueProducer
 
+from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 
 # The output ports of every motion, which a diagram hands on by name.
@@ -38,7 +39,7 @@ class MotionSample:
     p_WB: np.ndarray
 
 
-class MotionSource(LeafSystem):
+class MotionSource(WitnessFreeLeafSystem):
     """A desired motion's ports, from ``evaluate(t) -> MotionSample``.
 
     Output ports:

@@ -4,8 +4,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
 
+from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.conventions import P_B_REAR_MIDDLE
 from quad_drake.plant.leg_kinematics import BodyState, trunk_rotation
 
@@ -60,7 +60,7 @@ class DisturbanceConfig:
             phase=self.phase, direction_W=self.direction_W, p_BQ=self.p_BQ)
 
 
-class DisturbanceSource(LeafSystem):
+class DisturbanceSource(WitnessFreeLeafSystem):
     """f_ext(t) = A sin(2π f t + φ) d̂ (N), applied at a point Q of a body B,
     the plant's free floating base (or one welded to the world, which the
     push then cannot move).

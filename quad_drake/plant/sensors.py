@@ -13,10 +13,10 @@ import numpy as np
 from pydrake.common.value import AbstractValue, Value
 from pydrake.math import RollPitchYaw
 from pydrake.multibody.plant import ContactResults
-from pydrake.systems.framework import (
-    Diagram, DiagramBuilder, LeafSystem, ValueProducer)
+from pydrake.systems.framework import Diagram, DiagramBuilder, ValueProducer
 from pydrake.systems.primitives import Selector, SelectorParams
 
+from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.conventions import LEG_NAMES, NUM_JOINTS, NUM_LEGS
 from quad_drake.plant.leg_kinematics import LegGeometry, leg_kinematics, trunk_rotation
 from quad_drake.plant.model import TRUNK_BODY
@@ -59,7 +59,7 @@ class SensorNoise:
 _ORIGIN = np.zeros(3)
 
 
-class _PlantKinematics(LeafSystem):
+class _PlantKinematics(WitnessFreeLeafSystem):
     """Keeps a plant context, updated from the ``plant_state`` input, in a
     cache entry (never an attribute, so that one system serves any number of
     contexts)."""
@@ -104,7 +104,7 @@ def leg_of_shank(handles) -> dict:
             for i, leg in enumerate(LEG_NAMES)}
 
 
-class Measurements(LeafSystem):
+class Measurements(WitnessFreeLeafSystem):
     """Every measured signal in one vector, in the order of MEASUREMENTS.
 
     The signals change together, once per plant step, so one output

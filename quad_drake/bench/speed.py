@@ -152,28 +152,22 @@ def format_speed_report(report) -> str:
                  f"**{report['wall_ratio_paper_to_zero_work']:.2f}** |")
     lines.append(f"| wall time ratio paper / joint PD | | "
                  f"{report['wall_ratio_paper_to_joint_pd']:.2f} |")
-    for label, alone in report["plant_alone"].items():
-        for k, run in enumerate(alone, 1):
-            lines.append(f"| the plant alone, {label} step, run {k} "
-                         f"({run['us_per_step']:.0f} µs per step) "
-                         f"| {1 / run['wall_per_simulated_s']:.2f} | "
-                         f"{run['wall_per_simulated_s']:.2f} |")
-    for label, least in report["design_floor"].items():
-        for k, run in enumerate(least, 1):
-            lines.append(f"| the design's floor (no work), {label} step, run {k} "
-                         f"({run['us_per_step']:.0f} µs per step) "
-                         f"| {1 / run['wall_per_simulated_s']:.2f} | "
-                         f"{run['wall_per_simulated_s']:.2f} |")
-    for key, label in (("wall_ratio_paper_to_plant", "1.5 ms"),
-                       ("wall_ratio_paper_to_plant_1ms", "1 ms")):
-        each = ", ".join(f"{ratio:.2f}" for ratio in report[f"{key}_each"])
-        lines.append(f"| **wall time ratio paper / plant alone, {label}** (runs {each}) | | "
-                     f"**{report[key]:.2f}** |")
-    for key, label in (("wall_ratio_floor_to_plant", "1.5 ms"),
-                       ("wall_ratio_floor_to_plant_1ms", "1 ms")):
-        each = ", ".join(f"{ratio:.2f}" for ratio in report[f"{key}_each"])
-        lines.append(f"| wall time ratio design's floor / plant alone, {label} (runs {each}) "
-                     f"| | {max(report[f'{key}_each']):.2f} |")
+    for name, key in (("the plant alone", "plant_alone"),
+                      ("the design's floor (no work)", "design_floor")):
+        for label, runs in report[key].items():
+            for k, run in enumerate(runs, 1):
+                lines.append(f"| {name}, {label} step, run {k} "
+                             f"({run['us_per_step']:.0f} µs per step) "
+                             f"| {1 / run['wall_per_simulated_s']:.2f} | "
+                             f"{run['wall_per_simulated_s']:.2f} |")
+    for key, label in (("paper_to_plant", "1.5 ms"), ("paper_to_plant_1ms", "1 ms"),
+                       ("floor_to_plant", "1.5 ms"), ("floor_to_plant_1ms", "1 ms")):
+        each = report[f"wall_ratio_{key}_each"]
+        # The paper's ratio, the target, in bold.
+        what, mark = ("paper", "**") if key.startswith("paper") else ("design's floor", "")
+        lines.append(f"| {mark}wall time ratio {what} / plant alone, {label}{mark} (runs "
+                     f"{', '.join(f'{ratio:.2f}' for ratio in each)}) | | "
+                     f"{mark}{max(each):.2f}{mark} |")
     lines += ["", "| ν | rules per joint, decomposed 2ν² | full ν³ | decomposed (µs) "
               "| full (µs) | full / decomposed |", "|---|---|---|---|---|---|"]
     for row in report["fuzzy_rules"]:

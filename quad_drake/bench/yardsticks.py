@@ -203,6 +203,7 @@ def design_floor(scenario_file, duration, time_step):
     sensors = builder.AddSystem(_Sensors(handles))
     builder.Connect(state, sensors.plant_state_input)
     builder.Connect(plant.get_contact_results_output_port(), sensors.contact_results_input)
+    # `paper`'s network and controller, built for their state sizes only.
     network = NeuralForceOptimizer.from_config(scenario.force_optimizer)
     optimizer = builder.AddSystem(_Optimizer(network.num_continuous_states(), num_measurements))
     builder.Connect(sensors.get_output_port(), optimizer.measurements_input)

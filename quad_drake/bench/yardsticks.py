@@ -32,6 +32,8 @@ from quad_drake.scenario import load_scenario
 
 # Joint PD of both yardsticks (N·m/rad, N·m·s/rad).
 KP, KD = 3000.0, 100.0
+# The size of the sensors' measurements vector.
+_NUM_MEASUREMENTS = sum(n for _, n in MEASUREMENTS)
 
 
 def _timed(simulator, handles, duration, time_step):
@@ -49,6 +51,17 @@ def _timed(simulator, handles, duration, time_step):
     return {"time_step": time_step, "wall_per_simulated_s": wall / duration,
             "us_per_step": 1e6 * wall / (duration / time_step), "trunk_height_m": float(p_WB[2]),
             "contacts_at_end": contacts.num_point_pair_contacts()}
+
+
+def _stance(scenario):
+    """The nominal stance's joint positions (rad) and the joint torques that
+    hold it (N·m): the legs' weight and each foot's quarter of the robot's."""
+    nominal = scenario.nominal_model
+    q_stance = stance_joint_positions(nominal.link_lengths, nominal.foot_radius)
+    load = np.tile([0.0, 0.0, nominal.total_mass() * nominal.gravity / NUM_LEGS], (NUM_LEGS, 1))
+    feed_forward = joint_statics(q_stance.reshape(NUM_LEGS, 3), nominal.theta(),
+                                 nominal.link_masses, [0.0, 0.0, -nominal.gravity], -load)
+    return q_stance, feed_forward.ravel()
 
 
 def plant_alone(scenario_file, duration, time_step):
@@ -71,17 +84,6 @@ def plant_alone(scenario_file, duration, time_step):
     diagram.get_input_port(0).FixValue(context, feed_forward)
     diagram.get_input_port(1).FixValue(context, np.concatenate([q_stance, np.zeros(NUM_JOINTS)]))
     return _timed(simulator, handles, duration, time_step)
-
-
-def _stance(scenario):
-    """The nominal stance's joint positions (rad) and the joint torques that
-    hold it (N·m): the legs' weight and each foot's quarter of the robot's."""
-    nominal = scenario.nominal_model
-    q_stance = stance_joint_positions(nominal.link_lengths, nominal.foot_radius)
-    load = np.tile([0.0, 0.0, nominal.total_mass() * nominal.gravity / NUM_LEGS], (NUM_LEGS, 1))
-    feed_forward = joint_statics(q_stance.reshape(NUM_LEGS, 3), nominal.theta(),
-                                 nominal.link_masses, [0.0, 0.0, -nominal.gravity], -load)
-    return q_stance, feed_forward.ravel()
 
 
 class _Push(WitnessFreeLeafSystem):
@@ -119,16 +121,15 @@ class _Sensors(WitnessFreeLeafSystem):
             "plant_state", plant.num_multibody_states())
         self.contact_results_input = self.DeclareAbstractInputPort(
             "contact_results", AbstractValue.Make(ContactResults()))
-        self._size = sum(n for _, n in MEASUREMENTS)
         self.DeclareVectorOutputPort(
-            "measurements", self._size, self._calc,
+            "measurements", _NUM_MEASUREMENTS, self._calc,
             prerequisites_of_calc={self.plant_state_input.ticket(),
                                    self.contact_results_input.ticket()})
 
     def _calc(self, context, output):
         state = self.plant_state_input.Eval(context)
         self.contact_results_input.Eval(context)
-        measurements = np.zeros(self._size)
+        measurements = np.zeros(_NUM_MEASUREMENTS)
         measurements[:NUM_JOINTS] = state[self._q]
         measurements[NUM_JOINTS:2 * NUM_JOINTS] = state[self._v]
         output.SetFromVector(measurements)
@@ -138,10 +139,10 @@ class _Optimizer(WitnessFreeLeafSystem):
     """Continuous state of the force network's size, at rest; F its first
     12 entries."""
 
-    def __init__(self, num_states, num_measurements):
+    def __init__(self, num_states):
         super().__init__()
         self.DeclareContinuousState(num_states)
-        self.measurements_input = self.DeclareVectorInputPort("measurements", num_measurements)
+        self.measurements_input = self.DeclareVectorInputPort("measurements", _NUM_MEASUREMENTS)
         self.DeclareVectorOutputPort("F_des", NUM_JOINTS, self._calc,
                                      prerequisites_of_calc={self.xc_ticket()})
 
@@ -158,15 +159,17 @@ class _Controller(WitnessFreeLeafSystem):
     """Continuous state of the adaptive controller's size, at rest; τ the
     stance torques plus the joint PD about the stance."""
 
-    def __init__(self, num_states, num_measurements, q_stance, feed_forward):
+    def __init__(self, num_states, q_stance, feed_forward):
         super().__init__()
         self._q_stance, self._feed_forward = q_stance, feed_forward
         self.DeclareContinuousState(num_states)
-        self.measurements_input = self.DeclareVectorInputPort("measurements", num_measurements)
+        self.measurements_input = self.DeclareVectorInputPort("measurements", _NUM_MEASUREMENTS)
         self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
         self.DeclareVectorOutputPort("tau", NUM_JOINTS, self._calc)
 
     def _read(self, context):
+        """What the adaptive controller reads every call (its inputs and
+        its state), for the same crossings; the measurements."""
         self.F_des_input.Eval(context)
         context.get_continuous_state_vector().CopyToVector()
         return self.measurements_input.Eval(context)
@@ -193,7 +196,6 @@ def design_floor(scenario_file, duration, time_step):
     handles = add_quadruped(builder, scenario.plant_config)
     plant = handles.plant
     q_stance, feed_forward = _stance(scenario)
-    num_measurements = sum(n for _, n in MEASUREMENTS)
     state = plant.get_state_output_port()
 
     push = builder.AddSystem(_Push(plant, plant.GetBodyByName(TRUNK_BODY, handles.instance),
@@ -205,12 +207,12 @@ def design_floor(scenario_file, duration, time_step):
     builder.Connect(plant.get_contact_results_output_port(), sensors.contact_results_input)
     # `paper`'s network and controller, built for their state sizes only.
     network = NeuralForceOptimizer.from_config(scenario.force_optimizer)
-    optimizer = builder.AddSystem(_Optimizer(network.num_continuous_states(), num_measurements))
+    optimizer = builder.AddSystem(_Optimizer(network.num_continuous_states()))
     builder.Connect(sensors.get_output_port(), optimizer.measurements_input)
     adaptive = scenario.controller.make_controller(scenario.nominal_model,
                                                    scenario.kinematic_error)
     controller = builder.AddSystem(_Controller(adaptive.num_continuous_states(),
-                                               num_measurements, q_stance, feed_forward))
+                                               q_stance, feed_forward))
     builder.Connect(sensors.get_output_port(), controller.measurements_input)
     builder.Connect(optimizer.get_output_port(), controller.F_des_input)
     builder.Connect(controller.get_output_port(), plant.get_actuation_input_port())

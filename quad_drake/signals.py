@@ -34,7 +34,10 @@ SIGNALS = (
     Signal("rpy_WB", 3, "rad", "trunk roll, pitch, yaw (truth)", "station.rpy_WB"),
     Signal("F_meas", 12, "N", "measured ground force on each foot, [f_o, f_t, f_n] per foot",
            "station.F_meas"),
-    Signal("x_foot", 12, "m", "measured foot positions in the hip frames", "station.x_foot"),
+    Signal("x_foot", 12, "m", "the belief's foot positions in the hip frames, as foot_sensing "
+           "gives them (exact: the foot sensor; encoders, adapted: A(q) θ)", "foot_estimator.x_foot"),
+    Signal("x_foot_true", 12, "m", "true foot positions in the hip frames (truth)",
+           "station.x_foot_true"),
     Signal("tau", 12, "N·m", "commanded joint torques", "controller.tau"),
     Signal("tau_applied", 12, "N·m", "joint torques the plant applied: the commanded ones "
            "within the actuators' effort limits (500 N·m), as of the last plant step",
@@ -44,7 +47,9 @@ SIGNALS = (
     Signal("p_WF", 12, "m", "foot centres in the world (truth)", "station.p_WF"),
     Signal("p_WCoM", 3, "m", "the whole robot's centre of mass in the world (truth)",
            "station.p_WCoM"),
-    Signal("contact", 4, "1", "1 if the foot touches the ground", "station.contact"),
+    Signal("contact", 4, "1", "1 if the foot touches the ground (truth)", "station.contact_true"),
+    Signal("contact_meas", 4, "1", "the belief's contact flags: the measured normal force "
+           "with hysteresis (contact_detection)", "contact_estimator.contact"),
     Signal("v_slip", 4, "m/s", "each foot's slip speed at its ground contact (truth; a rolling "
            "sphere foot does not slip)", "station.v_slip"),
     Signal("stability_margin", 0, "m", "static stability margin: the signed distance of the "
@@ -67,6 +72,8 @@ SIGNALS = (
            "stance_load.load"),
     Signal("contact_planned", 4, "1", "1 for a foot the motion plans on the ground",
            "motion.contact_planned"),
+    Signal("load_planned", 4, "1", "each foot's planned load weight: 1 in full stance, ramping "
+           "to 0 before a lift-off and back after a touchdown", "motion.load_planned"),
     Signal("w_ext", 6, "N, N·m", "the push wrench the force optimizer assumes, [force; moment "
            "about the nominal CoM]: measured, estimated or zero (push_knowledge), as "
            "sampled for the network", "sampled_w_ext_C.y"),

@@ -24,6 +24,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import RandomSource
 
 from quad_drake.control.registry import add_controller
+from quad_drake.estimation.sensing import add_estimators, connect_adapted_feet
 from quad_drake.forces.optimizer import add_force_optimizer
 from quad_drake.motion.base import motion_signals
 from quad_drake.motion.registry import add_motion
@@ -44,10 +45,11 @@ class QuadrupedStation(Diagram):
     """The truth side of every diagram; see ``build_station``.
 
     Input port: actuation (N·m, 12): joint torques, actuator order.
-    Output ports: those of ``MEASURED_PORTS`` (q, v, F_meas, x_foot,
-    xdot_foot, tau_contact, contact, f_ext_W) and ``TRUTH_PORTS`` (p_WB,
-    rpy_WB, p_WF, p_WCoM, v_slip, p_WQ, and tau_applied: the joint torques the plant applied,
-    the actuation within the effort limits, N·m); units as in
+    Output ports: those of ``MEASURED_PORTS`` (q, v, F_meas, x_foot_sensor,
+    xdot_foot_sensor, tau_contact, omega_B, f_ext_W) and ``TRUTH_PORTS`` (p_WB,
+    rpy_WB, p_WF, p_WCoM, v_slip, contact_true, x_foot_true, p_WQ, and
+    tau_applied: the joint torques the plant applied, the actuation within
+    the effort limits, N·m); units as in
     ``QuadrupedSensors``, ``GroundTruth`` and ``DisturbanceSource``.
     """
 
@@ -58,13 +60,14 @@ class QuadrupedStation(Diagram):
         return self.handles.plant
 
 
-def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
+def build_station(scenario: Scenario, meshcat=None, model_url=None) -> QuadrupedStation:
     """The station of ``scenario``; with ``meshcat``, also its visualization
-    at the scenario's recording rate."""
+    at the scenario's recording rate; with ``model_url``, that robot
+    description instead of the project's (the same joints and bodies)."""
     builder = DiagramBuilder()
     # The plant: the quadruped on flat ground (truth).
     handles = add_quadruped(builder, scenario.plant_config, scenario.weld_trunk,
-                            scenario.ground_friction)
+                            scenario.ground_friction, model_url=model_url)
     plant = handles.plant
     builder.ExportInput(plant.get_actuation_input_port(), "actuation")
 
@@ -130,33 +133,41 @@ class QuadrupedDiagram:
     log_columns: dict
 
 
-def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
-    """The closed loop of ``scenario``: the station, then the motion, the
-    force optimizer and the controller wired by signal name, and the
-    logger."""
+def build_diagram(scenario: Scenario, meshcat=None, model_url=None) -> QuadrupedDiagram:
+    """The closed loop of ``scenario``: the station, the belief's
+    estimators of the feet and their contact, then the motion, the force
+    optimizer and the controller wired by signal name, and the logger."""
     builder = DiagramBuilder()
-    station = builder.AddSystem(build_station(scenario, meshcat))
+    station = builder.AddSystem(build_station(scenario, meshcat, model_url))
     signals = {name: station.GetOutputPort(name) for name in MEASURED_PORTS}
     nominal = scenario.nominal_model
+    plant_step = scenario.plant_config.time_step or 1e-3
+
+    # What the belief makes of the sensors: the feet (foot_sensing) and
+    # their contact flags from the measured forces.
+    signals = add_estimators(builder, signals, scenario.foot_sensing,
+                             nominal.believed_lengths(scenario.kinematic_error),
+                             scenario.contact_detection, plant_step, scenario.torque_sensing)
 
     # The desired foot motion, from the belief.
-    motion = add_motion(builder, scenario.motion, nominal, signals,
-                        scenario.plant_config.time_step or 1e-3)
+    motion = add_motion(builder, scenario.motion, nominal, signals, plant_step)
     signals.update(motion_signals(motion))
 
     # The force optimizer: desired wrench, sampled problem, network (22).
     optimizer = add_force_optimizer(
         builder, scenario.force_optimizer, nominal, scenario.disturbance.p_BQ,
-        signals, scenario.plant_config.time_step or 1e-3, scenario.push_knowledge,
-        scenario.push_observer)
+        signals, plant_step, scenario.push_knowledge, scenario.push_observer,
+        nominal.believed_lengths(scenario.kinematic_error))
     signals["F_des"] = optimizer.GetOutputPort("F_des")
     signals["load"] = builder.GetSubsystemByName("stance_load").GetOutputPort("load")
 
     # The controller the scenario's config selects, driving the plant.
     controller = add_controller(builder, scenario.controller, nominal,
-                                scenario.kinematic_error, signals)
+                                scenario.kinematic_error, signals,
+                                torque_sensing=scenario.torque_sensing)
     builder.Connect(controller.GetOutputPort("tau"),
                     station.GetInputPort("actuation"))
+    connect_adapted_feet(builder, controller)
 
     # The logger of every signal of quad_drake.signals.
     logger, log_columns = add_logger(builder, scenario.period_of(scenario.log_rate))

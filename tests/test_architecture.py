@@ -8,8 +8,9 @@ PACKAGE = Path(__file__).resolve().parents[1] / "quad_drake"
 
 # Lowest first; a module may import its own layer and the ones before it.
 LAYERS = (
-    ("conventions", "files", "framework", "numerics", "statics", "wiring"),
+    ("conventions", "files", "framework", "leg_chain", "numerics", "statics", "wiring"),
     ("plant",),
+    ("estimation",),
     ("control",),
     ("forces",),
     ("motion",),
@@ -60,4 +61,5 @@ def test_truth_does_not_import_the_belief():
     # (they may use the systems' base class).
     for path in (PACKAGE / "plant").rglob("*.py"):
         for module in imports(path):
-            assert top_level(module) in ("conventions", "framework", "plant"), (path, module)
+            assert top_level(module) in ("conventions", "framework", "leg_chain",
+                                         "plant"), (path, module)

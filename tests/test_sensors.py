@@ -13,7 +13,7 @@ from conftest import named_scenario, plant_foot_in_hip
 from quad_drake.station import build_diagram
 from quad_drake.conventions import LEG_NAMES, stance_joint_positions
 from quad_drake.plant.model import TRUNK_BODY, add_quadruped
-from quad_drake.plant.sensors import QuadrupedSensors, SensorNoise
+from quad_drake.plant.sensors import GroundTruth, QuadrupedSensors, SensorNoise
 
 
 def sensed_rig(weld_trunk, noise=None):
@@ -29,6 +29,9 @@ def sensed_rig(weld_trunk, noise=None):
     builder.Connect(plant.get_state_output_port(), sensors.plant_state_input)
     builder.Connect(plant.get_contact_results_output_port(),
                     sensors.contact_results_input)
+    truth = builder.AddNamedSystem("ground_truth", GroundTruth(handles))
+    builder.Connect(plant.get_state_output_port(), truth.plant_state_input)
+    builder.Connect(plant.get_contact_results_output_port(), truth.contact_results_input)
     if noise is not None:
         source = builder.AddSystem(RandomSource(
             RandomDistribution.kGaussian, sensors.noise_input.size(), 1e-3))
@@ -71,7 +74,9 @@ def test_foot_forces_match_the_plant_contact_results_by_geometry_name(standing):
     assert results.num_point_pair_contacts() == 4
     np.testing.assert_allclose(F_meas, expected, atol=1e-9)
     assert np.all(F_meas[:, 2] > 0)  # the ground pushes up
-    np.testing.assert_array_equal(sensors.contact_output.Eval(sensor_context), 1.0)
+    truth = diagram.GetSubsystemByName("station").GetSubsystemByName("ground_truth")
+    np.testing.assert_array_equal(
+        truth.contact_true_output.Eval(truth.GetMyContextFromRoot(context)), 1.0)
 
 
 def test_tau_contact_is_the_world_jacobian_transpose_times_the_force(standing):
@@ -93,7 +98,7 @@ def test_tau_contact_is_the_world_jacobian_transpose_times_the_force(standing):
         sensors.tau_contact_output.Eval(sensor_context), expected, atol=1e-9)
 
 
-def test_a_lifted_foot_reads_zero_force_and_no_contact():
+def test_a_lifted_foot_reads_zero_force_and_no_true_contact():
     diagram, handles, sensors, context = sensed_rig(weld_trunk=True)
     plant = handles.plant
     q = stance_joint_positions()
@@ -103,8 +108,10 @@ def test_a_lifted_foot_reads_zero_force_and_no_contact():
     sensor_context = sensors.GetMyContextFromRoot(context)
     F = sensors.F_meas_output.Eval(sensor_context).reshape(4, 3)
     np.testing.assert_array_equal(F[0], 0.0)
-    np.testing.assert_array_equal(sensors.contact_output.Eval(sensor_context),
-                                  [0.0, 1.0, 1.0, 1.0])
+    truth = diagram.GetSubsystemByName("ground_truth")
+    np.testing.assert_array_equal(
+        truth.contact_true_output.Eval(truth.GetMyContextFromRoot(context)),
+        [0.0, 1.0, 1.0, 1.0])
 
 
 def test_joint_and_foot_signals_equal_the_plant_state_without_noise():
@@ -118,11 +125,14 @@ def test_joint_and_foot_signals_equal_the_plant_state_without_noise():
     sensor_context = sensors.GetMyContextFromRoot(context)
     np.testing.assert_array_equal(sensors.q_output.Eval(sensor_context), q)
     np.testing.assert_array_equal(sensors.v_output.Eval(sensor_context), v)
-    x = sensors.x_foot_output.Eval(sensor_context).reshape(4, 3)
-    xdot = sensors.xdot_foot_output.Eval(sensor_context).reshape(4, 3)
+    x = sensors.x_foot_sensor_output.Eval(sensor_context).reshape(4, 3)
+    xdot = sensors.xdot_foot_sensor_output.Eval(sensor_context).reshape(4, 3)
+    truth = diagram.GetSubsystemByName("ground_truth")
+    x_true = truth.x_foot_true_output.Eval(truth.GetMyContextFromRoot(context)).reshape(4, 3)
     for leg, name in enumerate(LEG_NAMES):
         p_HF, J_HF = plant_foot_in_hip(plant, plant_context, name)
         np.testing.assert_allclose(x[leg], p_HF, atol=1e-12)
+        np.testing.assert_allclose(x_true[leg], p_HF, atol=1e-12)
         np.testing.assert_allclose(xdot[leg], J_HF @ v, atol=1e-12)
 
 
@@ -161,7 +171,7 @@ def test_encoder_noise_reaches_the_feet_through_the_jacobian():
     plant_context = plant.GetMyContextFromRoot(context)
     sensor_context = sensors.GetMyContextFromRoot(context)
     dq = sensors.q_output.Eval(sensor_context) - plant.GetPositions(plant_context)
-    x = sensors.x_foot_output.Eval(sensor_context).reshape(4, 3)
+    x = sensors.x_foot_sensor_output.Eval(sensor_context).reshape(4, 3)
     for leg, name in enumerate(LEG_NAMES):
         p_HF, J_HF = plant_foot_in_hip(plant, plant_context, name)
         moved = J_HF[:, handles.v_index] @ dq
@@ -188,7 +198,8 @@ def test_the_gyro_reads_the_trunk_angular_velocity_in_its_frame():
 @pytest.mark.parametrize("seed", range(5))
 def test_the_closed_form_kinematics_is_the_plant_s_to_1e_12(seed):
     from pydrake.multibody.tree import JacobianWrtVariable
-    from quad_drake.plant.leg_kinematics import LegGeometry, leg_kinematics, trunk_rotation
+    from quad_drake.leg_chain import leg_kinematics
+    from quad_drake.plant.leg_kinematics import LegGeometry, trunk_rotation
 
     handles = add_quadruped(DiagramBuilder())
     plant = handles.plant
@@ -237,7 +248,8 @@ def test_ground_truth_is_the_plant_s_own(standing):
 
 
 def test_the_measurement_kernel_writes_the_layout_of_MEASUREMENTS():
-    from quad_drake.plant.leg_kinematics import LegGeometry, leg_kinematics, trunk_rotation
+    from quad_drake.leg_chain import leg_kinematics
+    from quad_drake.plant.leg_kinematics import LegGeometry, trunk_rotation
     from quad_drake.plant.sensors import MEASUREMENTS, measurement_vector
 
     geometry = LegGeometry.from_plant(add_quadruped(DiagramBuilder()))
@@ -250,10 +262,10 @@ def test_the_measurement_kernel_writes_the_layout_of_MEASUREMENTS():
                              np.zeros(39))
     x, J = leg_kinematics(q, geometry.offsets)
     R_WB = trunk_rotation(quaternion)
-    expected = {"q": q, "v": v, "F_meas": forces.ravel(), "x_foot": x.ravel(),
-                "xdot_foot": np.einsum("lij,lj->li", J, v.reshape(4, 3)).ravel(),
+    expected = {"q": q, "v": v, "F_meas": forces.ravel(), "x_foot_sensor": x.ravel(),
+                "xdot_foot_sensor": np.einsum("lij,lj->li", J, v.reshape(4, 3)).ravel(),
                 "tau_contact": np.einsum("lij,li->lj", J, forces @ R_WB).ravel(),
-                "contact": [1.0, 1.0, 0.0, 1.0], "omega_B": R_WB.T @ omega_WB}
+                "omega_B": R_WB.T @ omega_WB}
     start = 0
     for name, size in MEASUREMENTS:
         np.testing.assert_allclose(out[start:start + size], expected[name], rtol=0,

@@ -126,51 +126,6 @@ class LegGeometry:
 
 
 @numba.njit(cache=True)
-def _cross(a, b, out):
-    out[0] = a[1] * b[2] - a[2] * b[1]
-    out[1] = a[2] * b[0] - a[0] * b[2]
-    out[2] = a[0] * b[1] - a[1] * b[0]
-
-
-@numba.njit(cache=True)
-def leg_kinematics(q, offsets):
-    """p_HF (4, 3) (m) and each leg's Jacobian ∂p_HF/∂q_leg (4, 3, 3)
-    (m/rad) at the leg joint angles ``q`` (12, leg-major) for
-    ``LegGeometry.offsets``; compiled."""
-    x = np.empty((4, 3))
-    J = np.empty((4, 3, 3))
-    column = np.empty(3)
-    for leg in range(4):
-        p0, p1, p2, p3 = offsets[leg, 0], offsets[leg, 1], offsets[leg, 2], offsets[leg, 3]
-        s1, c1 = np.sin(q[3 * leg]), np.cos(q[3 * leg])
-        s2, c2 = np.sin(q[3 * leg + 1]), np.cos(q[3 * leg + 1])
-        s3, c3 = np.sin(q[3 * leg + 2]), np.cos(q[3 * leg + 2])
-        # In the pitch joint's frame: the knee's and the foot's offsets.
-        knee = np.array([p2[0], p2[1], p2[2]])
-        shank = np.array([c3 * p3[0] + s3 * p3[2], p3[1], -s3 * p3[0] + c3 * p3[2]])
-        foot = knee + shank
-        # R_y(q2) of both, then + p₁, then R_x(q1).
-        knee_2 = np.array([c2 * knee[0] + s2 * knee[2], knee[1], -s2 * knee[0] + c2 * knee[2]])
-        foot_2 = np.array([c2 * foot[0] + s2 * foot[2], foot[1], -s2 * foot[0] + c2 * foot[2]])
-        points = np.empty((3, 3))  # pitch joint, knee, foot relative to p₀, in H
-        for row, v in enumerate((p1, p1 + knee_2, p1 + foot_2)):
-            points[row, 0] = v[0]
-            points[row, 1] = c1 * v[1] - s1 * v[2]
-            points[row, 2] = s1 * v[1] + c1 * v[2]
-        for i in range(3):
-            x[leg, i] = p0[i] + points[2, i]
-        axis_1 = np.array([1.0, 0.0, 0.0])
-        axis_2 = np.array([0.0, c1, s1])  # R_x(q1) e_y, the pitch and knee axis
-        _cross(axis_1, points[2], column)
-        J[leg, :, 0] = column
-        _cross(axis_2, points[2] - points[0], column)
-        J[leg, :, 1] = column
-        _cross(axis_2, points[2] - points[1], column)
-        J[leg, :, 2] = column
-    return x, J
-
-
-@numba.njit(cache=True)
 def trunk_rotation(quaternion):
     """R_WB of a quaternion (w, x, y, z), normalized first (3, 3);
     compiled."""

@@ -64,14 +64,16 @@ class QuadrupedHandles:
 def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
                   weld_trunk: bool = False,
                   ground_friction: float = GROUND_FRICTION,
-                  joint_pd_gains=None) -> QuadrupedHandles:
+                  joint_pd_gains=None, model_url=None) -> QuadrupedHandles:
     """Adds the quadruped, flat ground with friction, and the stance default.
 
     With ``weld_trunk`` the trunk is welded to the world at the stance pose
     (CoM at ``STANCE_HEIGHT``), a rig for single-leg tests; the feet then
     stand on the ground unless the joints move them off it. With
     ``joint_pd_gains`` (Kp N·m/rad, Kd N·m·s/rad) every actuator gets Drake's
-    built-in PD, driven by the plant's desired-state input.
+    built-in PD, driven by the plant's desired-state input. ``model_url``
+    (a package URL or file path) replaces the project's description with
+    one of the same bodies and joints (e.g. other masses, in the tests).
     """
     plant_config = plant_config or MultibodyPlantConfig(
         time_step=1e-3, discrete_contact_approximation="sap",
@@ -80,7 +82,9 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -GRAVITY])
     parser = Parser(plant)
     parser.package_map().AddPackageXml(package_xml_path())
-    (instance,) = parser.AddModels(url=MODEL_URL)
+    model_url = model_url or MODEL_URL
+    (instance,) = (parser.AddModels(url=model_url) if "://" in str(model_url)
+                   else parser.AddModels(str(model_url)))
 
     ground = ProximityProperties()
     AddContactMaterial(

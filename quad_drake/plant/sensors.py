@@ -13,12 +13,12 @@ import numpy as np
 from pydrake.common.value import AbstractValue, Value
 from pydrake.math import RollPitchYaw
 from pydrake.multibody.plant import ContactResults
-from pydrake.systems.framework import Diagram, DiagramBuilder, ValueProducer
-from pydrake.systems.primitives import Selector, SelectorParams
+from pydrake.systems.framework import ValueProducer
 
-from quad_drake.framework import WitnessFreeLeafSystem
+from quad_drake.framework import SplitVector, WitnessFreeLeafSystem
 from quad_drake.conventions import LEG_NAMES, NUM_JOINTS, NUM_LEGS
-from quad_drake.plant.leg_kinematics import LegGeometry, leg_kinematics, trunk_rotation
+from quad_drake.leg_chain import leg_kinematics
+from quad_drake.plant.leg_kinematics import LegGeometry, trunk_rotation
 from quad_drake.plant.model import TRUNK_BODY
 
 
@@ -93,8 +93,8 @@ class _PlantKinematics(WitnessFreeLeafSystem):
 
 # QuadrupedSensors' outputs, in the order of the measurements vector.
 MEASUREMENTS = (("q", NUM_JOINTS), ("v", NUM_JOINTS), ("F_meas", NUM_JOINTS),
-                ("x_foot", NUM_JOINTS), ("xdot_foot", NUM_JOINTS),
-                ("tau_contact", NUM_JOINTS), ("contact", NUM_LEGS), ("omega_B", 3))
+                ("x_foot_sensor", NUM_JOINTS), ("xdot_foot_sensor", NUM_JOINTS),
+                ("tau_contact", NUM_JOINTS), ("omega_B", 3))
 
 
 def leg_of_shank(handles) -> dict:
@@ -102,6 +102,22 @@ def leg_of_shank(handles) -> dict:
     plant = handles.plant
     return {plant.GetBodyByName(f"{leg}_shank", handles.instance).index(): i
             for i, leg in enumerate(LEG_NAMES)}
+
+
+def foot_forces(results: ContactResults, leg_of_body: dict) -> np.ndarray:
+    """Ground reaction force on each foot, world frame (4, 3) (N), from the
+    plant's contact results and ``leg_of_shank``'s map."""
+    forces = np.zeros((NUM_LEGS, 3))
+    for i in range(results.num_point_pair_contacts()):
+        info = results.point_pair_contact_info(i)
+        # contact_force() acts on body B; the foot gets its reaction if A.
+        leg = leg_of_body.get(info.bodyB_index())
+        if leg is not None:
+            forces[leg] += info.contact_force()
+        leg = leg_of_body.get(info.bodyA_index())
+        if leg is not None:
+            forces[leg] -= info.contact_force()
+    return forces
 
 
 class Measurements(WitnessFreeLeafSystem):
@@ -137,22 +153,6 @@ class Measurements(WitnessFreeLeafSystem):
             "measurements", sum(n for _, n in MEASUREMENTS),
             self._calc_measurements, prerequisites_of_calc=tickets)
 
-    def _foot_forces(self, context) -> np.ndarray:
-        """Ground reaction force on each foot, world frame (4, 3) (N)."""
-        results = self.contact_results_input.Eval(context)
-        forces = np.zeros((NUM_LEGS, 3))
-        leg_of_body = self._leg_of_body
-        for i in range(results.num_point_pair_contacts()):
-            info = results.point_pair_contact_info(i)
-            # contact_force() acts on body B; the foot gets its reaction if A.
-            leg = leg_of_body.get(info.bodyB_index())
-            if leg is not None:
-                forces[leg] += info.contact_force()
-            leg = leg_of_body.get(info.bodyA_index())
-            if leg is not None:
-                forces[leg] -= info.contact_force()
-        return forces
-
     def _calc_measurements(self, context, output):
         state = self.plant_state_input.Eval(context)
         geometry = self._geometry
@@ -160,7 +160,8 @@ class Measurements(WitnessFreeLeafSystem):
         if self._noise_stds is not None:
             noise = self._noise_stds * self.noise_input.Eval(context)
         output.SetFromVector(measurement_vector(
-            state[self._q_index], state[self._v_state_index], self._foot_forces(context),
+            state[self._q_index], state[self._v_state_index],
+            foot_forces(self.contact_results_input.Eval(context), self._leg_of_body),
             geometry.offsets, geometry.trunk.quaternion(state), geometry.trunk.omega(state),
             noise))
 
@@ -170,17 +171,11 @@ def measurement_vector(q, v, forces, offsets, quaternion, omega_WB, noise):
     """The measurements vector (MEASUREMENTS' order) from the true leg
     joints (12), the feet's forces (4, 3, world frame), the legs' geometry
     (``LegGeometry.offsets``), the trunk's quaternion and ω_WB, and the
-    additive noise [q; v; F; ω_B] (39; zeros for none): the encoders'
-    noise reaches the feet to first order, through the true J; the contact
-    flags are the noise-free forces'. Compiled."""
+    additive noise [q; v; F; ω_B] (39; zeros for none): the foot sensor's
+    noise is the encoders' through the true J, to first order. Compiled."""
     x, J = leg_kinematics(q, offsets)
     R_WB = trunk_rotation(quaternion)
-    out = np.empty(79)
-    for leg in range(4):
-        touching = False
-        for i in range(3):
-            touching = touching or forces[leg, i] != 0.0
-        out[72 + leg] = 1.0 if touching else 0.0
+    out = np.empty(75)
     for leg in range(4):
         for i in range(3):
             e = 3 * leg + i
@@ -211,47 +206,11 @@ def measurement_vector(q, v, forces, offsets, quaternion, omega_WB, noise):
         rate = 0.0
         for k in range(3):
             rate += R_WB[k, i] * omega_WB[k]
-        out[76 + i] = rate + noise[36 + i]
+        out[72 + i] = rate + noise[36 + i]
     return out
 
 
-class _Split(Diagram):
-    """A diagram of ``source``, a system whose one output is a vector of the
-    named slices ``layout`` ((name, size), ...), and a Drake ``Selector``,
-    ``split``, that serves each slice as its own output port without a Python
-    call. ``source``'s input ports and the slices are exported under their
-    names, and reachable as the ``<name>_input`` and ``<name>_output``
-    attributes."""
-
-    def __init__(self, source, layout):
-        super().__init__()
-        builder = DiagramBuilder()
-        builder.AddNamedSystem("compute", source)
-        params = SelectorParams
-        outputs, start = [], 0
-        for name, size in layout:
-            outputs.append(params.OutputPortParams(name=name, selections=[
-                params.OutputSelection(input_port_index=0, input_offset=i)
-                for i in range(start, start + size)]))
-            start += size
-        split = builder.AddNamedSystem("split", Selector(params(
-            inputs=[params.InputPortParams(name="all", size=start)],
-            outputs=outputs)))
-        builder.Connect(source.get_output_port(), split.get_input_port())
-        inputs = [source.get_input_port(i).get_name()
-                  for i in range(source.num_input_ports())]
-        for name in inputs:
-            builder.ExportInput(source.GetInputPort(name), name)
-        for name, _ in layout:
-            builder.ExportOutput(split.GetOutputPort(name), name)
-        builder.BuildInto(self)
-        for name in inputs:
-            setattr(self, f"{name}_input", self.GetInputPort(name))
-        for name, _ in layout:
-            setattr(self, f"{name}_output", self.GetOutputPort(name))
-
-
-class QuadrupedSensors(_Split):
+class QuadrupedSensors(SplitVector):
     """Measured signals from the plant (truth).
 
     Input ports:
@@ -263,10 +222,13 @@ class QuadrupedSensors(_Split):
       q (rad), v (rad/s): leg joint positions and velocities.
       F_meas (N): ground reaction force on each foot, [f_o, f_t, f_n] in the
         world frame; zero (plus noise) for a foot off the ground.
-      contact: 4 flags, 1.0 for a foot touching the ground (noise-free).
-      x_foot (m), xdot_foot (m/s): foot centre p_HF and its velocity relative
-        to the trunk, expressed in the leg's hip frame H (trunk-aligned);
-        with the encoders' noise through the true Jacobian J.
+      x_foot_sensor (m), xdot_foot_sensor (m/s): foot centre p_HF and its
+        velocity relative to the trunk, expressed in the leg's hip frame H
+        (trunk-aligned), as a foot sensor independent of the kinematic
+        model would read them (``foot_sensing: exact``, the paper's
+        premise), with the encoders' noise through the true Jacobian J. A
+        robot without such a sensor computes its feet from q and v through
+        its believed lengths instead (``quad_drake.estimation.feet``).
       tau_contact (N·m): the joint torques the measured contact forces
         produce, J_trueᵀ F_meas (a joint-torque-sensor reading; eq. (31)).
       omega_B (rad/s): the trunk's angular velocity in its own frame (a
@@ -283,7 +245,7 @@ class QuadrupedSensors(_Split):
 
 # GroundTruth's outputs, in the order of TrueKinematics' vector.
 TRUTH = (("p_WB", 3), ("rpy_WB", 3), ("p_WF", NUM_JOINTS), ("p_WCoM", 3),
-         ("v_slip", NUM_LEGS))
+         ("v_slip", NUM_LEGS), ("contact_true", NUM_LEGS), ("x_foot_true", NUM_JOINTS))
 
 
 class TrueKinematics(_PlantKinematics):
@@ -295,6 +257,8 @@ class TrueKinematics(_PlantKinematics):
         self.contact_results_input = self.DeclareAbstractInputPort(
             "contact_results", AbstractValue.Make(ContactResults()))
         self._leg_of_body = leg_of_shank(handles)
+        self._geometry = LegGeometry.from_plant(handles)
+        self._q_index = handles.q_index
         self.truth_output = self.DeclareVectorOutputPort(
             "truth", sum(n for _, n in TRUTH), self._calc_truth,
             prerequisites_of_calc={self.plant_state_input.ticket(),
@@ -314,6 +278,10 @@ class TrueKinematics(_PlantKinematics):
     def _calc_truth(self, context, output):
         plant = self._plant
         plant_context = self.plant_context(context)
+        results = self.contact_results_input.Eval(context)
+        touching = np.any(foot_forces(results, self._leg_of_body) != 0.0, axis=1)
+        x_foot, _ = leg_kinematics(self.plant_state_input.Eval(context)[self._q_index],
+                                   self._geometry.offsets)
         X_WB = plant.EvalBodyPoseInWorld(plant_context, self._trunk_frame.body())
         output.SetFromVector(np.concatenate(
             [X_WB.translation(), RollPitchYaw(X_WB.rotation()).vector()]
@@ -321,10 +289,10 @@ class TrueKinematics(_PlantKinematics):
                                          plant.world_frame()).ravel()
                for F in self._foot_frames]
             + [plant.CalcCenterOfMassPositionInWorld(plant_context, self._instances),
-               self._slip_speeds(context)]))
+               self._slip_speeds(context), touching.astype(float), x_foot.ravel()]))
 
 
-class GroundTruth(_Split):
+class GroundTruth(SplitVector):
     """Trunk pose and world foot positions, for logs and tests only.
 
     Input ports:
@@ -338,6 +306,11 @@ class GroundTruth(_Split):
       v_slip (m/s): 4, each foot's slip speed at its ground contact (the
         contact point's tangential velocity; 0 off the ground). A sphere
         foot that rolls moves its centre without slipping.
+      contact_true: 4 flags, 1.0 for a foot touching the ground (the
+        plant's contact results; the belief's flags come from the measured
+        forces, ``quad_drake.estimation.contact``).
+      x_foot_true (m): 12, each foot centre p_HF in its hip frame H from
+        the true joint angles and lengths (what x_foot should measure).
     """
 
     def __init__(self, handles):

@@ -1,0 +1,73 @@
+"""The leg class's kinematics in closed form, for any offsets.
+
+A leg of this project's class (ab/ad about the hip frame's x, hip pitch and
+knee about the rotated y) puts its foot, in its hip frame H, at
+
+    p_HF = p₀ + R_x(q1) [p₁ + R_y(q2) (p₂ + R_y(q3) p₃)]
+
+with p₀ the ab/ad joint in H and p₁ … p₃ the offsets from joint to joint to
+the foot. The truth evaluates it with the plant's offsets
+(``quad_drake.plant.leg_kinematics``), the belief with the lengths it
+believes (``quad_drake.estimation.feet``): the same function, so that the
+two differ by their numbers only.
+"""
+
+import numba
+import numpy as np
+
+
+@numba.njit(cache=True)
+def _cross(a, b, out):
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
+
+
+@numba.njit(cache=True)
+def leg_kinematics(q, offsets):
+    """p_HF (4, 3) (m) and each leg's Jacobian ∂p_HF/∂q_leg (4, 3, 3)
+    (m/rad) at the leg joint angles ``q`` (12, leg-major) for
+    ``LegGeometry.offsets``; compiled."""
+    x = np.empty((4, 3))
+    J = np.empty((4, 3, 3))
+    column = np.empty(3)
+    for leg in range(4):
+        p0, p1, p2, p3 = offsets[leg, 0], offsets[leg, 1], offsets[leg, 2], offsets[leg, 3]
+        s1, c1 = np.sin(q[3 * leg]), np.cos(q[3 * leg])
+        s2, c2 = np.sin(q[3 * leg + 1]), np.cos(q[3 * leg + 1])
+        s3, c3 = np.sin(q[3 * leg + 2]), np.cos(q[3 * leg + 2])
+        # In the pitch joint's frame: the knee's and the foot's offsets.
+        knee = np.array([p2[0], p2[1], p2[2]])
+        shank = np.array([c3 * p3[0] + s3 * p3[2], p3[1], -s3 * p3[0] + c3 * p3[2]])
+        foot = knee + shank
+        # R_y(q2) of both, then + p₁, then R_x(q1).
+        knee_2 = np.array([c2 * knee[0] + s2 * knee[2], knee[1], -s2 * knee[0] + c2 * knee[2]])
+        foot_2 = np.array([c2 * foot[0] + s2 * foot[2], foot[1], -s2 * foot[0] + c2 * foot[2]])
+        points = np.empty((3, 3))  # pitch joint, knee, foot relative to p₀, in H
+        for row, v in enumerate((p1, p1 + knee_2, p1 + foot_2)):
+            points[row, 0] = v[0]
+            points[row, 1] = c1 * v[1] - s1 * v[2]
+            points[row, 2] = s1 * v[1] + c1 * v[2]
+        for i in range(3):
+            x[leg, i] = p0[i] + points[2, i]
+        axis_1 = np.array([1.0, 0.0, 0.0])
+        axis_2 = np.array([0.0, c1, s1])  # R_x(q1) e_y, the pitch and knee axis
+        _cross(axis_1, points[2], column)
+        J[leg, :, 0] = column
+        _cross(axis_2, points[2] - points[0], column)
+        J[leg, :, 1] = column
+        _cross(axis_2, points[2] - points[1], column)
+        J[leg, :, 2] = column
+    return x, J
+
+
+def offsets_of_lengths(theta, sides) -> np.ndarray:
+    """``leg_kinematics``' offsets (n, 4, 3) of a leg with link lengths
+    θ = (L1, L2, L3) (n, 3) (m), the paper's leg: p₀ = 0, L1 lateral
+    (side +1 left, −1 right), L2 and L3 along −z."""
+    theta = np.asarray(theta, dtype=float)
+    offsets = np.zeros((len(theta), 4, 3))
+    offsets[:, 1, 1] = np.asarray(sides, dtype=float) * theta[:, 0]
+    offsets[:, 2, 2] = -theta[:, 1]
+    offsets[:, 3, 2] = -theta[:, 2]
+    return offsets

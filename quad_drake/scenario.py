@@ -21,6 +21,8 @@ from pydrake.systems.analysis import SimulatorConfig
 from quad_drake.control.nominal_model import NominalModel, check_kinematic_error
 from quad_drake.control.pd_gravity import PdGravity
 from quad_drake.control.registry import ControllerConfig
+from quad_drake.estimation.contact import ContactDetection
+from quad_drake.estimation.feet import FOOT_SENSING
 from quad_drake.conventions import STANCE_HEIGHT
 from quad_drake.forces.network import ForceOptimizerConfig
 from quad_drake.forces.optimizer import check_initial_wrench, initial_wrench_problem
@@ -30,6 +32,9 @@ from quad_drake.motion.registry import MotionConfig
 from quad_drake.motion.stance import Stance
 from quad_drake.plant.disturbance import DisturbanceConfig
 from quad_drake.plant.sensors import SensorNoise
+
+
+TORQUE_SENSING = ("contact", "none")
 
 
 class ScenarioError(ValueError):
@@ -70,6 +75,20 @@ class Scenario:
     disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
     # Measurement noise of the sensors (all zero: noise-free).
     sensor_noise: SensorNoise = field(default_factory=SensorNoise)
+    # Where the belief's foot positions x_foot, xdot_foot come from:
+    # "exact" (the paper's premise: a foot sensor independent of the
+    # kinematic model, with the encoders' noise), "encoders" (A(q) θ_b from
+    # the encoders and the fixed believed lengths θ_b, as a robot computes
+    # them) or "adapted" (the same with the controller's current θ̂).
+    # quad_drake.estimation.feet.
+    foot_sensing: str = "exact"
+    # "contact": a joint-torque sensor reads the contact torques Jᵀ F (up to
+    # the force noise; the paper's premise for e_J, eq. (31)); "none": no
+    # such sensor (the A1, Go1), the adaptive law runs without e_J.
+    torque_sensing: str = "contact"
+    # The thresholds of the belief's contact flags on the measured normal
+    # forces (quad_drake.estimation.contact).
+    contact_detection: ContactDetection = field(default_factory=ContactDetection)
     # The controller's belief about the robot (never read from the plant).
     nominal_model: NominalModel = field(default_factory=NominalModel)
     # What the force optimizer knows of the push: "measured" (the paper's
@@ -131,11 +150,21 @@ class Scenario:
         if not 0 < self.ground_friction < float("inf"):
             raise ScenarioError(
                 f"ground_friction: must be a finite number > 0, got {self.ground_friction}")
+        if isinstance(self.random_seed, bool) or not 0 <= self.random_seed < 2**32:
+            raise ScenarioError(f"random_seed: must be an integer in [0, 2^32 - 1], "
+                                f"got {self.random_seed}")
+        if self.foot_sensing not in FOOT_SENSING:
+            raise ScenarioError(f"foot_sensing: expected one of {', '.join(FOOT_SENSING)}, "
+                                f"got {self.foot_sensing!r}")
+        if self.torque_sensing not in TORQUE_SENSING:
+            raise ScenarioError(f"torque_sensing: expected one of "
+                                f"{', '.join(TORQUE_SENSING)}, got {self.torque_sensing!r}")
         if self.push_knowledge not in PUSH_KNOWLEDGE:
             raise ScenarioError(f"push_knowledge: expected one of "
                                 f"{', '.join(PUSH_KNOWLEDGE)}, got {self.push_knowledge!r}")
         for name in ("controller", "motion", "disturbance", "sensor_noise",
-                     "nominal_model", "force_optimizer", "push_observer"):
+                     "nominal_model", "force_optimizer", "push_observer",
+                     "contact_detection"):
             try:
                 getattr(self, name).validate()
             except ValueError as e:

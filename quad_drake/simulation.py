@@ -140,6 +140,13 @@ def advance_checked(simulator, monitor: RunMonitor, duration):
             return
 
 
+def _one_line(error, limit=300) -> str:
+    """An exception's message as one line of at most ``limit`` characters
+    (a solver's message can spell out a whole problem)."""
+    text = " ".join(str(error).split())
+    return text if len(text) <= limit else text[:limit - 1] + "…"
+
+
 def force_projection_error(q, theta_hat, F, tau_contact) -> np.ndarray:
     """e_J = Ĵᵀ F − Jᵀ F of eq. (31) for logged samples (n × 12, N·m)."""
     n = len(q)
@@ -241,17 +248,21 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
             message, t = monitor.diverged
             status = f"diverged: {message} at t = {t:.4f} s"
     except RuntimeError as e:
-        status = f"stopped: {e}"
+        status = f"stopped: {_one_line(e)} at t = {context.get_time():.4f} s"
         # A non-finite state that reached the plant before the next check
         # (Drake refuses a NaN actuation): name the system it came from.
-        monitor(context)
+        # The checks evaluate the logged signals, which may raise the same.
+        try:
+            monitor(context)
+        except Exception:
+            pass
         if monitor.diverged is not None:
             message, t = monitor.diverged
-            status = f"diverged: {message} at t = {t:.4f} s ({e})"
+            status = f"diverged: {message} at t = {t:.4f} s ({_one_line(e)})"
     except Exception as e:
         # An error raised inside a Python system reaches here with its own
         # type; the run still ends with its log saved.
-        status = f"stopped: {type(e).__name__}: {e}"
+        status = f"stopped: {type(e).__name__}: {_one_line(e)} at t = {context.get_time():.4f} s"
     finally:
         if in_main_thread:
             signal.signal(signal.SIGINT, handlers[0])

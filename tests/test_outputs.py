@@ -107,7 +107,19 @@ def test_an_error_inside_a_system_keeps_the_log_and_says_why(monkeypatch):
     monkeypatch.setattr(FuzzyAdaptiveController, "DoCalcTimeDerivatives",
                         singular_after)
     result = simulate(named_scenario("paper", "{duration: 0.2}"))
-    assert result.status == "stopped: LinAlgError: Singular matrix"
+    assert re.fullmatch(r"stopped: LinAlgError: Singular matrix at t = 0\.0[45]\d+ s",
+                        result.status), result.status
+
+    # A message that spells out a whole problem is cut to one short line.
+    def verbose_after(self, context, derivatives):
+        if context.get_time() >= 0.05:
+            raise ValueError("the cost\n" + "x " * 5000 + "is non-convex")
+        calc(self, context, derivatives)
+
+    monkeypatch.setattr(FuzzyAdaptiveController, "DoCalcTimeDerivatives", verbose_after)
+    status = simulate(named_scenario("paper", "{duration: 0.2}")).status
+    assert status.startswith("stopped: ValueError: the cost x x") and "\n" not in status
+    assert len(status) < 400
     assert 0.04 < result.simulated_time < 0.06
     assert 0.04 < result.logs["t"][-1] <= result.simulated_time
 
@@ -194,3 +206,38 @@ def test_the_checks_between_advances_leave_the_run_as_one_advance_would(tmp_path
         whole = collect_log(built, context, scenario)
         for key in ("t", "q", "F_des", "tau", "theta_hat", "F_meas"):
             np.testing.assert_array_equal(checked[key], whole[key], err_msg=f"{text}: {key}")
+
+
+def test_outputs_follow_the_user_s_umask(tmp_path):
+    import os
+    import stat
+
+    old = os.umask(0o022)
+    try:
+        assert main(["simulate", "--scenario_name", "paper", "--scenario_text",
+                     "{duration: 0.05}", "--out", str(tmp_path)]) == 0
+    finally:
+        os.umask(old)
+    written = [p for p in (tmp_path / "paper").rglob("*") if p.is_file()]
+    assert {"log.npz", "summary.json", "recording.html", "fig2_forces_legs12.png"} <= {
+        p.name for p in written}
+    for path in written:
+        assert stat.S_IMODE(path.stat().st_mode) == 0o644, path
+
+
+def test_a_seed_pydrake_cannot_take_is_a_one_line_error(tmp_path, capsys):
+    for seed in ("-1", "4294967296"):
+        code = main(["simulate", "--scenario_text", f"{{random_seed: {seed}}}",
+                     "--out", str(tmp_path)])
+        assert code == 2
+        err = capsys.readouterr().err
+        assert "random_seed" in err and len(err.strip().splitlines()) == 1
+
+
+def test_the_readme_defines_every_metric_as_the_code_does():
+    from pathlib import Path
+
+    from quad_drake.analysis.metrics import markdown_table
+
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    assert markdown_table() in readme

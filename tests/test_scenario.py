@@ -72,9 +72,8 @@ def test_the_controller_is_chosen_by_its_tag_with_its_own_gains():
     # A tag replaces the controller, with that type's defaults.
     assert named_scenario("paper", "{controller: !PdGravity {kp: 10.0}}").controller \
         == PdGravity(kp=10.0)
-    oracle = named_scenario("stand", "{controller: !ComputedTorque "
-                            "{mass_scale: 1.0, kinematic_error: [0, 0, 0]}}").controller
-    assert oracle == ComputedTorque(mass_scale=1.0, kinematic_error=[0, 0, 0])
+    assert named_scenario("stand", "{controller: !ComputedTorque {kp: 100.0}}").controller \
+        == ComputedTorque(kp=100.0)
     assert named_scenario("stand").motion == Stance()
     assert named_scenario("paper_sway").motion == Sway(amplitude=0.05, frequency=0.5)
 

@@ -1,14 +1,26 @@
 """The numbers that summarize a run: ``summary.json``'s ``metrics``, the
-columns of ``quad-drake compare``, computed from the log in one place."""
+columns of ``quad-drake compare``, computed from the log in one place.
+
+Every metric is computed from the truth (the plant's feet, contact and
+trunk) unless its name says ``measured``. Each is defined once, in
+``METRICS`` and ``GAIT_METRICS`` below; the README repeats them.
+"""
 
 import numpy as np
 
 # The metrics, in summary.json's order, with their meaning.
 METRICS = {
-    "foot_rms_m": "foot tracking RMS |x − x_d| after 2 s (m)",
-    "force_rms_N": "RMS |F − F_d| per foot after 2 s (N)",
+    "foot_rms_m": "RMS over time and feet of the distance |x − x_d| of each true foot "
+                  "(x_foot_true: the true joints and lengths) from its desired position, in "
+                  "the hip frames, after 2 s (m)",
+    "foot_rms_measured_m": "the same with the belief's measured feet x_foot: what the "
+                           "controller believes it tracks (m)",
+    "force_rms_N": "RMS |F − F_d| per foot after 2 s (N); in a walk, over the feet in "
+                   "planned and measured stance only",
     "max_tilt_deg": "largest trunk roll or pitch (deg)",
-    "max_slip_m": "largest slip of a foot's contact point within one stance (m)",
+    "max_slip_m": "largest slip of a foot's contact point within one stance: Drake's slip "
+                  "speed integrated while the foot is truly down, through losses of contact "
+                  "shorter than 20 ms (m)",
     "peak_torque_Nm": "largest applied joint torque after 0.1 s (N·m)",
     "infeasible_time_s": "time during which no admissible force balanced the desired wrench (s)",
     "real_time_factor": "simulated time / wall time",
@@ -16,14 +28,23 @@ METRICS = {
 # The walk's metrics, in summary.json when the motion plans a swing.
 GAIT_METRICS = {
     "distance_m": "the trunk's forward travel, first to last sample (m)",
-    "mean_speed_mps": "distance_m over the time from the first planned lift-off to the last "
-                      "planned touchdown (m/s)",
-    "min_stability_margin_m": "least static stability margin, after the first touchdown (m)",
+    "mean_speed_mps": "the trunk's forward travel from the first planned lift-off to the last "
+                      "planned touchdown, over that time (m/s)",
+    "min_stability_margin_m": "least static stability margin of the feet truly down, after "
+                              "0.05 s; a sample where a foot of the plan's support (a foot the "
+                              "plan loads fully, outside its load ramps) is up counts as minus its "
+                              "margin's size, with no foot down as minus the distance to the "
+                              "nearest foot (m)",
+    "lost_support_time_s": "time during which a foot of the plan's support was not truly "
+                           "down (s)",
     "max_touchdown_force_N": "largest normal force on a foot in the 50 ms after it touches "
                              "down (N)",
     "force_rms_3leg_N": "RMS |F − F_d| of the stance feet in three-leg support (N)",
     "force_rms_4leg_N": "RMS |F − F_d| of the feet in four-leg support, after 2 s (N)",
 }
+# A foot off the ground for less than this stays in its stance for the
+# slip metric (s): chatter at touchdown does not restart the count.
+CHATTER_S = 0.02
 
 
 def is_walk(logs) -> bool:
@@ -37,8 +58,7 @@ def contact_lost(logs, after=0.05) -> bool:
     lost: the true CoM outside the measured support polygon at a sample."""
     late = logs["t"] > after
     if is_walk(logs):
-        margin = logs["stability_margin"][late]
-        return bool(not np.all(margin > 0))
+        return bool(not np.all(support_margins(logs)[late] > 0))
     return bool((logs["contact"][late] < 0.5).any())
 
 
@@ -54,14 +74,18 @@ def run_metrics(logs, real_time_factor) -> dict:
         return {key: float("nan") for key in METRICS} | {
             "real_time_factor": float(real_time_factor)}
     late = settled(logs)
-    foot = logs["x_foot"][late] - logs["x_des"][late]
     force = (logs["F_meas"][late] - logs["F_des"][late]).reshape(-1, 4, 3)
+    force_counted = np.ones(force.shape[:2], dtype=bool)
+    if is_walk(logs):
+        force_counted = ((logs["contact_planned"] > 0.5)
+                         & (logs["contact_meas"] > 0.5))[late]
     late_torque = logs["tau_applied"][logs["t"] >= min(0.1, logs["t"][-1])]
     # Each sample stands for the interval to the next one.
     intervals = np.diff(logs["t"], append=logs["t"][-1])
     metrics = {
-        "foot_rms_m": float(np.sqrt(np.mean(foot ** 2))),
-        "force_rms_N": float(np.sqrt(np.mean(np.sum(force ** 2, axis=2)))),
+        "foot_rms_m": foot_rms(logs["x_foot_true"][late], logs["x_des"][late]),
+        "foot_rms_measured_m": foot_rms(logs["x_foot"][late], logs["x_des"][late]),
+        "force_rms_N": float(np.sqrt(np.mean(np.sum(force ** 2, axis=2)[force_counted]))),
         "max_tilt_deg": float(np.degrees(np.abs(logs["rpy_WB"][:, :2]).max())),
         "max_slip_m": max_slip(logs),
         "peak_torque_Nm": float(np.abs(late_torque).max()),
@@ -73,22 +97,63 @@ def run_metrics(logs, real_time_factor) -> dict:
     return metrics
 
 
+def foot_rms(x, x_des) -> float:
+    """RMS over samples and feet of the per-foot distance |x − x_d| (m),
+    from (n, 12) leg-major positions."""
+    return float(np.sqrt(np.mean(np.sum((x - x_des).reshape(-1, 4, 3) ** 2, axis=2))))
+
+
 def max_slip(logs, after=0.01) -> float:
-    """The largest slip of a foot within one stance (contiguous samples on
-    the ground after ``after`` s): the slip speed at its contact summed over
-    the samples, each standing for the interval to the next (m). The foot
-    centre's drift would count the sphere's rolling as slip."""
+    """The largest slip of a foot within one stance (samples truly on the
+    ground after ``after`` s, joined across losses of contact shorter than
+    ``CHATTER_S``): the slip speed at its contact summed over the samples,
+    each standing for the interval to the next (m). The foot centre's drift
+    would count the sphere's rolling as slip."""
     t = logs["t"]
     intervals = np.diff(t, append=t[-1])
     loaded = t > after
     down = logs["contact"] > 0.5
     slip = 0.0
     for leg in range(4):
-        path = 0.0
+        path, left = 0.0, None
         for i in np.flatnonzero(loaded):
-            path = path + logs["v_slip"][i, leg] * intervals[i] if down[i, leg] else 0.0
-            slip = max(slip, path)
+            if down[i, leg]:
+                if left is not None and t[i] - left >= CHATTER_S:
+                    path = 0.0
+                left = None
+                path += logs["v_slip"][i, leg] * intervals[i]
+                slip = max(slip, path)
+            elif left is None:
+                left = t[i]
     return float(slip)
+
+
+def planned_support(logs) -> np.ndarray:
+    """(n, 4): the plan's support, the feet it loads fully at each sample:
+    a foot in its load ramp, unloading before its lift-off or loading after
+    its touchdown, carries little by plan and may leave or find the ground
+    a little early or late."""
+    return logs["load_planned"] >= 1.0
+
+
+def support_lost(logs) -> np.ndarray:
+    """(n,): whether a foot of ``planned_support`` is not truly down."""
+    return (planned_support(logs) & (logs["contact"] < 0.5)).any(axis=1)
+
+
+def support_margins(logs) -> np.ndarray:
+    """The walk's margin of every sample (n, m): ``stability_margin`` (of
+    the feet truly down), made negative (minus its size) where a foot of
+    ``planned_support`` is up (``support_lost``), and with no foot down minus the
+    distance of the CoM's projection to the nearest foot."""
+    margin = np.array(logs["stability_margin"], dtype=float)
+    lost = support_lost(logs)
+    none = ~np.isfinite(margin)
+    feet = logs["p_WF"].reshape(-1, 4, 3)[:, :, :2]
+    nearest = np.linalg.norm(feet - logs["p_WCoM"][:, None, :2], axis=2).min(axis=1)
+    margin[none] = -nearest[none]
+    margin[lost] = -np.abs(margin[lost])
+    return margin
 
 
 def gait_metrics(logs) -> dict:
@@ -97,6 +162,7 @@ def gait_metrics(logs) -> dict:
     swinging = np.flatnonzero((logs["contact_planned"] < 0.5).any(axis=1))
     walk_time = t[swinging[-1]] - t[swinging[0]]
     distance = float(logs["p_WB"][-1, 0] - logs["p_WB"][0, 0])
+    walked = float(logs["p_WB"][swinging[-1], 0] - logs["p_WB"][swinging[0], 0])
     # Touchdowns: a foot down after being off the ground, past the start.
     down = logs["contact"] > 0.5
     touchdown_force = 0.0
@@ -109,15 +175,26 @@ def gait_metrics(logs) -> dict:
     planned = logs["contact_planned"] > 0.5
     three = planned.sum(axis=1) == 3
     four = (planned.sum(axis=1) == 4) & settled(logs)
-    margin = logs["stability_margin"][t > 0.05]
+    late = t > 0.05
+    margin = support_margins(logs)[late]
+    lost = support_lost(logs)
+    intervals = np.diff(t, append=t[-1])
     return {
         "distance_m": distance,
-        "mean_speed_mps": float(distance / walk_time) if walk_time > 0 else float("nan"),
-        "min_stability_margin_m": float(np.nanmin(margin)) if np.isfinite(margin).any()
-        else float("nan"),
+        "mean_speed_mps": float(walked / walk_time) if walk_time > 0 else float("nan"),
+        "min_stability_margin_m": float(margin.min()) if len(margin) else float("nan"),
+        "lost_support_time_s": float(np.sum(intervals[late & lost])),
         "max_touchdown_force_N": touchdown_force,
         "force_rms_3leg_N": float(np.sqrt(np.mean(error[three][planned[three]])))
         if three.any() else float("nan"),
         "force_rms_4leg_N": float(np.sqrt(np.mean(error[four]))) if four.any()
         else float("nan"),
     }
+
+
+def markdown_table() -> str:
+    """The table of summary.json's metrics, as the README shows it."""
+    lines = ["| metric | meaning |", "|---|---|"]
+    lines += [f"| `{key}` | {meaning} |" for key, meaning in METRICS.items()]
+    lines += [f"| `{key}` (walks) | {meaning} |" for key, meaning in GAIT_METRICS.items()]
+    return "\n".join(lines)

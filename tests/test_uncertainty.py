@@ -9,6 +9,7 @@ import pytest
 from conftest import named_scenario
 from quad_drake.control.computed_torque import ComputedTorque
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
+from quad_drake.control.kinematics import foot_jacobian, foot_position
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.control.pd_gravity import PdGravity
 from quad_drake.conventions import stance_feet_H, stance_joint_positions
@@ -37,18 +38,27 @@ def test_three_entries_are_every_legs_errors_and_bad_lists_name_the_key():
     s = named_scenario("paper", "{kinematic_error: [0.1, -0.2, 0.05]}")
     np.testing.assert_allclose(NOMINAL.believed_lengths(s.kinematic_error),
                                np.tile([0.44, 0.8, 1.05], (4, 1)))
-    for text in ("{kinematic_error: [0.1, 0.1]}", "{kinematic_error: [-1.0, 0, 0]}",
-                 "{controller: !ComputedTorque {kinematic_error: [0.1]}}"):
+    for text in ("{kinematic_error: [0.1, 0.1]}", "{kinematic_error: [-1.0, 0, 0]}"):
         with pytest.raises(ScenarioError, match="kinematic_error"):
             named_scenario("paper", text)
 
 
-def test_the_joint_pd_stance_comes_from_each_legs_believed_lengths():
+def test_the_joint_pd_targets_are_the_desired_feet_through_each_legs_believed_lengths():
     system = PdGravity().make_controller(NOMINAL, PER_LEG.ravel())
-    q_ref = system._q_ref.reshape(4, 3)
-    for leg in range(4):
-        expected = stance_joint_positions((1 + PER_LEG[leg]) * [0.4, 1.0, 1.0])
-        np.testing.assert_allclose(q_ref[leg], expected.reshape(4, 3)[leg])
+    theta = (1 + PER_LEG) * [0.4, 1.0, 1.0]
+    rng = np.random.default_rng(2)
+    x_d = foot_position(stance_joint_positions(theta).reshape(4, 3)
+                        + rng.normal(0, 0.1, (4, 3)), theta)
+    xdot_d = rng.normal(size=(4, 3))
+    q_d, qdot_d = system.joint_targets(np.concatenate([x_d, xdot_d, np.zeros((4, 3))]).ravel())
+    np.testing.assert_allclose(foot_position(q_d.reshape(4, 3), theta), x_d, atol=1e-12)
+    np.testing.assert_allclose(np.einsum("lij,lj->li", foot_jacobian(
+        q_d.reshape(4, 3), theta), qdot_d.reshape(4, 3)), xdot_d, atol=1e-12)
+    # The stance's feet give the believed stance's joint angles.
+    stance = stance_joint_positions(theta)
+    q_d, _ = system.joint_targets(np.concatenate([
+        foot_position(stance.reshape(4, 3), theta), np.zeros((8, 3))]).ravel())
+    np.testing.assert_allclose(q_d, stance, atol=1e-12)
 
 
 def test_a_believed_trunk_com_offset_moves_the_feet_relative_to_the_com():

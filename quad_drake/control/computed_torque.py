@@ -1,96 +1,90 @@
-"""Baseline: task-space computed torque per leg from a model of the robot.
-
-With an exact model (``!ComputedTorque {mass_scale: 1.0, kinematic_error:
-0.0}``, the oracle) this is what a user with perfect identification would
-run; with a wrong one (the default: masses × 1.2, link lengths × (1 + the
-scenario's kinematic error)) it is the honest competitor of the adaptive
-controller.
+"""Baseline: task-space computed torque per leg from the believed model.
 
 Per leg, with the model's J, ẍ_cmd = ẍ_d + K_d (ẋ_d − ẋ) + K_p (x_d − x) and
 q̈_cmd = J⁻¹ (ẍ_cmd − J̇ q̇):
 
     τ = M(q) q̈_cmd + C(q, q̇) q̇ − τ_g(q) − Jᵀ F_d
 
-evaluated by ``CalcInverseDynamics`` of a welded-trunk copy of the model
-(the legs as fixed-base arms; the trunk's load enters through F_d).
+evaluated by ``CalcInverseDynamics`` of a model built from the belief alone
+(``believed_legs``: the ``NominalModel``'s masses, inertias and midpoint
+CoMs, the believed link lengths with the scenario's ``kinematic_error``;
+the legs as fixed-base arms, the trunk's load entering through F_d). It
+never parses the robot's description or reads the plant: with a wrong
+belief it is the honest competitor of the adaptive controller; the oracle
+(``quad-drake compare``'s ``computed_torque_true``) is the same controller
+run with a belief equal to the truth.
 """
 
-import typing
 from dataclasses import dataclass
 
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.math import RigidTransform
-from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
-from pydrake.systems.framework import DiagramBuilder, ValueProducer
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import (
+    FixedOffsetFrame, JacobianWrtVariable, MultibodyForces, RevoluteJoint,
+    RotationalInertia, SpatialInertia)
+from pydrake.systems.framework import ValueProducer
 
 from quad_drake.framework import WitnessFreeLeafSystem
-from quad_drake.conventions import LEG_NAMES, NUM_JOINTS, NUM_LEGS, PAPER_LINK_LENGTHS
-from quad_drake.plant.model import add_quadruped
-from quad_drake.control.nominal_model import check_kinematic_error
+from quad_drake.conventions import LEG_NAMES, LEG_SIDES, NUM_JOINTS, NUM_LEGS, P_BH
+from quad_drake.control.nominal_model import NominalModel
 from quad_drake.wiring import declare_constant_output
 
 
 @dataclass
 class ComputedTorque:
-    """The computed-torque baseline (``controller: !ComputedTorque {...}``)
-    and the model it believes."""
+    """The computed-torque baseline (``controller: !ComputedTorque {...}``);
+    its model is the scenario's belief."""
 
     # Stiffness K_p (1/s²).
     kp: float = 2500.0
     # Damping K_d (1/s).
     kd: float = 100.0
-    # The model's link masses are the true ones × mass_scale.
-    mass_scale: float = 1.2
-    # Relative error of the model's link lengths, as the scenario's
-    # kinematic_error (3 or 12 entries); unset, the scenario's. mass_scale 1
-    # and kinematic_error [0, 0, 0] give the oracle.
-    kinematic_error: typing.Optional[list[float]] = None
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
-        for name in ("kp", "kd", "mass_scale"):
+        for name in ("kp", "kd"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be > 0, got {getattr(self, name)}")
-        if self.kinematic_error is not None:
-            try:
-                check_kinematic_error(self.kinematic_error)
-            except ValueError as e:
-                raise ValueError(f"kinematic_error: {e}") from e
         return self
 
-    def make_controller(self, nominal, kinematic_error):
-        """The baseline with this config's model error (or the scenario's)."""
-        error = kinematic_error if self.kinematic_error is None else self.kinematic_error
-        return ComputedTorqueController(
-            mass_scale=self.mass_scale, length_scale=1.0 + check_kinematic_error(error),
-            gains=self)
+    def make_controller(self, nominal, kinematic_error, torque_sensing="contact"):
+        """The baseline with the scenario's belief."""
+        return ComputedTorqueController(nominal, nominal.believed_lengths(kinematic_error),
+                                        gains=self)
 
 
-def scaled_model(mass_scale=1.0, length_scale=1.0):
-    """A welded-trunk model of the robot with its link masses × mass_scale
-    and its link lengths × length_scale (a number, (3,) per link, or (4, 3)
-    per leg and link), and a context holding those parameters:
-    (handles, context)."""
-    handles = add_quadruped(DiagramBuilder(), weld_trunk=True)
-    plant = handles.plant
-    context = plant.CreateDefaultContext()
-    scales = np.broadcast_to(np.asarray(length_scale, dtype=float), (NUM_LEGS, 3))
-    for leg, scale in zip(LEG_NAMES, scales):
-        # Link k's CoM, and the frame at its far end (the next joint, or the
-        # foot), move with L_k.
-        for link, far_end, k in (("hip", f"{leg}_hip_pitch", 0),
-                                 ("thigh", f"{leg}_knee", 1), ("shank", None, 2)):
-            body = plant.GetBodyByName(f"{leg}_{link}")
-            body.SetMass(context, mass_scale * body.default_mass())
-            body.SetCenterOfMassInBodyFrame(
-                context, scale[k] * body.default_spatial_inertia().get_com())
-            frame = (plant.GetJointByName(far_end).frame_on_parent() if far_end
-                     else plant.GetFrameByName(f"{leg}_foot"))
-            X = frame.GetFixedPoseInBodyFrame()
-            frame.SetPoseInParentFrame(context, RigidTransform(
-                X.rotation(), scale[k] * X.translation()))
-    return handles, context
+def believed_legs(nominal: NominalModel, theta):
+    """The four legs as fixed-base arms from the belief: a finalized
+    continuous ``MultibodyPlant`` whose hip frames ``<leg>_hip_frame`` sit at
+    the hips (trunk-aligned, the trunk welded to the world), joints
+    ``<leg>_hip_abad`` (x), ``_hip_pitch`` and ``_knee`` (y), leg-major in
+    q, link k of length θ_k (``theta`` (4, 3), m) with the nominal mass,
+    principal inertia and a midpoint CoM, and a ``<leg>_foot`` frame at
+    the shank's end; gravity −``nominal.gravity`` along z."""
+    theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
+    inertias = np.asarray(nominal.link_inertias, dtype=float).reshape(3, 3)
+    plant = MultibodyPlant(0.0)
+    plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -nominal.gravity])
+    for leg, (name, side) in enumerate(zip(LEG_NAMES, LEG_SIDES)):
+        # Each joint's offset to the next (m) and its axis.
+        ends = [(0.0, side * theta[leg, 0], 0.0), (0.0, 0.0, -theta[leg, 1]),
+                (0.0, 0.0, -theta[leg, 2])]
+        parent = plant.AddFrame(FixedOffsetFrame(
+            f"{name}_hip_frame", plant.world_frame(), RigidTransform(P_BH[leg])))
+        for k, (link, joint, axis) in enumerate(zip(
+                ("hip", "thigh", "shank"), ("hip_abad", "hip_pitch", "knee"),
+                ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0]))):
+            body = plant.AddRigidBody(f"{name}_{link}", SpatialInertia.MakeFromCentralInertia(
+                nominal.link_masses[k], 0.5 * np.array(ends[k]),
+                RotationalInertia(*inertias[k])))
+            plant.AddJoint(RevoluteJoint(f"{name}_{joint}", parent, body.body_frame(), axis))
+            parent = plant.AddFrame(FixedOffsetFrame(
+                f"{name}_{'foot' if k == 2 else link + '_end'}", body.body_frame(),
+                RigidTransform(ends[k])))
+    plant.Finalize()
+    return plant
 
 
 class ComputedTorqueController(WitnessFreeLeafSystem):
@@ -100,12 +94,12 @@ class ComputedTorqueController(WitnessFreeLeafSystem):
     Output ports: tau (N·m, 12); theta_hat (m, 12), the model's link lengths.
     """
 
-    def __init__(self, mass_scale=1.0, length_scale=1.0,
-                 gains: ComputedTorque = ComputedTorque()):
+    def __init__(self, nominal: NominalModel, theta, gains: ComputedTorque = ComputedTorque()):
         super().__init__()
-        self._handles, model_context = scaled_model(mass_scale, length_scale)
+        self._plant = believed_legs(nominal, theta)
+        model_context = self._plant.CreateDefaultContext()
         self._gains = gains.validate()
-        plant = self._handles.plant
+        plant = self._plant
         self._feet = [plant.GetFrameByName(f"{leg}_foot") for leg in LEG_NAMES]
         self._hips = [plant.GetFrameByName(f"{leg}_hip_frame") for leg in LEG_NAMES]
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
@@ -123,18 +117,17 @@ class ComputedTorqueController(WitnessFreeLeafSystem):
             "tau", NUM_JOINTS, self._calc_tau,
             prerequisites_of_calc={self.all_input_ports_ticket()})
         self.theta_hat_output = declare_constant_output(
-            self, "theta_hat", (np.asarray(length_scale, dtype=float)
-                                * np.tile(PAPER_LINK_LENGTHS, (NUM_LEGS, 1))).ravel())
+            self, "theta_hat", np.asarray(theta, dtype=float).ravel())
 
     def _calc_model_context(self, context, abstract_value):
-        plant = self._handles.plant
+        plant = self._plant
         model_context = abstract_value.get_mutable_value()
         plant.SetPositions(model_context, self.q_input.Eval(context))
         plant.SetVelocities(model_context, self.v_input.Eval(context))
 
     def _calc_tau(self, context, output):
         g = self._gains
-        plant = self._handles.plant
+        plant = self._plant
         model_context = self._model_context.Eval(context)
         x = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
         xdot = self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3)

@@ -18,7 +18,7 @@ controller evaluates them with its estimate θ̂, tests with the true lengths.
 
 import numpy as np
 
-from quad_drake.conventions import GRAVITY, LEG_SIDES
+from quad_drake.conventions import GRAVITY, KNEE_DIRECTIONS, LEG_SIDES
 
 
 # A(q) and the Jacobian basis B(q) below are linear maps of 15 trigonometric
@@ -134,3 +134,24 @@ def joint_statics(q, theta, link_masses, g_H, foot_force, sides=LEG_SIDES):
     J = foot_jacobian(q, theta, sides)
     return (np.einsum("lij,li->lj", J, foot_force)
             - leg_gravity_torque(q, theta, link_masses, g_H, sides))
+
+
+def inverse_kinematics(x, theta, sides=LEG_SIDES, knees=KNEE_DIRECTIONS):
+    """Joint angles q (n, 3) (rad) with ``foot_position(q, theta) = x`` for
+    feet ``x`` (n, 3) (m) in the hip frames, each knee bent the way
+    ``knees`` says (the stance's bend, ``quad_drake.conventions.KNEE_DIRECTIONS``). A foot out of reach gets
+    the nearest reachable posture (the knee straight, or the foot at the
+    hip link's end)."""
+    x = np.asarray(x, dtype=float)
+    theta = np.asarray(theta, dtype=float)
+    L1, L2, L3 = theta[:, 0], theta[:, 1], theta[:, 2]
+    lateral = np.asarray(sides, dtype=float) * L1
+    # R_x(q1) maps (s L1, c) onto the foot's (y, z), c < 0 below the hip.
+    c = -np.sqrt(np.maximum(x[:, 1] ** 2 + x[:, 2] ** 2 - L1 ** 2, 0.0))
+    q1 = np.arctan2(x[:, 2], x[:, 1]) - np.arctan2(c, lateral)
+    q1 = np.arctan2(np.sin(q1), np.cos(q1))
+    a = x[:, 0]
+    cos_knee = (a ** 2 + c ** 2 - L2 ** 2 - L3 ** 2) / (2.0 * L2 * L3)
+    q3 = -np.arccos(np.clip(cos_knee, -1.0, 1.0)) * np.asarray(knees, dtype=float)
+    q2 = np.arctan2(-a, -c) - np.arctan2(L3 * np.sin(q3), L2 + L3 * np.cos(q3))
+    return np.stack([q1, q2, q3], axis=1)

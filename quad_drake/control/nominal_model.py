@@ -18,8 +18,15 @@ class NominalModel:
 
     # Link lengths (L1 hip, L2 thigh, L3 shank) of every leg (m).
     link_lengths: list[float] = field(default_factory=lambda: [0.4, 1.0, 1.0])
-    # Link masses (m1, m2, m3) of every leg (kg).
+    # Link masses (m1, m2, m3) of every leg (kg). Each link's CoM is
+    # believed at its midpoint.
     link_masses: list[float] = field(default_factory=lambda: [0.45, 1.74, 1.3])
+    # Each link's principal moments of inertia about its CoM in its link
+    # frame (kg·m²): Ixx, Iyy, Izz of the hip, then the thigh, then the
+    # shank (thigh and shank along −z, pitch axis y; the paper's values
+    # as models/README.md maps them).
+    link_inertias: list[float] = field(default_factory=lambda: [
+        0.018, 0.018, 0.018, 0.735, 0.735, 0.435, 0.549, 0.549, 0.325])
     # Trunk mass (kg).
     trunk_mass: float = 16.0
     # Trunk box size, x y z (m), for its inertia.
@@ -40,6 +47,14 @@ class NominalModel:
             raise ValueError(f"link_lengths: must be > 0, got {self.link_lengths}")
         if not min(self.link_masses) > 0:
             raise ValueError(f"link_masses: must be > 0, got {self.link_masses}")
+        inertias = np.asarray(self.link_inertias, dtype=float)
+        if inertias.shape != (9,) or not np.all((inertias > 0) & np.isfinite(inertias)):
+            raise ValueError(f"link_inertias: must be 9 finite numbers > 0 (Ixx, Iyy, Izz "
+                             f"per link), got {self.link_inertias}")
+        for k, (a, b, c) in enumerate(inertias.reshape(3, 3)):
+            if not (a + b >= c and b + c >= a and c + a >= b):
+                raise ValueError(f"link_inertias: link {k + 1}'s moments {[a, b, c]} "
+                                 f"violate the triangle inequality")
         for name in ("trunk_mass", "gravity", "foot_radius"):
             if not 0 < getattr(self, name) < np.inf:
                 raise ValueError(f"{name}: must be a finite number > 0, got {getattr(self, name)}")

@@ -3,10 +3,11 @@
 ``controller: !FuzzyAdaptive {K_f: 1.0}`` in a scenario selects
 ``FuzzyAdaptive`` and its gains. Each controller is one module with a config
 dataclass (named as its YAML tag) that has ``validate()`` and
-``make_controller(nominal, kinematic_error) -> LeafSystem``; the system has
-a ``tau`` and a ``theta_hat`` output and any inputs named as the signals of
-``quad_drake.station`` (q, v, x_foot, xdot_foot, F_meas, tau_contact,
-F_des, x_des). Adding a controller is its module and one line below.
+``make_controller(nominal, kinematic_error, torque_sensing) -> LeafSystem``;
+the system has a ``tau`` and a ``theta_hat`` output and any inputs named as
+the signals of ``quad_drake.station`` (q, v, x_foot, xdot_foot, F_meas,
+tau_contact, F_des, x_des, load; tau_contact only with ``torque_sensing``
+"contact"). Adding a controller is its module and one line below.
 """
 
 import typing
@@ -30,10 +31,10 @@ ControllerConfig = typing.Union[
 
 
 def add_controller(builder, config: ControllerConfig, nominal, kinematic_error,
-                   sources: dict):
+                   sources: dict, torque_sensing="contact"):
     """Adds the controller ``config`` selects, named "controller", its inputs
     connected by name from ``sources`` (name -> OutputPort)."""
     controller = builder.AddNamedSystem(
-        "controller", config.make_controller(nominal, kinematic_error))
+        "controller", config.make_controller(nominal, kinematic_error, torque_sensing))
     connect_inputs(builder, controller, sources)
     return controller

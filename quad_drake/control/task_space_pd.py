@@ -32,7 +32,7 @@ class TaskSpacePd:
                 raise ValueError(f"{name}: must be a finite number >= 0, got {value}")
         return self
 
-    def make_controller(self, nominal: NominalModel, kinematic_error):
+    def make_controller(self, nominal: NominalModel, kinematic_error, torque_sensing="contact"):
         return TaskSpacePdController(nominal, nominal.believed_lengths(kinematic_error), self)
 
 

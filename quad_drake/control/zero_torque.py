@@ -17,7 +17,7 @@ class ZeroTorque:
     def validate(self):
         return self
 
-    def make_controller(self, nominal, kinematic_error):
+    def make_controller(self, nominal, kinematic_error, torque_sensing="contact"):
         return ZeroTorqueController(nominal.theta().ravel())
 
 

@@ -197,7 +197,10 @@ def test_a_load_weight_moves_a_foots_force_continuously_to_zero():
 
 @pytest.fixture(scope="module")
 def one_cycle():
-    scenario = named_scenario("crawl", "{motion: !Crawl {cycles: 1, stability_margin: 0.08}}")
+    # With the push estimated (there is none): the observer must not read
+    # the swinging legs as one.
+    scenario = named_scenario("crawl", "{motion: !Crawl {cycles: 1, stability_margin: 0.08},"
+                                       " push_knowledge: estimated}")
     plan = CrawlPlan(scenario.motion, scenario.nominal_model)
     scenario.duration = plan.end_time + 0.3
     return plan, simulate(scenario)
@@ -251,3 +254,14 @@ def test_a_walk_loses_contact_only_when_its_support_is_lost(one_cycle):
     logs["stability_margin"] = logs["stability_margin"].copy()
     logs["stability_margin"][len(logs["t"]) // 2] = -0.01
     assert contact_lost(logs)
+
+
+def test_the_push_observer_does_not_read_a_swinging_leg_as_a_push(one_cycle):
+    # Without the legs' own momentum it read 6 N (x, z) and 15 N·m (pitch)
+    # RMS of push in three-leg support (docs/results.md); with it, below 1 N
+    # and 5 N·m in the three-cycle crawl.
+    _, result = one_cycle
+    logs = result.logs
+    three = (logs["contact_planned"].sum(axis=1) == 3) & (logs["t"] > 1.0)
+    rms = np.sqrt(np.mean(logs["w_ext_error"][three] ** 2, axis=0))
+    assert np.all(rms[:3] <= 3.0) and np.all(rms[3:] <= 6.0), rms

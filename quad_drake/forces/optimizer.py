@@ -17,7 +17,8 @@ from quad_drake.wiring import connect_inputs
 
 def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
                         signals: dict, plant_step, push_knowledge="measured",
-                        observer: PushObserverConfig = PushObserverConfig()):
+                        observer: PushObserverConfig = PushObserverConfig(),
+                        theta_belief=None):
     """Adds "desired_wrench", its sample-and-holds "sampled_W", "sampled_G",
     "sampled_p_CF", "sampled_w_ext_C", the feet's load weights "stance_load"
     (``ContactLoad``), "resistible_wrench" (the sampled W, or the closest
@@ -31,9 +32,11 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
     OutputPort) must hold the measured signals (q, x_foot, contact, and
     f_ext_W when the push is measured) and the motion's (load_planned,
     a_WB_des). With ``push_knowledge`` "estimated"
-    a "push_observer" (``PushObserver``) estimates the push wrench."""
+    a "push_observer" (``PushObserver``, with the believed link lengths
+    ``theta_belief``) estimates the push wrench."""
     if push_knowledge == "estimated":
-        push = builder.AddNamedSystem("push_observer", PushObserver(nominal, observer))
+        push = builder.AddNamedSystem("push_observer",
+                                      PushObserver(nominal, observer, theta_belief))
         connect_inputs(builder, push, signals)
         signals = dict(signals, w_ext_C=push.w_ext_output)
     wrench = builder.AddNamedSystem(

@@ -16,10 +16,14 @@ so that dŵ/dt = K (w_ext − ŵ): ŵ is the true external wrench through a
 first-order low-pass filter of bandwidth K (1/s), without differentiating
 any measurement. Everything it uses is measured or believed:
 
-* v_C ≈ v_B, the trunk's velocity from leg odometry: a stance foot stands
-  still, so v_B = −(ẋ_i + ω × r_BF,i) for each foot in contact (the trunk
-  taken as level), averaged over them; the legs' own motion relative to the
-  trunk is neglected (small while the feet hold the stance);
+* the trunk's velocity v_B from leg odometry: a stance foot stands still,
+  so v_B = −(ẋ_i + ω × r_BF,i) for each foot in contact (the trunk taken
+  as level), averaged over them;
+* the legs' own momentum relative to the trunk, Σ_k m_k J_k(q; θ_b) q̇
+  for every link k (its believed midpoint CoM, the believed lengths θ_b),
+  and its moment about C, Σ_k m_k r_Ck × J_k q̇: without it a swinging leg
+  reads as a push (in the crawl, 6 N and 15 N·m RMS of push that is not
+  there in three-leg support; docs/results.md);
 * ω from the gyro (``omega_B``);
 * M, I, C from the nominal model (I: the trunk's box inertia plus the links
   as point masses at their believed midpoints in the stance);
@@ -41,7 +45,8 @@ import numpy as np
 from pydrake.systems.framework import BasicVector
 
 from quad_drake.framework import WitnessFreeLeafSystem
-from quad_drake.control.kinematics import LINK_COM_SCALES, foot_position
+from quad_drake.control.kinematics import (
+    LINK_COM_SCALES, foot_position, jacobian_basis, kinematic_basis)
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, P_BH, stance_joint_positions
 from quad_drake.forces.wrench import NominalCom
 
@@ -87,15 +92,22 @@ class PushObserver(WitnessFreeLeafSystem):
     Continuous state: z (6), the integral of the known rate of momentum.
 
     Input ports:
-      q (rad), x_foot (m), xdot_foot (m/s), F_meas (N): 12 each, measured.
+      q (rad), v (rad/s), x_foot (m), xdot_foot (m/s), F_meas (N): 12 each,
+        measured.
       contact: (4) 1 for a foot in contact.
       omega_B (rad/s): the gyro (3).
     Output port:
       w_ext_C: ŵ = [force (N); moment about C (N·m)] (6).
     """
 
-    def __init__(self, nominal, config: PushObserverConfig = PushObserverConfig()):
+    def __init__(self, nominal, config: PushObserverConfig = PushObserverConfig(),
+                 theta_belief=None):
         super().__init__()
+        theta = nominal.theta() if theta_belief is None else np.asarray(
+            theta_belief, dtype=float).reshape(NUM_LEGS, 3)
+        # Link k's CoM is A(q) (θ ∘ s_k): (3 links, 4 legs, 3 lengths).
+        self._link_lengths = theta[None, :, :] * LINK_COM_SCALES[:, None, :]
+        self._link_masses = np.asarray(nominal.link_masses, dtype=float)
         self._K = config.validate().bandwidth
         self._com = NominalCom(nominal)
         self._mass = nominal.total_mass()
@@ -104,6 +116,7 @@ class PushObserver(WitnessFreeLeafSystem):
         self._foot_bottom = np.array([0.0, 0.0, -nominal.foot_radius])
         self.DeclareContinuousState(BasicVector(np.zeros(6)))
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
+        self.v_input = self.DeclareVectorInputPort("v", NUM_JOINTS)
         self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
         self.xdot_foot_input = self.DeclareVectorInputPort("xdot_foot", NUM_JOINTS)
         self.F_meas_input = self.DeclareVectorInputPort("F_meas", NUM_JOINTS)
@@ -111,12 +124,14 @@ class PushObserver(WitnessFreeLeafSystem):
         self.omega_B_input = self.DeclareVectorInputPort("omega_B", 3)
         self.w_ext_output = self.DeclareVectorOutputPort(
             "w_ext_C", 6, self._calc_w_ext,
-            prerequisites_of_calc={self.xc_ticket(), self.x_foot_input.ticket(),
+            prerequisites_of_calc={self.xc_ticket(), self.q_input.ticket(),
+                                   self.v_input.ticket(), self.x_foot_input.ticket(),
                                    self.xdot_foot_input.ticket(),
                                    self.contact_input.ticket(), self.omega_B_input.ticket()})
 
     def momentum(self, context) -> np.ndarray:
-        """p̂ = [M v_B; I ω] from leg odometry and the gyro."""
+        """p̂ = [M v_B + Σ m_k v_k; I ω + Σ m_k r_Ck × v_k] from leg
+        odometry, the gyro and the legs' motion relative to the trunk."""
         omega = self.omega_B_input.Eval(context)
         x = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
         xdot = self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3)
@@ -124,7 +139,18 @@ class PushObserver(WitnessFreeLeafSystem):
         v_B = np.zeros(3)
         if stance.any():
             v_B = -(xdot + np.cross(omega, P_BH + x))[stance].mean(axis=0)
-        return np.concatenate([self._mass * v_B, self._inertia @ omega])
+        q = self.q_input.Eval(context)
+        legs = q.reshape(NUM_LEGS, 3)
+        qdot = self.v_input.Eval(context).reshape(NUM_LEGS, 3)
+        A, B = kinematic_basis(legs), jacobian_basis(legs)
+        p_BC = self._com(q)
+        linear, angular = self._mass * v_B, self._inertia @ omega
+        for mass, lengths in zip(self._link_masses, self._link_lengths):
+            v_k = np.einsum("lijk,lk,lj->li", B, lengths, qdot)
+            r_Ck = P_BH + np.einsum("lij,lj->li", A, lengths) - p_BC
+            linear = linear + mass * v_k.sum(axis=0)
+            angular = angular + mass * np.cross(r_Ck, v_k).sum(axis=0)
+        return np.concatenate([linear, angular])
 
     def _calc_w_ext(self, context, output):
         z = context.get_continuous_state_vector().CopyToVector()

@@ -1,5 +1,7 @@
 """FuzzyAdaptiveController: eq. (32) and the adaptive laws through its ports."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -258,3 +260,47 @@ def test_the_compiled_kernels_are_the_numpy_references_to_1e_12(seed):
         for got, expected in zip(compiled, reference):
             np.testing.assert_allclose(got, expected, rtol=1e-12,
                                        atol=1e-12 * np.abs(expected).max(), err_msg=name)
+
+
+@pytest.mark.parametrize("seed", [11, 12])
+def test_omega_J_adds_the_descent_of_the_force_projection_error_to_theta_hat(seed):
+    controller, context, u = fixed_controller(seed)
+    omega_J = 2.0
+    with_term = FuzzyAdaptiveController(stance_joint_positions(), 1.1 * TRUE_THETA,
+                                        dataclasses.replace(GAINS, omega_J=omega_J))
+    other = with_term.CreateDefaultContext()
+    for name, value in u.items():
+        getattr(with_term, f"{name}_input").FixValue(other, value)
+    other.SetContinuousState(context.get_continuous_state_vector().CopyToVector())
+    rates = [system.EvalTimeDerivatives(c).CopyToVector()[-12:]
+             for system, c in ((controller, context), (with_term, other))]
+    theta_hat = controller.split_state(
+        context.get_continuous_state_vector().CopyToVector())[3]
+    J_hat = foot_jacobian(u["q"].reshape(4, 3), theta_hat)
+    e_J = np.einsum("lij,li->lj", J_hat, u["F_meas"].reshape(4, 3)) - u["tau_contact"].reshape(4, 3)
+    # ∂(Ĵᵀ F)/∂θ̂: Ĵᵀ F is linear in θ̂, its Jacobian the (Fᵀ B) of each leg.
+    F_B = np.stack([np.einsum("lij,li->lj", foot_jacobian(
+        u["q"].reshape(4, 3), np.tile(np.eye(3)[k], (4, 1))), u["F_meas"].reshape(4, 3))
+        for k in range(3)], axis=2)
+    scale = omega_J / (1.0 + np.sum(F_B ** 2, axis=(1, 2)))
+    np.testing.assert_allclose(rates[1] - rates[0], -(scale[:, None] * np.einsum(
+        "ljk,lj->lk", F_B, e_J)).ravel(), rtol=1e-9, atol=1e-12)
+
+
+def test_without_a_torque_sensor_the_law_is_the_one_with_K_f_zero():
+    controller, context, u = fixed_controller(12)
+    blind = FuzzyAdaptiveController(stance_joint_positions(), 1.1 * TRUE_THETA, GAINS,
+                                    torque_sensor=False)
+    assert not blind.HasInputPort("tau_contact")
+    reference = FuzzyAdaptiveController(stance_joint_positions(), 1.1 * TRUE_THETA,
+                                        dataclasses.replace(GAINS, K_f=0.0))
+    outputs = []
+    for system in (blind, reference):
+        c = system.CreateDefaultContext()
+        for name, value in u.items():
+            if system.HasInputPort(name):
+                system.GetInputPort(name).FixValue(c, value)
+        c.SetContinuousState(context.get_continuous_state_vector().CopyToVector())
+        outputs.append((system.tau_output.Eval(c), system.EvalTimeDerivatives(c).CopyToVector()))
+    np.testing.assert_allclose(outputs[0][0], outputs[1][0], rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(outputs[0][1], outputs[1][1], rtol=1e-12, atol=1e-9)

@@ -36,6 +36,19 @@ Departures from the printed equations, and why:
    leg in free space (F = F_d = 0), where the theorem's argument holds.
 4. K_f multiplies e_J in u, and (1 + K_f) appears in (41), as printed.
 
+Extension (off by default): with ``omega_J`` = Ω_J > 0, θ̂ also descends
+the force projection error, θ̂̇_i ⊃ −Ω_J (F_iᵀ B_i)ᵀ e_J,i / (1 + ‖F_iᵀ B_i‖²),
+normalized so that its rate does not grow with the load (an unnormalized
+gain is stiff at a touchdown's peak forces). As printed, (41)
+moves θ̂ by Z(q, s)ᵀ F, the sliding variable times the force, and e_J
+enters only the torque: nothing pulls θ̂ toward the lengths the torque
+readings imply, and a θ̂ that makes s small is enough. With a torque sensor
+reading Jᵀ F, e_J = (Ĵ − J)ᵀ F = (Fᵀ B) θ̃ exactly (J is linear in θ), so
+the term adds −(Ω_J/Ω) |(Fᵀ B) θ̃|² / (1 + ‖Fᵀ B‖²) ≤ 0 per leg to V̇
+of (35): the paper's
+argument still gives V̇ ≤ 0, and where the 3 × 3 Fᵀ B of a loaded leg is
+invertible e_J = 0 means θ̂ = θ. Without the torque sensor it is off.
+
 Extension (off by default): with ``K_force_integral`` = k_I > 0 the
 controller also integrates the force error the feet can change,
 η̇ = k_I N (F_d − F), and adds −Ĵᵀ η to u, so that constant force errors,
@@ -57,6 +70,7 @@ Inputs never include the plant's parameters: only measured signals, the
 optimizer's F_d, the desired trajectory, and the controller's own state.
 """
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -86,7 +100,7 @@ class FuzzyAdaptive:
     gamma1: float = 100.0
     # Γ², adaptation gain of Θ² (30).
     gamma2: float = 100.0
-    # Ω, adaptation gain of the link lengths θ̂ (41) (1/(N·s)).
+    # Ω, adaptation gain of the link lengths θ̂ (41) (1/(N·s)); 0 turns (41) off.
     omega: float = 10.0
     # K_f, gain of the force projection error e_J (32).
     K_f: float = 10.0
@@ -97,32 +111,45 @@ class FuzzyAdaptive:
     # Not in the paper: integral force feedback k_I (1/s), η̇ = k_I (F_d − F),
     # u ⊃ −Ĵᵀ η; 0 (the default) is the paper's law.
     K_force_integral: float = 0.0
+    # Not in the paper: Ω_J (1/s), a length-identification term driven by
+    # the force projection error, the normalized gradient θ̂̇_i ⊃ −Ω_J
+    # (F_iᵀ B_i)ᵀ e_J,i / (1 N² + ‖F_iᵀ B_i‖²) (module docstring); 0 (the
+    # default) is the paper's law (41).
+    omega_J: float = 0.0
     # The fuzzy approximator's membership functions.
     fuzzy: FuzzyConfig = field(default_factory=FuzzyConfig)
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
-        for name in ("gamma1", "gamma2", "omega", "Lambda"):
+        for name in ("gamma1", "gamma2", "Lambda"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be > 0")
+        # Ω = 0 turns (41) off (θ̂ then moves by omega_J alone, if at all).
+        if not 0 <= self.omega < np.inf:
+            raise ValueError("omega: must be a finite number >= 0")
         if not self.K_x > 0.5:
             raise ValueError("K_x: must exceed 1/2 (Sec. IV)")
         if not self.K_f >= 0:
             raise ValueError("K_f: must be >= 0")
         if not self.K_force_integral >= 0:
             raise ValueError("K_force_integral: must be >= 0")
+        if not 0 <= self.omega_J < np.inf:
+            raise ValueError("omega_J: must be a finite number >= 0")
         try:
             self.fuzzy.validate()
         except ValueError as e:
             raise ValueError(f"fuzzy.{e}") from e
         return self
 
-    def make_controller(self, nominal: NominalModel, kinematic_error):
+    def make_controller(self, nominal: NominalModel, kinematic_error, torque_sensing="contact"):
         """The controller of a scenario: fuzzy centres about the nominal
-        stance, θ̂(0) the believed (wrong) link lengths."""
+        stance, θ̂(0) the believed (wrong) link lengths; with
+        ``torque_sensing`` "none", the law without e_J (the controller's
+        ``torque_sensor`` argument)."""
         return FuzzyAdaptiveController(
             stance_joint_positions(nominal.link_lengths, nominal.foot_radius),
-            nominal.believed_lengths(kinematic_error), self)
+            nominal.believed_lengths(kinematic_error), self,
+            torque_sensor=torque_sensing == "contact")
 
 
 @dataclass
@@ -190,7 +217,8 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
       q (rad), v (rad/s): measured joints.
       x_foot (m), xdot_foot (m/s): measured feet in the hip frames.
       F_meas (N): measured ground force on each foot.
-      tau_contact (N·m): joint-torque-sensor reading Jᵀ F.
+      tau_contact (N·m): joint-torque-sensor reading Jᵀ F (only with
+        ``torque_sensor``).
       F_des (N): the force optimizer's F_d.
       x_des: [x_d; ẋ_d; ẍ_d] (36), e.g. from ``DesiredFeet``.
       load: (4) each foot's load weight in the force optimizer's problem
@@ -200,16 +228,28 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
       tau (N·m): joint torques (12).
       theta_hat (m): the link-length estimate (12), a state output.
       e_J (N·m): the force projection error (12).
+
+    Without a joint-torque sensor (``torque_sensor`` False; robots such as
+    the A1 and Go1 have none) e_J cannot be formed: the law is the one with
+    K_f = 0, u without −K_f e_J and (41) with Ω alone, since the (1 + K_f)
+    of (41) is there to cancel the K_f e_J term in V̇ (e_J = J̃ᵀF and
+    sᵀ J̃ᵀ F = θ̃ᵀ Z(q, s)ᵀ F).
     """
 
-    def __init__(self, q_middle, theta_hat0, gains: FuzzyAdaptive = None):
+    def __init__(self, q_middle, theta_hat0, gains: FuzzyAdaptive = None,
+                 torque_sensor=True):
         super().__init__()
         gains = (gains or FuzzyAdaptive()).validate()
+        if not torque_sensor:
+            gains = dataclasses.replace(gains, K_f=0.0)
         self._gains = gains
         # Γ¹, Γ² of (29)–(30).
         self._gammas = np.array([gains.gamma1, gains.gamma2])
         # Ω (1 + K_f) of (41).
         self._theta_rate = gains.omega * (1.0 + gains.K_f)
+        self._no_torque_reading = np.zeros((NUM_LEGS, 3))
+        # Ω_J needs e_J, so the torque sensor.
+        self._omega_J = gains.omega_J if torque_sensor else 0.0
         # η̇ without the extension.
         self._zero_eta = np.zeros(NUM_JOINTS)
         self._fuzzy = FuzzyApproximator(gains.fuzzy, np.asarray(q_middle, float))
@@ -229,14 +269,15 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
         self.xdot_foot_input = self.DeclareVectorInputPort("xdot_foot", NUM_JOINTS)
         self.F_meas_input = self.DeclareVectorInputPort("F_meas", NUM_JOINTS)
-        self.tau_contact_input = self.DeclareVectorInputPort("tau_contact", NUM_JOINTS)
+        self.tau_contact_input = (self.DeclareVectorInputPort("tau_contact", NUM_JOINTS)
+                                  if torque_sensor else None)
         self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
         self.x_des_input = self.DeclareVectorInputPort("x_des", 3 * NUM_JOINTS)
         self.load_input = self.DeclareVectorInputPort("load", NUM_LEGS)
 
-        measured_ports = (self.q_input, self.v_input, self.x_foot_input,
-                          self.xdot_foot_input, self.F_meas_input,
-                          self.tau_contact_input, self.load_input)
+        measured_ports = [port for port in (
+            self.q_input, self.v_input, self.x_foot_input, self.xdot_foot_input,
+            self.F_meas_input, self.tau_contact_input, self.load_input) if port is not None]
         self._measured = self.DeclareCacheEntry(
             "measured",
             ValueProducer(allocate=Value(object()).Clone, calc=self._calc_measured),
@@ -314,7 +355,8 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         abstract_value.set_value(Measured(
             stance=stance, N=N, B=B, q_grades=q_grades, qdot=qdot.reshape(NUM_LEGS, 3),
             Lambda_x=Lambda_x, F=F, F_B=F_B,
-            tau_contact=self.tau_contact_input.Eval(context).reshape(NUM_LEGS, 3)))
+            tau_contact=self._no_torque_reading if self.tau_contact_input is None
+            else self.tau_contact_input.Eval(context).reshape(NUM_LEGS, 3)))
 
     def _calc_tau(self, context, output):
         m = self._measured.Eval(context)
@@ -326,6 +368,9 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         output.SetFromVector(x[self._theta_start:])
 
     def _calc_e_J(self, context, output):
+        if self.tau_contact_input is None:
+            output.SetFromVector(np.zeros(NUM_JOINTS))
+            return
         m = self._measured.Eval(context)
         theta_hat = context.get_continuous_state_vector().CopyToVector()[self._theta_start:]
         output.SetFromVector((np.einsum("ljk,lk->lj", m.F_B, theta_hat.reshape(NUM_LEGS, 3))
@@ -340,5 +385,12 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
             eta_dot = -g.K_force_integral * x[2 * self._num_theta:self._theta_start]
             eta_dot[m.stance] = g.K_force_integral * (
                 m.N @ (self.F_des_input.Eval(context) - m.F)[m.stance])
-        derivatives.get_mutable_vector().SetFromVector(state_derivatives(
-            *self._sliding_arguments(context, m, x), self._gammas, eta_dot))
+        rates = state_derivatives(*self._sliding_arguments(context, m, x), self._gammas,
+                                  eta_dot)
+        if self._omega_J > 0:
+            theta_hat = x[self._theta_start:].reshape(NUM_LEGS, 3)
+            e_J = np.einsum("ljk,lk->lj", m.F_B, theta_hat) - m.tau_contact
+            scale = self._omega_J / (1.0 + np.einsum("ljk,ljk->l", m.F_B, m.F_B))
+            rates[self._theta_start:] -= (scale[:, None] * np.einsum(
+                "ljk,lj->lk", m.F_B, e_J)).ravel()
+        derivatives.get_mutable_vector().SetFromVector(rates)

@@ -25,7 +25,9 @@ stand_push:
 # and Ω, whose printed values make the robot fall (paper_literal_gains).
 # The plant, sensors and controller step every 1.5 ms with one explicit
 # Euler step of the continuous states; the network's problem and the log
-# are sampled every 4th step (6 ms).
+# are sampled every 4th step (6 ms). The feet are sensed as the paper
+# assumes (foot_sensing: exact, a sensor independent of the kinematic
+# model) and a joint-torque sensor reads Jᵀ F (torque_sensing: contact).
 paper: &paper
   duration: 10.0
   controller: &paper_law !FuzzyAdaptive
@@ -76,11 +78,14 @@ paper_sway_hybrid:
 # the controller: link lengths wrong by −9 … +12 %, differently on every leg
 # and link; a belief with the trunk 20 % too heavy, the legs 15 % too light
 # and the trunk CoM 3 cm off; the push estimated from measured signals
-# (push_observer) instead of measured; seeded noise on every sensor. At
+# (push_observer) instead of measured; seeded noise on every sensor; the
+# feet computed from the encoders through the believed lengths, as a robot
+# without external sensing computes them (foot_sensing: encoders). At
 # the 1.5 ms step of `paper` the encoders' noise alone makes the hybrid law's
 # feet chatter and slip; these step every 1 ms (problem every 5 ms).
 paper_realistic: &paper_realistic
   <<: *paper
+  foot_sensing: encoders
   plant_config:
     time_step: 1.0e-3
   simulator_config:
@@ -106,22 +111,6 @@ paper_realistic: &paper_realistic
 paper_realistic_hybrid:
   <<: *paper_realistic
   controller: *hybrid_law
-
-# Where `quad-drake tune` tunes the baselines (never an evaluation
-# scenario): a diagonal push at another frequency, other per-leg length
-# errors, and a sway that moves the joints; 3 s.
-tuning:
-  <<: *paper
-  duration: 3.0
-  kinematic_error: [-0.05, 0.12, 0.04, 0.10, -0.06, 0.08,
-                    0.03, 0.09, -0.10, -0.08, 0.05, 0.12]
-  disturbance:
-    amplitude: 20.0
-    frequency: 0.7
-    direction_W: [1.0, 1.0, 0.0]
-  motion: !Sway
-    amplitude: 0.03
-    frequency: 0.8
 
 # The statically stable crawl the paper is framed for (Sec. III): legs
 # swing one at a time (RL, FL, RR, FR) at 0.1 m/s, 0.5 m per cycle, three
@@ -167,7 +156,7 @@ crawl_push:
 
 # `crawl` under the uncertainty of `paper_realistic` (per-leg length errors,
 # a wrong belief of the masses and the trunk CoM, the push estimated,
-# sensor noise; 1 ms step). The belief's CoM is 3 cm off and the trunk
+# sensor noise, the feet from the encoders; 1 ms step). The belief's CoM is 3 cm off and the trunk
 # rocks more: the margin that keeps the support is 16 cm (at 8 and 12 cm a
 # support foot lifts; docs/results.md).
 crawl_realistic:
@@ -177,3 +166,52 @@ crawl_realistic:
     paper_bounds: false
   motion: !Crawl
     stability_margin: 0.16
+
+# The tuning scenarios of `quad-drake tune`, one per family (never an
+# evaluation scenario; quad_drake/tuning.py). Each runs long enough to
+# score three periods of its slowest input after the metrics' 2 s.
+# stance: a diagonal push at another frequency, other per-leg length
+# errors, and a sway that moves the joints.
+tune_stance:
+  <<: *paper
+  duration: 6.5
+  kinematic_error: [-0.05, 0.12, 0.04, 0.10, -0.06, 0.08,
+                    0.03, 0.09, -0.10, -0.08, 0.05, 0.12]
+  disturbance:
+    amplitude: 20.0
+    frequency: 0.7
+    direction_W: [1.0, 1.0, 0.0]
+  motion: !Sway
+    amplitude: 0.03
+    frequency: 0.8
+
+# realistic: `paper_realistic`'s kinds of uncertainty with other values: a
+# belief with the trunk 15 % light, the legs 10 % heavy and the trunk CoM
+# 2 cm back, other length errors, another seed, the other diagonal push,
+# the feet sensed through the encoders.
+tune_realistic:
+  <<: *paper_realistic
+  duration: 6.5
+  random_seed: 7
+  foot_sensing: encoders
+  kinematic_error: [-0.05, 0.12, 0.04, 0.10, -0.06, 0.08,
+                    0.03, 0.09, -0.10, -0.08, 0.05, 0.12]
+  nominal_model:
+    trunk_mass: 13.6
+    link_masses: [0.495, 1.914, 1.43]
+    trunk_com_B: [-0.02, 0.01, 0.0]
+  disturbance:
+    amplitude: 20.0
+    frequency: 0.7
+    direction_W: [1.0, -1.0, 0.0]
+
+# crawl: a shorter, faster-cycling walk (0.4 m steps, a 4 s cycle, three
+# cycles) with the stance family's length errors.
+tune_crawl:
+  <<: *crawl
+  duration: 17.0
+  kinematic_error: [-0.05, 0.12, 0.04, 0.10, -0.06, 0.08,
+                    0.03, 0.09, -0.10, -0.08, 0.05, 0.12]
+  motion: !Crawl
+    stability_margin: 0.08
+    step_length: 0.4

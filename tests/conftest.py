@@ -78,13 +78,27 @@ def paper_hybrid_logs():
     return _short_run("paper_hybrid")
 
 
+def _short_run_with(name, text, duration=2.5):
+    result = simulate(named_scenario(name, f"{{duration: {duration}, {text}}}"))
+    assert result.status == "completed", result.status
+    return result.logs
+
+
 @pytest.fixture(scope="session")
-def paper_realistic_logs():
-    """2.5 s of paper under the realistic uncertainty (the paper's law)."""
-    return _short_run("paper_realistic")
+def paper_realistic_exact_logs():
+    """2.5 s of paper_realistic (the paper's law) with the feet sensed as
+    the paper assumes (foot_sensing: exact)."""
+    return _short_run_with("paper_realistic", "foot_sensing: exact")
+
+
+@pytest.fixture(scope="session")
+def paper_realistic_hybrid_exact_logs():
+    """The same with integral force feedback."""
+    return _short_run_with("paper_realistic_hybrid", "foot_sensing: exact")
 
 
 @pytest.fixture(scope="session")
 def paper_realistic_hybrid_logs():
-    """2.5 s of paper_realistic with integral force feedback."""
+    """2.5 s of paper_realistic_hybrid as shipped: the feet from the
+    encoders through the believed lengths."""
     return _short_run("paper_realistic_hybrid")

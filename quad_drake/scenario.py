@@ -87,7 +87,8 @@ class Scenario:
     # such sensor (the A1, Go1), the adaptive law runs without e_J.
     torque_sensing: str = "contact"
     # The thresholds of the belief's contact flags on the measured normal
-    # forces (quad_drake.estimation.contact).
+    # forces, by default set against the force noise
+    # (quad_drake.estimation.contact).
     contact_detection: ContactDetection = field(default_factory=ContactDetection)
     # The controller's belief about the robot (never read from the plant).
     nominal_model: NominalModel = field(default_factory=NominalModel)
@@ -163,12 +164,15 @@ class Scenario:
             raise ScenarioError(f"push_knowledge: expected one of "
                                 f"{', '.join(PUSH_KNOWLEDGE)}, got {self.push_knowledge!r}")
         for name in ("controller", "motion", "disturbance", "sensor_noise",
-                     "nominal_model", "force_optimizer", "push_observer",
-                     "contact_detection"):
+                     "nominal_model", "force_optimizer", "push_observer"):
             try:
                 getattr(self, name).validate()
             except ValueError as e:
                 raise ScenarioError(f"{name}.{e}") from e
+        try:
+            self.contact_detection.validate(self.sensor_noise.force_std)
+        except ValueError as e:
+            raise ScenarioError(f"contact_detection.{e}") from e
         if not self.weld_trunk:
             # The push as sensed at t = 0 (the body it acts on does not matter).
             push = self.disturbance.force_W(0.0)

@@ -147,7 +147,8 @@ def build_diagram(scenario: Scenario, meshcat=None, model_url=None) -> Quadruped
     # their contact flags from the measured forces.
     signals = add_estimators(builder, signals, scenario.foot_sensing,
                              nominal.believed_lengths(scenario.kinematic_error),
-                             scenario.contact_detection, plant_step, scenario.torque_sensing)
+                             scenario.contact_detection, plant_step, scenario.torque_sensing,
+                             scenario.sensor_noise.force_std)
 
     # The desired foot motion, from the belief.
     motion = add_motion(builder, scenario.motion, nominal, signals, plant_step)

@@ -78,6 +78,12 @@ def test_contact_flags_switch_with_hysteresis_and_the_kernel_is_its_reference():
                                       next_contact_reference(flags, F, on, off))
 
 
+def test_the_thresholds_are_set_against_the_force_noise_unless_given():
+    assert ContactDetection().thresholds(0.0) == (1.0, 0.5)
+    assert ContactDetection().thresholds(1.0) == (6.0, 3.0)
+    assert ContactDetection(on_N=10.0, off_N=4.0).thresholds(1.0) == (10.0, 4.0)
+
+
 def test_the_contact_estimator_updates_its_state_from_its_force_input():
     system = ContactEstimator(1e-3, ContactDetection(on_N=10.0, off_N=4.0))
     context = system.CreateDefaultContext()

@@ -7,11 +7,12 @@ from quad_drake.wiring import connect_inputs
 
 def add_estimators(builder, signals: dict, foot_sensing: str, theta_belief,
                    contact_detection: ContactDetection, plant_step,
-                   torque_sensing="contact") -> dict:
+                   torque_sensing="contact", force_std=0.0) -> dict:
     """Adds "foot_estimator" (``foot_sensing``'s x_foot, xdot_foot, from the
     believed lengths ``theta_belief`` (4, 3), m) and "contact_estimator"
     (the contact flags from the measured forces, updated every
-    ``plant_step`` s), their inputs from ``signals`` (the station's measured
+    ``plant_step`` s, thresholds set for the force noise ``force_std``, N),
+    their inputs from ``signals`` (the station's measured
     ports, name -> OutputPort); returns the signals the belief reads: the
     measured ones with x_foot, xdot_foot and contact added, and without
     tau_contact when ``torque_sensing`` is "none". With ``adapted`` feet the
@@ -24,7 +25,7 @@ def add_estimators(builder, signals: dict, foot_sensing: str, theta_belief,
         if port.get_name() != "theta_hat":
             builder.Connect(signals[port.get_name()], port)
     contact = builder.AddNamedSystem(
-        "contact_estimator", ContactEstimator(plant_step, contact_detection))
+        "contact_estimator", ContactEstimator(plant_step, contact_detection, force_std))
     connect_inputs(builder, contact, signals)
     belief = dict(signals, x_foot=feet.GetOutputPort("x_foot"),
                   xdot_foot=feet.GetOutputPort("xdot_foot"), contact=contact.contact_output)

@@ -348,7 +348,7 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         x = context.get_continuous_state_vector().CopyToVector()
-        n, m = self._n, self._m
+        n = self._n
         p = self._active_problem.Eval(context)
         k = self._constraints.num_cone_rows
         if not k:

@@ -67,8 +67,8 @@ def test_with_the_feet_from_the_encoders_the_law_believes_it_tracks(
         paper_realistic_hybrid_logs):
     # The finding of docs/findings.md: through the believed lengths (errors
     # of −9 … +12 % on 1 m links) the controller sees its feet within
-    # 17 mm of x_d while the true feet are 118 mm away (measured), the
-    # force error is 140 N RMS and the actuators saturate (500 N·m). A
+    # 16 mm of x_d while the true feet are 117 mm away (measured), the
+    # force error is 125 N RMS and the actuators saturate (500 N·m). A
     # regression that let the belief see the true feet would shrink the gap.
     metrics = run_metrics(paper_realistic_hybrid_logs, real_time_factor=1.0)
     assert metrics["foot_rms_m"] >= 0.05

@@ -1,28 +1,130 @@
-# The controllers `quad-drake compare` runs, one set per plant step. The
-# baselines' gains are those `quad-drake tune` chose at that step on the
-# `tuning` scenario (docs/design.md, "Baselines and their tuning"; every run
-# of the search in docs/results.md); the adaptive controller runs with the
-# `paper` gains, as printed and with the integral force feedback; the
-# oracle is computed torque with the true model and the tuned gains.
-# joint PD: no gains keep its feet from sliding more than 5 mm under the
-# tuning scenario's per-leg length errors; these slide least.
 sets:
-  - time_step: 1.0e-3
-    controllers:
-      fuzzy_adaptive: &paper_law !FuzzyAdaptive {K_f: 1.0, omega: 0.003}
-      fuzzy_adaptive_hybrid: &hybrid_law !FuzzyAdaptive
-        {K_f: 1.0, omega: 0.003, K_force_integral: 20.0}
-      pd_gravity: !PdGravity {kp: 10000.0, kd: 300.0}
-      task_space_pd: !TaskSpacePd {kp: 20000.0, kd: 30.0}
-      computed_torque_perturbed: !ComputedTorque {kp: 6000.0, kd: 100.0, mass_scale: 1.2}
-      computed_torque_true: !ComputedTorque
-        {kp: 6000.0, kd: 100.0, mass_scale: 1.0, kinematic_error: [0.0, 0.0, 0.0]}
-  - time_step: 1.5e-3
-    controllers:
-      fuzzy_adaptive: *paper_law
-      fuzzy_adaptive_hybrid: *hybrid_law
-      pd_gravity: !PdGravity {kp: 300.0, kd: 100.0}
-      task_space_pd: !TaskSpacePd {kp: 20000.0, kd: 30.0}
-      computed_torque_perturbed: !ComputedTorque {kp: 6000.0, kd: 50.0, mass_scale: 1.2}
-      computed_torque_true: !ComputedTorque
-        {kp: 6000.0, kd: 50.0, mass_scale: 1.0, kinematic_error: [0.0, 0.0, 0.0]}
+- family: stance
+  scenario: tune_stance
+  time_step: 0.0015
+  controllers:
+    computed_torque: !ComputedTorque
+      kp: 10000.0
+      kd: 84.08964152537145
+    fuzzy_adaptive: !FuzzyAdaptive
+      gamma1: 70.71067811865476
+      gamma2: 70.71067811865476
+      omega: 0.008485281374238571
+      K_f: 1.4142135623730951
+      K_x: 106.06601717798213
+      Lambda: 100.0
+      K_force_integral: 0.0
+      omega_J: 0.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 2.0
+        qddot_span: 20.0
+        width: 1.0
+    fuzzy_adaptive_hybrid: !FuzzyAdaptive
+      gamma1: 50.0
+      gamma2: 50.0
+      omega: 0.006
+      K_f: 1.0
+      K_x: 75.0
+      Lambda: 100.0
+      K_force_integral: 20.0
+      omega_J: 0.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 2.0
+        qddot_span: 20.0
+        width: 1.0
+    pd_gravity:
+      kp: 1500.0
+      kd: 50.0
+    task_space_pd: !TaskSpacePd
+      kp: 95136.56920021768
+      kd: 84.08964152537145
+- family: realistic
+  scenario: tune_realistic
+  time_step: 0.001
+  controllers:
+    computed_torque: !ComputedTorque
+      kp: 2500.0
+      kd: 25.0
+    fuzzy_adaptive: !FuzzyAdaptive
+      gamma1: 100.0
+      gamma2: 100.0
+      omega: 0.0015
+      K_f: 0.25
+      K_x: 75.0
+      Lambda: 100.0
+      K_force_integral: 0.0
+      omega_J: 0.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 2.0
+        qddot_span: 20.0
+        width: 1.0
+    fuzzy_adaptive_hybrid: !FuzzyAdaptive
+      gamma1: 100.0
+      gamma2: 100.0
+      omega: 0.0015
+      K_f: 1.0
+      K_x: 75.0
+      Lambda: 100.0
+      K_force_integral: 20.0
+      omega_J: 0.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 2.0
+        qddot_span: 20.0
+        width: 1.0
+    pd_gravity:
+      kp: 2121.320343559643
+      kd: 70.71067811865476
+    task_space_pd: !TaskSpacePd
+      kp: 7071.067811865476
+      kd: 200.0
+- family: crawl
+  scenario: tune_crawl
+  time_step: 0.0015
+  controllers:
+    computed_torque: !ComputedTorque
+      kp: 1250.0
+      kd: 35.35533905932738
+    fuzzy_adaptive: !FuzzyAdaptive
+      gamma1: 100.0
+      gamma2: 100.0
+      omega: 0.003
+      K_f: 0.5
+      K_x: 106.06601717798213
+      Lambda: 100.0
+      K_force_integral: 0.0
+      omega_J: 0.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 2.0
+        qddot_span: 20.0
+        width: 1.0
+    fuzzy_adaptive_hybrid: !FuzzyAdaptive
+      gamma1: 141.4213562373095
+      gamma2: 141.4213562373095
+      omega: 0.002121320343559643
+      K_f: 1.0
+      K_x: 150.0
+      Lambda: 100.0
+      K_force_integral: 20.0
+      omega_J: 0.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 2.0
+        qddot_span: 20.0
+        width: 1.0
+    pd_gravity:
+      kp: 2522.6892457611434
+      kd: 100.0
+    task_space_pd: !TaskSpacePd
+      kp: 20000.0
+      kd: 118.9207115002721

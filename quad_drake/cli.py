@@ -121,12 +121,15 @@ def _plot(args):
 
 
 def _tune(args):
-    from quad_drake.tuning import format_tuning, tune
+    from quad_drake.tuning import FAMILIES, format_tuning, tune
 
-    chosen, rows = tune(args.scenario_file, args.out, workers=args.workers)
+    chosen, rows = tune(args.scenario_file, args.out, workers=args.workers,
+                        families=args.family or tuple(FAMILIES))
     print(format_tuning(rows))
-    print(f"\nchosen gains (copy into diagrams/baselines.yaml): "
-          f"{Path(args.out).resolve() / 'baselines.yaml'}")
+    out = Path(args.out).resolve()
+    print(f"\nchosen gains: {out / 'baselines.yaml'}, every run: {out / 'tuning.json'} "
+          f"(the project keeps them as diagrams/baselines.yaml and "
+          f"diagrams/tuning_record.json)")
     return 0
 
 
@@ -197,13 +200,16 @@ def main(argv=None):
                          help="output folder; results go to OUT/<scenario_name>/")
     compare.add_argument(
         "--baselines_file", default=None,
-        help="YAML of the compared controllers per plant step (default: the packaged "
+        help="YAML of the compared controllers per family (default: the packaged "
              "diagrams/baselines.yaml, written from `quad-drake tune`)")
     compare.set_defaults(run=_compare)
     tune = commands.add_parser(
-        "tune", help="grid-search the baselines' gains on the tuning scenario")
+        "tune", help="search every compared controller's gains on the tuning scenarios "
+                     "(about 40 min on 2 cores)")
     tune.add_argument("--scenario_file", default=DEFAULT_SCENARIO_FILE)
     tune.add_argument("--out", default="out/tune")
+    tune.add_argument("--family", action="append", choices=["stance", "realistic", "crawl"],
+                      help="tune only this family (repeatable; default: all)")
     tune.add_argument("--workers", type=positive_int, default=2,
                       help="simulations run at once, one per process (default: 2)")
     tune.set_defaults(run=_tune)

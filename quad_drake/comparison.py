@@ -1,18 +1,22 @@
 """``quad-drake compare``: every controller on the same scenario, side by side.
 
-Same push, initial state, uncertainty, noise and seed for all; only the
-``controller`` field changes. The rows are those that
-``diagrams/baselines.yaml`` stores for the scenario's plant step: the
-adaptive controller as the paper prints it and with the integral force
-feedback (the ``paper`` gains), and the baselines with the gains
-``quad-drake tune`` chose at that step; at a step with no tuned set, the
-configs' defaults (``UNTUNED``), said so in the report. The scenario's own
-controller is added when it is none of the rows. Writes ``comparison.json``
-({"scenario": ..., "tuned": bool, "controllers": {NAME: metrics}}),
+Same push, initial state, uncertainty, noise, sensing and seed for all;
+only the ``controller`` field changes, except in the oracle row. The rows
+are the controllers ``quad-drake tune`` tuned for the scenario's family
+(``quad_drake.tuning.family_of``), as ``diagrams/baselines.yaml`` stores
+them, and two more: ``paper_law``, the adaptive law with every gain as the
+paper prints it, and ``computed_torque_true``, the oracle: the tuned
+computed-torque controller run with a belief equal to the truth (the
+nominal model's defaults, which are the robot description's values, and no
+length error). Where the family's gains were tuned at another plant step
+the report says so. The scenario's own controller is added when it is none
+of the rows. Writes ``comparison.json`` ({"scenario": ..., "family": ...,
+"tuned_time_step": ..., "controllers": {NAME: metrics}, "statuses": ...}),
 ``comparison.md`` and overlay plots.
 """
 
 import copy
+import dataclasses
 import json
 import sys
 from importlib.resources import files
@@ -22,38 +26,55 @@ import numpy as np
 
 from quad_drake.analysis.metrics import GAIT_METRICS, METRICS, run_metrics
 from quad_drake.analysis.plotting import plt, save_figure
-from quad_drake.control.computed_torque import ComputedTorque
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
-from quad_drake.control.pd_gravity import PdGravity
-from quad_drake.control.task_space_pd import TaskSpacePd
+from quad_drake.control.nominal_model import NominalModel
 from quad_drake.files import write_atomically
+from quad_drake.scenario import ScenarioError
 from quad_drake.simulation import (
     STATUS_INTERRUPTED, STATUS_TERMINATED, simulate)
-from quad_drake.tuning import load_baselines
+from quad_drake.tuning import family_of, load_baselines
 
 DEFAULT_BASELINES_FILE = str(files("quad_drake.diagrams").joinpath("baselines.yaml"))
-# Row name -> controller config, where no tuned set exists for the step.
-UNTUNED = {
-    "fuzzy_adaptive": FuzzyAdaptive(K_f=1.0, omega=0.003),
-    "fuzzy_adaptive_hybrid": FuzzyAdaptive(K_f=1.0, omega=0.003, K_force_integral=20.0),
-    "pd_gravity": PdGravity(),
-    "task_space_pd": TaskSpacePd(),
-    "computed_torque_perturbed": ComputedTorque(),
-    "computed_torque_true": ComputedTorque(mass_scale=1.0,
-                                           kinematic_error=[0.0, 0.0, 0.0]),
-}
+# The adaptive law with the paper's printed gains (Sec. V).
+PAPER_LAW = FuzzyAdaptive()
+# The oracle row: this tuned row's controller with the true model as belief.
+ORACLE = ("computed_torque_true", "computed_torque")
 
 
 def compared_controllers(scenario, baselines_file=DEFAULT_BASELINES_FILE):
-    """(row name -> config, tuned?) for ``scenario``'s plant step, with the
-    scenario's own controller as the row "scenario" if it is none of them."""
-    controllers = load_baselines(baselines_file).for_step(
-        scenario.plant_config.time_step)
-    tuned = bool(controllers)
-    controllers = controllers or dict(UNTUNED)
+    """(row name -> config, the tuned set) for ``scenario``'s family, with
+    the scenario's own controller as the row "scenario" if it is none of
+    them; ScenarioError if the file has no set for the family."""
+    family = family_of(scenario)
+    tuned = load_baselines(baselines_file).for_family(family)
+    if tuned is None:
+        raise ScenarioError(f"{baselines_file}: no tuned controllers for the family "
+                            f"'{family}' (run quad-drake tune)")
+    controllers = {"paper_law": PAPER_LAW, **tuned.controllers}
+    if ORACLE[1] in controllers:
+        controllers[ORACLE[0]] = controllers[ORACLE[1]]
     if scenario.controller not in controllers.values():
         controllers["scenario"] = scenario.controller
     return controllers, tuned
+
+
+def belief_overrides(name) -> dict:
+    """The scenario fields a row changes besides its controller, as YAML
+    reads them: for the oracle, a belief equal to the truth."""
+    if name != ORACLE[0]:
+        return {}
+    return {"nominal_model": dataclasses.asdict(NominalModel()),
+            "kinematic_error": [0.0, 0.0, 0.0]}
+
+
+def row_scenario(scenario, name, config):
+    """The scenario of one comparison row: ``scenario`` with ``config`` as its
+    controller and ``belief_overrides``."""
+    variant = copy.deepcopy(scenario)
+    variant.controller = copy.deepcopy(config)
+    for field, value in belief_overrides(name).items():
+        setattr(variant, field, NominalModel(**value) if field == "nominal_model" else value)
+    return variant
 
 
 def _overlay(runs, key_fn, ylabel, title, path):
@@ -76,8 +97,7 @@ def compare(scenario, scenario_name, out_dir, baselines_file=DEFAULT_BASELINES_F
     results, runs, statuses = {}, {}, {}
     controllers, tuned = compared_controllers(scenario, baselines_file)
     for name, config in controllers.items():
-        variant = copy.deepcopy(scenario)
-        variant.controller = copy.deepcopy(config)
+        variant = row_scenario(scenario, name, config)
         progress.write(f"[compare] {name} ...\n")
         result = simulate(variant, scenario_name=f"{scenario_name}/{name}",
                           progress_stream=progress)
@@ -88,13 +108,15 @@ def compare(scenario, scenario_name, out_dir, baselines_file=DEFAULT_BASELINES_F
         if result.status in (STATUS_INTERRUPTED, STATUS_TERMINATED):
             # Stopped by a signal: the rows so far are written, no more run.
             break
-    report = {"scenario": scenario_name, "tuned": tuned, "controllers": results,
+    report = {"scenario": scenario_name, "family": tuned.family,
+              "tuning_scenario": tuned.scenario, "tuned_time_step": tuned.time_step,
+              "time_step": scenario.plant_config.time_step, "controllers": results,
               "statuses": statuses}
     write_atomically(out_dir / "comparison.json", json.dumps(report, indent=2) + "\n")
     write_atomically(out_dir / "comparison.md", format_comparison(report, statuses) + "\n")
     _overlay(runs, lambda logs: np.linalg.norm(
-        (logs["x_foot"] - logs["x_des"]).reshape(-1, 4, 3), axis=2).max(axis=1),
-        "worst foot |x − x_d| (m)", f"{scenario_name}: foot tracking",
+        (logs["x_foot_true"] - logs["x_des"]).reshape(-1, 4, 3), axis=2).max(axis=1),
+        "worst true foot |x − x_d| (m)", f"{scenario_name}: foot tracking",
         out_dir / "comparison_tracking.png")
     _overlay(runs, lambda logs: np.linalg.norm(
         (logs["F_meas"] - logs["F_des"]).reshape(-1, 4, 3), axis=2).max(axis=1),
@@ -106,13 +128,17 @@ def compare(scenario, scenario_name, out_dir, baselines_file=DEFAULT_BASELINES_F
 def format_comparison(report, statuses=None) -> str:
     """A markdown table of a comparison report."""
     header = "| controller | " + " | ".join(METRICS) + " |"
-    tuned = ("baselines tuned at this plant step by `quad-drake tune`" if report["tuned"]
-             else "**no tuned baselines for this plant step: default gains**")
+    tuned = (f"family `{report['family']}`, gains tuned by `quad-drake tune` on "
+             f"`{report['tuning_scenario']}`")
+    if abs(report["tuned_time_step"] - report["time_step"]) > 1e-12:
+        tuned += (f" at a {1e3 * report['tuned_time_step']:g} ms plant step "
+                  f"(this scenario: {1e3 * report['time_step']:g} ms)")
     lines = [f"Scenario `{report['scenario']}` ({tuned})", "", header,
              "|" + "---|" * (len(METRICS) + 1)]
     for name, row in report["controllers"].items():
         status = "" if not statuses or statuses[name] == "completed" else f" ({statuses[name]})"
-        cells = [f"{row['foot_rms_m'] * 1e3:.3f} mm", f"{row['force_rms_N']:.2f}",
+        cells = [f"{row['foot_rms_m'] * 1e3:.3f} mm", f"{row['foot_rms_measured_m'] * 1e3:.3f} mm",
+                 f"{row['force_rms_N']:.2f}",
                  f"{row['max_tilt_deg']:.3f}", f"{row['max_slip_m'] * 1e3:.3f} mm",
                  f"{row['peak_torque_Nm']:.1f}", f"{row['infeasible_time_s']:.2f}",
                  f"{row['real_time_factor']:.2f}"]
@@ -126,6 +152,7 @@ def format_comparison(report, statuses=None) -> str:
         for name, row in walks.items():
             cells = [f"{row['distance_m']:.3f}", f"{row['mean_speed_mps']:.4f}",
                      f"{row['min_stability_margin_m'] * 100:.1f} cm",
+                     f"{row['lost_support_time_s']:.2f}",
                      f"{row['max_touchdown_force_N']:.0f}", f"{row['force_rms_3leg_N']:.2f}",
                      f"{row['force_rms_4leg_N']:.2f}"]
             lines.append(f"| {name} | " + " | ".join(cells) + " |")

@@ -7,7 +7,6 @@ import pytest
 
 from quad_drake.cli import main
 from quad_drake.analysis.metrics import METRICS, run_metrics
-from quad_drake.comparison import UNTUNED
 
 
 def test_compare_writes_every_controller_with_exactly_the_metric_keys(tmp_path, capsys):
@@ -17,26 +16,31 @@ def test_compare_writes_every_controller_with_exactly_the_metric_keys(tmp_path, 
     out_dir = tmp_path / "paper"
     report = json.loads((out_dir / "comparison.json").read_text())
     assert report["scenario"] == "paper"
-    # The tuned set of paper's 1.5 ms step, paper's own law among its rows.
-    assert report["tuned"] is True
-    assert set(report["controllers"]) == set(UNTUNED)
-    for row in report["controllers"].values():
-        assert list(row) == list(METRICS)
-        assert all(np.isfinite(value) and value >= 0 for value in row.values())
-    # The same law with the true model tracks the feet better than with the
-    # wrong one: the comparison really changes only the controller.
+    # The stance family's tuned rows, the printed law and the oracle.
+    assert report["family"] == "stance"
+    assert set(report["controllers"]) == {
+        "paper_law", "fuzzy_adaptive", "fuzzy_adaptive_hybrid", "pd_gravity",
+        "task_space_pd", "computed_torque", "computed_torque_true", "scenario"}
     rows = report["controllers"]
-    assert (rows["computed_torque_true"]["foot_rms_m"]
-            < rows["computed_torque_perturbed"]["foot_rms_m"])
+    for name, row in rows.items():
+        assert list(row) == list(METRICS)
+        if report["statuses"][name] == "completed":
+            assert all(np.isfinite(value) and value >= 0 for value in row.values())
+    # The printed gains fall within 0.25 s (the paper_literal_gains finding).
+    assert report["statuses"]["paper_law"].startswith("stopped: trunk fell")
+    # The same law with the true model tracks the feet better than with the
+    # believed one: the oracle row changes the belief, nothing else.
+    assert rows["computed_torque_true"]["foot_rms_m"] < rows["computed_torque"]["foot_rms_m"]
     for name in ("comparison.md", "comparison_tracking.png", "comparison_forces.png"):
         assert (out_dir / name).stat().st_size > 0
-    assert "computed_torque_perturbed" in capsys.readouterr().out
+    assert "computed_torque_true" in capsys.readouterr().out
 
 
 def test_metrics_on_a_hand_made_log():
     t = np.linspace(0.0, 4.0, 401)
     n = len(t)
     logs = {"t": t, "x_foot": np.full((n, 12), 0.001), "x_des": np.zeros((n, 12)),
+            "x_foot_true": np.tile([0.003, 0.0, 0.004], (n, 4)),
             "F_meas": np.tile([3.0, 4.0, 70.0], (n, 4)), "F_des": np.tile([0.0, 0.0, 70.0], (n, 4)),
             "rpy_WB": np.column_stack([np.full(n, np.radians(1.0)), np.zeros((n, 2))]),
             "p_WF": np.zeros((n, 12)), "tau": np.full((n, 12), -900.0),
@@ -49,6 +53,6 @@ def test_metrics_on_a_hand_made_log():
     logs["feasible"][100:150] = 0.0  # 50 samples of 10 ms
     row = run_metrics(logs, 0.5)
     assert row == pytest.approx({
-        "foot_rms_m": 0.001, "force_rms_N": 5.0, "max_tilt_deg": 1.0,
+        "foot_rms_m": 0.005, "foot_rms_measured_m": 0.001 * np.sqrt(3), "force_rms_N": 5.0, "max_tilt_deg": 1.0,
         "max_slip_m": 0.002, "peak_torque_Nm": 7.0, "infeasible_time_s": 0.5,
         "real_time_factor": 0.5}, rel=1e-12)

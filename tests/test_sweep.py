@@ -8,7 +8,9 @@ import pytest
 
 from conftest import SCENARIO_FILE
 from quad_drake.cli import main
+from quad_drake.control.nominal_model import NominalModel
 from quad_drake.files import write_atomically
+from quad_drake.scenario import scenario_from_yaml
 from quad_drake.sweep import runner
 from quad_drake.sweep.report import wilson_interval
 from quad_drake.sweep.spec import load_sweep
@@ -117,6 +119,12 @@ def test_every_shipped_sweep_resolves_into_valid_runs(name):
     path = SCENARIO_FILE.parent / "sweeps" / f"{name}.yaml"
     spec = load_sweep(path, SCENARIO_FILE)
     assert len(spec.runs) == len({run.id for run in spec.runs}) >= 8
+    # The compared oracle believes the truth; every other row the base's belief.
+    for run in spec.runs:
+        scenario = scenario_from_yaml(run.scenario_yaml)
+        if run.controller == "computed_torque_true":
+            assert scenario.nominal_model == NominalModel()
+            assert scenario.kinematic_error == [0.0, 0.0, 0.0]
 
 
 def test_an_unreachable_scheduler_and_a_bad_worker_count_are_one_line_errors(

@@ -1,15 +1,25 @@
-"""The baselines' tuning: its criterion, its scenario, and the stored result."""
+"""The one tuning of every compared controller: its search, its criterion, its
+scenarios, and the stored result against its record."""
 
 import dataclasses
+import json
 from pathlib import Path
 
+import pytest
 
 from conftest import SCENARIO_FILE, named_scenario
-from quad_drake.comparison import UNTUNED, compared_controllers
+from quad_drake.comparison import compared_controllers
 from quad_drake.control.pd_gravity import PdGravity
-from quad_drake.tuning import GRIDS, STEPS, choose, load_baselines
+from quad_drake.motion.stance import Sway
+from quad_drake.tuning import (
+    BUDGET, FAMILIES, SEARCHES, choose, coordinate_search, family_of, gains_of,
+    load_baselines)
 
-BASELINES_FILE = Path(SCENARIO_FILE).parent / "baselines.yaml"
+DIAGRAMS = Path(SCENARIO_FILE).parent
+BASELINES_FILE = DIAGRAMS / "baselines.yaml"
+RECORD_FILE = DIAGRAMS / "tuning_record.json"
+EVALUATION = ("paper", "paper_sway", "paper_hybrid", "paper_realistic",
+              "paper_realistic_hybrid", "crawl", "crawl_push", "crawl_realistic")
 
 
 def row(foot, force, admissible=True, slip=1e-3, **gains):
@@ -27,36 +37,102 @@ def test_the_criterion_is_least_foot_rms_among_admissible_runs_ties_to_force():
                   )["gains"] == {"kp": 6}
 
 
-def test_the_tuning_scenario_is_not_an_evaluation_scenario():
-    tuning = named_scenario("tuning")
-    for name in ("paper", "paper_sway", "paper_realistic"):
-        other = named_scenario(name)
-        assert tuning.kinematic_error != other.kinematic_error
-        assert tuning.disturbance != other.disturbance
+def run_search(objective, groups=2, budget=BUDGET):
+    """Drives ``coordinate_search`` with foot RMS = objective(exponents)."""
+    search = coordinate_search(None, tuple((f"g{i}",) for i in range(groups)), budget)
+    evaluated, points = [], search.send(None)
+    try:
+        while True:
+            rows = [dict(row(objective(p), 1.0), exponents=list(p)) for p in points]
+            evaluated += rows
+            points = search.send(rows)
+    except StopIteration:
+        return evaluated
 
 
-def test_the_stored_baselines_come_from_the_search_at_both_steps():
+def test_the_search_walks_past_any_edge_to_the_optimum_within_its_budget():
+    # The optimum 2^5 = 32 times the start in the first gain, 1/2^1.5 in the
+    # second: outside any 4-point grid about the start.
+    evaluated = run_search(lambda p: (p[0] - 5.0) ** 2 + (p[1] + 1.5) ** 2 + 1.0)
+    assert len(evaluated) <= BUDGET
+    assert len({tuple(r["exponents"]) for r in evaluated}) == len(evaluated)
+    assert choose(evaluated)["exponents"] == [5.0, -1.5]
+
+
+def test_an_inadmissible_region_is_avoided_and_the_budget_counts_runs():
+    evaluated = run_search(lambda p: 1.0 + abs(p[0] - 3.0) if p[0] < 2.5 else 1e3,
+                           groups=1, budget=6)
+    assert len(evaluated) == 6
+    assert choose(evaluated)["exponents"][0] <= 2.5
+
+
+def test_gains_scale_each_group_together():
+    base, groups = SEARCHES["fuzzy_adaptive"]
+    gains = gains_of(base, groups, (1.0, 0.0, -1.0, 2.0))
+    assert gains == {"K_x": 2 * base.K_x, "K_f": base.K_f, "omega": base.omega / 2,
+                     "gamma1": 4 * base.gamma1, "gamma2": 4 * base.gamma2}
+
+
+def test_every_evaluation_scenario_has_a_family_whose_tuning_scenario_differs():
+    assert {family_of(named_scenario(name)) for name in EVALUATION} == set(FAMILIES)
+    for name in EVALUATION:
+        evaluated = named_scenario(name)
+        tuning = named_scenario(FAMILIES[family_of(evaluated)])
+        assert tuning.kinematic_error != evaluated.kinematic_error
+        assert (tuning.disturbance != evaluated.disturbance
+                or tuning.motion != evaluated.motion)
+    assert family_of(named_scenario("paper_realistic")) == "realistic"
+    assert named_scenario("tune_realistic").foot_sensing == "encoders"
+
+
+@pytest.mark.parametrize("family", FAMILIES)
+def test_each_tuning_run_scores_three_periods_of_its_slowest_input(family):
+    scenario = named_scenario(FAMILIES[family])
+    periods = [1.0 / scenario.disturbance.frequency]
+    if isinstance(scenario.motion, Sway):
+        periods.append(1.0 / scenario.motion.frequency)
+    if family == "crawl":
+        crawl = scenario.motion
+        assert crawl.cycles >= 3
+        periods = [crawl.step_length / crawl.forward_speed]
+        # The whole walk and its return to the stance are inside the run.
+        assert scenario.duration >= crawl.start_time + crawl.cycles * periods[0] + 2.0
+    else:
+        assert scenario.duration - 2.0 >= 3 * max(periods)
+
+
+def test_the_stored_gains_are_the_record_s_choices_within_the_budget():
     baselines = load_baselines(BASELINES_FILE)
-    steps = {named_scenario("tuning", text).plant_config.time_step for text in STEPS.values()}
-    assert {s.time_step for s in baselines.sets} == steps
-    for step in steps:
-        controllers = baselines.for_step(step)
-        assert set(controllers) == set(UNTUNED)
-        for name, (base, grid) in GRIDS.items():
-            config = controllers[name]
+    record = json.loads(RECORD_FILE.read_text())
+    assert record["budget"] == BUDGET
+    assert {s.family for s in baselines.sets} == set(FAMILIES)
+    for tuned in baselines.sets:
+        assert tuned.scenario == FAMILIES[tuned.family]
+        assert tuned.time_step == named_scenario(tuned.scenario).plant_config.time_step
+        assert set(tuned.controllers) == set(SEARCHES)
+        for name, (base, groups) in SEARCHES.items():
+            rows = [r for r in record["runs"]
+                    if r["family"] == tuned.family and r["controller"] == name]
+            assert sum(r["status"] != "invalid" for r in rows) <= BUDGET
+            chosen = choose(rows)
+            assert chosen.get("chosen"), (tuned.family, name)
+            config = tuned.controllers[name]
             assert type(config) is type(base)
-            for field, values in grid.items():
-                assert getattr(config, field) in values, (step, name, field)
-            # Nothing but the searched gains differs from the base config.
-            assert dataclasses.replace(config, **{f: getattr(base, f) for f in grid}) == base
+            fields = [f for group in groups for f in group]
+            assert {f: getattr(config, f) for f in fields} == pytest.approx(chosen["gains"])
+            # Nothing but the searched gains differs from the starting config.
+            assert dataclasses.replace(config, **{f: getattr(base, f) for f in fields}) == base
 
 
-def test_compare_runs_the_set_of_the_scenarios_step_and_adds_its_own_controller():
-    paper = named_scenario("paper")
-    controllers, tuned = compared_controllers(paper, BASELINES_FILE)
-    assert tuned and set(controllers) == set(UNTUNED)  # paper's law is a row
+def test_compare_runs_the_family_s_set_the_printed_law_and_the_oracle():
+    controllers, tuned = compared_controllers(named_scenario("paper"), BASELINES_FILE)
+    assert tuned.family == "stance"
+    # paper's own hand-picked gains are not the tuned ones: their own row.
+    assert set(controllers) == {"paper_law", "computed_torque_true", "scenario", *SEARCHES}
+    assert controllers["scenario"] == named_scenario("paper").controller
+    assert controllers["computed_torque_true"] == controllers["computed_torque"]
     odd = named_scenario("paper", "{controller: !PdGravity {kp: 1.0}}")
     controllers, _ = compared_controllers(odd, BASELINES_FILE)
     assert controllers["scenario"] == PdGravity(kp=1.0)
-    untuned = named_scenario("paper", "{plant_config: {time_step: 2.0e-3}}")
-    assert compared_controllers(untuned, BASELINES_FILE) == (dict(UNTUNED), False)
+    _, tuned = compared_controllers(named_scenario("crawl_realistic"), BASELINES_FILE)
+    assert tuned.family == "crawl"

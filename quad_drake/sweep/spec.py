@@ -7,7 +7,9 @@ A sweep file (YAML) holds:
       scenario_file: F         #   from this one (relative to the sweep file)
       scenario_text: "{duration: 6.0}"   # optional overrides
     controllers: compared      # optional: "compared" (the rows quad-drake
-                               #   compare runs at the base's plant step), a
+                               #   compare runs for the base's family, the
+                               #   oracle with the truth as its belief, left
+                               #   out of sweeps over the belief), a
                                #   list of tagged configs, or a map name ->
                                #   config; default: the base's controller
     seeds: 3                   # random_seed 0 … seeds−1 for every point
@@ -36,7 +38,8 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load
 
-from quad_drake.comparison import DEFAULT_BASELINES_FILE, compared_controllers
+from quad_drake.comparison import (
+    DEFAULT_BASELINES_FILE, belief_overrides, compared_controllers)
 from quad_drake.scenario import (
     Scenario, ScenarioError, load_scenario, read_yaml, scenario_to_yaml, with_overrides)
 
@@ -152,7 +155,7 @@ def _controllers(data, base, where, baselines_file):
         return {type(base.controller).__name__: None}
     if value == "compared":
         configs, _ = compared_controllers(base, baselines_file)
-        return {name: {"controller": _untyped_controller(config)}
+        return {name: {"controller": _untyped_controller(config), **belief_overrides(name)}
                 for name, config in configs.items()}
     if isinstance(value, list):
         named, counts = {}, {}
@@ -195,6 +198,12 @@ def load_sweep(filename, default_scenario_file) -> SweepSpec:
         success[key] = float(value)
     paths, points = _points(data, where)
     controllers = _controllers(data, base, where, DEFAULT_BASELINES_FILE)
+    if data.get("controllers") == "compared":
+        # The oracle's belief is the truth: in a sweep over the belief its
+        # runs would all be one run.
+        for name in list(controllers):
+            if any(path.split(".")[0] in belief_overrides(name) for path in paths):
+                del controllers[name]
     runs = []
     for point, (name, controller), seed in itertools.product(
             points, controllers.items(), range(seeds)):

@@ -1,3 +1,7 @@
+# The controllers `quad-drake compare` runs, one set per family, as
+# `quad-drake tune` chose them (quad_drake/tuning.py; every run of the search
+# in diagrams/tuning_record.json). Written by the tune command: rerun it
+# rather than edit by hand.
 sets:
 - family: stance
   scenario: tune_stance

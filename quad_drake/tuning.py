@@ -73,6 +73,13 @@ SEARCHES = {
     "computed_torque": (ComputedTorque(), (("kp",), ("kd",))),
 }
 BUDGET = 24
+# The first lines of the chosen gains' file.
+BASELINES_HEADER = """\
+# The controllers `quad-drake compare` runs, one set per family, as
+# `quad-drake tune` chose them (quad_drake/tuning.py; every run of the search
+# in diagrams/tuning_record.json). Written by the tune command: rerun it
+# rather than edit by hand.
+"""
 MAX_SLIP_M = 0.005
 MIN_SPEED_FRACTION = 0.9
 # The search stops refining below this exponent step (a factor 2^⅛).
@@ -291,7 +298,7 @@ def tune(scenario_file, out_dir, workers=2, progress=sys.stderr, families=tuple(
                                        time_step=float(scenario.plant_config.time_step),
                                        controllers=controllers))
     _record(out_dir, rows, budget, done=True)
-    write_atomically(out_dir / "baselines.yaml", yaml_dump_typed(chosen))
+    write_atomically(out_dir / "baselines.yaml", BASELINES_HEADER + yaml_dump_typed(chosen))
     return chosen, rows
 
 

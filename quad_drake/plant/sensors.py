@@ -264,22 +264,25 @@ class TrueKinematics(_PlantKinematics):
             prerequisites_of_calc={self.plant_state_input.ticket(),
                                    self.contact_results_input.ticket()})
 
-    def _slip_speeds(self, context) -> np.ndarray:
+    def _contact_truth(self, context):
+        """(slip speeds (4), m/s; 1.0 for a foot with a nonzero contact force
+        (4)) from one pass over the contact results."""
         results = self.contact_results_input.Eval(context)
-        speeds = np.zeros(NUM_LEGS)
+        speeds, touching = np.zeros(NUM_LEGS), np.zeros(NUM_LEGS)
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
             for body in (info.bodyA_index(), info.bodyB_index()):
                 leg = self._leg_of_body.get(body)
                 if leg is not None:
                     speeds[leg] = max(speeds[leg], info.slip_speed())
-        return speeds
+                    if np.any(info.contact_force() != 0.0):
+                        touching[leg] = 1.0
+        return speeds, touching
 
     def _calc_truth(self, context, output):
         plant = self._plant
         plant_context = self.plant_context(context)
-        results = self.contact_results_input.Eval(context)
-        touching = np.any(foot_forces(results, self._leg_of_body) != 0.0, axis=1)
+        speeds, touching = self._contact_truth(context)
         x_foot, _ = leg_kinematics(self.plant_state_input.Eval(context)[self._q_index],
                                    self._geometry.offsets)
         X_WB = plant.EvalBodyPoseInWorld(plant_context, self._trunk_frame.body())
@@ -289,7 +292,7 @@ class TrueKinematics(_PlantKinematics):
                                          plant.world_frame()).ravel()
                for F in self._foot_frames]
             + [plant.CalcCenterOfMassPositionInWorld(plant_context, self._instances),
-               self._slip_speeds(context), touching.astype(float), x_foot.ravel()]))
+               speeds, touching, x_foot.ravel()]))
 
 
 class GroundTruth(SplitVector):

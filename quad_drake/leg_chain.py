@@ -59,15 +59,3 @@ def leg_kinematics(q, offsets):
         _cross(axis_2, points[2] - points[1], column)
         J[leg, :, 2] = column
     return x, J
-
-
-def offsets_of_lengths(theta, sides) -> np.ndarray:
-    """``leg_kinematics``' offsets (n, 4, 3) of a leg with link lengths
-    θ = (L1, L2, L3) (n, 3) (m), the paper's leg: p₀ = 0, L1 lateral
-    (side +1 left, −1 right), L2 and L3 along −z."""
-    theta = np.asarray(theta, dtype=float)
-    offsets = np.zeros((len(theta), 4, 3))
-    offsets[:, 1, 1] = np.asarray(sides, dtype=float) * theta[:, 0]
-    offsets[:, 2, 2] = -theta[:, 1]
-    offsets[:, 3, 2] = -theta[:, 2]
-    return offsets

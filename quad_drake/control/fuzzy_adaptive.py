@@ -241,15 +241,14 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         super().__init__()
         gains = (gains or FuzzyAdaptive()).validate()
         if not torque_sensor:
-            gains = dataclasses.replace(gains, K_f=0.0)
+            # Without e_J: no K_f e_J term and no descent of e_J.
+            gains = dataclasses.replace(gains, K_f=0.0, omega_J=0.0)
         self._gains = gains
         # Γ¹, Γ² of (29)–(30).
         self._gammas = np.array([gains.gamma1, gains.gamma2])
         # Ω (1 + K_f) of (41).
         self._theta_rate = gains.omega * (1.0 + gains.K_f)
         self._no_torque_reading = np.zeros((NUM_LEGS, 3))
-        # Ω_J needs e_J, so the torque sensor.
-        self._omega_J = gains.omega_J if torque_sensor else 0.0
         # η̇ without the extension.
         self._zero_eta = np.zeros(NUM_JOINTS)
         self._fuzzy = FuzzyApproximator(gains.fuzzy, np.asarray(q_middle, float))
@@ -387,10 +386,10 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
                 m.N @ (self.F_des_input.Eval(context) - m.F)[m.stance])
         rates = state_derivatives(*self._sliding_arguments(context, m, x), self._gammas,
                                   eta_dot)
-        if self._omega_J > 0:
+        if g.omega_J > 0:
             theta_hat = x[self._theta_start:].reshape(NUM_LEGS, 3)
             e_J = np.einsum("ljk,lk->lj", m.F_B, theta_hat) - m.tau_contact
-            scale = self._omega_J / (1.0 + np.einsum("ljk,ljk->l", m.F_B, m.F_B))
+            scale = g.omega_J / (1.0 + np.einsum("ljk,ljk->l", m.F_B, m.F_B))
             rates[self._theta_start:] -= (scale[:, None] * np.einsum(
                 "ljk,lj->lk", m.F_B, e_J)).ravel()
         derivatives.get_mutable_vector().SetFromVector(rates)

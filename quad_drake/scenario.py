@@ -30,7 +30,7 @@ from quad_drake.forces.push_observer import PushObserverConfig
 from quad_drake.forces.wrench import PUSH_KNOWLEDGE
 from quad_drake.motion.registry import MotionConfig
 from quad_drake.motion.stance import Stance
-from quad_drake.plant.disturbance import DisturbanceConfig
+from quad_drake.plant.disturbance import DisturbanceConfig, Sinusoid
 from quad_drake.plant.sensors import SensorNoise
 
 
@@ -71,8 +71,9 @@ class Scenario:
             integration_scheme="runge_kutta3", max_step_size=5e-4,
             use_error_control=False, target_realtime_rate=0.0,
             publish_every_time_step=False))
-    # The external push on the trunk.
-    disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
+    # The external push on the trunk, chosen by its config's tag:
+    # !Sinusoid (the paper's; an untagged map) or !Impulse (a force pulse).
+    disturbance: DisturbanceConfig = field(default_factory=Sinusoid)
     # Measurement noise of the sensors (all zero: noise-free).
     sensor_noise: SensorNoise = field(default_factory=SensorNoise)
     # Where the belief's foot positions x_foot, xdot_foot come from:

@@ -6,7 +6,7 @@ from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.framework import DiagramBuilder
 
-from quad_drake.plant.disturbance import DisturbanceSource
+from quad_drake.plant.disturbance import DisturbanceSource, Impulse, Sinusoid
 from quad_drake.plant.model import TRUNK_BODY, add_quadruped
 
 
@@ -14,7 +14,8 @@ def make(weld_trunk=False, **kwargs):
     handles = add_quadruped(DiagramBuilder(), weld_trunk=weld_trunk)
     plant = handles.plant
     trunk = plant.GetBodyByName(TRUNK_BODY)
-    system = DisturbanceSource(plant, trunk, **kwargs)
+    push = kwargs.pop("push", None) or Sinusoid(**kwargs)
+    system = DisturbanceSource(plant, trunk, push)
     return plant, trunk, system, system.CreateDefaultContext()
 
 
@@ -78,3 +79,27 @@ def test_the_force_does_not_depend_on_the_state_and_a_welded_trunk_gets_none():
 def test_bad_parameters_are_clear_errors(kwargs):
     with pytest.raises(ValueError):
         make(**kwargs)
+
+
+def test_an_impulse_is_a_rectangular_pulse_of_its_impulse_toward_its_heading():
+    push = Impulse(impulse_Ns=9.0, pulse_s=0.1, start_time=1.0, heading_deg=90.0)
+    plant, trunk, system, context = make(push=push)
+    times = np.arange(0.0, 2.0, 1e-3)
+    forces = []
+    for t in times:
+        context.SetTime(t)
+        forces.append(system.f_ext_output.Eval(context).copy())
+    forces = np.array(forces)
+    np.testing.assert_allclose(forces.sum(axis=0) * 1e-3, [0.0, 9.0, 0.0], atol=1e-9)
+    on = np.linalg.norm(forces, axis=1) > 0
+    assert times[on].min() == pytest.approx(1.0) and times[on].max() == pytest.approx(1.099)
+    np.testing.assert_allclose(forces[on][0], [0.0, 90.0, 0.0], atol=1e-12)
+
+
+@pytest.mark.parametrize("push, name", [
+    (Impulse(pulse_s=0.0), "pulse_s"), (Impulse(impulse_Ns=-1.0), "impulse_Ns"),
+    (Impulse(p_BQ=[0.0, 0.0]), "p_BQ"), (Sinusoid(frequency=0.0), "frequency"),
+])
+def test_bad_pushes_name_their_field(push, name):
+    with pytest.raises(ValueError, match=name):
+        make(push=push)

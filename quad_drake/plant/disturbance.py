@@ -1,6 +1,8 @@
-"""The external push f_ext(t) on the trunk (paper Sec. V)."""
+"""The external push f_ext(t) on the trunk: the paper's sinusoid (Sec. V),
+or a rectangular impulse, as the field reports push recovery."""
 
 import math
+import typing
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -10,14 +12,16 @@ from quad_drake.conventions import P_B_REAR_MIDDLE
 from quad_drake.plant.leg_kinematics import BodyState, trunk_rotation
 
 
-def _push(t, amplitude, omega, phase, direction_W):
-    """A sin(ω t + φ) d̂ (N)."""
-    return amplitude * math.sin(omega * t + phase) * direction_W
+def _check_point(p_BQ):
+    value = np.asarray(p_BQ, dtype=float)
+    if value.shape != (3,) or not np.all(np.isfinite(value)):
+        raise ValueError(f"p_BQ: must be 3 finite numbers, got {list(np.ravel(value))}")
 
 
 @dataclass
-class DisturbanceConfig:
-    """The push f_ext(t) = amplitude · sin(2π frequency t + phase) · direction."""
+class Sinusoid:
+    """The push f_ext(t) = amplitude · sin(2π frequency t + phase) · direction
+    (``disturbance: !Sinusoid {...}``; an untagged map means it)."""
 
     # Peak force (N); 0 disables the push.
     amplitude: float = 15.0
@@ -39,31 +43,89 @@ class DisturbanceConfig:
             raise ValueError(f"amplitude: must be >= 0, got {self.amplitude}")
         if not self.frequency > 0:
             raise ValueError(f"frequency: must be > 0, got {self.frequency}")
-        for name in ("direction_W", "p_BQ"):
-            value = np.asarray(getattr(self, name), dtype=float)
-            if value.shape != (3,) or not np.all(np.isfinite(value)):
-                raise ValueError(f"{name}: must be 3 finite numbers, got {list(value)}")
-        if not np.linalg.norm(self.direction_W) > 0:
+        direction = np.asarray(self.direction_W, dtype=float)
+        if direction.shape != (3,) or not np.all(np.isfinite(direction)):
+            raise ValueError(f"direction_W: must be 3 finite numbers, got {list(direction)}")
+        if not np.linalg.norm(direction) > 0:
             raise ValueError("direction_W: must not be the zero vector")
+        _check_point(self.p_BQ)
         return self
+
+    def pushes(self) -> bool:
+        """False when the force is zero at every time."""
+        return self.amplitude != 0.0
 
     def force_W(self, t):
         """f_ext at time t (s), in the world frame (N)."""
         direction = np.asarray(self.direction_W, dtype=float)
-        return _push(t, self.amplitude, 2.0 * math.pi * self.frequency, self.phase,
-                     direction / np.linalg.norm(direction))
+        return (self.amplitude * math.sin(2.0 * math.pi * self.frequency * t + self.phase)
+                * (direction / np.linalg.norm(direction)))
 
     def make_source(self, plant, body):
         """The ``DisturbanceSource`` of this push on ``body`` of ``plant``."""
-        return DisturbanceSource(
-            plant, body, amplitude=self.amplitude, frequency=self.frequency,
-            phase=self.phase, direction_W=self.direction_W, p_BQ=self.p_BQ)
+        return DisturbanceSource(plant, body, self)
+
+
+@dataclass
+class Impulse:
+    """A rectangular horizontal force pulse (``disturbance: !Impulse {...}``):
+    impulse_Ns / pulse_s newtons from start_time for pulse_s seconds, toward
+    heading_deg in the world frame, at p_BQ of the trunk. The plant samples
+    it at its steps, so the delivered impulse is exact to a step's force
+    times the step (a 1.5 ms step: ±1.5 % of a 0.1 s pulse)."""
+
+    # The impulse ∫ f dt (N·s); its Δv on the whole robot is impulse / mass.
+    impulse_Ns: float = 6.0
+    # Duration of the pulse (s).
+    pulse_s: float = 0.1
+    # When the pulse starts (s).
+    start_time: float = 2.0
+    # Direction in the horizontal plane, degrees from the world +x toward +y.
+    heading_deg: float = 0.0
+    # Application point in the trunk frame (m); default the rear-middle point.
+    p_BQ: list[float] = field(default_factory=lambda: list(P_B_REAR_MIDDLE))
+
+    def validate(self):
+        """Raises ValueError naming the first unusable field."""
+        for name in ("impulse_Ns", "pulse_s", "start_time", "heading_deg"):
+            if not np.isfinite(getattr(self, name)):
+                raise ValueError(f"{name}: must be finite, got {getattr(self, name)}")
+        for name in ("impulse_Ns", "start_time"):
+            if not getattr(self, name) >= 0:
+                raise ValueError(f"{name}: must be >= 0, got {getattr(self, name)}")
+        if not self.pulse_s > 0:
+            raise ValueError(f"pulse_s: must be > 0, got {self.pulse_s}")
+        _check_point(self.p_BQ)
+        return self
+
+    def pushes(self) -> bool:
+        return self.impulse_Ns != 0.0
+
+    def peak_force_W(self) -> np.ndarray:
+        """The pulse's force (N), world frame."""
+        heading = math.radians(self.heading_deg)
+        return (self.impulse_Ns / self.pulse_s) * np.array(
+            [math.cos(heading), math.sin(heading), 0.0])
+
+    def force_W(self, t):
+        """f_ext at time t (s), in the world frame (N): the pulse on
+        [start_time, start_time + pulse_s)."""
+        if self.start_time <= t < self.start_time + self.pulse_s:
+            return self.peak_force_W()
+        return np.zeros(3)
+
+    def make_source(self, plant, body):
+        return DisturbanceSource(plant, body, self)
+
+
+# The first type is the default: an untagged map means a Sinusoid.
+DisturbanceConfig = typing.Union[Sinusoid, Impulse]
 
 
 class DisturbanceSource(WitnessFreeLeafSystem):
-    """f_ext(t) = A sin(2π f t + φ) d̂ (N), applied at a point Q of a body B,
-    the plant's free floating base (or one welded to the world, which the
-    push then cannot move).
+    """A push f_ext(t) (``Sinusoid`` or ``Impulse``, N) applied at a point Q
+    of a body B, the plant's free floating base (or one welded to the
+    world, which the push then cannot move).
 
     The paper's push is 15 sin(2πt) N forward at the trunk's rear-middle
     point, 1 m above the ground in the stance.
@@ -78,30 +140,23 @@ class DisturbanceSource(WitnessFreeLeafSystem):
       plant_state: the plant's state [q; v].
     Output ports:
       generalized_forces: (nv) for the plant's ``applied_generalized_force``
-        input (N, N·m); depends on time and the state (on nothing with a
-        zero amplitude).
+        input (N, N·m); depends on time and the state (on nothing without
+        a push).
       f_ext_W (N): the force in the world frame, what a force sensor at the
         push would measure; depends on time only (likewise).
       p_WQ (m): the application point in the world; depends on the state
         only (kept apart so the force's samplers never pull the state).
     """
 
-    def __init__(self, plant, body, amplitude=15.0, frequency=1.0, phase=0.0,
-                 direction_W=(1.0, 0.0, 0.0), p_BQ=(-0.75, 0.0, 0.0)):
+    def __init__(self, plant, body, push: DisturbanceConfig = None):
         super().__init__()
-        direction_W = np.asarray(direction_W, dtype=float)
-        norm = np.linalg.norm(direction_W)
-        if direction_W.shape != (3,) or not np.isfinite(norm) or norm == 0:
-            raise ValueError(
-                f"direction_W must be a nonzero 3-vector, got {direction_W}")
-        if not (np.isfinite(amplitude) and np.isfinite(frequency)
-                and np.isfinite(phase)):
-            raise ValueError("amplitude, frequency and phase must be finite")
-        self._amplitude = float(amplitude)
-        self._omega = 2.0 * np.pi * float(frequency)
-        self._phase = float(phase)
-        self._direction_W = direction_W / norm
-        self._p_BQ = np.asarray(p_BQ, dtype=float).reshape(3)
+        push = Sinusoid() if push is None else push
+        try:
+            push.validate()
+        except ValueError as e:
+            raise ValueError(f"DisturbanceSource: {e}") from e
+        self._push = push
+        self._p_BQ = np.asarray(push.p_BQ, dtype=float).reshape(3)
         self._num_velocities = plant.num_velocities()
         # Where the body's pose and its wrench are in the plant's state and
         # velocities (ValueError unless free or welded).
@@ -113,12 +168,12 @@ class DisturbanceSource(WitnessFreeLeafSystem):
             "plant_state", plant.num_multibody_states())
         # Without a push the force is zero at every time: computed once,
         # not at every plant step.
-        pushed = self._amplitude != 0.0
-        force_ticket = self.time_ticket() if pushed else self.nothing_ticket()
+        self._pushed = push.pushes()
+        force_ticket = self.time_ticket() if self._pushed else self.nothing_ticket()
         self.generalized_forces_output = self.DeclareVectorOutputPort(
             "generalized_forces", self._num_velocities, self._calc_generalized_forces,
             prerequisites_of_calc=({self.time_ticket(), self.plant_state_input.ticket()}
-                                   if pushed else {self.nothing_ticket()}))
+                                   if self._pushed else {self.nothing_ticket()}))
         self.f_ext_output = self.DeclareVectorOutputPort(
             "f_ext_W", 3, self._calc_f_ext,
             prerequisites_of_calc={force_ticket})
@@ -128,7 +183,7 @@ class DisturbanceSource(WitnessFreeLeafSystem):
 
     def force_W(self, t):
         """f_ext at time t (s), in the world frame (N)."""
-        return _push(t, self._amplitude, self._omega, self._phase, self._direction_W)
+        return self._push.force_W(t)
 
     def _p_BoQ_W(self, state):
         """The lever arm R_WB p_BQ (m) and the body's origin p_WBo (m)."""
@@ -138,7 +193,7 @@ class DisturbanceSource(WitnessFreeLeafSystem):
     def _calc_generalized_forces(self, context, output):
         tau = np.zeros(self._num_velocities)
         start = self._body.velocity_start
-        if start is not None and self._amplitude != 0.0:
+        if start is not None and self._pushed:
             f = self.force_W(context.get_time())
             r, _ = self._p_BoQ_W(self.plant_state_input.Eval(context))
             tau[start:start + 3] = (r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2],

@@ -23,6 +23,7 @@ from quad_drake.control.pd_gravity import PdGravity
 from quad_drake.control.registry import ControllerConfig
 from quad_drake.estimation.contact import ContactDetection
 from quad_drake.estimation.feet import FOOT_SENSING
+from quad_drake.estimation.trunk import TrunkEstimator
 from quad_drake.conventions import STANCE_HEIGHT
 from quad_drake.forces.network import ForceOptimizerConfig
 from quad_drake.forces.optimizer import check_initial_wrench, initial_wrench_problem
@@ -91,6 +92,9 @@ class Scenario:
     # forces, by default set against the force noise
     # (quad_drake.estimation.contact).
     contact_detection: ContactDetection = field(default_factory=ContactDetection)
+    # The trunk state estimator's gains and noise model (the IMU's attitude
+    # filter and the legs' Kalman filter; quad_drake.estimation.trunk).
+    trunk_estimator: TrunkEstimator = field(default_factory=TrunkEstimator)
     # The controller's belief about the robot (never read from the plant).
     nominal_model: NominalModel = field(default_factory=NominalModel)
     # What the force optimizer knows of the push: "measured" (the paper's
@@ -165,7 +169,7 @@ class Scenario:
             raise ScenarioError(f"push_knowledge: expected one of "
                                 f"{', '.join(PUSH_KNOWLEDGE)}, got {self.push_knowledge!r}")
         for name in ("controller", "motion", "disturbance", "sensor_noise",
-                     "nominal_model", "force_optimizer", "push_observer"):
+                     "nominal_model", "force_optimizer", "push_observer", "trunk_estimator"):
             try:
                 getattr(self, name).validate()
             except ValueError as e:

@@ -32,6 +32,14 @@ SIGNALS = (
     Signal("v", 12, "rad/s", "measured joint velocities", "station.v"),
     Signal("p_WB", 3, "m", "trunk CoM position in the world (truth)", "station.p_WB"),
     Signal("rpy_WB", 3, "rad", "trunk roll, pitch, yaw (truth)", "station.rpy_WB"),
+    Signal("v_WB", 3, "m/s", "trunk frame origin's velocity in the world (truth)",
+           "station.v_WB"),
+    Signal("p_WB_est", 3, "m", "the belief's trunk position (trunk_estimator: the legs' "
+           "Kalman filter; starts at the truth)", "trunk_estimator.p_WB_est"),
+    Signal("v_WB_est", 3, "m/s", "the belief's trunk velocity in the world",
+           "trunk_estimator.v_WB_est"),
+    Signal("rpy_WB_est", 3, "rad", "the belief's trunk roll, pitch (the IMU's attitude "
+           "filter) and yaw (the gyro's integral: unobservable)", "trunk_estimator.rpy_WB_est"),
     Signal("F_meas", 12, "N", "measured ground force on each foot, [f_o, f_t, f_n] per foot",
            "station.F_meas"),
     Signal("x_foot", 12, "m", "the belief's foot positions in the hip frames, as foot_sensing "

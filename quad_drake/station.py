@@ -28,6 +28,7 @@ from quad_drake.estimation.sensing import add_estimators, connect_adapted_feet
 from quad_drake.forces.optimizer import add_force_optimizer
 from quad_drake.motion.base import motion_signals
 from quad_drake.motion.registry import add_motion
+from quad_drake.plant.imu import add_accelerometer
 from quad_drake.plant.model import TRUNK_BODY, add_quadruped
 from quad_drake.plant.sensors import MEASUREMENTS, TRUTH, GroundTruth, QuadrupedSensors
 from quad_drake.scenario import Scenario
@@ -36,7 +37,7 @@ from quad_drake.visualization import add_visualization
 
 # The station's exported outputs that a controller may read: the measured
 # signals and the measured push (read only with push_knowledge: measured).
-MEASURED_PORTS = tuple(name for name, _ in MEASUREMENTS) + ("f_ext_W",)
+MEASURED_PORTS = tuple(name for name, _ in MEASUREMENTS) + ("accel_B", "f_ext_W")
 # Outputs for logs and tests only, never for a controller.
 TRUTH_PORTS = tuple(name for name, _ in TRUTH) + ("p_WQ", "tau_applied")
 
@@ -46,8 +47,10 @@ class QuadrupedStation(Diagram):
 
     Input port: actuation (N·m, 12): joint torques, actuator order.
     Output ports: those of ``MEASURED_PORTS`` (q, v, F_meas, x_foot_sensor,
-    xdot_foot_sensor, tau_contact, omega_B, f_ext_W) and ``TRUTH_PORTS`` (p_WB,
-    rpy_WB, p_WF, p_WCoM, v_slip, contact_true, x_foot_true, p_WQ, and
+    xdot_foot_sensor, tau_contact, omega_B, accel_B: the IMU's specific
+    force in the trunk frame, m/s², ``quad_drake.plant.imu``; f_ext_W) and
+    ``TRUTH_PORTS`` (p_WB, rpy_WB, p_WF, p_WCoM, v_slip, contact_true,
+    x_foot_true, v_WB, omega_B_true, p_WQ, and
     tau_applied: the joint torques the plant applied, the actuation within
     the effort limits, N·m); units as in
     ``QuadrupedSensors``, ``GroundTruth`` and ``DisturbanceSource``.
@@ -92,6 +95,12 @@ def build_station(scenario: Scenario, meshcat=None, model_url=None) -> Quadruped
             scenario.plant_config.time_step or 1e-3))
         builder.Connect(noise.get_output_port(), sensors.noise_input)
 
+    # The IMU's accelerometer, held every plant step (the gyro is a
+    # measurement above), its noise from its own source.
+    accelerometer = add_accelerometer(builder, handles, trunk,
+                                      scenario.plant_config.time_step or 1e-3,
+                                      scenario.sensor_noise.accel_std)
+
     # The ground truth, for logs and tests.
     truth = builder.AddNamedSystem("ground_truth", GroundTruth(handles))
     builder.Connect(plant.get_state_output_port(), truth.plant_state_input)
@@ -101,6 +110,7 @@ def build_station(scenario: Scenario, meshcat=None, model_url=None) -> Quadruped
     # The exported outputs: measurements, the sensed push, the truth.
     for name, _ in MEASUREMENTS:
         builder.ExportOutput(sensors.GetOutputPort(name), name)
+    builder.ExportOutput(accelerometer.accel_output, "accel_B")
     builder.ExportOutput(push.f_ext_output, "f_ext_W")
     for name, _ in TRUTH:
         builder.ExportOutput(truth.GetOutputPort(name), name)
@@ -143,12 +153,13 @@ def build_diagram(scenario: Scenario, meshcat=None, model_url=None) -> Quadruped
     nominal = scenario.nominal_model
     plant_step = scenario.plant_config.time_step or 1e-3
 
-    # What the belief makes of the sensors: the feet (foot_sensing) and
-    # their contact flags from the measured forces.
+    # What the belief makes of the sensors: the feet (foot_sensing), their
+    # contact flags from the measured forces, the trunk's state from the
+    # IMU and the feet.
     signals = add_estimators(builder, signals, scenario.foot_sensing,
                              nominal.believed_lengths(scenario.kinematic_error),
                              scenario.contact_detection, plant_step, scenario.torque_sensing,
-                             scenario.sensor_noise.force_std)
+                             scenario.sensor_noise.force_std, nominal, scenario.trunk_estimator)
 
     # The desired foot motion, from the belief.
     motion = add_motion(builder, scenario.motion, nominal, signals, plant_step)

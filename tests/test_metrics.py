@@ -27,7 +27,9 @@ def walk_log(n=1001, dt=0.01):
         "contact_planned": planned, "load_planned": load, "v_slip": np.zeros((n, 4)),
         "p_WF": np.tile(feet.ravel(), (n, 1)), "p_WCoM": np.zeros((n, 3)),
         "p_WB": np.column_stack([x, np.zeros(n), np.ones(n)]),
-        "stability_margin": np.full(n, 0.5)}
+        "stability_margin": np.full(n, 0.5), "v_WB": np.zeros((n, 3)),
+        "v_WB_est": np.zeros((n, 3)), "rpy_WB_est": np.zeros((n, 3))}
+    logs["p_WB_est"] = logs["p_WB"].copy()
     logs["F_meas"][swing, 8] = 0.0
     logs["F_des"][swing, 8] = 0.0
     return logs
@@ -93,3 +95,17 @@ def test_walk_force_rms_counts_only_feet_in_planned_and_measured_stance():
     counted = logs["contact_planned"][late].sum()
     assert run_metrics(logs, 1.0)["force_rms_N"] == pytest.approx(
         np.sqrt(4.0 * late.sum() / counted))
+
+
+def test_the_estimate_metrics_measure_the_estimate_against_the_truth():
+    logs = walk_log()
+    # Roll off by 0.3°, pitch by 0.4° (0.5° of tilt), the velocity by 3-4-0 cm/s, the
+    # end 6 cm aside after 0.6 m of walking.
+    logs["rpy_WB_est"][:, :2] = np.radians([0.3, 0.4])
+    logs["v_WB_est"][:, :2] = [0.03, 0.04]
+    logs["p_WB_est"][-1, 1] = 0.06
+    metrics = run_metrics(logs, 1.0)
+    assert metrics["tilt_est_error_rms_deg"] == pytest.approx(0.5)
+    assert metrics["velocity_est_error_rms_mps"] == pytest.approx(0.05)
+    assert metrics["position_est_error_max_m"] == pytest.approx(0.06)
+    assert metrics["position_drift_per_m"] == pytest.approx(0.1)

@@ -258,14 +258,15 @@ def test_the_measurement_kernel_writes_the_layout_of_MEASUREMENTS():
     forces = rng.normal(size=(4, 3))
     forces[2] = 0.0  # a foot in the air
     quaternion, omega_WB = rng.normal(size=4), rng.normal(size=3)
+    bias = np.array([0.01, -0.02, 0.03])
     out = measurement_vector(q, v, forces, geometry.offsets, quaternion, omega_WB,
-                             np.zeros(39))
+                             np.zeros(39), bias)
     x, J = leg_kinematics(q, geometry.offsets)
     R_WB = trunk_rotation(quaternion)
     expected = {"q": q, "v": v, "F_meas": forces.ravel(), "x_foot_sensor": x.ravel(),
                 "xdot_foot_sensor": np.einsum("lij,lj->li", J, v.reshape(4, 3)).ravel(),
                 "tau_contact": np.einsum("lij,li->lj", J, forces @ R_WB).ravel(),
-                "omega_B": R_WB.T @ omega_WB}
+                "omega_B": R_WB.T @ omega_WB + bias}
     start = 0
     for name, size in MEASUREMENTS:
         np.testing.assert_allclose(out[start:start + size], expected[name], rtol=0,

@@ -25,6 +25,13 @@ METRICS = {
     "infeasible_time_s": "time during which no admissible force balanced the desired wrench (s)",
     "real_time_factor": "simulated time / wall time",
 }
+# The trunk state estimator's errors against the truth, over the whole run.
+ESTIMATE_METRICS = {
+    "tilt_est_error_rms_deg": "RMS over time of the roll and pitch estimate's error, "
+                              "|(roll, pitch)_est − (roll, pitch)| (deg)",
+    "velocity_est_error_rms_mps": "RMS over time of |v_WB_est − v_WB| (m/s)",
+    "position_est_error_max_m": "largest |p_WB_est − p_WB| (m)",
+}
 # The walk's metrics, in summary.json when the motion plans a swing.
 GAIT_METRICS = {
     "distance_m": "the trunk's forward travel, first to last sample (m)",
@@ -41,6 +48,8 @@ GAIT_METRICS = {
                              "down (N)",
     "force_rms_3leg_N": "RMS |F − F_d| of the stance feet in three-leg support (N)",
     "force_rms_4leg_N": "RMS |F − F_d| of the feet in four-leg support, after 2 s (N)",
+    "position_drift_per_m": "the trunk estimate's horizontal error at the end over the "
+                            "distance walked (m/m)",
 }
 # A foot off the ground for less than this stays in its stance for the
 # slip metric (s): chatter at touchdown does not restart the count.
@@ -92,9 +101,22 @@ def run_metrics(logs, real_time_factor) -> dict:
         "infeasible_time_s": float(np.sum(intervals[logs["feasible"] < 0.5])),
         "real_time_factor": float(real_time_factor),
     }
+    metrics |= estimate_metrics(logs)
     if is_walk(logs):
         metrics |= gait_metrics(logs)
     return metrics
+
+
+def estimate_metrics(logs) -> dict:
+    """``ESTIMATE_METRICS`` of a run's logs."""
+    tilt = logs["rpy_WB_est"][:, :2] - logs["rpy_WB"][:, :2]
+    return {
+        "tilt_est_error_rms_deg": float(np.degrees(np.sqrt(np.mean(np.sum(tilt ** 2, axis=1))))),
+        "velocity_est_error_rms_mps": float(np.sqrt(np.mean(np.sum(
+            (logs["v_WB_est"] - logs["v_WB"]) ** 2, axis=1)))),
+        "position_est_error_max_m": float(np.linalg.norm(
+            logs["p_WB_est"] - logs["p_WB"], axis=1).max()),
+    }
 
 
 def foot_rms(x, x_des) -> float:
@@ -189,6 +211,9 @@ def gait_metrics(logs) -> dict:
         if three.any() else float("nan"),
         "force_rms_4leg_N": float(np.sqrt(np.mean(error[four]))) if four.any()
         else float("nan"),
+        "position_drift_per_m": float(np.linalg.norm(
+            logs["p_WB_est"][-1, :2] - logs["p_WB"][-1, :2]) / abs(distance))
+        if distance else float("nan"),
     }
 
 
@@ -196,5 +221,6 @@ def markdown_table() -> str:
     """The table of summary.json's metrics, as the README shows it."""
     lines = ["| metric | meaning |", "|---|---|"]
     lines += [f"| `{key}` | {meaning} |" for key, meaning in METRICS.items()]
+    lines += [f"| `{key}` | {meaning} |" for key, meaning in ESTIMATE_METRICS.items()]
     lines += [f"| `{key}` (walks) | {meaning} |" for key, meaning in GAIT_METRICS.items()]
     return "\n".join(lines)

@@ -6,7 +6,7 @@ the trunk pose and world foot positions, for logs and tests only; no
 controller may consume it.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numba
 import numpy as np
@@ -37,16 +37,25 @@ class SensorNoise:
     force_std: float = 0.0
     # Each axis of the trunk's gyro (rad/s).
     gyro_std: float = 0.0
+    # The gyro's constant bias, per axis of the trunk frame (rad/s).
+    gyro_bias: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    # Each axis of the IMU's accelerometer (m/s²), from its own random
+    # source (every other noise sequence is the same with or without it).
+    accel_std: float = 0.0
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
-        for name in ("q_std", "v_std", "force_std", "gyro_std"):
+        for name in ("q_std", "v_std", "force_std", "gyro_std", "accel_std"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0):
                 raise ValueError(f"{name}: must be a finite number >= 0, got {value}")
+        bias = np.asarray(self.gyro_bias, dtype=float)
+        if bias.shape != (3,) or not np.all(np.isfinite(bias)):
+            raise ValueError(f"gyro_bias: must be 3 finite numbers, got {self.gyro_bias}")
         return self
 
     def any(self) -> bool:
+        """True if the sensors of ``stds()`` draw random noise."""
         return max(self.q_std, self.v_std, self.force_std, self.gyro_std) > 0
 
     def stds(self) -> np.ndarray:
@@ -143,6 +152,8 @@ class Measurements(WitnessFreeLeafSystem):
         # Additive noise on [q; v; F; ω_B].
         self._noise_stds = None
         self._no_noise = np.zeros(len(SensorNoise().stds()))
+        self._gyro_bias = np.zeros(3) if noise is None else np.asarray(
+            noise.gyro_bias, dtype=float)
         if noise is not None and noise.any():
             self._noise_stds = noise.stds()
             self.noise_input = self.DeclareVectorInputPort(
@@ -163,15 +174,16 @@ class Measurements(WitnessFreeLeafSystem):
             state[self._q_index], state[self._v_state_index],
             foot_forces(self.contact_results_input.Eval(context), self._leg_of_body),
             geometry.offsets, geometry.trunk.quaternion(state), geometry.trunk.omega(state),
-            noise))
+            noise, self._gyro_bias))
 
 
 @numba.njit(cache=True)
-def measurement_vector(q, v, forces, offsets, quaternion, omega_WB, noise):
+def measurement_vector(q, v, forces, offsets, quaternion, omega_WB, noise, gyro_bias):
     """The measurements vector (MEASUREMENTS' order) from the true leg
     joints (12), the feet's forces (4, 3, world frame), the legs' geometry
-    (``LegGeometry.offsets``), the trunk's quaternion and ω_WB, and the
-    additive noise [q; v; F; ω_B] (39; zeros for none): the foot sensor's
+    (``LegGeometry.offsets``), the trunk's quaternion and ω_WB, the
+    additive noise [q; v; F; ω_B] (39; zeros for none) and the gyro's bias
+    (3, rad/s): the foot sensor's
     noise is the encoders' through the true J, to first order. Compiled."""
     x, J = leg_kinematics(q, offsets)
     R_WB = trunk_rotation(quaternion)
@@ -206,7 +218,7 @@ def measurement_vector(q, v, forces, offsets, quaternion, omega_WB, noise):
         rate = 0.0
         for k in range(3):
             rate += R_WB[k, i] * omega_WB[k]
-        out[72 + i] = rate + noise[36 + i]
+        out[72 + i] = rate + noise[36 + i] + gyro_bias[i]
     return out
 
 
@@ -231,8 +243,9 @@ class QuadrupedSensors(SplitVector):
         its believed lengths instead (``quad_drake.estimation.feet``).
       tau_contact (N·m): the joint torques the measured contact forces
         produce, J_trueᵀ F_meas (a joint-torque-sensor reading; eq. (31)).
-      omega_B (rad/s): the trunk's angular velocity in its own frame (a
-        gyro, the IMU's part the estimators use).
+      omega_B (rad/s): the trunk's angular velocity in its own frame plus
+        the constant ``gyro_bias`` and noise (the IMU's gyro; its
+        accelerometer is ``quad_drake.plant.imu``).
 
     A diagram of ``Measurements``, which computes every signal in one
     vector (the kinematics in closed form, one compiled call per plant
@@ -245,7 +258,8 @@ class QuadrupedSensors(SplitVector):
 
 # GroundTruth's outputs, in the order of TrueKinematics' vector.
 TRUTH = (("p_WB", 3), ("rpy_WB", 3), ("p_WF", NUM_JOINTS), ("p_WCoM", 3),
-         ("v_slip", NUM_LEGS), ("contact_true", NUM_LEGS), ("x_foot_true", NUM_JOINTS))
+         ("v_slip", NUM_LEGS), ("contact_true", NUM_LEGS), ("x_foot_true", NUM_JOINTS),
+         ("v_WB", 3), ("omega_B_true", 3))
 
 
 class TrueKinematics(_PlantKinematics):
@@ -285,14 +299,17 @@ class TrueKinematics(_PlantKinematics):
         speeds, touching = self._contact_truth(context)
         x_foot, _ = leg_kinematics(self.plant_state_input.Eval(context)[self._q_index],
                                    self._geometry.offsets)
-        X_WB = plant.EvalBodyPoseInWorld(plant_context, self._trunk_frame.body())
+        trunk = self._trunk_frame.body()
+        X_WB = plant.EvalBodyPoseInWorld(plant_context, trunk)
+        V_WB = plant.EvalBodySpatialVelocityInWorld(plant_context, trunk)
         output.SetFromVector(np.concatenate(
             [X_WB.translation(), RollPitchYaw(X_WB.rotation()).vector()]
             + [plant.CalcPointsPositions(plant_context, F, _ORIGIN,
                                          plant.world_frame()).ravel()
                for F in self._foot_frames]
             + [plant.CalcCenterOfMassPositionInWorld(plant_context, self._instances),
-               speeds, touching, x_foot.ravel()]))
+               speeds, touching, x_foot.ravel(), V_WB.translational(),
+               X_WB.rotation().inverse() @ V_WB.rotational()]))
 
 
 class GroundTruth(SplitVector):
@@ -314,6 +331,9 @@ class GroundTruth(SplitVector):
         forces, ``quad_drake.estimation.contact``).
       x_foot_true (m): 12, each foot centre p_HF in its hip frame H from
         the true joint angles and lengths (what x_foot should measure).
+      v_WB (m/s): the trunk frame origin's velocity in the world.
+      omega_B_true (rad/s): the trunk's angular velocity in its own frame
+        (what the gyro measures without bias and noise).
     """
 
     def __init__(self, handles):

@@ -4,11 +4,12 @@ Same push, initial state, uncertainty, noise, sensing and seed for all;
 only the ``controller`` field changes, except in the oracle row. The rows
 are the controllers ``quad-drake tune`` tuned for the scenario's family
 (``quad_drake.tuning.family_of``), as ``diagrams/baselines.yaml`` stores
-them, and two more: ``paper_law``, the adaptive law with every gain as the
-paper prints it, and ``computed_torque_true``, the oracle: the tuned
+them, and three more: ``paper_law``, the adaptive law with every gain as the
+paper prints it; ``computed_torque_true``, an oracle: the tuned
 computed-torque controller run with a belief equal to the truth (the
 nominal model's defaults, which are the robot description's values, and no
-length error). Where the family's gains were tuned at another plant step
+length error); ``balance_qp_truth``, the tuned balance QP fed the true
+trunk state instead of its estimate (the estimator's share of its error). Where the family's gains were tuned at another plant step
 the report says so. The scenario's own controller is added when it is none
 of the rows. Writes ``comparison.json`` ({"scenario": ..., "family": ...,
 "tuned_time_step": ..., "controllers": {NAME: metrics}, "statuses": ...}),
@@ -37,8 +38,8 @@ from quad_drake.tuning import family_of, load_baselines
 DEFAULT_BASELINES_FILE = str(files("quad_drake.diagrams").joinpath("baselines.yaml"))
 # The adaptive law with the paper's printed gains (Sec. V).
 PAPER_LAW = FuzzyAdaptive()
-# The oracle row: this tuned row's controller with the true model as belief.
-ORACLE = ("computed_torque_true", "computed_torque")
+# The oracle rows: name -> the tuned row whose controller they run.
+ORACLES = {"computed_torque_true": "computed_torque", "balance_qp_truth": "balance_qp"}
 
 
 def compared_controllers(scenario, baselines_file=DEFAULT_BASELINES_FILE):
@@ -51,8 +52,9 @@ def compared_controllers(scenario, baselines_file=DEFAULT_BASELINES_FILE):
         raise ScenarioError(f"{baselines_file}: no tuned controllers for the family "
                             f"'{family}' (run quad-drake tune)")
     controllers = {"paper_law": PAPER_LAW, **tuned.controllers}
-    if ORACLE[1] in controllers:
-        controllers[ORACLE[0]] = controllers[ORACLE[1]]
+    for oracle, row in ORACLES.items():
+        if row in controllers:
+            controllers[oracle] = controllers[row]
     if scenario.controller not in controllers.values():
         controllers["scenario"] = scenario.controller
     return controllers, tuned
@@ -60,11 +62,14 @@ def compared_controllers(scenario, baselines_file=DEFAULT_BASELINES_FILE):
 
 def belief_overrides(name) -> dict:
     """The scenario fields a row changes besides its controller, as YAML
-    reads them: for the oracle, a belief equal to the truth."""
-    if name != ORACLE[0]:
-        return {}
-    return {"nominal_model": dataclasses.asdict(NominalModel()),
-            "kinematic_error": [0.0, 0.0, 0.0]}
+    reads them: for the model oracle, a belief equal to the truth; for the
+    state oracle, the true trunk state."""
+    if name == "computed_torque_true":
+        return {"nominal_model": dataclasses.asdict(NominalModel()),
+                "kinematic_error": [0.0, 0.0, 0.0]}
+    if name == "balance_qp_truth":
+        return {"trunk_state_source": "truth"}
+    return {}
 
 
 def row_scenario(scenario, name, config):

@@ -20,7 +20,7 @@ from pydrake.systems.analysis import SimulatorConfig
 
 from quad_drake.control.nominal_model import NominalModel, check_kinematic_error
 from quad_drake.control.pd_gravity import PdGravity
-from quad_drake.control.registry import ControllerConfig
+from quad_drake.controllers import ControllerConfig
 from quad_drake.estimation.contact import ContactDetection
 from quad_drake.estimation.feet import FOOT_SENSING
 from quad_drake.estimation.trunk import TrunkEstimator
@@ -36,6 +36,7 @@ from quad_drake.plant.sensors import SensorNoise
 
 
 TORQUE_SENSING = ("contact", "none")
+TRUNK_STATE_SOURCES = ("estimated", "truth")
 
 
 class ScenarioError(ValueError):
@@ -51,7 +52,7 @@ class Scenario:
     # The controller, chosen by its config's tag, each with its own gains:
     # !FuzzyAdaptive (the paper), !PdGravity, !ComputedTorque (with a wrong
     # model by default, the oracle with mass_scale 1 and kinematic_error 0),
-    # !ZeroTorque (no torque, for timing). See quad_drake.control.registry.
+    # !ZeroTorque (no torque, for timing). See quad_drake.controllers.
     controller: ControllerConfig = field(default_factory=PdGravity)
     # The desired foot motion, chosen by its config's tag: !Stance, !Sway.
     motion: MotionConfig = field(default_factory=Stance)
@@ -95,6 +96,10 @@ class Scenario:
     # The trunk state estimator's gains and noise model (the IMU's attitude
     # filter and the legs' Kalman filter; quad_drake.estimation.trunk).
     trunk_estimator: TrunkEstimator = field(default_factory=TrunkEstimator)
+    # What a controller reads as the trunk's state: "estimated" (the
+    # trunk estimator's) or "truth" (the plant's: an oracle row of
+    # `quad-drake compare`, never a robot's).
+    trunk_state_source: str = "estimated"
     # The controller's belief about the robot (never read from the plant).
     nominal_model: NominalModel = field(default_factory=NominalModel)
     # What the force optimizer knows of the push: "measured" (the paper's
@@ -165,6 +170,10 @@ class Scenario:
         if self.torque_sensing not in TORQUE_SENSING:
             raise ScenarioError(f"torque_sensing: expected one of "
                                 f"{', '.join(TORQUE_SENSING)}, got {self.torque_sensing!r}")
+        if self.trunk_state_source not in TRUNK_STATE_SOURCES:
+            raise ScenarioError(f"trunk_state_source: expected one of "
+                                f"{', '.join(TRUNK_STATE_SOURCES)}, "
+                                f"got {self.trunk_state_source!r}")
         if self.push_knowledge not in PUSH_KNOWLEDGE:
             raise ScenarioError(f"push_knowledge: expected one of "
                                 f"{', '.join(PUSH_KNOWLEDGE)}, got {self.push_knowledge!r}")

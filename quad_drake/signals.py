@@ -64,7 +64,8 @@ SIGNALS = (
            "true CoM's ground projection inside the support polygon of the feet on the ground "
            "(negative outside; minus the distance to a segment with two feet; NaN with none)",
            None),
-    Signal("F_des", 12, "N", "the force optimizer's output F_g^d, [f_o, f_t, f_n] per foot",
+    Signal("F_des", 12, "N", "the desired foot forces the controller applies, [f_o, f_t, f_n] "
+           "per foot: the force optimizer's F_g^d, or a controller's own (!BalanceQp's QP)",
            "force_optimizer.F_des"),
     Signal("F_qp", 12, "N", "the reference QP solved for the network's W, p_CF and stance at "
            "each sample; NaN where it has no solution", None),
@@ -100,17 +101,20 @@ SIGNALS = (
 SIGNALS_BY_KEY = {signal.key: signal for signal in SIGNALS}
 
 
-def add_logger(builder, period):
+def add_logger(builder, period, sources=None):
     """One ``VectorLogSink`` of every port-sourced signal stacked by a
     ``Multiplexer`` (one periodic event instead of one per signal), sampled
-    every ``period`` s. Returns (logger, {key: its columns in the log's
-    data}). The diagram's systems must already be in ``builder``."""
+    every ``period`` s; ``sources`` (key -> OutputPort) replaces a signal's
+    source. Returns (logger, {key: its columns in the log's data}). The
+    diagram's systems must already be in ``builder``."""
     ports, log_columns, start = [], {}, 0
+    sources = sources or {}
     for signal in SIGNALS:
         if signal.source is None:
             continue
         system_name, port_name = signal.source.split(".")
-        port = builder.GetSubsystemByName(system_name).GetOutputPort(port_name)
+        port = sources.get(signal.key) or builder.GetSubsystemByName(
+            system_name).GetOutputPort(port_name)
         if port.size() < max(signal.width, 1):
             raise ValueError(f"signal {signal.key}: {signal.source} has {port.size()} "
                              f"entries, fewer than its width {signal.width}")

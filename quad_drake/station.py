@@ -23,7 +23,7 @@ from pydrake.common import RandomDistribution
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import RandomSource
 
-from quad_drake.control.registry import add_controller
+from quad_drake.controllers import add_controller
 from quad_drake.estimation.sensing import add_estimators, connect_adapted_feet
 from quad_drake.forces.optimizer import add_force_optimizer
 from quad_drake.motion.base import motion_signals
@@ -38,6 +38,10 @@ from quad_drake.visualization import add_visualization
 # The station's exported outputs that a controller may read: the measured
 # signals and the measured push (read only with push_knowledge: measured).
 MEASURED_PORTS = tuple(name for name, _ in MEASUREMENTS) + ("accel_B", "f_ext_W")
+# The truth that stands in for the trunk estimate in an oracle row
+# (trunk_state_source: truth).
+TRUE_TRUNK_STATE = {"p_WB_est": "p_WB", "v_WB_est": "v_WB", "rpy_WB_est": "rpy_WB",
+                    "omega_B_est": "omega_B_true"}
 # Outputs for logs and tests only, never for a controller.
 TRUTH_PORTS = tuple(name for name, _ in TRUTH) + ("p_WQ", "tau_applied")
 
@@ -172,17 +176,28 @@ def build_diagram(scenario: Scenario, meshcat=None, model_url=None) -> Quadruped
         nominal.believed_lengths(scenario.kinematic_error))
     signals["F_des"] = optimizer.GetOutputPort("F_des")
     signals["load"] = builder.GetSubsystemByName("stance_load").GetOutputPort("load")
+    signals["w_ext_C"] = builder.GetSubsystemByName("desired_wrench").GetOutputPort("w_ext_C")
+    if scenario.trunk_state_source == "truth":
+        # The oracle row: the true trunk state in place of the estimate.
+        signals.update({estimate: station.GetOutputPort(truth)
+                        for estimate, truth in TRUE_TRUNK_STATE.items()})
 
     # The controller the scenario's config selects, driving the plant.
     controller = add_controller(builder, scenario.controller, nominal,
                                 scenario.kinematic_error, signals,
-                                torque_sensing=scenario.torque_sensing)
+                                torque_sensing=scenario.torque_sensing,
+                                force_problem=scenario.force_optimizer.problem_fields(),
+                                plant_step=plant_step)
     builder.Connect(controller.GetOutputPort("tau"),
                     station.GetInputPort("actuation"))
     connect_adapted_feet(builder, controller)
 
-    # The logger of every signal of quad_drake.signals.
-    logger, log_columns = add_logger(builder, scenario.period_of(scenario.log_rate))
+    # The logger of every signal of quad_drake.signals; F_des is the
+    # controller's own where it distributes the forces itself.
+    logger, log_columns = add_logger(
+        builder, scenario.period_of(scenario.log_rate),
+        {"F_des": controller.GetOutputPort("F_des")} if controller.HasOutputPort("F_des")
+        else {})
 
     diagram = builder.Build()
     diagram.set_name("quad_drake")

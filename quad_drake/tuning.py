@@ -51,7 +51,8 @@ from quad_drake.analysis.metrics import contact_lost, run_metrics
 from quad_drake.control.computed_torque import ComputedTorque
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
 from quad_drake.control.pd_gravity import PdGravity
-from quad_drake.control.registry import ControllerConfig
+from quad_drake.forces.balance_qp import BalanceQp
+from quad_drake.controllers import ControllerConfig
 from quad_drake.control.task_space_pd import TaskSpacePd
 from quad_drake.files import write_atomically
 from quad_drake.motion.crawl import Crawl
@@ -71,6 +72,8 @@ SEARCHES = {
     "pd_gravity": (PdGravity(), (("kp",), ("kd",))),
     "task_space_pd": (TaskSpacePd(), (("kp",), ("kd",))),
     "computed_torque": (ComputedTorque(), (("kp",), ("kd",))),
+    "balance_qp": (BalanceQp(), (("kp_linear",), ("kd_linear",), ("kp_angular",),
+                                 ("kd_angular",))),
 }
 BUDGET = 24
 # The first lines of the chosen gains' file.
@@ -90,8 +93,7 @@ def family_of(scenario) -> str:
     """The tuning family an evaluation scenario belongs to."""
     if isinstance(scenario.motion, Crawl):
         return "crawl"
-    if (scenario.sensor_noise.any() or scenario.foot_sensing != "exact"
-            or scenario.push_knowledge != "measured"):
+    if scenario.sensor_noise.any() or scenario.foot_sensing != "exact":
         return "realistic"
     return "stance"
 

@@ -14,7 +14,7 @@ LAYERS = (
     ("control",),
     ("forces",),
     ("motion",),
-    ("analysis", "signals", "visualization"),
+    ("analysis", "controllers", "signals", "visualization"),
     ("scenario",),
     ("station",),
     ("simulation",),

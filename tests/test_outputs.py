@@ -8,7 +8,7 @@ import numpy as np
 
 from conftest import named_scenario
 from quad_drake.cli import main
-from quad_drake.analysis.metrics import METRICS
+from quad_drake.analysis.metrics import ESTIMATE_METRICS, METRICS
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController
 from quad_drake.signals import SIGNALS
 from quad_drake.simulation import simulate
@@ -51,7 +51,7 @@ def test_simulate_writes_documented_outputs(tmp_path, capsys):
     assert summary["real_time_factor"] > 0
     assert "duration: 0.3" in summary["scenario"]
     # The metrics of the run, every one a number: the robot stood.
-    assert list(summary["metrics"]) == list(METRICS)
+    assert list(summary["metrics"]) == list(METRICS) + list(ESTIMATE_METRICS)
     assert summary["metrics"]["foot_rms_m"] < 0.01
     assert summary["metrics"]["max_tilt_deg"] < 2.0
 

@@ -6,7 +6,7 @@ from conftest import SCENARIO_FILE, named_scenario
 from quad_drake.control.computed_torque import ComputedTorque
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
 from quad_drake.control.pd_gravity import PdGravity
-from quad_drake.control.registry import ControllerConfig
+from quad_drake.controllers import ControllerConfig
 from quad_drake.motion.registry import MotionConfig
 from quad_drake.motion.stance import Stance, Sway
 from quad_drake.scenario import (

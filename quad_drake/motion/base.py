@@ -10,7 +10,8 @@ from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 
 # The output ports of every motion, which a diagram hands on by name.
-MOTION_PORTS = ("x_des", "contact_planned", "load_planned", "a_WB_des", "p_WB_des")
+MOTION_PORTS = ("x_des", "contact_planned", "load_planned", "a_WB_des", "p_WB_des",
+                "v_WB_des")
 
 
 def motion_signals(motion) -> dict:
@@ -37,6 +38,8 @@ class MotionSample:
     # The trunk's planned position in the plan frame, the world frame with
     # the trunk's start below its origin (m, 3).
     p_WB: np.ndarray
+    # Its velocity (m/s, 3).
+    v_WB: np.ndarray
 
 
 class MotionSource(WitnessFreeLeafSystem):
@@ -47,7 +50,8 @@ class MotionSource(WitnessFreeLeafSystem):
       contact_planned (4): 1 for a foot planned on the ground.
       load_planned (4): each foot's planned load weight in [0, 1].
       a_WB_des (m/s², 3): the trunk's planned acceleration.
-      p_WB_des (m, 3): the trunk's planned position (for logs and figures).
+      p_WB_des (m, 3): the trunk's planned position.
+      v_WB_des (m/s, 3): the trunk's planned velocity.
 
     A motion that does not change with time (``time_varying`` false) is
     evaluated once, not at every step. A motion with feedback declares its
@@ -70,7 +74,8 @@ class MotionSource(WitnessFreeLeafSystem):
         for name, size, field in (("contact_planned", NUM_LEGS, "contact"),
                                   ("load_planned", NUM_LEGS, "load"),
                                   ("a_WB_des", 3, "a_WB"),
-                                  ("p_WB_des", 3, "p_WB")):
+                                  ("p_WB_des", 3, "p_WB"),
+                                  ("v_WB_des", 3, "v_WB")):
             self.DeclareVectorOutputPort(
                 name, size, lambda context, output, field=field: output.SetFromVector(
                     getattr(self._sample.Eval(context), field)),

@@ -394,7 +394,7 @@ class CrawlPlan:
         return MotionSample(
             x=(feet - p_B - P_BH).ravel(), xdot=(v - v_B).ravel(),
             xddot=(a - a_B).ravel(), contact=contact, load=self.load(t), a_WB=a_B,
-            p_WB=p_B)
+            p_WB=p_B, v_WB=v_B)
 
 
 def _inward_edges(triangle):

@@ -79,4 +79,5 @@ class DesiredFeet(MotionSource):
             xddot=-z_ddot * self._z,
             contact=np.ones(NUM_LEGS), load=np.ones(NUM_LEGS),
             a_WB=np.array([0.0, 0.0, z_ddot]),
-            p_WB=np.array([0.0, 0.0, STANCE_HEIGHT + A * np.sin(w * t)]))
+            p_WB=np.array([0.0, 0.0, STANCE_HEIGHT + A * np.sin(w * t)]),
+            v_WB=np.array([0.0, 0.0, A * w * np.cos(w * t)]))

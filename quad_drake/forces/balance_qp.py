@@ -1,0 +1,281 @@
+"""The QP balance controller: the field's standard rival (Focchi et al.
+2017; the balance controller of MIT's Cheetah software).
+
+Trunk position and orientation feedback on the estimated trunk state give
+a desired wrench about the believed whole-robot CoM C,
+
+    W = [m (p̈_d + K_p e_p + K_d e_v) + m g e_z − f_push;
+         I_W (K_R log(R_d R̂ᵀ) + K_ω (ω_d − ω̂)) − τ_push],
+
+with the nominal mass m, the composite believed inertia I_W = R̂ I_B R̂ᵀ
+(trunk box, links and their offsets in the stance), e_p = p_d − p̂ and
+e_v = v_d − v̂ about the motion's planned trunk path, R_d level at yaw 0,
+and the push as ``push_knowledge`` gives it (none when unknown). A QP
+distributes it over the stance feet,
+
+    min ‖G F − W‖²_S + α Σ_i ‖f_i‖² / ℓ_i + β ‖F − F_prev‖²
+    s.t. the force optimizer's admissible set (believed μ, friction model,
+         bounds), f_i = 0 for a foot out of the load (ℓ_i = 0),
+
+ℓ_i the stance load weights (the plan and the measured contact, as the
+force optimizer's ``ContactLoad`` gives them), solved by Clarabel through
+Drake's ``MathematicalProgram`` at ``rate`` (rounded to whole plant steps).
+A failed solve keeps the last forces and counts in ``qp_failures``. Stance
+legs: τ = −Ĵᵀ R̂ᵀ f + τ̂_g(q, R̂); swing legs: foot-space PD on x_des with
+the gravity feed-forward, τ = Ĵᵀ (K_sw (x_d − x) + D_sw (ẋ_d − ẋ)) + τ̂_g.
+It reads only measured signals and estimates; it needs no joint-torque
+sensor.
+"""
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.math import RollPitchYaw
+from pydrake.multibody.tree import SpatialInertia
+from pydrake.solvers import ClarabelSolver, MathematicalProgram
+
+from quad_drake.control.computed_torque import believed_legs
+from quad_drake.control.kinematics import joint_statics
+from quad_drake.control.nominal_model import NominalModel
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, P_BH, stance_joint_positions
+from quad_drake.forces.distribution import InequalityConstraints
+from quad_drake.forces.wrench import NominalCom
+from quad_drake.framework import WitnessFreeLeafSystem
+from quad_drake.statics import flat_grasp_matrix
+from quad_drake.wiring import declare_constant_output
+
+
+@dataclass
+class BalanceQp:
+    """The QP balance controller (``controller: !BalanceQp {...}``; module
+    docstring)."""
+
+    # Trunk position stiffness K_p (1/s²) and damping K_d (1/s), as
+    # accelerations (× the believed mass).
+    kp_linear: float = 100.0
+    kd_linear: float = 20.0
+    # Orientation stiffness K_R (1/s²) and damping K_ω (1/s), as angular
+    # accelerations (× the believed inertia).
+    kp_angular: float = 100.0
+    kd_angular: float = 20.0
+    # Swing feet's PD in the hip frames: stiffness (N/m) and damping (N·s/m).
+    kp_swing: float = 20000.0
+    kd_swing: float = 200.0
+    # Weights of the wrench error's force rows (1/N²) and moment rows
+    # (1/(N·m)²) in S.
+    force_weight: float = 1.0
+    moment_weight: float = 10.0
+    # α: the forces' size (1/N², per unit of load weight); β: their change
+    # from the last solve (1/N²).
+    alpha: float = 1.0e-4
+    beta: float = 1.0e-4
+    # Rate of the QP (Hz), rounded to whole plant steps (500 Hz: every 2 ms
+    # of a 1 ms plant, every 1.5 ms step of a 1.5 ms plant).
+    rate: float = 500.0
+
+    # make_controller also takes the diagram's force problem and plant step.
+    DIAGRAM_ARGUMENTS = ("force_problem", "plant_step")
+
+    def validate(self):
+        """Raises ValueError naming the first unusable field."""
+        for name in ("kp_linear", "kd_linear", "kp_angular", "kd_angular", "kp_swing",
+                     "kd_swing", "alpha", "beta"):
+            value = getattr(self, name)
+            if not 0 <= value < np.inf:
+                raise ValueError(f"{name}: must be a finite number >= 0, got {value}")
+        for name in ("force_weight", "moment_weight", "rate"):
+            value = getattr(self, name)
+            if not 0 < value < np.inf:
+                raise ValueError(f"{name}: must be a finite number > 0, got {value}")
+        return self
+
+    def period(self, plant_step) -> float:
+        """1/rate rounded to a whole number of plant steps (s)."""
+        return max(1, round(1.0 / (self.rate * plant_step))) * plant_step
+
+    def make_controller(self, nominal: NominalModel, kinematic_error, torque_sensing="contact",
+                        force_problem=None, plant_step=1e-3):
+        return BalanceQpController(nominal, nominal.believed_lengths(kinematic_error), self,
+                                   force_problem or {"mu": 0.6}, plant_step)
+
+
+def composite_inertia(nominal: NominalModel, theta) -> np.ndarray:
+    """I_B (kg·m², 3 × 3): the believed robot's rotational inertia about its
+    CoM in the stance, in the trunk frame, with the link lengths ``theta``
+    (4, 3): the trunk a uniform box of ``trunk_size`` at ``trunk_com_B``,
+    the legs ``believed_legs``' links."""
+    legs = believed_legs(nominal, theta)
+    context = legs.CreateDefaultContext()
+    legs.SetPositions(context, stance_joint_positions(nominal.link_lengths,
+                                                      nominal.foot_radius))
+    bodies = [legs.get_body(index).index() for index in legs.GetBodyIndices(
+        legs.GetModelInstanceByName("DefaultModelInstance"))]
+    M_legs = legs.CalcSpatialInertia(context, legs.world_frame(), bodies)
+    box = SpatialInertia.SolidBoxWithMass(nominal.trunk_mass, *nominal.trunk_size)
+    M = M_legs
+    M += box.Shift(-np.asarray(nominal.trunk_com_B, dtype=float))
+    return M.Shift(M.get_com()).CalcRotationalInertia().CopyToFullMatrix3()
+
+
+def rotation_log(R) -> np.ndarray:
+    """The rotation vector of R (rad): R = exp([ω]×)."""
+    cos = np.clip(0.5 * (np.trace(R) - 1.0), -1.0, 1.0)
+    angle = np.arccos(cos)
+    axis = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    if angle < 1e-9:
+        return 0.5 * axis
+    return angle / (2.0 * np.sin(angle)) * axis
+
+
+class BalanceQpController(WitnessFreeLeafSystem):
+    """The QP balance controller (module docstring).
+
+    Input ports:
+      q (rad): measured joint positions (12).
+      x_foot (m), xdot_foot (m/s): the believed feet in the hip frames (12).
+      x_des: [x_d; ẋ_d; ẍ_d] (36), the swing feet's targets.
+      load (4): the stance load weights ℓ (the force optimizer's).
+      p_WB_des (m), v_WB_des (m/s), a_WB_des (m/s²): the planned trunk path.
+      p_WB_est (m), v_WB_est (m/s), rpy_WB_est (rad), omega_B_est (rad/s):
+        the estimated trunk state.
+      w_ext_C: the push wrench as push_knowledge gives it [N; N·m about C].
+    Output ports:
+      tau (N·m): joint torques (12).
+      F_des (N): the forces of the last solve, [f_x, f_y, f_z] per foot in
+        the world (the contact frames on flat ground) (12).
+      theta_hat (m): the believed link lengths (12); constant.
+      qp_failures: the number of solves that failed so far (1).
+    """
+
+    def __init__(self, nominal: NominalModel, theta, gains: BalanceQp, force_problem: dict,
+                 plant_step):
+        super().__init__()
+        self._gains = gains.validate()
+        self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
+        self._link_masses = np.asarray(nominal.link_masses, dtype=float)
+        self._mass = nominal.total_mass()
+        self._gravity = nominal.gravity
+        self._foot_bottom = np.array([0.0, 0.0, -nominal.foot_radius])
+        self._com = NominalCom(nominal)
+        self._inertia_B = composite_inertia(nominal, self._theta)
+        self._S = np.diag([gains.force_weight] * 3 + [gains.moment_weight] * 3)
+        self._period = gains.period(plant_step)
+        self._solve_times = []
+        self._build_program(force_problem)
+        for name, size in (("q", NUM_JOINTS), ("x_foot", NUM_JOINTS),
+                           ("xdot_foot", NUM_JOINTS), ("x_des", 3 * NUM_JOINTS),
+                           ("load", NUM_LEGS), ("p_WB_des", 3), ("v_WB_des", 3),
+                           ("a_WB_des", 3), ("p_WB_est", 3), ("v_WB_est", 3),
+                           ("rpy_WB_est", 3), ("omega_B_est", 3), ("w_ext_C", 6)):
+            self.DeclareVectorInputPort(name, size)
+        # [F (12); the failures so far (1)], updated at the QP's rate.
+        self._state = self.DeclareDiscreteState(NUM_JOINTS + 1)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._solve)
+        self.DeclareInitializationDiscreteUpdateEvent(self._solve)
+        self.DeclareVectorOutputPort(
+            "tau", NUM_JOINTS, self._calc_tau,
+            prerequisites_of_calc={self.xd_ticket()} | {
+                self.GetInputPort(name).ticket() for name in (
+                    "q", "x_foot", "xdot_foot", "x_des", "load", "rpy_WB_est")})
+        self.DeclareVectorOutputPort(
+            "F_des", NUM_JOINTS, lambda context, output: output.SetFromVector(
+                context.get_discrete_state(self._state).value()[:NUM_JOINTS]),
+            prerequisites_of_calc={self.xd_ticket()})
+        self.DeclareVectorOutputPort(
+            "qp_failures", 1, lambda context, output: output.SetFromVector(
+                context.get_discrete_state(self._state).value()[NUM_JOINTS:]),
+            prerequisites_of_calc={self.xd_ticket()})
+        declare_constant_output(self, "theta_hat", self._theta.ravel())
+
+    def _build_program(self, force_problem):
+        n = NUM_JOINTS
+        constraints = InequalityConstraints(NUM_LEGS, force_problem["mu"],
+                                            force_problem.get("f_min"),
+                                            force_problem.get("f_max"),
+                                            force_problem.get("friction", "pyramid"))
+        prog = MathematicalProgram()
+        self._F = prog.NewContinuousVariables(n, "F")
+        self._cost = prog.AddQuadraticCost(np.eye(n), np.zeros(n), self._F, is_convex=True)
+        if len(constraints.c):
+            prog.AddLinearConstraint(constraints.A, np.full(len(constraints.c), -np.inf),
+                                     constraints.c, self._F)
+        if constraints.friction == "cone":
+            A_cone = np.array([[0.0, 0.0, constraints.mu_p], [1.0, 0.0, 0.0],
+                               [0.0, 1.0, 0.0]])
+            for i in range(NUM_LEGS):
+                prog.AddLorentzConeConstraint(A_cone, np.zeros(3), self._F[3 * i:3 * i + 3])
+        self._swing_bounds = prog.AddBoundingBoxConstraint(
+            np.full(n, -np.inf), np.full(n, np.inf), self._F)
+        self._prog = prog
+        self._solver = ClarabelSolver()
+
+    def solve_times(self) -> np.ndarray:
+        """Wall time of every QP solve so far (s): a diagnostic of the
+        process, not of the simulated state."""
+        return np.array(self._solve_times)
+
+    def _rotation(self, context):
+        return RollPitchYaw(self.GetInputPort("rpy_WB_est").Eval(context)).ToRotationMatrix() \
+            .matrix()
+
+    def desired_wrench(self, context) -> tuple[np.ndarray, np.ndarray]:
+        """(W (6), G (6 × 12)) about the believed CoM, world frame."""
+        g = self._gains
+        R = self._rotation(context)
+        q = self.GetInputPort("q").Eval(context)
+        p_BC = self._com(q)
+        e_p = self.GetInputPort("p_WB_des").Eval(context) - self.GetInputPort(
+            "p_WB_est").Eval(context)
+        e_v = self.GetInputPort("v_WB_des").Eval(context) - self.GetInputPort(
+            "v_WB_est").Eval(context)
+        omega_W = R @ self.GetInputPort("omega_B_est").Eval(context)
+        push = self.GetInputPort("w_ext_C").Eval(context)
+        force = self._mass * (self.GetInputPort("a_WB_des").Eval(context) + g.kp_linear * e_p
+                              + g.kd_linear * e_v)
+        force[2] += self._mass * self._gravity
+        # R_d = I: level, yaw 0.
+        angular = g.kp_angular * rotation_log(R.T) - g.kd_angular * omega_W
+        moment = R @ self._inertia_B @ R.T @ angular
+        W = np.concatenate([force - push[:3], moment - push[3:]])
+        x_foot = self.GetInputPort("x_foot").Eval(context).reshape(NUM_LEGS, 3)
+        p_CF = (P_BH + x_foot - p_BC) @ R.T + self._foot_bottom
+        return W, flat_grasp_matrix(p_CF)
+
+    def _solve(self, context, discrete_state):
+        g = self._gains
+        state = context.get_discrete_state(self._state).value()
+        F_prev = state[:NUM_JOINTS]
+        W, G = self.desired_wrench(context)
+        load = self.GetInputPort("load").Eval(context)
+        weights = np.repeat(g.alpha / np.maximum(load, 1e-3), 3)
+        Q = 2.0 * (G.T @ self._S @ G + np.diag(weights) + g.beta * np.eye(NUM_JOINTS))
+        b = -2.0 * (G.T @ self._S @ W + g.beta * F_prev)
+        self._cost.evaluator().UpdateCoefficients(Q, b)
+        out = np.repeat(load <= 0.0, 3)
+        self._swing_bounds.evaluator().UpdateLowerBound(np.where(out, 0.0, -np.inf))
+        self._swing_bounds.evaluator().UpdateUpperBound(np.where(out, 0.0, np.inf))
+        start = time.perf_counter()
+        result = self._solver.Solve(self._prog)
+        self._solve_times.append(time.perf_counter() - start)
+        if result.is_success():
+            discrete_state.set_value(np.append(result.GetSolution(self._F), state[-1]))
+        else:
+            discrete_state.set_value(np.append(F_prev, state[-1] + 1.0))
+
+    def _calc_tau(self, context, output):
+        g = self._gains
+        R = self._rotation(context)
+        q = self.GetInputPort("q").Eval(context).reshape(NUM_LEGS, 3)
+        x_d, xdot_d, _ = self.GetInputPort("x_des").Eval(context).reshape(3, NUM_LEGS, 3)
+        x = self.GetInputPort("x_foot").Eval(context).reshape(NUM_LEGS, 3)
+        xdot = self.GetInputPort("xdot_foot").Eval(context).reshape(NUM_LEGS, 3)
+        stance = self.GetInputPort("load").Eval(context) > 0.0
+        F_W = context.get_discrete_state(self._state).value()[:NUM_JOINTS].reshape(NUM_LEGS, 3)
+        # Forces on the feet in the (trunk-aligned) hip frames: the leg
+        # pushes −f for the ground to return f.
+        foot_force = np.where(stance[:, None], -F_W @ R,
+                              g.kp_swing * (x_d - x) + g.kd_swing * (xdot_d - xdot))
+        g_H = R.T @ np.array([0.0, 0.0, -self._gravity])
+        output.SetFromVector(joint_statics(q, self._theta, self._link_masses, g_H,
+                                           foot_force).ravel())

@@ -50,9 +50,9 @@ class TrunkEstimator:
     """The trunk state estimator's gains and noise model (module docstring)."""
 
     # Mahony proportional gain k_P (1/s): the accelerometer's bandwidth.
-    attitude_kp: float = 2.0
+    attitude_kp: float = 1.0
     # Mahony integral gain k_I (1/s²), the gyro bias's estimation.
-    attitude_ki: float = 0.5
+    attitude_ki: float = 0.2
     # Largest |‖a‖ − g| / g of an accelerometer sample that corrects the attitude.
     accel_gate: float = 0.2
     # Process noise of the trunk's acceleration (m/s² per √Hz).

@@ -15,7 +15,8 @@ distributes it over the stance feet,
 
     min ‖G F − W‖²_S + α Σ_i ‖f_i‖² / ℓ_i + β ‖F − F_prev‖²
     s.t. the force optimizer's admissible set (believed μ, friction model,
-         bounds), f_i = 0 for a foot out of the load (ℓ_i = 0),
+         bounds), f_i = 0 for a foot out of the load (ℓ_i = 0), and
+         f_n,i ≥ ℓ_i ``min_normal_N``,
 
 ℓ_i the stance load weights (the plan and the measured contact, as the
 force optimizer's ``ContactLoad`` gives them), solved by Clarabel through
@@ -60,8 +61,11 @@ class BalanceQp:
     kp_angular: float = 100.0
     kd_angular: float = 20.0
     # Swing feet's PD in the hip frames: stiffness (N/m) and damping (N·s/m).
-    kp_swing: float = 20000.0
-    kd_swing: float = 200.0
+    kp_swing: float = 5000.0
+    kd_swing: float = 100.0
+    # Least normal force of a foot in full stance (N), scaled by its load
+    # weight: a barely loaded stance foot lifts under the model's errors.
+    min_normal_N: float = 10.0
     # Weights of the wrench error's force rows (1/N²) and moment rows
     # (1/(N·m)²) in S.
     force_weight: float = 1.0
@@ -80,7 +84,7 @@ class BalanceQp:
     def validate(self):
         """Raises ValueError naming the first unusable field."""
         for name in ("kp_linear", "kd_linear", "kp_angular", "kd_angular", "kp_swing",
-                     "kd_swing", "alpha", "beta"):
+                     "kd_swing", "min_normal_N", "alpha", "beta"):
             value = getattr(self, name)
             if not 0 <= value < np.inf:
                 raise ValueError(f"{name}: must be a finite number >= 0, got {value}")
@@ -253,7 +257,9 @@ class BalanceQpController(WitnessFreeLeafSystem):
         b = -2.0 * (G.T @ self._S @ W + g.beta * F_prev)
         self._cost.evaluator().UpdateCoefficients(Q, b)
         out = np.repeat(load <= 0.0, 3)
-        self._swing_bounds.evaluator().UpdateLowerBound(np.where(out, 0.0, -np.inf))
+        lower = np.where(out, 0.0, -np.inf)
+        lower[2::3] = np.maximum(lower[2::3], np.clip(load, 0.0, 1.0) * g.min_normal_N)
+        self._swing_bounds.evaluator().UpdateLowerBound(lower)
         self._swing_bounds.evaluator().UpdateUpperBound(np.where(out, 0.0, np.inf))
         start = time.perf_counter()
         result = self._solver.Solve(self._prog)

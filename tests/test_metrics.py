@@ -28,7 +28,9 @@ def walk_log(n=1001, dt=0.01):
         "p_WF": np.tile(feet.ravel(), (n, 1)), "p_WCoM": np.zeros((n, 3)),
         "p_WB": np.column_stack([x, np.zeros(n), np.ones(n)]),
         "stability_margin": np.full(n, 0.5), "v_WB": np.zeros((n, 3)),
-        "v_WB_est": np.zeros((n, 3)), "rpy_WB_est": np.zeros((n, 3))}
+        "v_WB_est": np.zeros((n, 3)), "rpy_WB_est": np.zeros((n, 3)),
+        "f_ext": np.zeros((n, 3))}
+    logs["p_WB_des"] = logs["p_WB"].copy()
     logs["p_WB_est"] = logs["p_WB"].copy()
     logs["F_meas"][swing, 8] = 0.0
     logs["F_des"][swing, 8] = 0.0
@@ -109,3 +111,18 @@ def test_the_estimate_metrics_measure_the_estimate_against_the_truth():
     assert metrics["velocity_est_error_rms_mps"] == pytest.approx(0.05)
     assert metrics["position_est_error_max_m"] == pytest.approx(0.06)
     assert metrics["position_drift_per_m"] == pytest.approx(0.1)
+
+
+def test_recovery_is_judged_two_seconds_after_a_pulse_ends():
+    logs = walk_log()
+    assert "recovery_error_m" not in run_metrics(logs, 1.0)
+    # A 0.1 s pulse from 3.5 s (RL in the air: three feet planned down), the
+    # trunk 3 cm off its path from 4 s on, FL up from 5.5 s.
+    logs["f_ext"][350:360] = [50.0, 0.0, 0.0]
+    logs["p_WB"][400:, 1] += 0.03
+    logs["contact"][550:, 0] = 0.0
+    metrics = run_metrics(logs, 1.0)
+    assert metrics["push_start_s"] == pytest.approx(3.5)
+    assert metrics["push_support_legs"] == 3
+    assert metrics["recovery_error_m"] == pytest.approx(0.03)
+    assert metrics["unrecovered_feet"] == 1

@@ -51,6 +51,18 @@ GAIT_METRICS = {
     "position_drift_per_m": "the trunk estimate's horizontal error at the end over the "
                             "distance walked (m/m)",
 }
+# Push recovery, in summary.json when the push is a pulse that ends within
+# the run (an !Impulse).
+RECOVERY_METRICS = {
+    "push_start_s": "first sample of the push (s)",
+    "push_support_legs": "feet the plan has on the ground when the push starts",
+    "recovery_error_m": "|p_WB − p_WB_des| of the true trunk from its planned path "
+                        "2 s (RECOVERY_S) after the push ends (m; NaN if the run ends "
+                        "before)",
+    "unrecovered_feet": "feet of the plan's support not truly down then",
+}
+# The time after a push's end at which recovery is judged (s).
+RECOVERY_S = 2.0
 # A foot off the ground for less than this stays in its stance for the
 # slip metric (s): chatter at touchdown does not restart the count.
 CHATTER_S = 0.02
@@ -104,7 +116,27 @@ def run_metrics(logs, real_time_factor) -> dict:
     metrics |= estimate_metrics(logs)
     if is_walk(logs):
         metrics |= gait_metrics(logs)
+    pushed = np.flatnonzero(np.linalg.norm(logs["f_ext"], axis=1) > 0)
+    if len(pushed) and pushed[-1] < len(logs["t"]) - 1:
+        metrics |= recovery_metrics(logs, pushed)
     return metrics
+
+
+def recovery_metrics(logs, pushed) -> dict:
+    """``RECOVERY_METRICS`` of a run pushed at the samples ``pushed``."""
+    t = logs["t"]
+    start, end = t[pushed[0]], t[pushed[-1] + 1]
+    after = np.flatnonzero(t >= end + RECOVERY_S)
+    legs = float(np.sum(logs["contact_planned"][pushed[0]] > 0.5))
+    if not len(after):
+        return {"push_start_s": float(start), "push_support_legs": legs,
+                "recovery_error_m": float("nan"), "unrecovered_feet": float("nan")}
+    i = after[0]
+    return {
+        "push_start_s": float(start), "push_support_legs": legs,
+        "recovery_error_m": float(np.linalg.norm(logs["p_WB"][i] - logs["p_WB_des"][i])),
+        "unrecovered_feet": float(np.sum(planned_support(logs)[i] & (logs["contact"][i] < 0.5))),
+    }
 
 
 def estimate_metrics(logs) -> dict:
@@ -223,4 +255,5 @@ def markdown_table() -> str:
     lines += [f"| `{key}` | {meaning} |" for key, meaning in METRICS.items()]
     lines += [f"| `{key}` | {meaning} |" for key, meaning in ESTIMATE_METRICS.items()]
     lines += [f"| `{key}` (walks) | {meaning} |" for key, meaning in GAIT_METRICS.items()]
+    lines += [f"| `{key}` (a pulse) | {meaning} |" for key, meaning in RECOVERY_METRICS.items()]
     return "\n".join(lines)

@@ -265,7 +265,9 @@ class BalanceQpController(WitnessFreeLeafSystem):
         result = self._solver.Solve(self._prog)
         self._solve_times.append(time.perf_counter() - start)
         if result.is_success():
-            discrete_state.set_value(np.append(result.GetSolution(self._F), state[-1]))
+            # The interior-point solver leaves ~1e-14 N on a foot fixed at 0.
+            F = np.where(out, 0.0, result.GetSolution(self._F))
+            discrete_state.set_value(np.append(F, state[-1]))
         else:
             discrete_state.set_value(np.append(F_prev, state[-1] + 1.0))
 

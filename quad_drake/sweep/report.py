@@ -16,7 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from quad_drake.analysis.metrics import METRICS
+from quad_drake.analysis.metrics import (
+    ESTIMATE_METRICS, GAIT_METRICS, METRICS, RECOVERY_METRICS)
 from quad_drake.analysis.plotting import plt, save_figure
 from quad_drake.files import write_atomically
 
@@ -33,9 +34,10 @@ def wilson_interval(successes, n, z=Z_95):
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
-def survived(record, success) -> bool:
+def survived(record, success, require_contact=True) -> bool:
     metrics = record.get("metrics") or {}
-    return (record["status"] == "completed" and not metrics.get("contact_lost", True)
+    return (record["status"] == "completed"
+            and not (require_contact and metrics.get("contact_lost", True))
             and all((metrics.get(key) is not None and metrics[key] <= limit)
                     for key, limit in success.items()))
 
@@ -52,7 +54,7 @@ def load_records(spec, out_dir) -> list:
         path = runs_dir / f"{run.id}.json"
         if path.exists():
             record = json.loads(path.read_text())
-            record["survived"] = survived(record, spec.success)
+            record["survived"] = survived(record, spec.success, spec.require_contact)
             records.append(record)
     return records
 
@@ -60,7 +62,8 @@ def load_records(spec, out_dir) -> list:
 def write_results(spec, records, out_dir) -> Path:
     """``results.csv``: a row per run: id, the swept paths, controller,
     seed, status, survived, every metric, wall time."""
-    metric_keys = list(METRICS) + ["contact_lost", "simulated_time"]
+    metric_keys = (list(METRICS) + list(ESTIMATE_METRICS) + list(GAIT_METRICS)
+                   + list(RECOVERY_METRICS) + ["contact_lost", "simulated_time"])
     stream = io.StringIO()
     writer = csv.writer(stream)
     writer.writerow(["id", *spec.paths, "controller", "seed", "status", "survived",
@@ -88,13 +91,65 @@ def _median(records, key):
     return float(np.median(values)) if values else float("nan")
 
 
+# A random numeric path's values are binned into this many equal bins.
+RANDOM_BINS = 4
+# The success rate a "largest value" of the report must reach.
+RATE_TARGET = 0.9
+
+
+def _bins(spec, path):
+    """Edges of a random numeric path's bins, or None (a grid path, or
+    values that are not numbers)."""
+    values = [run.point[path] for run in spec.runs]
+    if path in spec.grid_paths or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in values):
+        return None
+    return np.linspace(min(values), max(values), RANDOM_BINS + 1)
+
+
+def _cell(spec, path, value):
+    """The label of ``value`` of ``path`` in the report: itself, or its bin."""
+    edges = _bins(spec, path)
+    if edges is None:
+        return _label(value)
+    i = min(int(np.searchsorted(edges, value, side="right")) - 1, RANDOM_BINS - 1)
+    return f"[{edges[i]:.3g}, {edges[i + 1]:.3g}{']' if i == RANDOM_BINS - 1 else ')'}"
+
+
 def _values(spec, path):
-    """The labels of ``path``'s values: sorted if numbers, else in the
-    sweep file's order."""
+    """The labels of ``path``'s values or bins: sorted if numbers, else in
+    the sweep file's order."""
+    edges = _bins(spec, path)
+    if edges is not None:
+        return list(dict.fromkeys(_cell(spec, path, v) for v in edges[:-1]))
     values = [run.point[path] for run in spec.runs]
     if all(isinstance(v, (int, float)) for v in values):
         values = sorted(set(values))
     return list(dict.fromkeys(_label(v) for v in values))
+
+
+def _split(spec, records):
+    """(heading, records) per value of ``spec.split_by``, or one group."""
+    if spec.split_by is None:
+        return [("", records)]
+    groups = {}
+    for r in records:
+        value = (r.get("metrics") or {}).get(spec.split_by)
+        groups.setdefault(_label(value) if value is not None else "–", []).append(r)
+    return [(f" with `{spec.split_by}` = {key}", rows) for key, rows in sorted(groups.items())]
+
+
+def largest_value_at_rate(records, path, target=RATE_TARGET):
+    """(value, successes, runs) of the largest numeric value of ``path``
+    whose runs survived at an observed rate ≥ ``target``, or None."""
+    values = sorted({r["point"][path] for r in records})
+    best = None
+    for value in values:
+        rows = [r for r in records if r["point"][path] == value]
+        k = sum(r["survived"] for r in rows)
+        if rows and k / len(rows) >= target:
+            best = (value, k, len(rows))
+    return best
 
 
 def write_report(spec, records, out_dir) -> Path:
@@ -103,10 +158,11 @@ def write_report(spec, records, out_dir) -> Path:
     maps (2-D grids) or curves (one path)."""
     out_dir = Path(out_dir)
     controllers = list(dict.fromkeys(run.controller for run in spec.runs))
+    contact = ("with every foot in contact (a walk: with the CoM inside the measured "
+               "support polygon) and " if spec.require_contact else "")
     lines = [f"# Sweep `{spec.name}`", "",
              f"{len(records)} of {len(spec.runs)} runs on disk. A run survives if it "
-             "completed with every foot in contact (a walk: with the CoM inside the "
-             "measured support polygon) and "
+             f"completed {contact}"
              + ", ".join(f"{k} ≤ {v:g}" for k, v in spec.success.items()) + ".", "",
              "| controller | survived | median foot RMS (mm) | median force RMS (N) |",
              "|---|---|---|---|"]
@@ -114,17 +170,39 @@ def write_report(spec, records, out_dir) -> Path:
         rows = [r for r in records if r["controller"] == c]
         lines.append(f"| {c} | {_rate(rows)} | {1e3 * _median(rows, 'foot_rms_m'):.3f} "
                      f"| {_median(rows, 'force_rms_N'):.2f} |")
+    for heading, group in _split(spec, records):
+        for path in spec.grid_paths:
+            numeric = all(isinstance(r["point"][path], (int, float)) for r in group)
+            if not numeric or not group:
+                continue
+            lines += ["", f"## Largest `{path}` survived at ≥ {100 * RATE_TARGET:.0f} %"
+                      f"{heading}", "", "| controller | value | survived (95 % CI) |",
+                      "|---|---|---|"]
+            for c in controllers:
+                best = largest_value_at_rate([r for r in group if r["controller"] == c], path)
+                if best is None:
+                    lines.append(f"| {c} | none | |")
+                    continue
+                value, k, n = best
+                lo, hi = wilson_interval(k, n)
+                lines.append(f"| {c} | {_label(value)} | {k}/{n} "
+                             f"({100 * lo:.0f}–{100 * hi:.0f} %) |")
     for path in spec.paths:
         values = _values(spec, path)
-        lines += ["", f"## Survival per `{path}`", "",
-                  "| controller | " + " | ".join(values) + " |",
-                  "|---|" + "---|" * len(values)]
-        for c in controllers:
-            cells = [_rate([r for r in records if r["controller"] == c
-                            and _label(r["point"][path]) == v]) for v in values]
-            lines.append(f"| {c} | " + " | ".join(cells) + " |")
+        for heading, group in _split(spec, records):
+            lines += ["", f"## Survival per `{path}`"
+                      + (" (binned)" if _bins(spec, path) is not None else "") + heading, "",
+                      "| controller | " + " | ".join(values) + " |",
+                      "|---|" + "---|" * len(values)]
+            for c in controllers:
+                cells = [_rate([r for r in group if r["controller"] == c
+                                and _cell(spec, path, r["point"][path]) == v])
+                         for v in values]
+                lines.append(f"| {c} | " + " | ".join(cells) + " |")
+        if _bins(spec, path) is not None:
+            continue
         lines += ["", f"Values of `{path}` at which every run survived, per controller"
-                  + (" and other swept values" if len(spec.paths) > 1 else "") + ":", ""]
+                  + (" and other swept values" if len(spec.grid_paths) > 1 else "") + ":", ""]
         for c in controllers:
             lines.append(f"- {c}: " + "; ".join(
                 f"{other}: {values}" if other else values
@@ -140,7 +218,7 @@ def write_report(spec, records, out_dir) -> Path:
 def _limits(records, spec, path, controller):
     """(other swept values, the values of ``path`` at which every run
     survived)."""
-    others = [p for p in spec.paths if p != path]
+    others = [p for p in spec.grid_paths if p != path]
     groups = {}
     for r in records:
         if r["controller"] == controller:
@@ -159,10 +237,10 @@ def _plots(spec, records, controllers, out_dir):
     if not records:
         return []
     figures = []
-    numeric = [p for p in spec.paths if all(
+    numeric = [p for p in spec.grid_paths if all(
         isinstance(r["point"][p], (int, float)) for r in records)]
-    if len(spec.paths) == 1 and numeric:
-        (path,) = spec.paths
+    if len(spec.grid_paths) == 1 and numeric:
+        (path,) = spec.grid_paths
         fig, axes = plt.subplots(1, 2, figsize=(11, 4))
         for c in controllers:
             rows = [r for r in records if r["controller"] == c]
@@ -178,8 +256,8 @@ def _plots(spec, records, controllers, out_dir):
             ax.set_xlabel(path)
             ax.legend(fontsize="small")
         figures.append(save_figure(fig, out_dir / "curves.png", dpi=100))
-    elif len(spec.paths) == 2:
-        x_path, y_path = spec.paths
+    elif len(spec.grid_paths) == 2:
+        x_path, y_path = spec.grid_paths
         xs, ys = _values(spec, x_path), _values(spec, y_path)
         for metric, title in (("survived", "survived (fraction)"),
                               ("foot_rms_m", "median foot RMS (mm)")):

@@ -15,14 +15,18 @@ A sweep file (YAML) holds:
     seeds: 3                   # random_seed 0 … seeds−1 for every point
     grid:                      # dotted scenario path -> values; the product
       disturbance.amplitude: [15.0, 60.0]
-    random:                    # or instead: seeded random points
-      samples: 20
-      seed: 0
+    random:                    # and/or seeded random points: with a grid,
+      samples: 20              #   these samples at every grid point (the
+      seed: 0                  #   same draws at each: paired cells)
       paths: {disturbance.amplitude: {uniform: [0.0, 150.0]},
               ground_friction: {choice: [0.3, 0.6]}}
     success:                   # optional: what a surviving run is
-      max_slip_m: 0.01
-      max_tilt_deg: 5.0
+      max_slip_m: 0.01         #   metric -> its largest value (any metric of
+      max_tilt_deg: 5.0        #   run_metrics, e.g. recovery_error_m)
+      require_contact: true    #   every foot down throughout (a walk: the
+                               #   support kept); false for push recovery
+    report:                    # optional
+      split_by: push_support_legs   # a metric whose values split the tables
 
 Each run is the base scenario with the point's values, the controller and
 the seed applied, checked as any scenario is; its id is a hash of its
@@ -38,15 +42,17 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load
 
+from quad_drake.analysis.metrics import (
+    ESTIMATE_METRICS, GAIT_METRICS, METRICS, RECOVERY_METRICS)
 from quad_drake.comparison import (
     DEFAULT_BASELINES_FILE, belief_overrides, compared_controllers)
 from quad_drake.scenario import (
     Scenario, ScenarioError, load_scenario, read_yaml, scenario_to_yaml, with_overrides)
 
-KEYS = ("base", "controllers", "seeds", "grid", "random", "success")
+KEYS = ("base", "controllers", "seeds", "grid", "random", "success", "report")
 BASE_KEYS = ("scenario_name", "scenario_file", "scenario_text")
 RANDOM_KEYS = ("samples", "seed", "paths")
-SUCCESS_KEYS = ("max_slip_m", "max_tilt_deg")
+REPORT_KEYS = ("split_by",)
 
 
 @dataclass
@@ -71,6 +77,12 @@ class SweepSpec:
     runs: list
     # Metric -> largest value a surviving run may have.
     success: dict = field(default_factory=lambda: {"max_slip_m": 0.01, "max_tilt_deg": 5.0})
+    # Whether a surviving run keeps every foot down (a walk: its support).
+    require_contact: bool = True
+    # A metric whose values split the report's tables, or None.
+    split_by: str | None = None
+    # The grid's paths (the rest of ``paths`` are random).
+    grid_paths: list = field(default_factory=list)
 
 
 def _nested(point: dict) -> dict:
@@ -95,9 +107,11 @@ def _require_map(value, where, keys):
 
 
 def _points(data, where):
-    """The sweep's points: the grid's product, or the random samples."""
-    if ("grid" in data) == ("random" in data):
-        raise ScenarioError(f"{where}: give exactly one of grid and random")
+    """The sweep's points: the grid's product, the random samples, or both
+    (every grid point with each sample); (paths, grid paths, points)."""
+    if "grid" not in data and "random" not in data:
+        raise ScenarioError(f"{where}: give a grid, random points or both")
+    grid_paths, grid_points = [], [{}]
     if "grid" in data:
         grid = data["grid"]
         if not isinstance(grid, dict) or not grid:
@@ -105,8 +119,21 @@ def _points(data, where):
         for path, values in grid.items():
             if not isinstance(values, list) or not values:
                 raise ScenarioError(f"{where}: grid.{path}: expected a non-empty list")
-        paths = list(grid)
-        return paths, [dict(zip(paths, values)) for values in itertools.product(*grid.values())]
+        grid_paths = list(grid)
+        grid_points = [dict(zip(grid_paths, values))
+                       for values in itertools.product(*grid.values())]
+    if "random" not in data:
+        return grid_paths, grid_paths, grid_points
+    random_paths, samples = _random_points(data, where)
+    if set(random_paths) & set(grid_paths):
+        raise ScenarioError(f"{where}: random.paths: "
+                            f"{sorted(set(random_paths) & set(grid_paths))} also in the grid")
+    return (grid_paths + random_paths, grid_paths,
+            [g | r for g in grid_points for r in samples])
+
+
+def _random_points(data, where):
+    """The random paths and their seeded samples."""
     spec = _require_map(data["random"], f"{where}: random", RANDOM_KEYS)
     samples, seed = spec.get("samples"), spec.get("seed", 0)
     if not isinstance(samples, int) or isinstance(samples, bool) or samples < 1:
@@ -191,12 +218,25 @@ def load_sweep(filename, default_scenario_file) -> SweepSpec:
     if not isinstance(seeds, int) or isinstance(seeds, bool) or seeds < 1:
         raise ScenarioError(f"{where}: seeds: expected an integer >= 1, got {seeds!r}")
     success = dict(SweepSpec.__dataclass_fields__["success"].default_factory())
-    for key, value in _require_map(data.get("success") or {}, f"{where}: success",
-                                   SUCCESS_KEYS).items():
-        if not isinstance(value, (int, float)) or not value > 0:
-            raise ScenarioError(f"{where}: success.{key}: expected a number > 0")
+    given = dict(data.get("success") or {})
+    if not isinstance(data.get("success") or {}, dict):
+        raise ScenarioError(f"{where}: success: expected a map")
+    require_contact = given.pop("require_contact", True)
+    if not isinstance(require_contact, bool):
+        raise ScenarioError(f"{where}: success.require_contact: expected true or false")
+    known = set(METRICS) | set(ESTIMATE_METRICS) | set(GAIT_METRICS) | set(RECOVERY_METRICS)
+    for key, value in given.items():
+        if key not in known:
+            raise ScenarioError(f"{where}: success.{key}: unknown metric; known: "
+                                f"require_contact, {', '.join(sorted(known))}")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value >= 0:
+            raise ScenarioError(f"{where}: success.{key}: expected a number >= 0")
         success[key] = float(value)
-    paths, points = _points(data, where)
+    report = _require_map(data.get("report") or {}, f"{where}: report", REPORT_KEYS)
+    split_by = report.get("split_by")
+    if split_by is not None and split_by not in known:
+        raise ScenarioError(f"{where}: report.split_by: unknown metric {split_by!r}")
+    paths, grid_paths, points = _points(data, where)
     controllers = _controllers(data, base, where, DEFAULT_BASELINES_FILE)
     if data.get("controllers") == "compared":
         # The oracle's belief is the truth: in a sweep over the belief its
@@ -216,4 +256,6 @@ def load_sweep(filename, default_scenario_file) -> SweepSpec:
         text = scenario_to_yaml(scenario)
         runs.append(Run(id=hashlib.sha256(text.encode()).hexdigest()[:16],
                         scenario_yaml=text, point=point, controller=name, seed=seed))
-    return SweepSpec(name=filename.stem, paths=paths, runs=runs, success=success)
+    return SweepSpec(name=filename.stem, paths=paths, runs=runs, success=success,
+                     require_contact=require_contact, split_by=split_by,
+                     grid_paths=grid_paths)

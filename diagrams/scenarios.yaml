@@ -78,7 +78,8 @@ paper_sway_hybrid:
 # the controller: link lengths wrong by −9 … +12 %, differently on every leg
 # and link; a belief with the trunk 20 % too heavy, the legs 15 % too light
 # and the trunk CoM 3 cm off; the push estimated from measured signals
-# (push_observer) instead of measured; seeded noise on every sensor; the
+# (push_observer) instead of measured; seeded noise on every sensor (an
+# accelerometer of 0.05 m/s², a MEMS IMU's at 1 kHz; no gyro bias); the
 # feet computed from the encoders through the believed lengths, as a robot
 # without external sensing computes them (foot_sensing: encoders). At
 # the 1.5 ms step of `paper` the encoders' noise alone makes the hybrid law's
@@ -106,6 +107,7 @@ paper_realistic: &paper_realistic
     v_std: 0.02
     force_std: 1.0
     gyro_std: 0.005
+    accel_std: 0.05
 
 # `paper_realistic` with the integral force feedback of `paper_hybrid`.
 paper_realistic_hybrid:

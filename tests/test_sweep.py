@@ -114,7 +114,9 @@ def test_wilson_interval_against_known_values():
 
 
 @pytest.mark.parametrize("name", ["push", "kinematic_error", "mass_error", "friction",
-                                  "noise", "scaling", "crawl_push", "crawl_margin"])
+                                  "noise", "scaling", "crawl_push", "crawl_margin",
+                                  "push_recovery", "push_recovery_estimated",
+                                  "push_recovery_crawl"])
 def test_every_shipped_sweep_resolves_into_valid_runs(name):
     path = SCENARIO_FILE.parent / "sweeps" / f"{name}.yaml"
     spec = load_sweep(path, SCENARIO_FILE)
@@ -138,3 +140,47 @@ def test_an_unreachable_scheduler_and_a_bad_worker_count_are_one_line_errors(
         main(["sweep", str(sweep_file), "--workers", "0"])
     assert exit_info.value.code == 2
     assert "expected an integer >= 1" in capsys.readouterr().err
+
+
+def test_a_grid_with_random_samples_pairs_the_draws_and_the_report_bins_and_splits(tmp_path):
+    from quad_drake.sweep.report import load_records, write_report
+
+    sweep = tmp_path / "impulses.yaml"
+    sweep.write_text(f"""
+base:
+  scenario_name: paper
+  scenario_file: {SCENARIO_FILE}
+  scenario_text: "{{duration: 3.7, disturbance: !Impulse {{start_time: 1.5}}}}"
+grid:
+  disturbance.impulse_Ns: [4.0, 8.0]
+random:
+  samples: 10
+  seed: 3
+  paths:
+    disturbance.heading_deg: {{uniform: [0.0, 360.0]}}
+success: {{require_contact: false, recovery_error_m: 0.05, unrecovered_feet: 0}}
+report: {{split_by: push_support_legs}}
+""")
+    spec = load_sweep(sweep, SCENARIO_FILE)
+    assert len(spec.runs) == 20 and spec.grid_paths == ["disturbance.impulse_Ns"]
+    headings = {level: [run.point["disturbance.heading_deg"] for run in spec.runs
+                        if run.point["disturbance.impulse_Ns"] == level] for level in (4.0, 8.0)}
+    assert headings[4.0] == headings[8.0] and len(set(headings[4.0])) == 10
+    runs_dir = tmp_path / "out" / "runs"
+    runs_dir.mkdir(parents=True)
+    for i, run in enumerate(spec.runs):
+        # Every run at 4 N·s recovers; at 8 N·s half the headings leave a foot up.
+        up = float(run.point["disturbance.impulse_Ns"] == 8.0 and i % 2)
+        (runs_dir / f"{run.id}.json").write_text(json.dumps({
+            "id": run.id, "point": run.point, "controller": run.controller, "seed": 0,
+            "status": "completed", "wall_time": 1.0, "metrics": {
+                "contact_lost": True, "max_slip_m": 0.0, "max_tilt_deg": 0.1,
+                "recovery_error_m": 0.01, "unrecovered_feet": up,
+                "push_support_legs": 4.0}}))
+    records = load_records(spec, tmp_path / "out")
+    assert sum(r["survived"] for r in records) == 15
+    report = write_report(spec, records, tmp_path / "out").read_text()
+    assert "## Largest `disturbance.impulse_Ns` survived at ≥ 90 % with " \
+           "`push_support_legs` = 4" in report
+    assert "| 4 | 10/10 (72–100 %) |" in report
+    assert "## Survival per `disturbance.heading_deg` (binned)" in report

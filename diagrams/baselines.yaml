@@ -7,6 +7,19 @@ sets:
   scenario: tune_stance
   time_step: 0.0015
   controllers:
+    balance_qp: !BalanceQp
+      kp_linear: 200.0
+      kd_linear: 10.0
+      kp_angular: 800.0
+      kd_angular: 40.0
+      kp_swing: 5000.0
+      kd_swing: 100.0
+      min_normal_N: 10.0
+      force_weight: 1.0
+      moment_weight: 10.0
+      alpha: 0.0001
+      beta: 0.0001
+      rate: 500.0
     computed_torque: !ComputedTorque
       kp: 10000.0
       kd: 84.08964152537145
@@ -50,6 +63,19 @@ sets:
   scenario: tune_realistic
   time_step: 0.001
   controllers:
+    balance_qp: !BalanceQp
+      kp_linear: 100.0
+      kd_linear: 10.0
+      kp_angular: 400.0
+      kd_angular: 2.5
+      kp_swing: 5000.0
+      kd_swing: 100.0
+      min_normal_N: 10.0
+      force_weight: 1.0
+      moment_weight: 10.0
+      alpha: 0.0001
+      beta: 0.0001
+      rate: 500.0
     computed_torque: !ComputedTorque
       kp: 2500.0
       kd: 25.0
@@ -93,6 +119,19 @@ sets:
   scenario: tune_crawl
   time_step: 0.0015
   controllers:
+    balance_qp: !BalanceQp
+      kp_linear: 100.0
+      kd_linear: 40.0
+      kp_angular: 100.0
+      kd_angular: 40.0
+      kp_swing: 5000.0
+      kd_swing: 100.0
+      min_normal_N: 10.0
+      force_weight: 1.0
+      moment_weight: 10.0
+      alpha: 0.0001
+      beta: 0.0001
+      rate: 500.0
     computed_torque: !ComputedTorque
       kp: 1250.0
       kd: 35.35533905932738

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from quad_drake.analysis.metrics import GAIT_METRICS, METRICS, run_metrics
+from quad_drake.analysis.metrics import ESTIMATE_METRICS, GAIT_METRICS, METRICS, run_metrics
 from quad_drake.analysis.plotting import plt, save_figure
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
 from quad_drake.control.nominal_model import NominalModel
@@ -149,6 +149,15 @@ def format_comparison(report, statuses=None) -> str:
                  f"{row['real_time_factor']:.2f}"]
         lines.append(f"| {name}{status} | " + " | ".join(cells) + " |")
     lines += ["", "Columns: " + "; ".join(f"`{k}`: {v}" for k, v in METRICS.items()) + "."]
+    lines += ["", "| controller | " + " | ".join(ESTIMATE_METRICS) + " |",
+              "|" + "---|" * (len(ESTIMATE_METRICS) + 1)]
+    for name, row in report["controllers"].items():
+        cells = [f"{row['tilt_est_error_rms_deg']:.3f}", f"{row['velocity_est_error_rms_mps']:.4f}",
+                 f"{row['position_est_error_max_m'] * 1e3:.1f} mm"]
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    lines += ["", "The trunk estimator's errors (every controller's diagram runs it; only "
+              "balance_qp reads it): " + "; ".join(
+                  f"`{k}`: {v}" for k, v in ESTIMATE_METRICS.items()) + "."]
     walks = {name: row for name, row in report["controllers"].items()
              if all(key in row for key in GAIT_METRICS)}
     if walks:
@@ -159,7 +168,7 @@ def format_comparison(report, statuses=None) -> str:
                      f"{row['min_stability_margin_m'] * 100:.1f} cm",
                      f"{row['lost_support_time_s']:.2f}",
                      f"{row['max_touchdown_force_N']:.0f}", f"{row['force_rms_3leg_N']:.2f}",
-                     f"{row['force_rms_4leg_N']:.2f}"]
+                     f"{row['force_rms_4leg_N']:.2f}", f"{row['position_drift_per_m']:.3f}"]
             lines.append(f"| {name} | " + " | ".join(cells) + " |")
         lines += ["", "Columns: " + "; ".join(f"`{k}`: {v}" for k, v in GAIT_METRICS.items())
                   + "."]

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from quad_drake.cli import main
-from quad_drake.analysis.metrics import METRICS, run_metrics
+from quad_drake.analysis.metrics import ESTIMATE_METRICS, METRICS, run_metrics
 
 
 def test_compare_writes_every_controller_with_exactly_the_metric_keys(tmp_path, capsys):
@@ -20,10 +20,11 @@ def test_compare_writes_every_controller_with_exactly_the_metric_keys(tmp_path, 
     assert report["family"] == "stance"
     assert set(report["controllers"]) == {
         "paper_law", "fuzzy_adaptive", "fuzzy_adaptive_hybrid", "pd_gravity",
-        "task_space_pd", "computed_torque", "computed_torque_true", "scenario"}
+        "task_space_pd", "computed_torque", "computed_torque_true", "balance_qp",
+        "balance_qp_truth", "scenario"}
     rows = report["controllers"]
     for name, row in rows.items():
-        assert list(row) == list(METRICS)
+        assert list(row) == list(METRICS) + list(ESTIMATE_METRICS)
         if report["statuses"][name] == "completed":
             assert all(np.isfinite(value) and value >= 0 for value in row.values())
     # The printed gains fall within 0.25 s (the paper_literal_gains finding).
@@ -45,7 +46,9 @@ def test_metrics_on_a_hand_made_log():
             "rpy_WB": np.column_stack([np.full(n, np.radians(1.0)), np.zeros((n, 2))]),
             "p_WF": np.zeros((n, 12)), "tau": np.full((n, 12), -900.0),
             "tau_applied": np.full((n, 12), -7.0), "feasible": np.ones(n),
-            "contact": np.ones((n, 4)), "v_slip": np.zeros((n, 4))}
+            "contact": np.ones((n, 4)), "v_slip": np.zeros((n, 4)),
+            "p_WB": np.zeros((n, 3)), "v_WB": np.zeros((n, 3)), "f_ext": np.zeros((n, 3))}
+    logs |= {"p_WB_est": logs["p_WB"], "v_WB_est": logs["v_WB"], "rpy_WB_est": logs["rpy_WB"]}
     # A foot slipping at 2 cm/s for 10 samples of 10 ms: 2 mm, counted from
     # the slip speed, not from its centre's drift (which also rolls).
     logs["v_slip"][200:210, 1] = 0.02
@@ -55,4 +58,5 @@ def test_metrics_on_a_hand_made_log():
     assert row == pytest.approx({
         "foot_rms_m": 0.005, "foot_rms_measured_m": 0.001 * np.sqrt(3), "force_rms_N": 5.0, "max_tilt_deg": 1.0,
         "max_slip_m": 0.002, "peak_torque_Nm": 7.0, "infeasible_time_s": 0.5,
-        "real_time_factor": 0.5}, rel=1e-12)
+        "real_time_factor": 0.5, "tilt_est_error_rms_deg": 0.0,
+        "velocity_est_error_rms_mps": 0.0, "position_est_error_max_m": 0.0}, rel=1e-12)

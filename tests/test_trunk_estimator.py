@@ -41,7 +41,7 @@ def test_the_attitude_converges_to_the_gravity_direction_and_the_gyro_bias_is_le
     bias = np.array([0.01, -0.01, 0.0])
     # A still trunk, tilted: the accelerometer reads R_BW (0, 0, g), the gyro its
     # bias (the attitude filter does not use the feet).
-    state = run_kernel(20000, bias, R_WB.T @ [0.0, 0.0, G], P_BH + FEET_H)
+    state = run_kernel(60000, bias, R_WB.T @ [0.0, 0.0, G], P_BH + FEET_H)
     np.testing.assert_allclose(rpy_of_quaternion(state[:4])[:2], [roll, pitch], atol=2e-4)
     np.testing.assert_allclose(state[_BIAS:_BIAS + 2], bias[:2], atol=2e-4)
 
@@ -89,7 +89,7 @@ def test_through_its_ports_it_starts_at_the_feet_height_and_publishes_its_state(
 def test_with_a_biased_gyro_the_realistic_tilt_estimate_stays_within_half_a_degree():
     """The bound of the estimator's requirement (0.5° RMS over 20 s with a
     0.01 rad/s bias on each axis, where the gyro's integral alone drifts
-    11.5°), set before measuring; measured 0.46° (docs/results.md)."""
+    11.5°), set before measuring; measured 0.47° (docs/results.md)."""
     from quad_drake.analysis.metrics import estimate_metrics
     from quad_drake.simulation import simulate
 

@@ -128,9 +128,11 @@ def test_compare_runs_the_family_s_set_the_printed_law_and_the_oracle():
     controllers, tuned = compared_controllers(named_scenario("paper"), BASELINES_FILE)
     assert tuned.family == "stance"
     # paper's own hand-picked gains are not the tuned ones: their own row.
-    assert set(controllers) == {"paper_law", "computed_torque_true", "scenario", *SEARCHES}
+    assert set(controllers) == {"paper_law", "computed_torque_true", "balance_qp_truth",
+                                "scenario", *SEARCHES}
     assert controllers["scenario"] == named_scenario("paper").controller
     assert controllers["computed_torque_true"] == controllers["computed_torque"]
+    assert controllers["balance_qp_truth"] == controllers["balance_qp"]
     odd = named_scenario("paper", "{controller: !PdGravity {kp: 1.0}}")
     controllers, _ = compared_controllers(odd, BASELINES_FILE)
     assert controllers["scenario"] == PdGravity(kp=1.0)

@@ -5,8 +5,9 @@ Outputs of a run in ``out_dir`` (documented in the README):
 * ``log.npz``: the signals of ``quad_drake.signals``, written even when the
   run stops early, so nothing simulated is lost;
 * ``summary.json``: scenario name, resolved scenario, simulated and wall
-  time, real-time factor, status, and the ``metrics`` of
-  ``quad_drake.analysis.metrics``;
+  time, real-time factor, status, the ``metrics`` of
+  ``quad_drake.analysis.metrics`` and the ``controller``'s diagnostics
+  (``controller_diagnostics``);
 * ``recording.html``: self-contained Meshcat recording (unless disabled);
 * ``figures/``: the paper's Figs. 2–9 and more (``quad_drake.analysis.figures``).
 """
@@ -276,6 +277,21 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
         status=status, simulated_time=context.get_time(), wall_time=wall_time)
 
 
+def controller_diagnostics(result: SimulationResult) -> dict:
+    """What a controller reports of its own work, for summary.json: a QP
+    controller's solves, their wall times (s) and failures; {} for others."""
+    controller = result.built.controller
+    if not hasattr(controller, "solve_times"):
+        return {}
+    times = controller.solve_times()
+    failures = controller.GetOutputPort("qp_failures").Eval(
+        controller.GetMyContextFromRoot(result.context))[0]
+    return {"qp_solves": int(len(times)),
+            "qp_solve_time_median_s": float(np.median(times)) if len(times) else None,
+            "qp_solve_time_max_s": float(np.max(times)) if len(times) else None,
+            "qp_failures": int(failures)}
+
+
 def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
                  recording=True, progress=True, figures=True) -> dict:
     """Simulates ``scenario`` and writes its outputs to ``out_dir``.
@@ -315,6 +331,7 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
         # JSON has no NaN: a metric the log cannot tell is null.
         "metrics": {key: value if math.isfinite(value) else None for key, value in
                     run_metrics(result.logs, real_time_factor or math.nan).items()},
+        "controller": controller_diagnostics(result),
     }
     write_atomically(out_dir / "summary.json", json.dumps(summary, indent=2) + "\n")
     return summary

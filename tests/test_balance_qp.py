@@ -105,3 +105,18 @@ def test_it_walks_the_crawl_keeping_its_support():
     assert metrics["min_stability_margin_m"] > 0
     assert metrics["max_slip_m"] <= 0.01
     assert metrics["max_tilt_deg"] <= 3.0
+
+
+def test_its_summary_reports_every_solve_and_no_failure(tmp_path):
+    from quad_drake.simulation import run_scenario
+
+    scenario = named_scenario("paper", "{duration: 0.3, controller: !BalanceQp {}}")
+    summary = run_scenario(scenario, tmp_path, recording=False, progress=False,
+                           figures=False)
+    diagnostics = summary["controller"]
+    # Every 1.5 ms plant step (500 Hz rounded to whole steps) and at initialization.
+    assert diagnostics["qp_solves"] == round(0.3 / 1.5e-3) + 1
+    assert diagnostics["qp_failures"] == 0
+    assert 0 < diagnostics["qp_solve_time_median_s"] <= diagnostics["qp_solve_time_max_s"]
+    assert run_scenario(named_scenario("paper", "{duration: 0.03}"), tmp_path / "b",
+                        recording=False, progress=False, figures=False)["controller"] == {}

@@ -20,7 +20,7 @@ FEET_H = stance_feet_H(0.4, 0.03)
 def run_kernel(steps, gyro, accel, r_B, rdot_B=np.zeros((4, 3)), stance=np.ones(4),
                config=TrunkEstimator(), state=None):
     params = config.parameters()
-    state = initial_state(r_B, 0.03, params) if state is None else state
+    state = initial_state(r_B, 0.03, params, G) if state is None else state
     for _ in range(steps):
         state = estimate_step(state, H, gyro, accel, r_B, rdot_B, stance, 0.03, G, params)
     return state
@@ -54,17 +54,20 @@ def test_gyro_integration_alone_drifts_by_its_bias():
 
 
 def test_the_velocity_follows_the_legs_of_a_trunk_moving_over_still_feet():
-    # The trunk moves forward at 0.2 m/s: the feet move back at 0.2 m/s in B.
-    r_B = P_BH + FEET_H
-    v = np.array([0.2, 0.0, 0.0])
+    # The trunk speeds up to 0.2 m/s forward over 0.2 s (the accelerometer
+    # reads it), then coasts: the feet move back in B as it passes over them.
+    r_B0 = P_BH + FEET_H
     params = TrunkEstimator().parameters()
-    state = initial_state(r_B, 0.03, params)
+    state = initial_state(r_B0, 0.03, params, G)
+    x, v = 0.0, 0.0
     for k in range(1000):
-        state = estimate_step(state, H, np.zeros(3), np.array([0.0, 0.0, G]),
-                              r_B - v * k * H, np.tile(-v, (4, 1)), np.ones(4), 0.03, G,
-                              params)
-    np.testing.assert_allclose(state[_X + 3:_X + 6], v, atol=2e-3)
-    np.testing.assert_allclose(state[_X:_X + 3], [0.2, 0.0, 1.0], atol=2e-3)
+        a = 1.0 if k < 200 else 0.0
+        state = estimate_step(state, H, np.zeros(3), np.array([a, 0.0, G]),
+                              r_B0 - [x, 0.0, 0.0], np.tile([-v, 0.0, 0.0], (4, 1)),
+                              np.ones(4), 0.03, G, params)
+        x, v = x + v * H + 0.5 * a * H * H, v + a * H
+    np.testing.assert_allclose(state[_X + 3:_X + 6], [v, 0.0, 0.0], atol=2e-3)
+    np.testing.assert_allclose(state[_X:_X + 3], [x, 0.0, 1.0], atol=2e-3)
 
 
 def test_through_its_ports_it_starts_at_the_feet_height_and_publishes_its_state():
@@ -102,3 +105,17 @@ def test_with_a_biased_gyro_the_realistic_tilt_estimate_stays_within_half_a_degr
     # Yaw is the gyro's integral: 0.2 rad of drift from the z bias.
     yaw_error = result.logs["rpy_WB_est"][-1, 2] - result.logs["rpy_WB"][-1, 2]
     assert yaw_error == pytest.approx(0.2, abs=0.02)
+
+
+def test_a_vibrating_trunk_s_attitude_is_not_biased_toward_level():
+    # Tilted 2° in roll and shaken sideways at 40 Hz by ±6 m/s²: the samples
+    # whose magnitude is near g point nearly up; the low-passed ones do not.
+    roll = np.radians(2.0)
+    R_WB = RollPitchYaw(roll, 0.0, 0.0).ToRotationMatrix().matrix()
+    params = TrunkEstimator().parameters()
+    state = initial_state(P_BH + FEET_H, 0.03, params, G)
+    for k in range(60000):
+        shake = 6.0 * np.sin(2 * np.pi * 40.0 * k * H) * np.array([0.0, 1.0, 0.0])
+        state = estimate_step(state, H, np.zeros(3), R_WB.T @ [0.0, 0.0, G] + shake,
+                              P_BH + FEET_H, np.zeros((4, 3)), np.ones(4), 0.03, G, params)
+    assert rpy_of_quaternion(state[:4])[0] == pytest.approx(roll, abs=np.radians(0.1))

@@ -7,10 +7,16 @@ plant):
 
 * attitude: a Mahony complementary filter on SO(3). The gyro, less its
   estimated bias b̂, is integrated; the accelerometer's direction u (the
-  specific force of a trunk that does not accelerate points up) corrects
-  it through e = u × v̂, v̂ = R̂ᵀ e_z the believed up in the trunk frame:
-  R̂ ← R̂ exp((ω − b̂ + k_P e) h), b̂ ← b̂ − k_I e h. A sample whose
-  magnitude is off g by more than ``accel_gate`` is not trusted. The
+  specific force of a trunk that does not accelerate points up), low-passed
+  over ``accel_filter_s`` first, corrects it through e = u × v̂, v̂ = R̂ᵀ e_z
+  the believed up in the trunk frame, once the trunk's own acceleration
+  (the Kalman filter's velocity rate, low-passed alike) is taken out of it:
+  R̂ ← R̂ exp((ω − b̂ + k_P e) h),
+  b̂ ← b̂ − k_I e h. A filtered sample whose magnitude is off g by more than
+  ``accel_gate`` is not trusted. The low-pass matters: gating the raw
+  samples of a vibrating trunk keeps those that happen to point up and
+  biases the estimate toward level (measured: a chattering stance whose
+  trunk rolled 11° while its estimate stayed level). The
   accelerometer sees gravity only: roll and pitch are observable, yaw is
   not (it is the gyro's integral and drifts with its bias).
 * position and velocity: the linear Kalman filter of MIT's Cheetah
@@ -40,8 +46,10 @@ from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.plant.leg_kinematics import trunk_rotation
 
 # The estimator's state: quaternion (w, x, y, z) of R̂_WB, b̂ (rad/s), ω̂_B
-# (rad/s), x = [p_WB, v_WB, p_WF] (18) and its covariance (18 × 18).
-_Q, _BIAS, _OMEGA, _X, _P = 0, 4, 7, 10, 28
+# (rad/s), the low-passed specific force (m/s², trunk frame) and trunk
+# acceleration (m/s², world), x = [p_WB, v_WB, p_WF] (18) and its
+# covariance (18 × 18).
+_Q, _BIAS, _OMEGA, _ACCEL, _A_W, _X, _P = 0, 4, 7, 10, 13, 16, 34
 STATE_SIZE = _P + 18 * 18
 
 
@@ -53,7 +61,9 @@ class TrunkEstimator:
     attitude_kp: float = 1.0
     # Mahony integral gain k_I (1/s²), the gyro bias's estimation.
     attitude_ki: float = 0.2
-    # Largest |‖a‖ − g| / g of an accelerometer sample that corrects the attitude.
+    # Time constant of the accelerometer's low-pass for the attitude (s).
+    accel_filter_s: float = 0.1
+    # Largest |‖a‖ − g| / g of a filtered sample that corrects the attitude.
     accel_gate: float = 0.2
     # Process noise of the trunk's acceleration (m/s² per √Hz).
     accel_process_std: float = 0.5
@@ -70,7 +80,8 @@ class TrunkEstimator:
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
-        for name in ("attitude_kp", "attitude_ki", "accel_gate", "accel_process_std",
+        for name in ("attitude_kp", "attitude_ki", "accel_filter_s", "accel_gate",
+                     "accel_process_std",
                      "foot_stance_std", "foot_swing_std", "foot_position_std",
                      "foot_velocity_std", "foot_height_std", "swing_inflation"):
             value = getattr(self, name)
@@ -87,7 +98,7 @@ class TrunkEstimator:
         return np.array([self.attitude_kp, self.attitude_ki, self.accel_gate,
                          self.accel_process_std, self.foot_stance_std, self.foot_swing_std,
                          self.foot_position_std, self.foot_velocity_std,
-                         self.foot_height_std, self.swing_inflation])
+                         self.foot_height_std, self.swing_inflation, self.accel_filter_s])
 
 
 @numba.njit(cache=True)
@@ -134,17 +145,25 @@ def estimate_step(state, h, gyro, accel, r_B, rdot_B, stance, foot_radius, gravi
     frame, the contact flags (4), the believed foot radius (m) and g;
     ``TrunkEstimator.parameters()``. Compiled."""
     kp, ki, gate, accel_std, stance_std, swing_std = params[:6]
-    position_std, velocity_std, height_std, inflation = params[6:10]
+    position_std, velocity_std, height_std, inflation, filter_s = params[6:11]
     out = state.copy()
+    # The specific force low-passed (first order, exact for a held sample).
+    blend = 1.0 - np.exp(-h / filter_s) if filter_s > 0.0 else 1.0
+    filtered = state[_ACCEL:_ACCEL + 3] + blend * (accel - state[_ACCEL:_ACCEL + 3])
+    out[_ACCEL:_ACCEL + 3] = filtered
     quaternion = state[_Q:_Q + 4]
     bias = state[_BIAS:_BIAS + 3].copy()
     omega = gyro - bias
     R = trunk_rotation(quaternion)
     corrected = omega.copy()
-    norm = np.sqrt(accel[0] ** 2 + accel[1] ** 2 + accel[2] ** 2)
+    # Gravity's direction: the specific force less the trunk's acceleration.
+    trunk_accel = state[_A_W:_A_W + 3]
+    up = filtered - np.array([R[0, k] * trunk_accel[0] + R[1, k] * trunk_accel[1]
+                              + R[2, k] * trunk_accel[2] for k in range(3)])
+    norm = np.sqrt(up[0] ** 2 + up[1] ** 2 + up[2] ** 2)
     if abs(norm - gravity) <= gate * gravity and norm > 0.0:
         up_B = np.array([R[2, 0], R[2, 1], R[2, 2]])
-        error = _cross(accel / norm, up_B)
+        error = _cross(up / norm, up_B)
         corrected = corrected + kp * error
         bias = bias - ki * h * error
     # q ← q ⊗ exp(ω h / 2).
@@ -206,16 +225,20 @@ def estimate_step(state, h, gyro, accel, r_B, rdot_B, stance, foot_radius, gravi
         _scalar_update(x, P, 6 + 3 * foot + 2, -1, 1.0, 0.0, foot_radius,
                        scale * height_std ** 2)
     P = 0.5 * (P + P.T)
+    rate = (x[3:6] - state[_X + 3:_X + 6]) / h
+    out[_A_W:_A_W + 3] = trunk_accel + blend * (rate - trunk_accel)
     out[_X:_X + 18] = x
     out[_P:] = P.ravel()
     return out
 
 
-def initial_state(r_B, foot_radius, params) -> np.ndarray:
+def initial_state(r_B, foot_radius, params, gravity) -> np.ndarray:
     """Level, yaw 0, over the world origin, at the height the feet ``r_B``
-    (4, 3, m, trunk frame) give on flat ground, at rest."""
+    (4, 3, m, trunk frame) give on flat ground, at rest (the accelerometer's
+    filter at ``gravity``, m/s²)."""
     state = np.zeros(STATE_SIZE)
     state[_Q] = 1.0
+    state[_ACCEL + 2] = gravity
     height = foot_radius - float(np.mean(r_B[:, 2]))
     x = np.zeros(18)
     x[2] = height
@@ -287,7 +310,8 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
 
     def _initialize(self, context, discrete_state):
         r_B, _ = self._feet_B(context)
-        discrete_state.set_value(initial_state(r_B, self._foot_radius, self._params))
+        discrete_state.set_value(initial_state(r_B, self._foot_radius, self._params,
+                                               self._gravity))
 
     def _update(self, context, discrete_state):
         r_B, rdot_B = self._feet_B(context)

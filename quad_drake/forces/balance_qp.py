@@ -22,8 +22,12 @@ distributes it over the stance feet,
 force optimizer's ``ContactLoad`` gives them), solved by Clarabel through
 Drake's ``MathematicalProgram`` at ``rate`` (rounded to whole plant steps).
 A failed solve keeps the last forces and counts in ``qp_failures``. Stance
-legs: τ = −Ĵᵀ R̂ᵀ f + τ̂_g(q, R̂); swing legs: foot-space PD on x_des with
-the gravity feed-forward, τ = Ĵᵀ (K_sw (x_d − x) + D_sw (ẋ_d − ẋ)) + τ̂_g.
+legs: τ = −Ĵᵀ R̂ᵀ f + τ̂_g(q, R̂); swing legs: foot-space PD with the gravity
+feed-forward, τ = Ĵᵀ (K_sw (x_t − x) + D_sw (ẋ_t − ẋ)) + τ̂_g, toward the
+plan's foot in the world rather than in the trunk: x_des is relative to a
+trunk on its planned path, so x_t = R̂ᵀ (p_WB_des − p̂ + p_BH + x_des) − p_BH
+and ẋ_t = R̂ᵀ (v_WB_des − v̂) + ẋ_des (a trunk that sits a few millimetres
+high would otherwise set its swing feet down late).
 It reads only measured signals and estimates; it needs no joint-torque
 sensor.
 """
@@ -181,7 +185,8 @@ class BalanceQpController(WitnessFreeLeafSystem):
             "tau", NUM_JOINTS, self._calc_tau,
             prerequisites_of_calc={self.xd_ticket()} | {
                 self.GetInputPort(name).ticket() for name in (
-                    "q", "x_foot", "xdot_foot", "x_des", "load", "rpy_WB_est")})
+                    "q", "x_foot", "xdot_foot", "x_des", "load", "rpy_WB_est", "p_WB_des",
+                    "v_WB_des", "p_WB_est", "v_WB_est")})
         self.DeclareVectorOutputPort(
             "F_des", NUM_JOINTS, lambda context, output: output.SetFromVector(
                 context.get_discrete_state(self._state).value()[:NUM_JOINTS]),
@@ -279,6 +284,13 @@ class BalanceQpController(WitnessFreeLeafSystem):
         x = self.GetInputPort("x_foot").Eval(context).reshape(NUM_LEGS, 3)
         xdot = self.GetInputPort("xdot_foot").Eval(context).reshape(NUM_LEGS, 3)
         stance = self.GetInputPort("load").Eval(context) > 0.0
+        # The plan's feet where the plan puts them in the world.
+        e_p = self.GetInputPort("p_WB_des").Eval(context) - self.GetInputPort(
+            "p_WB_est").Eval(context)
+        e_v = self.GetInputPort("v_WB_des").Eval(context) - self.GetInputPort(
+            "v_WB_est").Eval(context)
+        x_d = (P_BH + x_d + e_p) @ R - P_BH
+        xdot_d = xdot_d + e_v @ R
         F_W = context.get_discrete_state(self._state).value()[:NUM_JOINTS].reshape(NUM_LEGS, 3)
         # Forces on the feet in the (trunk-aligned) hip frames: the leg
         # pushes −f for the ground to return f.

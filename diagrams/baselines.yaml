@@ -8,10 +8,10 @@ sets:
   time_step: 0.0015
   controllers:
     balance_qp: !BalanceQp
-      kp_linear: 200.0
-      kd_linear: 10.0
+      kp_linear: 800.0
+      kd_linear: 40.0
       kp_angular: 800.0
-      kd_angular: 40.0
+      kd_angular: 5.0
       kp_swing: 5000.0
       kd_swing: 100.0
       min_normal_N: 10.0
@@ -64,10 +64,10 @@ sets:
   time_step: 0.001
   controllers:
     balance_qp: !BalanceQp
-      kp_linear: 100.0
-      kd_linear: 10.0
-      kp_angular: 400.0
-      kd_angular: 2.5
+      kp_linear: 12.5
+      kd_linear: 160.0
+      kp_angular: 800.0
+      kd_angular: 10.0
       kp_swing: 5000.0
       kd_swing: 100.0
       min_normal_N: 10.0
@@ -120,9 +120,9 @@ sets:
   time_step: 0.0015
   controllers:
     balance_qp: !BalanceQp
-      kp_linear: 100.0
+      kp_linear: 800.0
       kd_linear: 40.0
-      kp_angular: 100.0
+      kp_angular: 800.0
       kd_angular: 40.0
       kp_swing: 5000.0
       kd_swing: 100.0

@@ -81,22 +81,33 @@ def test_the_orientation_error_is_the_rotation_vector():
     np.testing.assert_allclose(rotation_log(np.eye(3)), 0.0, atol=1e-15)
 
 
-def test_it_stands_the_paper_push_level_without_slipping():
+def tuned(family):
+    """The balance QP as `quad-drake tune` chose it for a family."""
+    from quad_drake.comparison import DEFAULT_BASELINES_FILE
+    from quad_drake.tuning import load_baselines
+
+    return load_baselines(DEFAULT_BASELINES_FILE).for_family(family).controllers["balance_qp"]
+
+
+def test_tuned_it_stands_the_paper_push_level_without_slipping():
     from quad_drake.analysis.metrics import run_metrics
     from quad_drake.simulation import simulate
 
-    result = simulate(named_scenario("paper", "{controller: !BalanceQp {}}"))
+    scenario = named_scenario("paper")
+    scenario.controller = tuned("stance")
+    result = simulate(scenario)
     assert result.status == "completed"
     metrics = run_metrics(result.logs, 1.0)
     assert metrics["max_tilt_deg"] <= 1.0
     assert metrics["max_slip_m"] <= 0.005
 
 
-def test_it_walks_the_crawl_keeping_its_support():
+def test_tuned_it_walks_the_crawl_keeping_its_support():
     from quad_drake.analysis.metrics import run_metrics
     from quad_drake.simulation import simulate
 
-    scenario = named_scenario("crawl", "{controller: !BalanceQp {}}")
+    scenario = named_scenario("crawl")
+    scenario.controller = tuned("crawl")
     result = simulate(scenario)
     assert result.status == "completed"
     metrics = run_metrics(result.logs, 1.0)

@@ -57,9 +57,15 @@ class Sinusoid:
 
     def force_W(self, t):
         """f_ext at time t (s), in the world frame (N)."""
+        return self.force_function()(t)
+
+    def force_function(self):
+        """t (s) -> f_ext (N), with its constants computed once (the source
+        calls it at every plant step)."""
+        amplitude, omega, phase = self.amplitude, 2.0 * math.pi * self.frequency, self.phase
         direction = np.asarray(self.direction_W, dtype=float)
-        return (self.amplitude * math.sin(2.0 * math.pi * self.frequency * t + self.phase)
-                * (direction / np.linalg.norm(direction)))
+        direction = direction / np.linalg.norm(direction)
+        return lambda t: amplitude * math.sin(omega * t + phase) * direction
 
     def make_source(self, plant, body):
         """The ``DisturbanceSource`` of this push on ``body`` of ``plant``."""
@@ -110,9 +116,13 @@ class Impulse:
     def force_W(self, t):
         """f_ext at time t (s), in the world frame (N): the pulse on
         [start_time, start_time + pulse_s)."""
-        if self.start_time <= t < self.start_time + self.pulse_s:
-            return self.peak_force_W()
-        return np.zeros(3)
+        return self.force_function()(t)
+
+    def force_function(self):
+        """t (s) -> f_ext (N), with its constants computed once."""
+        start, end, peak = self.start_time, self.start_time + self.pulse_s, self.peak_force_W()
+        zero = np.zeros(3)
+        return lambda t: (peak if start <= t < end else zero).copy()
 
     def make_source(self, plant, body):
         return DisturbanceSource(plant, body, self)
@@ -155,7 +165,7 @@ class DisturbanceSource(WitnessFreeLeafSystem):
             push.validate()
         except ValueError as e:
             raise ValueError(f"DisturbanceSource: {e}") from e
-        self._push = push
+        self._force_W = push.force_function()
         self._p_BQ = np.asarray(push.p_BQ, dtype=float).reshape(3)
         self._num_velocities = plant.num_velocities()
         # Where the body's pose and its wrench are in the plant's state and
@@ -183,7 +193,7 @@ class DisturbanceSource(WitnessFreeLeafSystem):
 
     def force_W(self, t):
         """f_ext at time t (s), in the world frame (N)."""
-        return self._push.force_W(t)
+        return self._force_W(t)
 
     def _p_BoQ_W(self, state):
         """The lever arm R_WB p_BQ (m) and the body's origin p_WBo (m)."""

@@ -45,11 +45,10 @@ from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, P_BH
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.plant.leg_kinematics import trunk_rotation
 
-# The estimator's state: quaternion (w, x, y, z) of R̂_WB, b̂ (rad/s), ω̂_B
-# (rad/s), the low-passed specific force (m/s², trunk frame) and trunk
-# acceleration (m/s², world), x = [p_WB, v_WB, p_WF] (18) and its
-# covariance (18 × 18).
-_Q, _BIAS, _OMEGA, _ACCEL, _A_W, _X, _P = 0, 4, 7, 10, 13, 16, 34
+# The estimator's state: quaternion (w, x, y, z) of R̂_WB, b̂ (rad/s), the
+# low-passed specific force (m/s², trunk frame) and trunk acceleration
+# (m/s², world), x = [p_WB, v_WB, p_WF] (18) and its covariance (18 × 18).
+_Q, _BIAS, _ACCEL, _A_W, _X, _P = 0, 4, 7, 10, 13, 31
 STATE_SIZE = _P + 18 * 18
 
 
@@ -180,7 +179,6 @@ def estimate_step(state, h, gyro, accel, r_B, rdot_B, stance, foot_radius, gravi
     R = trunk_rotation(q_new)
     out[_Q:_Q + 4] = q_new
     out[_BIAS:_BIAS + 3] = bias
-    out[_OMEGA:_OMEGA + 3] = gyro - bias
 
     # The Kalman filter's prediction: x ← A x + B a_W, P ← A P Aᵀ + Q.
     x = state[_X:_X + 18].copy()
@@ -269,12 +267,13 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
       x_foot (m), xdot_foot (m/s): the feet in the hip frames (12 each), as
         the belief's foot sensing gives them.
       contact (4): the belief's contact flags.
-    Output ports (state outputs: the estimate after the last plant step):
+    Output ports (the estimate after the last plant step):
       p_WB_est (m): the trunk frame origin in the world (3).
       v_WB_est (m/s): its velocity in the world (3).
       rpy_WB_est (rad): roll, pitch, yaw (yaw unobservable: the gyro's
         integral).
-      omega_B_est (rad/s): the gyro less its estimated bias (3).
+      omega_B_est (rad/s): the gyro's current sample less the estimated
+        bias (3; direct feedthrough from omega_B).
       state: the whole state (``STATE_SIZE``), for tests.
     """
 
@@ -296,12 +295,19 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
         for name, size, calc in (
                 ("p_WB_est", 3, lambda s: s[_X:_X + 3]),
                 ("v_WB_est", 3, lambda s: s[_X + 3:_X + 6]),
-                ("rpy_WB_est", 3, lambda s: rpy_of_quaternion(s[_Q:_Q + 4])),
-                ("omega_B_est", 3, lambda s: s[_OMEGA:_OMEGA + 3])):
+                ("rpy_WB_est", 3, lambda s: rpy_of_quaternion(s[_Q:_Q + 4]))):
             self.DeclareVectorOutputPort(
                 name, size, lambda context, output, calc=calc: output.SetFromVector(
                     calc(context.get_discrete_state(self._state_index).value())),
                 prerequisites_of_calc=state)
+        # The rate is the current gyro sample less the estimated bias: a
+        # step's delay on it cost the balance QP its roll stability at high
+        # gains (measured in the crawl).
+        self.DeclareVectorOutputPort(
+            "omega_B_est", 3, lambda context, output: output.SetFromVector(
+                self.omega_B_input.Eval(context) - context.get_discrete_state(
+                    self._state_index).value()[_BIAS:_BIAS + 3]),
+            prerequisites_of_calc={self.xd_ticket(), self.omega_B_input.ticket()})
         self.DeclareStateOutputPort("state", self._state_index)
 
     def _feet_B(self, context):

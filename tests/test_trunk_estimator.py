@@ -92,7 +92,7 @@ def test_through_its_ports_it_starts_at_the_feet_height_and_publishes_its_state(
 def test_with_a_biased_gyro_the_realistic_tilt_estimate_stays_within_half_a_degree():
     """The bound of the estimator's requirement (0.5° RMS over 20 s with a
     0.01 rad/s bias on each axis, where the gyro's integral alone drifts
-    11.5°), set before measuring; measured 0.47° (docs/results.md)."""
+    11.5°), set before measuring; measured 0.28° (docs/results.md)."""
     from quad_drake.analysis.metrics import estimate_metrics
     from quad_drake.simulation import simulate
 

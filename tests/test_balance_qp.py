@@ -89,28 +89,26 @@ def tuned(family):
     return load_baselines(DEFAULT_BASELINES_FILE).for_family(family).controllers["balance_qp"]
 
 
-def test_tuned_it_stands_the_paper_push_level_without_slipping():
+def tuned_metrics(name, family):
+    """The metrics of scenario ``name`` under the balance QP tuned for ``family``."""
     from quad_drake.analysis.metrics import run_metrics
     from quad_drake.simulation import simulate
 
-    scenario = named_scenario("paper")
-    scenario.controller = tuned("stance")
+    scenario = named_scenario(name)
+    scenario.controller = tuned(family)
     result = simulate(scenario)
     assert result.status == "completed"
-    metrics = run_metrics(result.logs, 1.0)
+    return scenario, run_metrics(result.logs, 1.0)
+
+
+def test_tuned_it_stands_the_paper_push_level_without_slipping():
+    _, metrics = tuned_metrics("paper", "stance")
     assert metrics["max_tilt_deg"] <= 1.0
     assert metrics["max_slip_m"] <= 0.005
 
 
 def test_tuned_it_walks_the_crawl_keeping_its_support():
-    from quad_drake.analysis.metrics import run_metrics
-    from quad_drake.simulation import simulate
-
-    scenario = named_scenario("crawl")
-    scenario.controller = tuned("crawl")
-    result = simulate(scenario)
-    assert result.status == "completed"
-    metrics = run_metrics(result.logs, 1.0)
+    scenario, metrics = tuned_metrics("crawl", "crawl")
     planned = scenario.motion.cycles * scenario.motion.step_length
     assert metrics["distance_m"] >= 0.9 * planned
     assert metrics["min_stability_margin_m"] > 0

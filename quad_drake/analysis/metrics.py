@@ -56,9 +56,10 @@ GAIT_METRICS = {
 RECOVERY_METRICS = {
     "push_start_s": "first sample of the push (s)",
     "push_support_legs": "feet the plan has on the ground when the push starts",
-    "recovery_error_m": "|p_WB − p_WB_des| of the true trunk from its planned path "
-                        "2 s (RECOVERY_S) after the push ends (m; NaN if the run ends "
-                        "before)",
+    "recovery_error_m": "how far the true trunk's offset from its planned path, "
+                        "p_WB − p_WB_des, is 2 s (RECOVERY_S) after the push ends from what "
+                        "it was when the push started (m; NaN if the run ends before): a "
+                        "posture the belief's errors offset counts only if the push moved it",
     "unrecovered_feet": "feet of the plan's support not truly down then",
 }
 # The time after a push's end at which recovery is judged (s).
@@ -131,10 +132,11 @@ def recovery_metrics(logs, pushed) -> dict:
     if not len(after):
         return {"push_start_s": float(start), "push_support_legs": legs,
                 "recovery_error_m": float("nan"), "unrecovered_feet": float("nan")}
-    i = after[0]
+    i, before = after[0], pushed[0]
+    offset = logs["p_WB"] - logs["p_WB_des"]
     return {
         "push_start_s": float(start), "push_support_legs": legs,
-        "recovery_error_m": float(np.linalg.norm(logs["p_WB"][i] - logs["p_WB_des"][i])),
+        "recovery_error_m": float(np.linalg.norm(offset[i] - offset[before])),
         "unrecovered_feet": float(np.sum(planned_support(logs)[i] & (logs["contact"][i] < 0.5))),
     }
 

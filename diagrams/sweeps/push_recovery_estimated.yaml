@@ -7,7 +7,7 @@ base:
      disturbance: !Impulse {impulse_Ns: 6.0, pulse_s: 0.1, start_time: 1.5}}
 controllers: compared
 grid:
-  disturbance.impulse_Ns: [4.0, 8.0, 12.0, 16.0]
+  disturbance.impulse_Ns: [6.0, 12.0, 18.0, 24.0]
 random:
   samples: 30
   seed: 0

@@ -4,10 +4,11 @@
 # the push unknown to every controller (a known push fed forward is not
 # recovery). The paper's bounds (4 × 30 N of shear) resist at most 12 N·s
 # over 0.1 s along x or y statically, the ground's friction (μ = 0.6 of
-# 294 N) 17.6 N·s; the robot weighs 30 kg (Δv = impulse / 30 kg). A run succeeds when it does not fall, every foot of the support
-# is down again and the true trunk back within 5 cm of where the push found
-# it relative to its path 2 s after the push ends, no foot slipped more than
-# 2 cm and the trunk never tilted beyond 5°. The same with the push
+# 294 N) 17.6 N·s; the robot weighs 30 kg (Δv = impulse / 30 kg). A run
+# succeeds when it does not fall, every foot of the support is down again
+# and the true trunk back within 5 cm of where the push found it relative
+# to its path 2 s after the push ends, no foot slipped more than 2 cm and
+# the trunk never tilted beyond 5°. The same with the push
 # estimated: push_recovery_estimated.yaml; during the crawl:
 # push_recovery_crawl.yaml.
 base:

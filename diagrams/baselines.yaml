@@ -121,7 +121,7 @@ sets:
   controllers:
     balance_qp: !BalanceQp
       kp_linear: 800.0
-      kd_linear: 40.0
+      kd_linear: 160.0
       kp_angular: 800.0
       kd_angular: 40.0
       kp_swing: 5000.0

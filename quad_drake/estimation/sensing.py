@@ -11,7 +11,7 @@ TRUNK_ESTIMATE = ("p_WB_est", "v_WB_est", "rpy_WB_est", "omega_B_est")
 
 def add_estimators(builder, signals: dict, foot_sensing: str, theta_belief,
                    contact_detection: ContactDetection, plant_step,
-                   torque_sensing="contact", force_std=0.0, nominal=None,
+                   torque_sensing, force_std, nominal,
                    trunk_estimator: TrunkEstimator = TrunkEstimator()) -> dict:
     """Adds "foot_estimator" (``foot_sensing``'s x_foot, xdot_foot, from the
     believed lengths ``theta_belief`` (4, 3), m), "contact_estimator"

@@ -62,6 +62,9 @@ RECOVERY_METRICS = {
                         "posture the belief's errors offset counts only if the push moved it",
     "unrecovered_feet": "feet of the plan's support not truly down then",
 }
+# Every metric's name, in summary.json's order.
+METRIC_NAMES = (tuple(METRICS) + tuple(ESTIMATE_METRICS) + tuple(GAIT_METRICS)
+                + tuple(RECOVERY_METRICS))
 # The time after a push's end at which recovery is judged (s).
 RECOVERY_S = 2.0
 # A foot off the ground for less than this stays in its stance for the

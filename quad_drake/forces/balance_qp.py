@@ -44,7 +44,7 @@ from quad_drake.control.computed_torque import believed_legs
 from quad_drake.control.kinematics import joint_statics
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, P_BH, stance_joint_positions
-from quad_drake.forces.distribution import InequalityConstraints
+from quad_drake.forces.distribution import InequalityConstraints, add_admissible_set
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.statics import flat_grasp_matrix
@@ -119,9 +119,8 @@ def composite_inertia(nominal: NominalModel, theta) -> np.ndarray:
                                                       nominal.foot_radius))
     bodies = [legs.get_body(index).index() for index in legs.GetBodyIndices(
         legs.GetModelInstanceByName("DefaultModelInstance"))]
-    M_legs = legs.CalcSpatialInertia(context, legs.world_frame(), bodies)
+    M = legs.CalcSpatialInertia(context, legs.world_frame(), bodies)
     box = SpatialInertia.SolidBoxWithMass(nominal.trunk_mass, *nominal.trunk_size)
-    M = M_legs
     M += box.Shift(-np.asarray(nominal.trunk_com_B, dtype=float))
     return M.Shift(M.get_com()).CalcRotationalInertia().CopyToFullMatrix3()
 
@@ -206,14 +205,7 @@ class BalanceQpController(WitnessFreeLeafSystem):
         prog = MathematicalProgram()
         self._F = prog.NewContinuousVariables(n, "F")
         self._cost = prog.AddQuadraticCost(np.eye(n), np.zeros(n), self._F, is_convex=True)
-        if len(constraints.c):
-            prog.AddLinearConstraint(constraints.A, np.full(len(constraints.c), -np.inf),
-                                     constraints.c, self._F)
-        if constraints.friction == "cone":
-            A_cone = np.array([[0.0, 0.0, constraints.mu_p], [1.0, 0.0, 0.0],
-                               [0.0, 1.0, 0.0]])
-            for i in range(NUM_LEGS):
-                prog.AddLorentzConeConstraint(A_cone, np.zeros(3), self._F[3 * i:3 * i + 3])
+        add_admissible_set(prog, self._F, constraints)
         self._swing_bounds = prog.AddBoundingBoxConstraint(
             np.full(n, -np.inf), np.full(n, np.inf), self._F)
         self._prog = prog
@@ -228,16 +220,18 @@ class BalanceQpController(WitnessFreeLeafSystem):
         return RollPitchYaw(self.GetInputPort("rpy_WB_est").Eval(context)).ToRotationMatrix() \
             .matrix()
 
+    def _trunk_errors(self, context):
+        """(e_p (m), e_v (m/s)): the planned trunk path less the estimate."""
+        return tuple(self.GetInputPort(f"{x}_WB_des").Eval(context)
+                     - self.GetInputPort(f"{x}_WB_est").Eval(context) for x in ("p", "v"))
+
     def desired_wrench(self, context) -> tuple[np.ndarray, np.ndarray]:
         """(W (6), G (6 × 12)) about the believed CoM, world frame."""
         g = self._gains
         R = self._rotation(context)
         q = self.GetInputPort("q").Eval(context)
         p_BC = self._com(q)
-        e_p = self.GetInputPort("p_WB_des").Eval(context) - self.GetInputPort(
-            "p_WB_est").Eval(context)
-        e_v = self.GetInputPort("v_WB_des").Eval(context) - self.GetInputPort(
-            "v_WB_est").Eval(context)
+        e_p, e_v = self._trunk_errors(context)
         omega_W = R @ self.GetInputPort("omega_B_est").Eval(context)
         push = self.GetInputPort("w_ext_C").Eval(context)
         force = self._mass * (self.GetInputPort("a_WB_des").Eval(context) + g.kp_linear * e_p
@@ -285,10 +279,7 @@ class BalanceQpController(WitnessFreeLeafSystem):
         xdot = self.GetInputPort("xdot_foot").Eval(context).reshape(NUM_LEGS, 3)
         stance = self.GetInputPort("load").Eval(context) > 0.0
         # The plan's feet where the plan puts them in the world.
-        e_p = self.GetInputPort("p_WB_des").Eval(context) - self.GetInputPort(
-            "p_WB_est").Eval(context)
-        e_v = self.GetInputPort("v_WB_des").Eval(context) - self.GetInputPort(
-            "v_WB_est").Eval(context)
+        e_p, e_v = self._trunk_errors(context)
         x_d = (P_BH + x_d + e_p) @ R - P_BH
         xdot_d = xdot_d + e_v @ R
         F_W = context.get_discrete_state(self._state).value()[:NUM_JOINTS].reshape(NUM_LEGS, 3)

@@ -224,6 +224,21 @@ def infeasibility_reason(problem: ForceDistributionProblem) -> str:
             "puts the centre of pressure outside the support polygon)")
 
 
+def add_admissible_set(prog, F, constraints: InequalityConstraints):
+    """Adds Φ(F) ≤ 0 to the ``MathematicalProgram`` ``prog`` for its
+    variables ``F`` (3k): the linear rows, and for the cone one Lorentz
+    cone per foot."""
+    if len(constraints.c):
+        prog.AddLinearConstraint(constraints.A, np.full(len(constraints.c), -np.inf),
+                                 constraints.c, F)
+    if constraints.friction == "cone":
+        # z = [μ_p f_n, f_o, f_t] in the Lorentz cone.
+        A_cone = np.array([[0.0, 0.0, constraints.mu_p],
+                           [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+        for i in range(constraints.num_feet):
+            prog.AddLorentzConeConstraint(A_cone, np.zeros(3), F[3 * i:3 * i + 3])
+
+
 class ReferenceSolver:
     """Drake MathematicalProgram for a fixed problem structure (k, μ, Q, b,
     bounds, friction model), reused when only G and W change."""
@@ -237,18 +252,7 @@ class ReferenceSolver:
                                            is_convex=True)
         self._equality = prog.AddLinearEqualityConstraint(
             template.G, template.W, self._F)
-        constraints = template.constraints()
-        if len(constraints.c):
-            prog.AddLinearConstraint(
-                constraints.A, np.full(len(constraints.c), -np.inf),
-                constraints.c, self._F)
-        if template.friction == "cone":
-            # z = [μ_p f_n, f_o, f_t] in the Lorentz cone.
-            A_cone = np.array([[0.0, 0.0, constraints.mu_p],
-                               [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
-            for i in range(template.num_feet):
-                prog.AddLorentzConeConstraint(A_cone, np.zeros(3),
-                                              self._F[3 * i:3 * i + 3])
+        add_admissible_set(prog, self._F, template.constraints())
         self._prog = prog
         self._solver = ClarabelSolver()
 

@@ -16,8 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from quad_drake.analysis.metrics import (
-    ESTIMATE_METRICS, GAIT_METRICS, METRICS, RECOVERY_METRICS)
+from quad_drake.analysis.metrics import METRIC_NAMES
 from quad_drake.analysis.plotting import plt, save_figure
 from quad_drake.files import write_atomically
 
@@ -62,8 +61,7 @@ def load_records(spec, out_dir) -> list:
 def write_results(spec, records, out_dir) -> Path:
     """``results.csv``: a row per run: id, the swept paths, controller,
     seed, status, survived, every metric, wall time."""
-    metric_keys = (list(METRICS) + list(ESTIMATE_METRICS) + list(GAIT_METRICS)
-                   + list(RECOVERY_METRICS) + ["contact_lost", "simulated_time"])
+    metric_keys = list(METRIC_NAMES) + ["contact_lost", "simulated_time"]
     stream = io.StringIO()
     writer = csv.writer(stream)
     writer.writerow(["id", *spec.paths, "controller", "seed", "status", "survived",
@@ -107,9 +105,9 @@ def _bins(spec, path):
     return np.linspace(min(values), max(values), RANDOM_BINS + 1)
 
 
-def _cell(spec, path, value):
-    """The label of ``value`` of ``path`` in the report: itself, or its bin."""
-    edges = _bins(spec, path)
+def _cell(edges, value):
+    """The label of a value in the report: itself, or its bin among ``edges``
+    (``_bins``)."""
     if edges is None:
         return _label(value)
     i = min(int(np.searchsorted(edges, value, side="right")) - 1, RANDOM_BINS - 1)
@@ -121,7 +119,7 @@ def _values(spec, path):
     the sweep file's order."""
     edges = _bins(spec, path)
     if edges is not None:
-        return list(dict.fromkeys(_cell(spec, path, v) for v in edges[:-1]))
+        return list(dict.fromkeys(_cell(edges, v) for v in edges[:-1]))
     values = [run.point[path] for run in spec.runs]
     if all(isinstance(v, (int, float)) for v in values):
         values = sorted(set(values))
@@ -188,18 +186,18 @@ def write_report(spec, records, out_dir) -> Path:
                 lines.append(f"| {c} | {_label(value)} | {k}/{n} "
                              f"({100 * lo:.0f}–{100 * hi:.0f} %) |")
     for path in spec.paths:
-        values = _values(spec, path)
+        values, edges = _values(spec, path), _bins(spec, path)
         for heading, group in _split(spec, records):
             lines += ["", f"## Survival per `{path}`"
-                      + (" (binned)" if _bins(spec, path) is not None else "") + heading, "",
+                      + (" (binned)" if edges is not None else "") + heading, "",
                       "| controller | " + " | ".join(values) + " |",
                       "|---|" + "---|" * len(values)]
             for c in controllers:
                 cells = [_rate([r for r in group if r["controller"] == c
-                                and _cell(spec, path, r["point"][path]) == v])
+                                and _cell(edges, r["point"][path]) == v])
                          for v in values]
                 lines.append(f"| {c} | " + " | ".join(cells) + " |")
-        if _bins(spec, path) is not None:
+        if edges is not None:
             continue
         lines += ["", f"Values of `{path}` at which every run survived, per controller"
                   + (" and other swept values" if len(spec.grid_paths) > 1 else "") + ":", ""]

@@ -42,8 +42,7 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load
 
-from quad_drake.analysis.metrics import (
-    ESTIMATE_METRICS, GAIT_METRICS, METRICS, RECOVERY_METRICS)
+from quad_drake.analysis.metrics import METRIC_NAMES
 from quad_drake.comparison import (
     DEFAULT_BASELINES_FILE, belief_overrides, compared_controllers)
 from quad_drake.scenario import (
@@ -224,7 +223,7 @@ def load_sweep(filename, default_scenario_file) -> SweepSpec:
     require_contact = given.pop("require_contact", True)
     if not isinstance(require_contact, bool):
         raise ScenarioError(f"{where}: success.require_contact: expected true or false")
-    known = set(METRICS) | set(ESTIMATE_METRICS) | set(GAIT_METRICS) | set(RECOVERY_METRICS)
+    known = set(METRIC_NAMES)
     for key, value in given.items():
         if key not in known:
             raise ScenarioError(f"{where}: success.{key}: unknown metric; known: "

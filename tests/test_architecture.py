@@ -9,6 +9,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "quad_drake"
 # Lowest first; a module may import its own layer and the ones before it.
 LAYERS = (
     ("conventions", "files", "framework", "leg_chain", "numerics", "statics", "wiring"),
+    ("robot",),
     ("plant",),
     ("estimation",),
     ("control",),
@@ -62,4 +63,4 @@ def test_truth_does_not_import_the_belief():
     for path in (PACKAGE / "plant").rglob("*.py"):
         for module in imports(path):
             assert top_level(module) in ("conventions", "framework", "leg_chain",
-                                         "plant"), (path, module)
+                                         "robot", "plant"), (path, module)

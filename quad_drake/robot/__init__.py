@@ -1,0 +1,1 @@
+"""Robots as data: the scenario field `robot` and the description read from its model."""

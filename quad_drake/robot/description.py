@@ -1,0 +1,355 @@
+"""A quadruped of the paper's leg class, read from its model file.
+
+``describe(robot)`` parses the model into a ``MultibodyPlant`` of its own
+(never the simulation's) and reads, at q = 0 with the trunk at the
+identity, everything the project needs of the robot: the truth's plant and
+the belief's nominal model both start from the ``RobotDescription`` it
+returns.
+
+The leg class (docs/design.md, "Robots"): per leg three revolute joints,
+ab/ad about the trunk's x axis, then hip pitch and knee about its y axis
+(each up to sign), the foot a sphere on the last link. With the hip frame
+H trunk-aligned at the ab/ad joint, the foot centre is
+
+    p_HF = R_x(q1) [p1 + R_y(q2) (p2 + R_y(q3) p3)]
+
+in the *canonical* joint angles q_k = sign_k q_k(model), p_k the offsets
+(m, trunk frame, q = 0) from the ab/ad joint to the pitch joint, to the
+knee, to the foot centre. R_y leaves the lateral components alone, so with
+p1 = (0, s w, 0), p2 = (0, 0, -L2), p3 = (0, 0, -L3) up to lateral parts
+the foot is A(q) θ with θ = (w, L2, L3) and s the leg's side
+(``quad_drake.control.kinematics``): w is the leg's total lateral offset.
+A forward or vertical offset outside θ (a knee ahead of its thigh's axis)
+is refused with the joint it belongs to.
+
+The gravity torque of a leg is that of its links' mass-weighted offsets:
+Σ_k m_k p_Ck = R_x(q1) [w1 + R_y(q2) (w2 + R_y(q3) w3)] with
+w_j = (Σ_{k>j} m_k) p_j + m_j c_j, c_j link j's CoM from its joint, so
+τ_g = J(q; w)ᵀ m g with ``quad_drake.leg_chain.leg_kinematics``.
+"""
+
+from dataclasses import dataclass
+from importlib.resources import files
+
+import numpy as np
+from pydrake.geometry import Sphere
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.multibody.tree import JointActuatorIndex
+from pydrake.systems.framework import DiagramBuilder
+
+from quad_drake.conventions import LEG_NAMES, NUM_LEGS
+from quad_drake.robot.config import Robot
+
+PACKAGE_NAME = "quad_drake"
+# Offsets outside θ below this are taken as zero (m): a model file's
+# printed decimals, not a design.
+_OFFSET_TOLERANCE = 1e-9
+# An axis is the canonical one if its direction cosine is within this of ±1.
+_AXIS_TOLERANCE = 1e-9
+_CANONICAL_AXES = (("x", 0), ("y", 1), ("y", 1))
+_JOINT_ROLES = ("ab/ad", "hip pitch", "knee")
+_KNEE_DIRECTIONS = {"backward": np.ones(NUM_LEGS), "outward": np.array([-1.0, -1.0, 1.0, 1.0])}
+
+
+def package_xml_path() -> str:
+    """The installed ``package.xml`` of the shipped models (package ``quad_drake``)."""
+    return str(files("quad_drake.models").joinpath("package.xml"))
+
+
+@dataclass(frozen=True)
+class RobotDescription:
+    """What the project knows of a robot from its model file. Leg-major,
+    legs in ``LEG_NAMES`` order, joints (ab/ad, hip pitch, knee); every
+    vector in the trunk frame B at q = 0; joint quantities in the canonical
+    angles (module docstring)."""
+
+    # The resolved scenario field it was read from.
+    robot: Robot
+    # The body whose frame is B, and the root of its welded group (the one
+    # the plant floats).
+    trunk_body: str
+    floating_body: str
+    # The model's joint, actuator and foot-frame names, leg-major (12, 12, 4).
+    joint_names: tuple
+    actuator_names: tuple
+    foot_frames: tuple
+    # The bodies of every leg's links (4, 3) and the welded groups lumped into them.
+    link_bodies: tuple
+    # +1 where the model's joint axis is the canonical one, -1 where it is
+    # negated (12): q = sign q_model, τ = sign τ_model.
+    joint_signs: np.ndarray
+    # Each ab/ad joint's position in B (4, 3) (m): the hip frames' origins.
+    p_BH: np.ndarray
+    # (4, 4, 3) per leg: p0 = 0 (H is at the ab/ad joint), p1, p2, p3 (m).
+    offsets: np.ndarray
+    # θ = (w, L2, L3) per leg (4, 3) (m) and each leg's side s (4,).
+    theta: np.ndarray
+    sides: np.ndarray
+    # Link masses (4, 3) (kg), CoMs from their joints c_k (4, 3, 3) (m),
+    # rotational inertias about the CoMs in B (4, 3, 3, 3) (kg·m²), each
+    # with the bodies welded to the link.
+    link_masses: np.ndarray
+    link_coms: np.ndarray
+    link_inertias: np.ndarray
+    # The trunk's welded group: mass (kg), CoM in B (m), inertia about it (kg·m²).
+    trunk_mass: float
+    trunk_com_B: np.ndarray
+    trunk_inertia_B: np.ndarray
+    # Foot sphere radii (4,) (m).
+    foot_radii: np.ndarray
+    # Actuator effort limits (N·m), joint velocity limits (rad/s), position
+    # limits (rad, canonical; ±inf where the model has none), each (12,).
+    effort_limits: np.ndarray
+    velocity_limits: np.ndarray
+    position_lower: np.ndarray
+    position_upper: np.ndarray
+    # The truth's actuator physics (12): reflected rotor inertia ρ²I_r
+    # (kg·m²) and viscous joint damping (N·m·s/rad).
+    reflected_inertias: np.ndarray
+    joint_damping: np.ndarray
+    # The trunk's height in the stance (m) and each leg's knee bend (+1
+    # behind the hip-foot line, -1 ahead) (4,).
+    stance_height: float
+    knee_directions: np.ndarray
+
+    @property
+    def total_mass(self) -> float:
+        """Whole-robot mass (kg)."""
+        return self.trunk_mass + float(self.link_masses.sum())
+
+    def stance_joint_positions(self) -> np.ndarray:
+        """Canonical joint angles (rad, 12) of the stance: each foot centre
+        straight below its hip's lateral offset w, a foot radius above flat
+        ground with the level trunk's origin at ``stance_height``, each knee
+        bent by ``knee_directions``:
+        ``L2 sin q2 + L3 sin(q2 + q3) = 0``, ``L2 cos q2 + L3 cos(q2 + q3) = h``
+        with h the hip's height above the foot centre."""
+        L2, L3 = self.theta[:, 1], self.theta[:, 2]
+        h = self.stance_height + self.p_BH[:, 2] - self.foot_radii
+        cos_knee = (h**2 - L2**2 - L3**2) / (2.0 * L2 * L3)
+        if np.any(np.abs(cos_knee) > 1.0):
+            raise ValueError(f"robot.stance_height: {self.stance_height} m is out of the "
+                             f"legs' reach (hips {h.round(4).tolist()} m above the feet, "
+                             f"legs {(L2 + L3).round(4).tolist()} m long)")
+        q3 = -np.arccos(cos_knee)
+        q2 = np.arctan2(-L3 * np.sin(q3), L2 + L3 * np.cos(q3))
+        leg = np.stack([np.zeros(NUM_LEGS), q2 * self.knee_directions,
+                        q3 * self.knee_directions], axis=1)
+        return leg.ravel()
+
+    def to_model(self, q) -> np.ndarray:
+        """Canonical joint quantities (12,) as the model's (q, v or τ): each
+        times its joint's sign (its own inverse)."""
+        return self.joint_signs * np.asarray(q, dtype=float)
+
+    @property
+    def gravity_offsets(self) -> np.ndarray:
+        """(4, 4, 3) mass-weighted offsets (kg·m): 0, w1, w2, w3 (module
+        docstring), for ``leg_chain.leg_kinematics``."""
+        m, c, p = self.link_masses, self.link_coms, self.offsets[:, 1:]
+        outboard = np.cumsum(m[:, ::-1], axis=1)[:, ::-1]  # Σ_{k≥j} m_k
+        beyond = np.concatenate([outboard[:, 1:], np.zeros((NUM_LEGS, 1))], axis=1)
+        w = beyond[:, :, None] * p + m[:, :, None] * c
+        return np.concatenate([np.zeros((NUM_LEGS, 1, 3)), w], axis=1)
+
+
+def _model_error(leg, message):
+    return ValueError(f"robot.legs.{leg}: {message}")
+
+
+def describe(robot: Robot) -> RobotDescription:
+    """The description of ``robot`` (a ``Robot``, resolved here); a
+    ValueError of one line naming the field, leg and joint if the model
+    does not fit the leg class."""
+    robot = robot.resolved()
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+    parser = Parser(plant)
+    parser.package_map().AddPackageXml(package_xml_path())
+    try:
+        if "://" in robot.model:
+            parser.AddModels(url=robot.model)
+        else:
+            parser.AddModels(robot.model)
+    except Exception as error:  # Drake raises RuntimeError with its own message.
+        raise ValueError(f"robot.model: cannot read {robot.model!r}: "
+                         f"{str(error).splitlines()[0]}") from None
+    if not plant.HasBodyNamed(robot.trunk):
+        raise ValueError(f"robot.trunk: no body {robot.trunk!r} in {robot.model}")
+    plant.Finalize()
+    context = plant.CreateDefaultContext()
+    trunk = plant.GetBodyByName(robot.trunk)
+    trunk_group = plant.GetBodiesWeldedTo(trunk)
+    floating = [b for b in trunk_group if b.is_floating_base_body()]
+    if not floating:
+        raise ValueError(f"robot.trunk: {robot.trunk} is not free to move (welded to the "
+                         f"world or jointed to another body)")
+    joints = _leg_joints(plant, robot)
+    for joint in (j for leg in joints for j in leg):
+        joint.set_angle(context, 0.0)
+    plant.SetFreeBodyPose(context, floating[0], plant.CalcRelativeTransform(
+        context, floating[0].body_frame(), trunk.body_frame()))
+    B = trunk.body_frame()
+
+    def in_B(frame, point=np.zeros(3)):
+        return plant.CalcPointsPositions(context, frame, point, B)[:, 0]
+
+    signs = np.empty((NUM_LEGS, 3))
+    origins = np.empty((NUM_LEGS, 3, 3))
+    for leg_index, (leg, leg_joints) in enumerate(zip(LEG_NAMES, joints)):
+        for k, (joint, (axis_name, axis_index), role) in enumerate(
+                zip(leg_joints, _CANONICAL_AXES, _JOINT_ROLES)):
+            R_BF = plant.CalcRelativeTransform(context, B, joint.frame_on_parent()).rotation()
+            axis_B = R_BF.multiply(joint.revolute_axis())
+            if abs(abs(axis_B[axis_index]) - 1.0) > _AXIS_TOLERANCE:
+                raise _model_error(leg, f"{joint.name()} ({role}) turns about "
+                                        f"{np.round(axis_B, 6).tolist()} in the trunk frame, "
+                                        f"not ±{axis_name}")
+            signs[leg_index, k] = np.sign(axis_B[axis_index])
+            origins[leg_index, k] = in_B(joint.frame_on_child())
+    feet = [_foot(plant, scene_graph, robot, leg, leg_joints[2])
+            for leg, leg_joints in zip(LEG_NAMES, joints)]
+    p_BF = np.array([in_B(plant.GetBodyByName(body).body_frame(), p_BodyF)
+                     for body, p_BodyF, _ in feet])
+
+    offsets = np.zeros((NUM_LEGS, 4, 3))
+    offsets[:, 1] = origins[:, 1] - origins[:, 0]
+    offsets[:, 2] = origins[:, 2] - origins[:, 1]
+    offsets[:, 3] = p_BF - origins[:, 2]
+    for leg_index, leg in enumerate(LEG_NAMES):
+        for k, name in ((1, joints[leg_index][1].name()), (2, joints[leg_index][2].name()),
+                        (3, feet[leg_index][0])):
+            outside = offsets[leg_index, k, [0, 2]] if k == 1 else offsets[leg_index, k, [0]]
+            if np.any(np.abs(outside) > _OFFSET_TOLERANCE):
+                raise _model_error(leg, f"{name} sits {np.round(offsets[leg_index, k], 6).tolist()} "
+                                        f"m from the joint before it: this leg class allows a "
+                                        f"lateral offset there and, below the hip, a vertical "
+                                        f"one only")
+    lateral = offsets[:, 1:, 1].sum(axis=1)
+    theta = np.column_stack([np.abs(lateral), -offsets[:, 2, 2], -offsets[:, 3, 2]])
+    for leg_index, leg in enumerate(LEG_NAMES):
+        if not (abs(lateral[leg_index]) > _OFFSET_TOLERANCE and np.all(theta[leg_index, 1:] > 0)):
+            raise _model_error(leg, f"at q = 0 its thigh and calf must hang below their joints "
+                                    f"(L2, L3 > 0) with a lateral offset w ≠ 0, got "
+                                    f"(w, L2, L3) = {np.round(theta[leg_index], 6).tolist()}")
+
+    link_bodies = tuple(tuple(j.child_body().name() for j in leg_joints) for leg_joints in joints)
+    masses, coms, inertias = (np.empty((NUM_LEGS, 3)), np.empty((NUM_LEGS, 3, 3)),
+                              np.empty((NUM_LEGS, 3, 3, 3)))
+    for leg_index, leg_joints in enumerate(joints):
+        for k, joint in enumerate(leg_joints):
+            mass, com, inertia = _lumped(plant, context, B, joint.child_body())
+            masses[leg_index, k] = mass
+            coms[leg_index, k] = com - origins[leg_index, k]
+            inertias[leg_index, k] = inertia
+    trunk_mass, trunk_com, trunk_inertia = _lumped(plant, context, B, trunk)
+
+    actuators = _actuators(plant, robot, joints)
+    flat_joints = [j for leg in joints for j in leg]
+    flat_signs = signs.ravel()
+    lower = np.array([j.position_lower_limits()[0] for j in flat_joints])
+    upper = np.array([j.position_upper_limits()[0] for j in flat_joints])
+    position_lower = np.where(flat_signs > 0, lower, -upper)
+    position_upper = np.where(flat_signs > 0, upper, -lower)
+    foot_radii = np.array([radius for _, _, radius in feet])
+    knee_directions = _KNEE_DIRECTIONS[robot.knees]
+    stance_height = robot.stance_height
+    if stance_height is None:
+        stance_height = float(np.max(foot_radii + np.hypot(theta[:, 1], theta[:, 2])))
+    return RobotDescription(
+        robot=robot, trunk_body=trunk.name(), floating_body=floating[0].name(),
+        joint_names=tuple(j.name() for j in flat_joints),
+        actuator_names=tuple(a.name() for a in actuators),
+        foot_frames=tuple(robot.legs[leg][3] for leg in LEG_NAMES),
+        link_bodies=link_bodies, joint_signs=flat_signs, p_BH=origins[:, 0].copy(),
+        offsets=offsets, theta=theta, sides=np.sign(lateral),
+        link_masses=masses, link_coms=coms, link_inertias=inertias,
+        trunk_mass=trunk_mass, trunk_com_B=trunk_com, trunk_inertia_B=trunk_inertia,
+        foot_radii=foot_radii,
+        effort_limits=np.array([a.effort_limit() for a in actuators]),
+        velocity_limits=np.array([j.velocity_upper_limits()[0] for j in flat_joints]),
+        position_lower=position_lower, position_upper=position_upper,
+        reflected_inertias=np.array([a.default_reflected_inertia() for a in actuators]),
+        joint_damping=np.array([j.default_damping() for j in flat_joints]),
+        stance_height=float(stance_height), knee_directions=knee_directions)
+
+
+def _leg_joints(plant, robot):
+    """Per leg its three joints, checked: revolute, each the child of the
+    one before (or of the trunk's welded group)."""
+    trunk_group = {b.index() for b in plant.GetBodiesWeldedTo(plant.GetBodyByName(robot.trunk))}
+    legs = []
+    for leg in LEG_NAMES:
+        parent_group, leg_joints = trunk_group, []
+        for name, role in zip(robot.legs[leg][:3], _JOINT_ROLES):
+            if not plant.HasJointNamed(name):
+                raise _model_error(leg, f"no joint {name!r} ({role}) in {robot.model}")
+            joint = plant.GetJointByName(name)
+            if joint.type_name() != "revolute":
+                raise _model_error(leg, f"{name} ({role}) is a {joint.type_name()} joint, "
+                                        f"not revolute")
+            if joint.parent_body().index() not in parent_group:
+                raise _model_error(leg, f"{name} ({role}) does not follow "
+                                        f"{leg_joints[-1].name() if leg_joints else robot.trunk}"
+                                        f" (its parent is {joint.parent_body().name()})")
+            leg_joints.append(joint)
+            parent_group = {b.index() for b in plant.GetBodiesWeldedTo(joint.child_body())}
+        legs.append(leg_joints)
+    return legs
+
+
+def _foot(plant, scene_graph, robot, leg, knee):
+    """(body, centre in the body frame, radius) of the foot sphere on the
+    knee's child or a body welded to it, the nearest to the named foot."""
+    name = robot.legs[leg][3]
+    if not plant.HasFrameNamed(name):
+        raise _model_error(leg, f"no foot body or frame {name!r} in {robot.model}")
+    frame = plant.GetFrameByName(name)
+    group = plant.GetBodiesWeldedTo(knee.child_body())
+    if frame.body().index() not in {b.index() for b in group}:
+        raise _model_error(leg, f"the foot {name} is not on {knee.child_body().name()}, "
+                                f"the child of {knee.name()}, or a body welded to it")
+    inspector = scene_graph.model_inspector()
+    context = plant.CreateDefaultContext()
+    spheres = []
+    for body in group:
+        for geometry in plant.GetCollisionGeometriesForBody(body):
+            shape = inspector.GetShape(geometry)
+            if isinstance(shape, Sphere):
+                centre = inspector.GetPoseInFrame(geometry).translation()
+                distance = np.linalg.norm(plant.CalcPointsPositions(
+                    context, body.body_frame(), centre, frame)[:, 0])
+                spheres.append((distance, body.name(), centre, shape.radius()))
+    if not spheres:
+        raise _model_error(leg, f"no sphere collision geometry on {knee.child_body().name()} "
+                                f"or the bodies welded to it: the foot must be a sphere")
+    _, body, centre, radius = min(spheres, key=lambda s: s[0])
+    return body, centre, radius
+
+
+def _lumped(plant, context, B, body):
+    """Mass (kg), CoM in B (m) and rotational inertia about it in B
+    (kg·m²) of ``body`` and the bodies welded to it."""
+    group = [b.index() for b in plant.GetBodiesWeldedTo(body)]
+    M = plant.CalcSpatialInertia(context, B, group)
+    mass = M.get_mass()
+    com = M.get_com()
+    inertia = M.Shift(com).CalcRotationalInertia().CopyToFullMatrix3()
+    return mass, com, inertia
+
+
+def _actuators(plant, robot, joints):
+    """Each joint's actuator, leg-major, whatever the model's declaration order."""
+    by_joint = {}
+    for k in plant.GetJointActuatorIndices():
+        actuator = plant.get_joint_actuator(JointActuatorIndex(int(k)))
+        by_joint[actuator.joint().index()] = actuator
+    actuators = []
+    for leg, leg_joints in zip(LEG_NAMES, joints):
+        for joint in leg_joints:
+            if joint.index() not in by_joint:
+                raise _model_error(leg, f"{joint.name()} has no actuator (a URDF declares one "
+                                        f"with a <transmission>)")
+            actuators.append(by_joint[joint.index()])
+    return actuators

@@ -1,0 +1,238 @@
+"""The robot description against Drake's own multibody computations, for
+every shipped robot and for a URDF the project never shipped; and the
+one-line errors of models that do not fit the leg class."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import JacobianWrtVariable
+
+from quad_drake.control.kinematics import foot_jacobian, foot_position
+from quad_drake.conventions import LEG_NAMES, PAPER_LINK_LENGTHS, P_BH, stance_joint_positions
+from quad_drake.leg_chain import leg_kinematics
+from quad_drake.robot.config import SHIPPED, Robot
+from quad_drake.robot.description import describe, package_xml_path
+
+from robot_models import unseen_robot_field, unseen_urdf
+
+SAMPLES = 200  # random joint configurations per robot (each moves every leg)
+
+
+@pytest.fixture(scope="module")
+def unseen(tmp_path_factory):
+    return Robot(**unseen_robot_field(unseen_urdf(tmp_path_factory.mktemp("model") / "unseen.urdf")))
+
+
+def robots(unseen):
+    return [Robot(model=name) for name in SHIPPED] + [unseen]
+
+
+def drake_plant(description):
+    """The model in a plant of the test's own."""
+    plant = MultibodyPlant(0.0)
+    parser = Parser(plant)
+    parser.package_map().AddPackageXml(package_xml_path())
+    model = description.robot.model
+    parser.AddModels(url=model) if "://" in model else parser.AddModels(model)
+    plant.Finalize()
+    return plant
+
+
+@pytest.fixture(scope="module", params=["paper", "a1", "go1", "unseen"])
+def case(request, unseen):
+    robot = unseen if request.param == "unseen" else Robot(model=request.param)
+    description = describe(robot)
+    return description, drake_plant(description)
+
+
+def _pose(plant, context, description, q_canonical, rng):
+    """Random trunk pose and the model's joints at ``q_canonical``."""
+    X_WB = RigidTransform(RotationMatrix.MakeFromOneVector(rng.normal(size=3), 2)
+                          .multiply(RotationMatrix.MakeZRotation(rng.uniform(-np.pi, np.pi))),
+                          rng.normal(size=3))
+    trunk = plant.GetBodyByName(description.trunk_body)
+    root = plant.GetBodyByName(description.floating_body)
+    X_RootB = plant.CalcRelativeTransform(plant.CreateDefaultContext(), root.body_frame(),
+                                          trunk.body_frame())
+    plant.SetFreeBodyPose(context, root, X_WB.multiply(X_RootB.inverse()))
+    for name, q in zip(description.joint_names, description.to_model(q_canonical)):
+        plant.GetJointByName(name).set_angle(context, q)
+    return X_WB
+
+
+def test_feet_and_jacobians_are_drakes_at_random_configurations(case):
+    description, plant = case
+    context = plant.CreateDefaultContext()
+    B = plant.GetBodyByName(description.trunk_body).body_frame()
+    rng = np.random.default_rng(0)
+    v_start = [plant.GetJointByName(n).velocity_start() for n in description.joint_names]
+    for _ in range(SAMPLES):
+        q = rng.uniform(-np.pi, np.pi, 12)
+        _pose(plant, context, description, q, rng)
+        x = foot_position(q.reshape(4, 3), description.theta, description.sides)
+        J = foot_jacobian(q.reshape(4, 3), description.theta, description.sides)
+        x_chain, J_chain = leg_kinematics(q, description.offsets)
+        for leg in range(4):
+            body, p_BodyF = _foot_point(plant, description, leg)
+            p_BF = plant.CalcPointsPositions(context, body.body_frame(), p_BodyF, B)[:, 0]
+            np.testing.assert_allclose(description.p_BH[leg] + x[leg], p_BF, rtol=0, atol=1e-12)
+            np.testing.assert_allclose(description.p_BH[leg] + x_chain[leg], p_BF, rtol=0,
+                                       atol=1e-12)
+            J_full = plant.CalcJacobianTranslationalVelocity(
+                context, JacobianWrtVariable.kV, body.body_frame(), p_BodyF, B, B)
+            columns = J_full[:, v_start[3 * leg:3 * leg + 3]] * description.joint_signs[
+                3 * leg:3 * leg + 3]
+            np.testing.assert_allclose(J[leg], columns, rtol=0, atol=1e-12)
+            np.testing.assert_allclose(J_chain[leg], columns, rtol=0, atol=1e-12)
+
+
+def _foot_point(plant, description, leg):
+    """The foot sphere's body and centre in it, found through the frame the
+    description names (its position in the foot frame's body is the
+    description's p3 end)."""
+    frame = plant.GetFrameByName(description.foot_frames[leg])
+    context = plant.CreateDefaultContext()
+    for name in description.joint_names:
+        plant.GetJointByName(name).set_angle(context, 0.0)
+    B = plant.GetBodyByName(description.trunk_body).body_frame()
+    p_BF = description.p_BH[leg] + description.offsets[leg, 1:].sum(axis=0)
+    X_FB = plant.CalcRelativeTransform(context, frame.body().body_frame(), B)
+    return frame.body(), X_FB.multiply(p_BF)
+
+
+def test_gravity_torques_are_drakes(case):
+    description, plant = case
+    context = plant.CreateDefaultContext()
+    rng = np.random.default_rng(1)
+    v_start = [plant.GetJointByName(n).velocity_start() for n in description.joint_names]
+    g_W = plant.gravity_field().gravity_vector()
+    for _ in range(SAMPLES):
+        q = rng.uniform(-np.pi, np.pi, 12)
+        X_WB = _pose(plant, context, description, q, rng)
+        tau_drake = plant.CalcGravityGeneralizedForces(context)[v_start] * description.joint_signs
+        _, J_w = leg_kinematics(q, description.gravity_offsets)
+        g_B = X_WB.rotation().inverse().multiply(g_W)
+        tau = np.einsum("lij,i->lj", J_w, g_B).ravel()
+        np.testing.assert_allclose(tau, tau_drake, rtol=0, atol=1e-12)
+
+
+def test_mass_and_centre_of_mass_are_drakes(case):
+    description, plant = case
+    context = plant.CreateDefaultContext()
+    rng = np.random.default_rng(2)
+    assert description.total_mass == pytest.approx(plant.CalcTotalMass(context), abs=1e-12)
+    for _ in range(20):
+        q = rng.uniform(-np.pi, np.pi, 12)
+        X_WB = _pose(plant, context, description, q, rng)
+        x_w, _ = leg_kinematics(q, description.gravity_offsets)
+        leg_mass = description.link_masses.sum(axis=1)
+        com_B = (description.trunk_mass * description.trunk_com_B + x_w.sum(axis=0)
+                 + leg_mass @ description.p_BH) / description.total_mass
+        np.testing.assert_allclose(X_WB.multiply(com_B),
+                                   plant.CalcCenterOfMassPositionInWorld(context),
+                                   rtol=0, atol=1e-12)
+
+
+def test_the_stance_puts_every_foot_a_radius_above_the_ground_below_its_hip(case):
+    description, plant = case
+    context = plant.CreateDefaultContext()
+    trunk = plant.GetBodyByName(description.trunk_body)
+    root = plant.GetBodyByName(description.floating_body)
+    X_RootB = plant.CalcRelativeTransform(context, root.body_frame(), trunk.body_frame())
+    plant.SetFreeBodyPose(context, root, RigidTransform([0, 0, description.stance_height])
+                          .multiply(X_RootB.inverse()))
+    q = description.stance_joint_positions()
+    for name, angle in zip(description.joint_names, description.to_model(q)):
+        plant.GetJointByName(name).set_angle(context, angle)
+    for leg in range(4):
+        body, p_BodyF = _foot_point(plant, description, leg)
+        p_WF = plant.CalcPointsPositions(context, body.body_frame(), p_BodyF,
+                                         plant.world_frame())[:, 0]
+        expected = description.p_BH[leg] + [0.0, description.sides[leg] * description.theta[leg, 0],
+                                            0.0]
+        np.testing.assert_allclose(p_WF[:2], expected[:2], atol=1e-12)
+        assert p_WF[2] == pytest.approx(description.foot_radii[leg], abs=1e-12)
+    in_range = ((q >= description.position_lower - 1e-12)
+                & (q <= description.position_upper + 1e-12))
+    assert in_range.all(), q[~in_range]
+
+
+def test_the_paper_robot_reproduces_the_conventions_exactly():
+    paper = describe(Robot())
+    assert np.array_equal(paper.p_BH, P_BH)
+    assert np.array_equal(paper.theta, np.tile(PAPER_LINK_LENGTHS, (4, 1)))
+    assert np.array_equal(paper.stance_joint_positions(), stance_joint_positions())
+    assert paper.total_mass == pytest.approx(29.96, abs=1e-12)
+    assert np.all(paper.effort_limits == 500.0)
+
+
+def test_shipped_robots_have_their_published_numbers():
+    a1, go1 = describe(Robot(model="a1")), describe(Robot(model="go1"))
+    np.testing.assert_allclose(a1.theta[0], [0.08505, 0.2, 0.2])
+    np.testing.assert_allclose(go1.theta[0], [0.08, 0.213, 0.213])
+    np.testing.assert_allclose(a1.p_BH[0], [0.183, 0.047, 0.0])
+    np.testing.assert_allclose(go1.p_BH[3], [-0.1881, -0.04675, 0.0])
+    assert a1.trunk_mass == pytest.approx(4.713) and go1.trunk_mass == pytest.approx(5.204)
+    np.testing.assert_allclose(a1.link_masses[2], [0.696, 1.013, 0.226])
+    np.testing.assert_allclose(go1.effort_limits[:3], [23.7, 23.7, 35.55])
+    np.testing.assert_allclose(a1.velocity_limits, 21.0)
+    np.testing.assert_allclose(a1.foot_radii, 0.02)
+    np.testing.assert_allclose(a1.reflected_inertias, 0.01)
+    # Unitree's file declares FR first: the actuators are still leg-major.
+    assert a1.actuator_names[:3] == ("FL_hip_motor", "FL_thigh_motor", "FL_calf_motor")
+    assert a1.floating_body == "base" and a1.trunk_body == "trunk"
+
+
+def test_an_unseen_model_is_read_whatever_its_names_order_and_frames(unseen):
+    d = describe(unseen)
+    np.testing.assert_allclose(d.theta, np.tile([0.1, 0.3, 0.28], (4, 1)), atol=1e-12)
+    np.testing.assert_array_equal(d.sides, [1, -1, 1, -1])
+    # The right legs' ab/ad axes are negated in the file.
+    np.testing.assert_array_equal(d.joint_signs.reshape(4, 3)[:, 0], [1, -1, 1, -1])
+    assert d.floating_body == "root"
+    assert d.trunk_mass == pytest.approx(9.5)  # the battery is welded to the torso
+    assert d.link_masses[0, 2] == pytest.approx(0.3)  # the shank and its cover
+    assert d.actuator_names[:3] == ("lf_haa_drive", "lf_hfe_drive", "lf_kfe_drive")
+
+
+BAD_MODELS = [
+    ([('<joint name="rf_kfe" type="revolute">', '<joint name="rf_kfe" type="prismatic">')],
+     "robot.legs.FR: rf_kfe (knee) is a prismatic joint, not revolute"),
+    ([('<child link="lh_thigh"/><origin xyz="0 0.1 0" rpy="0 0.3 0"/><axis xyz="0 1 0"/>',
+       '<child link="lh_thigh"/><origin xyz="0 0.1 0" rpy="0 0.3 0"/><axis xyz="0 0 1"/>')],
+     "robot.legs.RL: lh_hfe (hip pitch) turns about"),
+    ([('<transmission name="lf_kfe_tr"><type>transmission_interface/SimpleTransmission'
+       '</type><joint name="lf_kfe"/><actuator name="lf_kfe_drive"/></transmission>', '')],
+     "robot.legs.FL: lf_kfe has no actuator"),
+    ([('<link name="rh_foot"><collision><origin xyz="0 0 0"/><geometry><sphere radius="0.025"/>',
+       '<link name="rh_foot"><collision><origin xyz="0 0 0"/><geometry><box size="0.05 0.05 0.05"/>')],
+     "robot.legs.RR: no sphere collision geometry"),
+]
+
+
+@pytest.mark.parametrize("edits, message", BAD_MODELS)
+def test_a_model_that_does_not_fit_is_a_one_line_error_naming_leg_and_joint(
+        tmp_path, edits, message):
+    path = unseen_urdf(tmp_path / "bad.urdf", edits)
+    with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")) as error:
+        describe(Robot(**unseen_robot_field(path)))
+    assert "\n" not in str(error.value)
+
+
+def test_missing_names_and_fields_are_named(tmp_path, unseen):
+    field = unseen_robot_field(unseen.model)
+    field["legs"]["RL"][1] = "lh_hip_pitch"
+    with pytest.raises(ValueError, match=r"robot.legs.RL: no joint 'lh_hip_pitch' \(hip pitch\)"):
+        describe(Robot(**field))
+    with pytest.raises(ValueError, match="robot.legs: required"):
+        describe(Robot(model=unseen.model))
+    with pytest.raises(ValueError, match="robot.trunk: no body 'chassis'"):
+        describe(Robot(**{**unseen_robot_field(unseen.model), "trunk": "chassis"}))
+    with pytest.raises(ValueError, match="robot.model: cannot read"):
+        describe(Robot(model=str(tmp_path / "missing.urdf"), legs=field["legs"]))
+    with pytest.raises(ValueError, match="robot.knees: must be one of"):
+        describe(Robot(model="a1", knees="forward"))

@@ -10,10 +10,12 @@ Orderings used everywhere in quad_drake:
 * a 12-vector of foot forces is leg-major ``[f_o, f_t, f_n]`` per foot, on
   flat ground ``[f_x, f_y, f_z]`` in the world frame (docs/design.md).
 
-Nothing here is a parameter a controller could get wrong about the robot
-(masses, link lengths): those are the plant's (``quad_drake.plant.model``)
-or the belief's (``quad_drake.control.nominal_model``). The stance functions
-take the link lengths as an argument for that reason.
+A robot's numbers are its description's (``quad_drake.robot``): the
+truth's plant and the belief (``quad_drake.control.nominal_model``) take
+them from there. The paper robot's constants below are what its description
+reproduces exactly (``tests/test_robot_description.py``), kept as the
+defaults of functions that the tests call on it; the stance functions take
+every robot quantity as an argument.
 """
 
 import numpy as np
@@ -24,8 +26,10 @@ JOINT_NAMES = tuple(f"{leg}_{j}" for leg in LEG_NAMES for j in JOINT_SUFFIXES)
 NUM_LEGS = 4
 NUM_JOINTS = 12
 
-# +1 for left legs (link 1 points along +y), -1 for right legs.
+# +1 for left legs (the lateral offset points along +y), -1 for right legs:
+# a convention every robot keeps (its description checks it).
 LEG_SIDES = np.array([1.0, -1.0, 1.0, -1.0])
+# The paper robot's numbers.
 # Stance bend of each leg: front knees point forward (-1), rear knees
 # backward (+1). Bent toward each other, the 1 m thighs at ≈ 60° would put
 # both knees of a side past the trunk's middle and the legs would cross;
@@ -46,30 +50,42 @@ PAPER_LINK_LENGTHS = (0.4, 1.0, 1.0)
 
 
 def stance_joint_positions(link_lengths=PAPER_LINK_LENGTHS,
-                           foot_radius=FOOT_RADIUS) -> np.ndarray:
-    """Joint angles (rad, 12) of the nominal stance for these link lengths:
-    (L1, L2, L3) of every leg, or (4, 3), a row per leg.
+                           foot_radius=FOOT_RADIUS, stance_height=STANCE_HEIGHT,
+                           knees=KNEE_DIRECTIONS, hip_height=0.0) -> np.ndarray:
+    """Joint angles (rad, 12) of the stance for these link lengths:
+    (w, L2, L3) of every leg, or (4, 3), a row per leg.
 
-    The knee bends by ``KNEE_DIRECTIONS``. Each foot centre lies straight
-    below its hip-link end at ``foot_radius`` above the ground with the trunk
-    CoM at ``STANCE_HEIGHT``: ``L2 sin q2 + L3 sin(q2 + q3) = 0`` and
-    ``L2 cos q2 + L3 cos(q2 + q3) = STANCE_HEIGHT - foot_radius``.
+    The knee bends by ``knees`` (4). Each foot centre lies straight below
+    its hip's lateral offset w at ``foot_radius`` above the ground with the
+    level trunk frame's origin at ``stance_height`` and the hips
+    ``hip_height`` above it (m): ``L2 sin q2 + L3 sin(q2 + q3) = 0`` and
+    ``L2 cos q2 + L3 cos(q2 + q3) = stance_height + hip_height - foot_radius``;
+    ValueError if that is out of the legs' reach.
     """
     lengths = np.broadcast_to(np.asarray(link_lengths, dtype=float), (NUM_LEGS, 3))
     L2, L3 = lengths[:, 1], lengths[:, 2]
-    h = STANCE_HEIGHT - foot_radius
+    h = stance_height - foot_radius
+    if np.any(hip_height):
+        h = h + hip_height
     # Law of cosines for the knee, then the thigh so that the foot is below.
     cos_knee = (h**2 - L2**2 - L3**2) / (2.0 * L2 * L3)
-    q3 = -np.arccos(np.clip(cos_knee, -1.0, 1.0))
+    if np.any(np.abs(cos_knee) > 1.0):
+        raise ValueError(f"stance_height: {stance_height} m is out of the legs' reach "
+                         f"(hips {np.round(h, 4).tolist()} m above the feet, legs "
+                         f"{np.round(L2 + L3, 4).tolist()} m long)")
+    q3 = -np.arccos(cos_knee)
     q2 = np.arctan2(-L3 * np.sin(q3), L2 + L3 * np.cos(q3))
-    leg = np.stack([np.zeros(NUM_LEGS), q2 * KNEE_DIRECTIONS,
-                    q3 * KNEE_DIRECTIONS], axis=1)
+    knees = np.asarray(knees, dtype=float)
+    leg = np.stack([np.zeros(NUM_LEGS), q2 * knees, q3 * knees], axis=1)
     return leg.ravel()
 
 
-def stance_feet_H(hip_link_length, foot_radius=FOOT_RADIUS) -> np.ndarray:
+def stance_feet_H(hip_link_length, foot_radius=FOOT_RADIUS,
+                  stance_height=STANCE_HEIGHT, hip_height=0.0) -> np.ndarray:
     """Foot centres of the stance in the hip frames (m), (4, 3): straight
-    below the hip-link end (``hip_link_length`` = L1), the trunk CoM at
-    ``STANCE_HEIGHT``."""
+    below the hip's lateral offset (``hip_link_length`` = w, one or per
+    leg), the level trunk frame's origin at ``stance_height``, the hips
+    ``hip_height`` above it."""
     return np.column_stack([np.zeros(NUM_LEGS), LEG_SIDES * hip_link_length,
-                            np.full(NUM_LEGS, -(STANCE_HEIGHT - foot_radius))])
+                            np.broadcast_to(-(stance_height + hip_height - foot_radius),
+                                            (NUM_LEGS,))])

@@ -24,7 +24,6 @@ from quad_drake.controllers import ControllerConfig
 from quad_drake.estimation.contact import ContactDetection
 from quad_drake.estimation.feet import FOOT_SENSING
 from quad_drake.estimation.trunk import TrunkEstimator
-from quad_drake.conventions import STANCE_HEIGHT
 from quad_drake.forces.network import ForceOptimizerConfig
 from quad_drake.forces.optimizer import check_initial_wrench, initial_wrench_problem
 from quad_drake.forces.push_observer import PushObserverConfig
@@ -33,6 +32,8 @@ from quad_drake.motion.registry import MotionConfig
 from quad_drake.motion.stance import Stance
 from quad_drake.plant.disturbance import DisturbanceConfig, Sinusoid
 from quad_drake.plant.sensors import SensorNoise
+from quad_drake.robot.config import Robot
+from quad_drake.robot.description import RobotDescription, described
 
 
 TORQUE_SENSING = ("contact", "none")
@@ -49,6 +50,10 @@ class Scenario:
 
     # Simulated time (s).
     duration: float = 2.0
+    # The robot (truth: its model file is the plant; the belief starts
+    # from its description): a shipped one by name, or a user's URDF with
+    # its names (quad_drake.robot.config.Robot, docs/design.md "Robots").
+    robot: Robot = field(default_factory=Robot)
     # The controller, chosen by its config's tag, each with its own gains:
     # !FuzzyAdaptive (the paper), !PdGravity, !ComputedTorque (with a wrong
     # model by default, the oracle with mass_scale 1 and kinematic_error 0),
@@ -100,7 +105,8 @@ class Scenario:
     # trunk estimator's) or "truth" (the plant's: an oracle row of
     # `quad-drake compare`, never a robot's).
     trunk_state_source: str = "estimated"
-    # The controller's belief about the robot (never read from the plant).
+    # The controller's belief about the robot (never read from the plant):
+    # what it gets wrong; every unset field is the robot description's.
     nominal_model: NominalModel = field(default_factory=NominalModel)
     # What the force optimizer knows of the push: "measured" (the paper's
     # assumption: a force sensor at its point), "estimated" (from measured
@@ -124,8 +130,9 @@ class Scenario:
     # Frame rate of the Meshcat recording (frames per simulated second),
     # rounded the same way.
     recording_rate: float = 32.0
-    # The run stops early ("fell") when the trunk CoM drops below this (m).
-    fall_height: float = 0.5
+    # The run stops early ("fell") when the trunk frame's origin drops
+    # below this (m); unset: half the robot's stance height.
+    fall_height: float | None = None
 
     def period_of(self, rate) -> float:
         """1/rate (s) rounded to a whole number of plant steps (for a
@@ -136,6 +143,35 @@ class Scenario:
         if not step > 0:
             return 1.0 / rate
         return max(1, round(1.0 / (rate * step))) * step
+
+    def description(self) -> RobotDescription:
+        """The robot's description (read once per process per robot)."""
+        try:
+            return described(self.robot)
+        except ValueError as e:
+            raise ScenarioError(str(e)) from None
+
+    def belief(self) -> NominalModel:
+        """``nominal_model`` resolved against the robot's description."""
+        try:
+            return self.nominal_model.resolve(self.description())
+        except ValueError as e:
+            raise ScenarioError(f"nominal_model.{e}") from None
+
+    def push(self):
+        """``disturbance`` with its point resolved: unset, the trunk's
+        rear-middle point, between the rear hips."""
+        if self.disturbance.p_BQ is not None:
+            return self.disturbance
+        p_BH = self.description().p_BH
+        return dataclasses.replace(self.disturbance, p_BQ=[float(v) for v in 0.5 * (
+            p_BH[2] + p_BH[3])])
+
+    def fall_height_m(self) -> float:
+        """The height (m) below which the run stops as fallen."""
+        if self.fall_height is not None:
+            return self.fall_height
+        return 0.5 * self.description().stance_height
 
     def validate(self) -> "Scenario":
         """Raises ScenarioError naming the first unusable field; each
@@ -151,9 +187,10 @@ class Scenario:
         if not 0 < self.simulator_config.max_step_size < float("inf"):
             raise ScenarioError(f"simulator_config.max_step_size: must be a finite number "
                                 f"> 0, got {self.simulator_config.max_step_size}")
-        if not self.fall_height < STANCE_HEIGHT:
+        stance_height = self.description().stance_height
+        if not self.fall_height_m() < stance_height:
             raise ScenarioError(f"fall_height: must be below the stance height "
-                                f"{STANCE_HEIGHT} m, got {self.fall_height}")
+                                f"{stance_height} m, got {self.fall_height}")
         try:
             check_kinematic_error(self.kinematic_error)
         except ValueError as e:
@@ -177,8 +214,9 @@ class Scenario:
         if self.push_knowledge not in PUSH_KNOWLEDGE:
             raise ScenarioError(f"push_knowledge: expected one of "
                                 f"{', '.join(PUSH_KNOWLEDGE)}, got {self.push_knowledge!r}")
+        self.belief()
         for name in ("controller", "motion", "disturbance", "sensor_noise",
-                     "nominal_model", "force_optimizer", "push_observer", "trunk_estimator"):
+                     "force_optimizer", "push_observer", "trunk_estimator"):
             try:
                 getattr(self, name).validate()
             except ValueError as e:
@@ -192,7 +230,7 @@ class Scenario:
             push = self.disturbance.force_W(0.0)
             try:
                 check_initial_wrench(initial_wrench_problem(
-                    self.force_optimizer, self.nominal_model, push, self.disturbance.p_BQ,
+                    self.force_optimizer, self.belief(), push, self.push().p_BQ,
                     self.push_knowledge))
             except ValueError as e:
                 raise ScenarioError(f"nominal_model, disturbance, force_optimizer: {e}") from e

@@ -194,7 +194,7 @@ def collect_log(built, context, scenario: Scenario, diverged=False) -> dict:
         logs["q"], logs["theta_hat"], logs["F_meas"], logs["tau_contact"])
     logs["F_qp"] = reference_forces(
         scenario.force_optimizer, logs["W"], logs["p_CF"], logs["stance"])
-    logs["w_ext_error"] = logs["w_ext"] - true_push_wrench(logs, scenario.nominal_model)
+    logs["w_ext_error"] = logs["w_ext"] - true_push_wrench(logs, scenario.belief())
     logs["stability_margin"] = stability_margins(logs)
     return logs
 
@@ -226,7 +226,7 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
     # The fall is checked at the log's samples, when the truth is computed
     # for the logger anyway.
     monitor = RunMonitor(built, scenario_name, scenario.duration,
-                        progress_stream, scenario.fall_height,
+                        progress_stream, scenario.fall_height_m(),
                         check_period=scenario.period_of(scenario.log_rate))
     status = "completed"
     wall_start = time.perf_counter()
@@ -243,7 +243,7 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
         if monitor.stop_status is not None:
             status = monitor.stop_status
         elif monitor.fell_at is not None:
-            status = (f"stopped: trunk fell below {scenario.fall_height} m "
+            status = (f"stopped: trunk fell below {scenario.fall_height_m()} m "
                       f"at t = {monitor.fell_at:.3f} s")
         elif monitor.diverged is not None:
             message, t = monitor.diverged

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 from pydrake.common import RandomDistribution
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import RandomSource
+from pydrake.systems.primitives import MatrixGain, RandomSource
 
 from quad_drake.controllers import add_controller
 from quad_drake.estimation.sensing import add_estimators, connect_adapted_feet
@@ -29,7 +29,7 @@ from quad_drake.forces.optimizer import add_force_optimizer
 from quad_drake.motion.base import motion_signals
 from quad_drake.motion.registry import add_motion
 from quad_drake.plant.imu import add_accelerometer
-from quad_drake.plant.model import TRUNK_BODY, add_quadruped
+from quad_drake.plant.model import add_quadruped
 from quad_drake.plant.sensors import MEASUREMENTS, TRUTH, GroundTruth, QuadrupedSensors
 from quad_drake.scenario import Scenario
 from quad_drake.signals import add_logger
@@ -67,21 +67,29 @@ class QuadrupedStation(Diagram):
         return self.handles.plant
 
 
-def build_station(scenario: Scenario, meshcat=None, model_url=None) -> QuadrupedStation:
+def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     """The station of ``scenario``; with ``meshcat``, also its visualization
-    at the scenario's recording rate; with ``model_url``, that robot
-    description instead of the project's (the same joints and bodies)."""
+    at the scenario's recording rate."""
     builder = DiagramBuilder()
-    # The plant: the quadruped on flat ground (truth).
+    # The plant: the scenario's robot on flat ground (truth).
     handles = add_quadruped(builder, scenario.plant_config, scenario.weld_trunk,
-                            scenario.ground_friction, model_url=model_url)
+                            scenario.ground_friction, robot=scenario.robot)
     plant = handles.plant
-    builder.ExportInput(plant.get_actuation_input_port(), "actuation")
+    # Leg-major canonical torques in; the model's actuator order and joint
+    # signs into the plant (a gain only where they differ).
+    actuation_map = handles.actuation_map()
+    if actuation_map is None:
+        builder.ExportInput(plant.get_actuation_input_port(), "actuation")
+    else:
+        to_actuators = builder.AddNamedSystem("to_actuators", MatrixGain(actuation_map))
+        builder.Connect(to_actuators.get_output_port(), plant.get_actuation_input_port())
+        builder.ExportInput(to_actuators.get_input_port(), "actuation")
 
-    # The push on the trunk, applied to the plant.
-    trunk = plant.GetBodyByName(TRUNK_BODY, handles.instance)
+    # The push on the trunk, applied to the plant through the floating
+    # root, which shares the trunk's frame.
+    trunk = handles.trunk
     push = builder.AddNamedSystem(
-        "disturbance", scenario.disturbance.make_source(plant, trunk))
+        "disturbance", scenario.push().make_source(plant, handles.root))
     builder.Connect(plant.get_state_output_port(), push.plant_state_input)
     builder.Connect(push.generalized_forces_output,
                     plant.get_applied_generalized_force_input_port())
@@ -119,8 +127,13 @@ def build_station(scenario: Scenario, meshcat=None, model_url=None) -> Quadruped
     for name, _ in TRUTH:
         builder.ExportOutput(truth.GetOutputPort(name), name)
     builder.ExportOutput(push.p_WQ_output, "p_WQ")
-    builder.ExportOutput(plant.get_net_actuation_output_port(handles.instance),
-                         "tau_applied")
+    applied = plant.get_net_actuation_output_port(handles.instance)
+    if actuation_map is not None:
+        # Back to leg-major canonical torques (the map is a signed permutation).
+        from_actuators = builder.AddNamedSystem("from_actuators", MatrixGain(actuation_map.T))
+        builder.Connect(applied, from_actuators.get_input_port())
+        applied = from_actuators.get_output_port()
+    builder.ExportOutput(applied, "tau_applied")
 
     # The Meshcat visualization of a recorded run.
     if meshcat is not None:
@@ -147,14 +160,14 @@ class QuadrupedDiagram:
     log_columns: dict
 
 
-def build_diagram(scenario: Scenario, meshcat=None, model_url=None) -> QuadrupedDiagram:
+def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
     """The closed loop of ``scenario``: the station, the belief's
     estimators of the feet and their contact, then the motion, the force
     optimizer and the controller wired by signal name, and the logger."""
     builder = DiagramBuilder()
-    station = builder.AddSystem(build_station(scenario, meshcat, model_url))
+    station = builder.AddSystem(build_station(scenario, meshcat))
     signals = {name: station.GetOutputPort(name) for name in MEASURED_PORTS}
-    nominal = scenario.nominal_model
+    nominal = scenario.belief()
     plant_step = scenario.plant_config.time_step or 1e-3
 
     # What the belief makes of the sensors: the feet (foot_sensing), their
@@ -171,7 +184,7 @@ def build_diagram(scenario: Scenario, meshcat=None, model_url=None) -> Quadruped
 
     # The force optimizer: desired wrench, sampled problem, network (22).
     optimizer = add_force_optimizer(
-        builder, scenario.force_optimizer, nominal, scenario.disturbance.p_BQ,
+        builder, scenario.force_optimizer, nominal, scenario.push().p_BQ,
         signals, plant_step, scenario.push_knowledge, scenario.push_observer,
         nominal.believed_lengths(scenario.kinematic_error))
     signals["F_des"] = optimizer.GetOutputPort("F_des")

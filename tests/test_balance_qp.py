@@ -9,7 +9,7 @@ from quad_drake.conventions import stance_feet_H, stance_joint_positions
 from quad_drake.forces.balance_qp import BalanceQp, BalanceQpController, rotation_log
 from quad_drake.forces.network import ForceOptimizerConfig
 
-NOMINAL = NominalModel()
+NOMINAL = NominalModel().resolve()
 MASS = NOMINAL.total_mass()
 
 

@@ -13,6 +13,7 @@ from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
 from quad_drake.control.pd_gravity import PdGravity
 from quad_drake.control.task_space_pd import TaskSpacePd
 from quad_drake.conventions import stance_feet_H, stance_joint_positions
+from quad_drake.robot.config import SHIPPED, Robot
 from quad_drake.station import MEASURED_PORTS, build_diagram
 
 CONTROLLERS = [FuzzyAdaptive(K_f=1.0, omega=0.003, K_force_integral=20.0, omega_J=2.0),
@@ -61,9 +62,14 @@ def outputs_for_fixed_inputs(built, system_name, output_names, rng_seed=0):
 def test_no_belief_output_changes_when_only_the_plant_s_masses_change(config, heavier_robot):
     scenario = named_scenario("paper_realistic", "{duration: 0.1}")
     scenario.controller = config
-    scenario.sensor_noise = dataclasses.replace(scenario.sensor_noise)
-    built = {model: build_diagram(scenario, model_url=model)
-             for model in (None, heavier_robot)}
+    # Every field of the belief stated (the paper robot's, with the
+    # scenario's errors), so that only the plant's model file differs.
+    scenario.nominal_model = scenario.belief()
+    built = {}
+    for model in (None, heavier_robot):
+        scenario.robot = (Robot() if model is None else
+                          dataclasses.replace(SHIPPED["paper"], model=model))
+        built[model] = build_diagram(scenario)
     # The heavier plant is really heavier.
     masses = [b.station.plant().CalcTotalMass(b.station.plant().CreateDefaultContext())
               for b in built.values()]

@@ -16,7 +16,7 @@ from quad_drake.motion.crawl import LEG_ORDER, Crawl, CrawlPlan
 from quad_drake.simulation import simulate
 from quad_drake.statics import grasp_matrix, support_margin
 
-NOMINAL = NominalModel()
+NOMINAL = NominalModel().resolve()
 CONFIG = Crawl(stability_margin=0.08)
 
 
@@ -201,7 +201,7 @@ def one_cycle():
     # the swinging legs as one.
     scenario = named_scenario("crawl", "{motion: !Crawl {cycles: 1, stability_margin: 0.08},"
                                        " push_knowledge: estimated}")
-    plan = CrawlPlan(scenario.motion, scenario.nominal_model)
+    plan = CrawlPlan(scenario.motion, scenario.belief())
     scenario.duration = plan.end_time + 0.3
     return plan, simulate(scenario)
 

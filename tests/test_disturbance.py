@@ -1,5 +1,7 @@
 """DisturbanceSource through its ports."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
@@ -7,7 +9,12 @@ from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.framework import DiagramBuilder
 
 from quad_drake.plant.disturbance import DisturbanceSource, Impulse, Sinusoid
-from quad_drake.plant.model import TRUNK_BODY, add_quadruped
+from quad_drake.plant.model import add_quadruped
+from quad_drake.robot.config import Robot
+from quad_drake.scenario import Scenario
+
+TRUNK_BODY = "trunk"  # the paper robot's
+PAPER_REAR_MIDDLE = [-0.75, 0.0, 0.0]
 
 
 def make(weld_trunk=False, **kwargs):
@@ -15,6 +22,8 @@ def make(weld_trunk=False, **kwargs):
     plant = handles.plant
     trunk = plant.GetBodyByName(TRUNK_BODY)
     push = kwargs.pop("push", None) or Sinusoid(**kwargs)
+    if push.p_BQ is None:
+        push = dataclasses.replace(push, p_BQ=PAPER_REAR_MIDDLE)
     system = DisturbanceSource(plant, trunk, push)
     return plant, trunk, system, system.CreateDefaultContext()
 
@@ -47,6 +56,14 @@ def test_force_equals_its_formula_and_drakes_own_spatial_force(t):
         plant.world_frame(), plant.world_frame())
     np.testing.assert_allclose(system.generalized_forces_output.Eval(context),
                                J_WQ.T @ np.concatenate([np.zeros(3), expected]), atol=1e-12)
+
+
+def test_an_unset_point_is_the_rear_middle_of_the_scenario_s_robot():
+    assert Scenario().push().p_BQ == PAPER_REAR_MIDDLE
+    assert Scenario(robot=Robot(model="a1")).push().p_BQ == [-0.183, 0.0, 0.0]
+    handles = add_quadruped(DiagramBuilder())
+    with pytest.raises(ValueError, match="p_BQ unset"):
+        DisturbanceSource(handles.plant, handles.root, Sinusoid())
 
 
 def test_paper_default_is_15N_forward_at_the_rear_middle():

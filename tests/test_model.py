@@ -9,7 +9,10 @@ from quad_drake.control.kinematics import (
     foot_jacobian, foot_position, kinematic_regressor, leg_gravity_torque)
 from quad_drake.conventions import (
     FOOT_RADIUS, JOINT_NAMES, LEG_NAMES, P_BH, STANCE_HEIGHT, stance_joint_positions)
-from quad_drake.plant.model import TRUNK_BODY, add_quadruped
+from quad_drake.control.nominal_model import NominalModel
+from quad_drake.plant.model import add_quadruped
+
+TRUNK_BODY = "trunk"  # the paper robot's
 
 PAPER_LINKS = {  # mass (kg), length (m) of the paper's Sec. V
     "hip": (0.45, 0.4), "thigh": (1.74, 1.0), "shank": (1.3, 1.0)}
@@ -128,7 +131,8 @@ def test_leg_gravity_torque_matches_the_plant_on_the_welded_rig():
     q = stance_joint_positions() + np.random.default_rng(7).uniform(-0.4, 0.4, 12)
     plant.SetPositions(context, q)
     tau_g = plant.CalcGravityGeneralizedForces(context)[handles.v_index]
-    ours = leg_gravity_torque(q.reshape(4, 3), TRUE_THETA, (0.45, 1.74, 1.3))
+    weights, off_axis = NominalModel().resolve().gravity_weights()
+    ours = leg_gravity_torque(q.reshape(4, 3), TRUE_THETA, weights, off_axis=off_axis)
     np.testing.assert_allclose(ours.ravel(), tau_g, atol=1e-10)
 
 

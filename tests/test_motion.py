@@ -9,7 +9,7 @@ from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import stance_feet_H
 from quad_drake.motion.stance import DesiredFeet, Stance, Sway
 
-NOMINAL = NominalModel()
+NOMINAL = NominalModel().resolve()
 
 
 def x_des_at(system, context, t):
@@ -29,7 +29,8 @@ def test_holding_the_stance_is_constant_with_zero_rates():
 
 def test_the_stance_comes_from_the_nominal_model():
     # A belief with a 0.5 m hip link puts the feet 0.5 m out, not 0.4 m.
-    wide = dataclasses.replace(NOMINAL, link_lengths=[0.5, 1.0, 1.0], foot_radius=0.05)
+    wide = dataclasses.replace(NOMINAL, link_lengths=[0.5, 1.0, 1.0],
+                               foot_radius=0.05).resolve()
     system = Stance(lift=0.1).make_motion(wide)
     x_d = x_des_at(system, system.CreateDefaultContext(), 0.0)[0].reshape(4, 3)
     np.testing.assert_allclose(np.abs(x_d[:, 1]), 0.5)

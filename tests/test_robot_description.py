@@ -11,7 +11,9 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable
 
-from quad_drake.control.kinematics import foot_jacobian, foot_position
+from quad_drake.control.kinematics import foot_jacobian, foot_position, leg_gravity_torque
+from quad_drake.control.nominal_model import NominalModel
+from quad_drake.forces.wrench import NominalCom
 from quad_drake.conventions import LEG_NAMES, PAPER_LINK_LENGTHS, P_BH, stance_joint_positions
 from quad_drake.leg_chain import leg_kinematics
 from quad_drake.robot.config import SHIPPED, Robot
@@ -75,7 +77,7 @@ def test_feet_and_jacobians_are_drakes_at_random_configurations(case):
         _pose(plant, context, description, q, rng)
         x = foot_position(q.reshape(4, 3), description.theta, description.sides)
         J = foot_jacobian(q.reshape(4, 3), description.theta, description.sides)
-        x_chain, J_chain = leg_kinematics(q, description.offsets)
+        x_chain, J_chain = leg_kinematics(q, np.array(description.offsets))
         for leg in range(4):
             body, p_BodyF = _foot_point(plant, description, leg)
             p_BF = plant.CalcPointsPositions(context, body.body_frame(), p_BodyF, B)[:, 0]
@@ -118,6 +120,30 @@ def test_gravity_torques_are_drakes(case):
         g_B = X_WB.rotation().inverse().multiply(g_W)
         tau = np.einsum("lij,i->lj", J_w, g_B).ravel()
         np.testing.assert_allclose(tau, tau_drake, rtol=0, atol=1e-12)
+
+
+def test_the_belief_without_errors_has_drakes_gravity_torques_and_centre_of_mass(case):
+    # The belief's own parametrization (links' CoMs as fractions of their
+    # lengths plus off-axis parts, NominalModel.gravity_weights) is exact.
+    description, plant = case
+    nominal = NominalModel().resolve(description)
+    weights, off_axis = nominal.gravity_weights()
+    com = NominalCom(nominal)
+    context = plant.CreateDefaultContext()
+    rng = np.random.default_rng(3)
+    v_start = [plant.GetJointByName(n).velocity_start() for n in description.joint_names]
+    g_W = plant.gravity_field().gravity_vector()
+    for _ in range(SAMPLES):
+        q = rng.uniform(-np.pi, np.pi, 12)
+        X_WB = _pose(plant, context, description, q, rng)
+        g_B = X_WB.rotation().inverse().multiply(g_W)
+        tau = leg_gravity_torque(q.reshape(4, 3), nominal.theta(), weights, g_B,
+                                 off_axis=off_axis)
+        tau_drake = plant.CalcGravityGeneralizedForces(context)[v_start] * description.joint_signs
+        np.testing.assert_allclose(tau.ravel(), tau_drake, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(X_WB.multiply(com(q)),
+                                   plant.CalcCenterOfMassPositionInWorld(context),
+                                   rtol=0, atol=1e-12)
 
 
 def test_mass_and_centre_of_mass_are_drakes(case):

@@ -12,7 +12,9 @@ from pydrake.systems.primitives import RandomSource
 from conftest import named_scenario, plant_foot_in_hip
 from quad_drake.station import build_diagram
 from quad_drake.conventions import LEG_NAMES, stance_joint_positions
-from quad_drake.plant.model import TRUNK_BODY, add_quadruped
+from quad_drake.plant.model import add_quadruped
+
+TRUNK_BODY = "trunk"  # the paper robot's
 from quad_drake.plant.sensors import GroundTruth, QuadrupedSensors, SensorNoise
 
 

@@ -71,7 +71,7 @@ def test_the_velocity_follows_the_legs_of_a_trunk_moving_over_still_feet():
 
 
 def test_through_its_ports_it_starts_at_the_feet_height_and_publishes_its_state():
-    system = TrunkStateEstimator(TrunkEstimator(), H, NominalModel())
+    system = TrunkStateEstimator(TrunkEstimator(), H, NominalModel().resolve())
     context = system.CreateDefaultContext()
     x_foot = FEET_H + [0.0, 0.0, 0.05]
     for name, value in (("omega_B", np.zeros(3)), ("accel_B", [0.0, 0.0, G]),

@@ -19,7 +19,7 @@ from quad_drake.station import build_station
 
 PER_LEG = np.array([[0.05, -0.10, 0.12], [-0.08, 0.15, -0.05],
                     [0.10, 0.02, -0.12], [-0.15, -0.07, 0.09]])
-NOMINAL = NominalModel()
+NOMINAL = NominalModel().resolve()
 
 
 def believed(config):
@@ -67,7 +67,7 @@ def test_a_believed_trunk_com_offset_moves_the_feet_relative_to_the_com():
     # every foot's lever arm p_CF shifts back by as much.
     feet = {}
     for name, com in (("centred", [0.0, 0.0, 0.0]), ("forward", [0.03, 0.0, 0.0])):
-        system = DesiredWrench(dataclasses.replace(NOMINAL, trunk_com_B=com),
+        system = DesiredWrench(dataclasses.replace(NOMINAL, trunk_com_B=com).resolve(),
                                [-0.75, 0.0, 0.0])
         context = system.CreateDefaultContext()
         system.q_input.FixValue(context, stance_joint_positions())

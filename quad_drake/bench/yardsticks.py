@@ -23,10 +23,10 @@ from pydrake.systems.framework import DiagramBuilder
 
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.kinematics import joint_statics
-from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, stance_joint_positions
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 from quad_drake.forces.network import NeuralForceOptimizer
 from quad_drake.plant.leg_kinematics import BodyState
-from quad_drake.plant.model import TRUNK_BODY, add_quadruped
+from quad_drake.plant.model import add_quadruped
 from quad_drake.plant.sensors import MEASUREMENTS
 from quad_drake.scenario import load_scenario
 
@@ -56,11 +56,12 @@ def _timed(simulator, handles, duration, time_step):
 def _stance(scenario):
     """The nominal stance's joint positions (rad) and the joint torques that
     hold it (N·m): the legs' weight and each foot's quarter of the robot's."""
-    nominal = scenario.nominal_model
-    q_stance = stance_joint_positions(nominal.link_lengths, nominal.foot_radius)
+    nominal = scenario.belief()
+    q_stance = nominal.stance_joint_positions()
     load = np.tile([0.0, 0.0, nominal.total_mass() * nominal.gravity / NUM_LEGS], (NUM_LEGS, 1))
+    weights, off_axis = nominal.gravity_weights()
     feed_forward = joint_statics(q_stance.reshape(NUM_LEGS, 3), nominal.theta(),
-                                 nominal.link_masses, [0.0, 0.0, -nominal.gravity], -load)
+                                 weights, [0.0, 0.0, -nominal.gravity], -load, off_axis=off_axis)
     return q_stance, feed_forward.ravel()
 
 
@@ -198,8 +199,8 @@ def design_floor(scenario_file, duration, time_step):
     q_stance, feed_forward = _stance(scenario)
     state = plant.get_state_output_port()
 
-    push = builder.AddSystem(_Push(plant, plant.GetBodyByName(TRUNK_BODY, handles.instance),
-                                   scenario.disturbance))
+    push = builder.AddSystem(_Push(plant, handles.root,
+                                   scenario.push()))
     builder.Connect(state, push.plant_state_input)
     builder.Connect(push.get_output_port(), plant.get_applied_generalized_force_input_port())
     sensors = builder.AddSystem(_Sensors(handles))
@@ -209,7 +210,7 @@ def design_floor(scenario_file, duration, time_step):
     network = NeuralForceOptimizer.from_config(scenario.force_optimizer)
     optimizer = builder.AddSystem(_Optimizer(network.num_continuous_states()))
     builder.Connect(sensors.get_output_port(), optimizer.measurements_input)
-    adaptive = scenario.controller.make_controller(scenario.nominal_model,
+    adaptive = scenario.controller.make_controller(scenario.belief(),
                                                    scenario.kinematic_error)
     controller = builder.AddSystem(_Controller(adaptive.num_continuous_states(),
                                                q_stance, feed_forward))

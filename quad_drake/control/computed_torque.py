@@ -27,7 +27,7 @@ from pydrake.multibody.tree import (
 from pydrake.systems.framework import ValueProducer
 
 from quad_drake.framework import WitnessFreeLeafSystem
-from quad_drake.conventions import LEG_NAMES, LEG_SIDES, NUM_JOINTS, NUM_LEGS, P_BH
+from quad_drake.conventions import LEG_NAMES, LEG_SIDES, NUM_JOINTS, NUM_LEGS
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.wiring import declare_constant_output
 
@@ -61,10 +61,15 @@ def believed_legs(nominal: NominalModel, theta):
     the hips (trunk-aligned, the trunk welded to the world), joints
     ``<leg>_hip_abad`` (x), ``_hip_pitch`` and ``_knee`` (y), leg-major in
     q, link k of length θ_k (``theta`` (4, 3), m) with the nominal mass,
-    principal inertia and a midpoint CoM, and a ``<leg>_foot`` frame at
-    the shank's end; gravity −``nominal.gravity`` along z."""
+    principal inertia and its believed CoM (``NominalModel.com_scales``:
+    along the link at its fraction of the length θ_k, plus its off-axis
+    part), and a ``<leg>_foot`` frame at the shank's end; gravity
+    −``nominal.gravity`` along z."""
     theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
     inertias = np.asarray(nominal.link_inertias, dtype=float).reshape(3, 3)
+    masses = nominal.leg_masses()
+    scales, off_axis = nominal.com_scales()
+    p_BH = nominal.p_BH()
     plant = MultibodyPlant(0.0)
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -nominal.gravity])
     for leg, (name, side) in enumerate(zip(LEG_NAMES, LEG_SIDES)):
@@ -72,12 +77,12 @@ def believed_legs(nominal: NominalModel, theta):
         ends = [(0.0, side * theta[leg, 0], 0.0), (0.0, 0.0, -theta[leg, 1]),
                 (0.0, 0.0, -theta[leg, 2])]
         parent = plant.AddFrame(FixedOffsetFrame(
-            f"{name}_hip_frame", plant.world_frame(), RigidTransform(P_BH[leg])))
+            f"{name}_hip_frame", plant.world_frame(), RigidTransform(p_BH[leg])))
         for k, (link, joint, axis) in enumerate(zip(
                 ("hip", "thigh", "shank"), ("hip_abad", "hip_pitch", "knee"),
                 ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0]))):
             body = plant.AddRigidBody(f"{name}_{link}", SpatialInertia.MakeFromCentralInertia(
-                nominal.link_masses[k], 0.5 * np.array(ends[k]),
+                masses[leg, k], scales[leg, k, k] * np.array(ends[k]) + off_axis[leg, k],
                 RotationalInertia(*inertias[k])))
             plant.AddJoint(RevoluteJoint(f"{name}_{joint}", parent, body.body_frame(), axis))
             parent = plant.AddFrame(FixedOffsetFrame(

@@ -84,7 +84,7 @@ from quad_drake.control.kernels import (
 from quad_drake.control.kinematics import JACOBIAN_TABLE
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import (
-    LEG_SIDES, NUM_JOINTS, NUM_LEGS, P_BH, stance_joint_positions)
+    LEG_SIDES, NUM_JOINTS, NUM_LEGS, P_BH)
 from quad_drake.statics import null_space_projector
 
 # Step of the forward difference for dĴ/dt q̇_r along q̇ (s).
@@ -147,9 +147,8 @@ class FuzzyAdaptive:
         ``torque_sensing`` "none", the law without e_J (the controller's
         ``torque_sensor`` argument)."""
         return FuzzyAdaptiveController(
-            stance_joint_positions(nominal.link_lengths, nominal.foot_radius),
-            nominal.believed_lengths(kinematic_error), self,
-            torque_sensor=torque_sensing == "contact")
+            nominal.stance_joint_positions(), nominal.believed_lengths(kinematic_error), self,
+            torque_sensor=torque_sensing == "contact", p_BH=nominal.p_BH())
 
 
 @dataclass
@@ -237,8 +236,10 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
     """
 
     def __init__(self, q_middle, theta_hat0, gains: FuzzyAdaptive = None,
-                 torque_sensor=True):
+                 torque_sensor=True, p_BH=P_BH):
         super().__init__()
+        # The believed hips in the trunk frame (m, (4, 3); default the paper robot's).
+        self._p_BH = np.asarray(p_BH, dtype=float).reshape(NUM_LEGS, 3)
         gains = (gains or FuzzyAdaptive()).validate()
         if not torque_sensor:
             # Without e_J: no K_f e_J term and no descent of e_J.
@@ -350,7 +351,7 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         if self._gains.K_force_integral > 0:
             feet = self.load_input.Eval(context) > 0
             stance = np.repeat(feet, 3)
-            N = null_space_projector((P_BH + x_foot.reshape(NUM_LEGS, 3))[feet])
+            N = null_space_projector((self._p_BH + x_foot.reshape(NUM_LEGS, 3))[feet])
         abstract_value.set_value(Measured(
             stance=stance, N=N, B=B, q_grades=q_grades, qdot=qdot.reshape(NUM_LEGS, 3),
             Lambda_x=Lambda_x, F=F, F_B=F_B,

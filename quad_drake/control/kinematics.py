@@ -19,6 +19,7 @@ controller evaluates them with its estimate θ̂, tests with the true lengths.
 import numpy as np
 
 from quad_drake.conventions import GRAVITY, KNEE_DIRECTIONS, LEG_SIDES
+from quad_drake.leg_chain import leg_kinematics
 
 
 # A(q) and the Jacobian basis B(q) below are linear maps of 15 trigonometric
@@ -103,37 +104,44 @@ def kinematic_regressor(q, qdot, sides=LEG_SIDES):
     return np.einsum("lijk,lj->lik", jacobian_basis(q, sides), qdot)
 
 
-# Link k's CoM (belief: the link midpoint) is the foot position with these
-# multiples of (L1, L2, L3): the lengths beyond k are zero and L_k is halved.
+# The paper robot's links have their CoMs at their midpoints: link k's CoM
+# is the foot position with these multiples of (L1, L2, L3), the lengths
+# beyond k zero and L_k halved (``NominalModel.com_scales`` in general).
 LINK_COM_SCALES = np.array([[0.5, 0.0, 0.0], [1.0, 0.5, 0.0], [1.0, 1.0, 0.5]])
 
 
-def leg_gravity_torque(q, theta, link_masses, g_H=(0.0, 0.0, -GRAVITY),
-                       sides=LEG_SIDES):
+def leg_gravity_torque(q, theta, weights, g_H=(0.0, 0.0, -GRAVITY), sides=LEG_SIDES,
+                       off_axis=None):
     """Generalized gravity force τ_g(q) of each leg's own links (N·m), (4, 3).
 
-    Uses the belief that each link's CoM is at its midpoint. J is linear in
-    θ, so Σ_k m_k J(q; s_k θ) = J(q; Σ_k m_k s_k θ): one Jacobian with
-    mass-weighted lengths gives the whole leg's gravity torque.
-    ``link_masses`` is (m1, m2, m3) in kg; ``g_H`` the gravity vector in the
-    hip frame (the trunk is assumed level). Joint statics read
-    u = -τ_g - Jᵀ F for a foot force F (on the foot, N).
+    ``weights`` ω (4, 3) or (3,) (kg) and ``off_axis`` (4, 4, 3) (kg·m) or
+    None are ``NominalModel.gravity_weights()``: the links' first moment is
+    Σ_k m_k p_Ck = A(q) (θ ∘ ω) + the off-axis offsets' chain, both linear
+    in the masses, so one Jacobian of the mass-weighted lengths (and one of
+    the off-axis chain, ``quad_drake.leg_chain``) gives the whole leg's
+    gravity torque. ``g_H`` is the gravity vector in the hip frame (the
+    trunk is assumed level). Joint statics read u = -τ_g - Jᵀ F for a foot
+    force F (on the foot, N).
     """
-    weighted = np.asarray(theta, dtype=float) * (
-        np.asarray(link_masses, dtype=float) @ LINK_COM_SCALES)
-    return np.einsum("lij,i->lj", foot_jacobian(q, weighted, sides),
-                     np.asarray(g_H, dtype=float))
+    weighted = np.asarray(theta, dtype=float) * np.asarray(weights, dtype=float)
+    g_H = np.asarray(g_H, dtype=float)
+    tau = np.einsum("lij,i->lj", foot_jacobian(q, weighted, sides), g_H)
+    if off_axis is not None:
+        _, J = leg_kinematics(np.ascontiguousarray(np.asarray(q, dtype=float).ravel()),
+                              off_axis)
+        tau = tau + np.einsum("lij,i->lj", J, g_H)
+    return tau
 
 
-def joint_statics(q, theta, link_masses, g_H, foot_force, sides=LEG_SIDES):
+def joint_statics(q, theta, weights, g_H, foot_force, sides=LEG_SIDES, off_axis=None):
     """u = Jᵀ f − τ_g (N·m, (4, 3)): the joint torques that hold each leg's
     own weight and make its foot exert ``foot_force`` f (4, 3) (N, on
     whatever it touches; −F_des for the ground to return F_des), with the
-    believed lengths ``theta`` and masses; ``leg_gravity_torque``'s
-    conventions."""
+    believed lengths ``theta`` and the legs' ``weights`` and ``off_axis``
+    (``leg_gravity_torque``'s conventions)."""
     J = foot_jacobian(q, theta, sides)
     return (np.einsum("lij,li->lj", J, foot_force)
-            - leg_gravity_torque(q, theta, link_masses, g_H, sides))
+            - leg_gravity_torque(q, theta, weights, g_H, sides, off_axis))
 
 
 def inverse_kinematics(x, theta, sides=LEG_SIDES, knees=KNEE_DIRECTIONS):

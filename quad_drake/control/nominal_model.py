@@ -1,48 +1,117 @@
 """The controller's belief about the robot: nominal parameters, never the plant's.
 
-Every controller and the force optimizer receive a ``NominalModel`` from the
-scenario. Its defaults equal the paper's values, as a designer's datasheet
-would; scenarios perturb them to model uncertainty.
+Every controller, estimator and the force optimizer receive a resolved
+``NominalModel``. A scenario's ``nominal_model`` sets only what the belief
+gets wrong; every field it leaves unset is the robot description's value,
+the datasheet a designer works from (``quad_drake.robot``), so that
+``robot: {model: a1}`` believes it is an A1. ``Scenario.belief()`` (or
+``NominalModel.resolve``) fills them in.
+
+Per-leg quantities take 3 entries (every leg the same: one leg's
+(L1 or w, L2, L3), masses (m1, m2, m3), …) or 12 (per leg and link,
+leg-major); resolved, values that are equal for every leg keep the 3-entry
+form.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from quad_drake.conventions import FOOT_RADIUS, GRAVITY, NUM_LEGS
+from quad_drake.conventions import GRAVITY, NUM_LEGS, stance_feet_H, stance_joint_positions
+from quad_drake.robot.config import Robot
+from quad_drake.robot.description import RobotDescription, described
+
+# What a shipped robot's datasheet says beyond its model file: the paper
+# robot's trunk is a uniform box (its URDF's inertia is that box's, printed
+# to six decimals).
+DATASHEETS = {"package://quad_drake/quadruped.urdf": {"trunk_size": [1.5, 0.5, 0.2]}}
 
 
 @dataclass
 class NominalModel:
-    """Nominal robot parameters known to the controller."""
+    """Nominal robot parameters known to the controller; None: the
+    description's."""
 
-    # Link lengths (L1 hip, L2 thigh, L3 shank) of every leg (m).
-    link_lengths: list[float] = field(default_factory=lambda: [0.4, 1.0, 1.0])
-    # Link masses (m1, m2, m3) of every leg (kg). Each link's CoM is
-    # believed at its midpoint.
-    link_masses: list[float] = field(default_factory=lambda: [0.45, 1.74, 1.3])
-    # Each link's principal moments of inertia about its CoM in its link
-    # frame (kg·m²): Ixx, Iyy, Izz of the hip, then the thigh, then the
-    # shank (thigh and shank along −z, pitch axis y; the paper's values
-    # as models/README.md maps them).
-    link_inertias: list[float] = field(default_factory=lambda: [
-        0.018, 0.018, 0.018, 0.735, 0.735, 0.435, 0.549, 0.549, 0.325])
-    # Trunk mass (kg).
-    trunk_mass: float = 16.0
-    # Trunk box size, x y z (m), for its inertia.
-    trunk_size: list[float] = field(default_factory=lambda: [1.5, 0.5, 0.2])
-    # Trunk CoM in the trunk frame (m): the trunk frame's origin on paper.
-    trunk_com_B: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    # Link lengths θ = (w, L2, L3) (m): the ab/ad-to-foot lateral offset,
+    # thigh and calf; 3 or 12 entries.
+    link_lengths: list[float] | None = None
+    # Link masses (m1, m2, m3) (kg), each with what is welded to it; 3 or 12.
+    link_masses: list[float] | None = None
+    # Each link's CoM in the trunk frame at q = 0 (m), the hip's from the
+    # ab/ad joint, the thigh's from (0, ±w, 0) and the calf's from
+    # (0, ±w, −L2) (where A(q) θ puts the pitch joint and the knee: the
+    # joints themselves unless a lateral offset sits below the hip): (x, y,
+    # z) of each; 9 (every leg, the y mirrored for right legs) or 36.
+    link_coms: list[float] | None = None
+    # Each link's principal moments of inertia about its CoM (kg·m²): Ixx,
+    # Iyy, Izz of the hip, then the thigh, then the calf (the diagonal of
+    # the description's, in the trunk frame at q = 0); 9.
+    link_inertias: list[float] | None = None
+    # Trunk mass (kg), with what is welded to it.
+    trunk_mass: float | None = None
+    # The trunk believed a uniform box of this size, x y z (m), for its
+    # inertia; unset: ``trunk_inertia``.
+    trunk_size: list[float] | None = None
+    # The trunk's inertia about its CoM in the trunk frame (kg·m²): Ixx,
+    # Iyy, Izz, Ixy, Ixz, Iyz; used when ``trunk_size`` is unset.
+    trunk_inertia: list[float] | None = None
+    # Trunk CoM in the trunk frame (m).
+    trunk_com_B: list[float] | None = None
+    # The ab/ad joints (hip frames' origins) in the trunk frame (m): 3 (the
+    # front-left one, mirrored to the others) or 12.
+    hip_positions: list[float] | None = None
     # Gravitational acceleration (m/s²).
     gravity: float = GRAVITY
     # Foot sphere radius (m): the contact point is this far below the foot centre.
-    foot_radius: float = FOOT_RADIUS
+    foot_radius: float | None = None
+
+    def resolve(self, description: RobotDescription | None = None) -> "NominalModel":
+        """This belief with every unset field the ``description``'s
+        (default: the paper's robot), checked; a resolved model resolves to
+        itself."""
+        description = description or described(Robot())
+        if getattr(self, "_description", None) is description:
+            return self
+        d = description
+        # The description's sides are the paper robot's: left legs +y.
+        if not np.array_equal(d.sides, [1.0, -1.0, 1.0, -1.0]):
+            raise ValueError(f"robot: the legs' lateral offsets must point outward (left "
+                             f"legs +y), got sides {d.sides.tolist()}")
+        datasheet = DATASHEETS.get(d.robot.model, {})
+        values = dict(
+            link_lengths=_per_leg(d.theta), link_masses=_per_leg(d.link_masses),
+            link_coms=_per_leg_coms(_coms_from_link_starts(d)),
+            link_inertias=np.array([np.diag(d.link_inertias[0, k]) for k in range(3)]).ravel(),
+            trunk_mass=d.trunk_mass, trunk_com_B=np.array(d.trunk_com_B),
+            trunk_inertia=_six(d.trunk_inertia_B), hip_positions=_hips(d.p_BH),
+            foot_radius=float(d.foot_radii[0]), trunk_size=None)
+        if self.trunk_inertia is None:
+            values.update(datasheet)
+        resolved = replace(self, **{name: _listed(value) for name, value in values.items()
+                                    if getattr(self, name) is None})
+        resolved.validate()
+        object.__setattr__(resolved, "_description", description)
+        return resolved
+
+    @property
+    def description(self) -> RobotDescription:
+        """The description this belief was resolved against (its legs'
+        sides, knees and stance height)."""
+        description = getattr(self, "_description", None)
+        if description is None:
+            raise ValueError("nominal_model: not resolved against a robot "
+                             "(NominalModel.resolve or Scenario.belief; dataclasses.replace "
+                             "returns an unresolved copy)")
+        return description
 
     def validate(self):
-        """Raises ValueError naming the first unusable field."""
-        for name in ("link_lengths", "link_masses"):
-            if len(getattr(self, name)) != 3:
-                raise ValueError(f"{name}: must have 3 entries")
+        """Raises ValueError naming the first unusable field (of a resolved model)."""
+        for name, size in (("link_lengths", 3), ("link_masses", 3), ("link_coms", 9),
+                           ("hip_positions", 3)):
+            n = len(getattr(self, name))
+            if n not in (size, NUM_LEGS * size):
+                raise ValueError(f"{name}: must have {size} entries (every leg) or "
+                                 f"{NUM_LEGS * size} (per leg), got {n}")
         if not min(self.link_lengths) > 0:
             raise ValueError(f"link_lengths: must be > 0, got {self.link_lengths}")
         if not min(self.link_masses) > 0:
@@ -58,28 +127,129 @@ class NominalModel:
         for name in ("trunk_mass", "gravity", "foot_radius"):
             if not 0 < getattr(self, name) < np.inf:
                 raise ValueError(f"{name}: must be a finite number > 0, got {getattr(self, name)}")
-        size = np.asarray(self.trunk_size, dtype=float)
-        if size.shape != (3,) or not np.all((size > 0) & np.isfinite(size)):
-            raise ValueError(f"trunk_size: must be 3 finite numbers > 0, got {self.trunk_size}")
-        com = np.asarray(self.trunk_com_B, dtype=float)
-        if com.shape != (3,) or not np.all(np.isfinite(com)):
+        if self.trunk_size is not None:
+            size = np.asarray(self.trunk_size, dtype=float)
+            if size.shape != (3,) or not np.all((size > 0) & np.isfinite(size)):
+                raise ValueError(f"trunk_size: must be 3 finite numbers > 0, got "
+                                 f"{self.trunk_size}")
+        else:
+            inertia = np.asarray(self.trunk_inertia, dtype=float)
+            if inertia.shape != (6,) or not np.all(np.isfinite(inertia)) or not np.all(
+                    np.linalg.eigvalsh(self.trunk_inertia_matrix()) > 0):
+                raise ValueError(f"trunk_inertia: must be 6 finite numbers (Ixx, Iyy, Izz, "
+                                 f"Ixy, Ixz, Iyz) of a positive-definite inertia, got "
+                                 f"{self.trunk_inertia}")
+        for name in ("trunk_com_B", "link_coms", "hip_positions"):
+            if not np.all(np.isfinite(np.asarray(getattr(self, name), dtype=float))):
+                raise ValueError(f"{name}: must be finite, got {getattr(self, name)}")
+        if len(self.trunk_com_B) != 3:
             raise ValueError(f"trunk_com_B: must be 3 finite numbers, got {self.trunk_com_B}")
         return self
 
     def believed_lengths(self, kinematic_error) -> np.ndarray:
         """The link lengths (4, 3) (m) a controller with this kinematic
-        uncertainty believes: each leg's (L1, L2, L3) × (1 + error), the
+        uncertainty believes: each leg's (w, L2, L3) × (1 + error), the
         error (relative, per link) given for all legs (3) or per leg and
         link, leg-major (12)."""
         return self.theta() * (1.0 + check_kinematic_error(kinematic_error))
 
     def total_mass(self) -> float:
         """Whole-robot mass (kg)."""
-        return self.trunk_mass + NUM_LEGS * float(np.sum(self.link_masses))
+        masses = np.asarray(self.link_masses, dtype=float)
+        legs = NUM_LEGS * float(np.sum(masses)) if masses.size == 3 else float(np.sum(masses))
+        return self.trunk_mass + legs
 
     def theta(self) -> np.ndarray:
         """Link lengths of all legs, shape (4, 3) (m)."""
-        return np.tile(np.asarray(self.link_lengths, dtype=float), (NUM_LEGS, 1))
+        return np.broadcast_to(np.asarray(self.link_lengths, dtype=float).reshape(-1, 3),
+                               (NUM_LEGS, 3)).copy()
+
+    def leg_masses(self) -> np.ndarray:
+        """Link masses of all legs, (4, 3) (kg)."""
+        return np.broadcast_to(np.asarray(self.link_masses, dtype=float).reshape(-1, 3),
+                               (NUM_LEGS, 3)).copy()
+
+    def p_BH(self) -> np.ndarray:
+        """The hip frames' origins in the trunk frame (4, 3) (m)."""
+        hips = np.asarray(self.hip_positions, dtype=float)
+        if hips.size == 3:
+            return hips * np.array([[1, 1, 1], [1, -1, 1], [-1, 1, 1], [-1, -1, 1]])
+        return hips.reshape(NUM_LEGS, 3)
+
+    def leg_coms(self) -> np.ndarray:
+        """Each link's CoM from its joint, trunk frame at q = 0 (4, 3, 3) (m)."""
+        coms = np.asarray(self.link_coms, dtype=float)
+        if coms.size == 9:
+            mirror = np.ones((NUM_LEGS, 3, 3))
+            mirror[:, :, 1] = np.array([1.0, -1.0, 1.0, -1.0])[:, None]
+            return coms.reshape(1, 3, 3) * mirror
+        return coms.reshape(NUM_LEGS, 3, 3)
+
+    def com_scales(self) -> tuple[np.ndarray, np.ndarray]:
+        """The links' CoMs as the foot kinematics sees them: S (4, 3, 3)
+        with link k's CoM at A(q) (θ ∘ S[:, k]) plus its off-axis part r
+        (4, 3, 3) (m, in the trunk frame at q = 0): S[k] has 1 for each
+        link before k and the CoM's fraction c_k · ê_k / L_k of link k's
+        canonical direction ê_k (lateral for the hip, −z below it), so
+        that a link's CoM follows its believed length."""
+        coms, theta = self.leg_coms(), self.theta()
+        sides = self.description.sides
+        directions = np.zeros((NUM_LEGS, 3, 3))
+        directions[:, 0, 1] = sides
+        directions[:, 1:, 2] = -1.0
+        along = np.einsum("lki,lki->lk", coms, directions)
+        fractions = along / theta
+        S = np.tril(np.ones((3, 3)), -1)[None] + np.einsum("lk,kj->lkj", fractions, np.eye(3))
+        residual = coms - along[:, :, None] * directions
+        return S, residual
+
+    @property
+    def stance_height(self) -> float:
+        """The trunk frame's origin above flat ground in the stance (m)."""
+        return self.description.stance_height
+
+    @property
+    def knee_directions(self) -> np.ndarray:
+        """Each leg's knee bend (4): +1 behind its hip-foot line, -1 ahead."""
+        return self.description.knee_directions
+
+    def stance_joint_positions(self, link_lengths=None) -> np.ndarray:
+        """The stance's joint angles (rad, 12) for the believed lengths (or
+        ``link_lengths``, 3 or (4, 3))."""
+        return stance_joint_positions(
+            self.link_lengths if link_lengths is None else link_lengths, self.foot_radius,
+            self.stance_height, self.knee_directions, self.p_BH()[:, 2])
+
+    def stance_feet_H(self, link_lengths=None) -> np.ndarray:
+        """The stance's foot centres in the hip frames (4, 3) (m)."""
+        theta = self.theta() if link_lengths is None else np.broadcast_to(
+            np.asarray(link_lengths, dtype=float).reshape(-1, 3), (NUM_LEGS, 3))
+        return stance_feet_H(theta[:, 0] if not np.all(theta[:, 0] == theta[0, 0])
+                             else theta[0, 0], self.foot_radius, self.stance_height,
+                             self.p_BH()[:, 2])
+
+    def gravity_weights(self) -> tuple[np.ndarray, np.ndarray | None]:
+        """The legs' mass-weighted geometry for their gravity torques and
+        first moments: ω (4, 3) (kg) with Σ_k m_k p_Ck = A(q) (θ ∘ ω) + the
+        off-axis part, and that part's offsets (4, 4, 3) (kg·m) for
+        ``leg_chain.leg_kinematics`` (0, m1 r1, m2 r2, m3 r3), or None where
+        every CoM is on its link's axis (the paper's midpoints)."""
+        S, residual = self.com_scales()
+        masses = self.leg_masses()
+        omega = np.array([masses[leg] @ S[leg] for leg in range(NUM_LEGS)])
+        if not np.any(residual):
+            return omega, None
+        offsets = np.zeros((NUM_LEGS, 4, 3))
+        offsets[:, 1:] = masses[:, :, None] * residual
+        return omega, offsets
+
+    def trunk_inertia_matrix(self) -> np.ndarray:
+        """The believed trunk inertia about its CoM, trunk frame (3, 3) (kg·m²)."""
+        if self.trunk_size is not None:
+            a, b, c = np.asarray(self.trunk_size, dtype=float)
+            return self.trunk_mass / 12.0 * np.diag([b**2 + c**2, a**2 + c**2, a**2 + b**2])
+        xx, yy, zz, xy, xz, yz = np.asarray(self.trunk_inertia, dtype=float)
+        return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
 
 
 def check_kinematic_error(kinematic_error) -> np.ndarray:
@@ -92,4 +262,49 @@ def check_kinematic_error(kinematic_error) -> np.ndarray:
     if not np.all(np.isfinite(error) & (error > -1.0)):
         raise ValueError(f"every entry must be a finite number > -1, got {list(error)}")
     return error.reshape(-1, 3)
+
+
+def _listed(value):
+    """A field's value as the YAML form (a float or a list of floats)."""
+    if isinstance(value, np.ndarray):
+        return [float(v) for v in value.ravel()]
+    if isinstance(value, (list, tuple)):
+        return [float(v) for v in np.ravel(value)]
+    return value if value is None else float(value)
+
+
+def _per_leg(values) -> np.ndarray:
+    """(4, 3) as one leg's 3 if every leg's are equal, else 12."""
+    values = np.asarray(values, dtype=float)
+    return values[0] if np.all(values == values[0]) else values.ravel()
+
+
+def _per_leg_coms(coms) -> np.ndarray:
+    """(4, 3, 3) as the front-left leg's 9 if the right legs mirror it in
+    y and the rear legs equal the front ones, else 36."""
+    mirror = np.ones((NUM_LEGS, 3, 3))
+    mirror[:, :, 1] = np.array([1.0, -1.0, 1.0, -1.0])[:, None]
+    return coms[0].ravel() if np.all(coms[0][None] * mirror == coms) else coms.ravel()
+
+
+def _coms_from_link_starts(d: RobotDescription) -> np.ndarray:
+    """The description's link CoMs (from each link's joint) from where
+    A(q) θ starts each link instead (``NominalModel.link_coms``)."""
+    joints = np.cumsum(d.offsets[:, :3], axis=1)  # ab/ad, pitch, knee from the ab/ad joint
+    starts = np.zeros((NUM_LEGS, 3, 3))
+    starts[:, 1:, 1] = (d.sides * d.theta[:, 0])[:, None]
+    starts[:, 2, 2] = -d.theta[:, 1]
+    return d.link_coms + joints - starts
+
+
+def _hips(p_BH) -> np.ndarray:
+    """(4, 3) as the front-left hip's 3 if the others mirror it, else 12."""
+    signs = np.array([[1, 1, 1], [1, -1, 1], [-1, 1, 1], [-1, -1, 1]], dtype=float)
+    return p_BH[0] if np.all(p_BH[0] * signs == p_BH) else np.asarray(p_BH).ravel()
+
+
+def _six(inertia) -> np.ndarray:
+    """Ixx, Iyy, Izz, Ixy, Ixz, Iyz of a 3 × 3 inertia."""
+    return np.array([inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1],
+                     inertia[0, 2], inertia[1, 2]])
 

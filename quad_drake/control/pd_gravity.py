@@ -60,8 +60,9 @@ class JointPdGravityController(WitnessFreeLeafSystem):
         gains.validate()
         self._gains = gains
         self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
-        self._link_masses = np.asarray(nominal.link_masses, dtype=float)
+        self._weights, self._off_axis = nominal.gravity_weights()
         self._g_H = np.array([0.0, 0.0, -nominal.gravity])
+        self._knees = nominal.knee_directions
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
         self.v_input = self.DeclareVectorInputPort("v", NUM_JOINTS)
         self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
@@ -75,7 +76,7 @@ class JointPdGravityController(WitnessFreeLeafSystem):
     def joint_targets(self, x_des):
         """(q_d, q̇_d) (12 each) of the desired feet [x_d; ẋ_d; ẍ_d] (36)."""
         x_d, xdot_d, _ = np.asarray(x_des, dtype=float).reshape(3, NUM_LEGS, 3)
-        q_d = inverse_kinematics(x_d, self._theta)
+        q_d = inverse_kinematics(x_d, self._theta, knees=self._knees)
         qdot_d = np.linalg.solve(foot_jacobian(q_d, self._theta), xdot_d[:, :, None])
         return q_d.ravel(), qdot_d.ravel()
 
@@ -84,8 +85,8 @@ class JointPdGravityController(WitnessFreeLeafSystem):
         v = self.v_input.Eval(context)
         q_d, qdot_d = self.joint_targets(self.x_des_input.Eval(context))
         feed_forward = joint_statics(
-            q.reshape(NUM_LEGS, 3), self._theta, self._link_masses, self._g_H,
-            -self.F_des_input.Eval(context).reshape(NUM_LEGS, 3))
+            q.reshape(NUM_LEGS, 3), self._theta, self._weights, self._g_H,
+            -self.F_des_input.Eval(context).reshape(NUM_LEGS, 3), off_axis=self._off_axis)
         output.SetFromVector(
             self._gains.kp * (q_d - q) + self._gains.kd * (qdot_d - v)
             + feed_forward.ravel())

@@ -54,7 +54,7 @@ class TaskSpacePdController(WitnessFreeLeafSystem):
         super().__init__()
         self._gains = gains.validate()
         self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
-        self._link_masses = np.asarray(nominal.link_masses, dtype=float)
+        self._weights, self._off_axis = nominal.gravity_weights()
         self._g_H = np.array([0.0, 0.0, -nominal.gravity])
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
         self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
@@ -75,4 +75,5 @@ class TaskSpacePdController(WitnessFreeLeafSystem):
                       + g.kd * (xdot_d - self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3))
                       - self.F_des_input.Eval(context).reshape(NUM_LEGS, 3))
         output.SetFromVector(joint_statics(
-            q, self._theta, self._link_masses, self._g_H, foot_force).ravel())
+            q, self._theta, self._weights, self._g_H, foot_force,
+            off_axis=self._off_axis).ravel())

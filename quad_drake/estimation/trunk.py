@@ -41,7 +41,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, P_BH
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.plant.leg_kinematics import trunk_rotation
 
@@ -282,6 +282,7 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
         self._params = config.validate().parameters()
         self._period = float(period)
         self._foot_radius = float(nominal.foot_radius)
+        self._p_BH = nominal.p_BH()
         self._gravity = float(nominal.gravity)
         self.omega_B_input = self.DeclareVectorInputPort("omega_B", 3)
         self.accel_B_input = self.DeclareVectorInputPort("accel_B", 3)
@@ -311,7 +312,7 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
         self.DeclareStateOutputPort("state", self._state_index)
 
     def _feet_B(self, context):
-        return (P_BH + self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3),
+        return (self._p_BH + self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3),
                 self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3))
 
     def _initialize(self, context, discrete_state):

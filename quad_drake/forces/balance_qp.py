@@ -37,13 +37,13 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.math import RollPitchYaw
-from pydrake.multibody.tree import SpatialInertia
+from pydrake.multibody.tree import RotationalInertia, SpatialInertia
 from pydrake.solvers import ClarabelSolver, MathematicalProgram
 
 from quad_drake.control.computed_torque import believed_legs
 from quad_drake.control.kinematics import joint_statics
 from quad_drake.control.nominal_model import NominalModel
-from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, P_BH, stance_joint_positions
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 from quad_drake.forces.distribution import InequalityConstraints, add_admissible_set
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.framework import WitnessFreeLeafSystem
@@ -111,17 +111,21 @@ class BalanceQp:
 def composite_inertia(nominal: NominalModel, theta) -> np.ndarray:
     """I_B (kg·m², 3 × 3): the believed robot's rotational inertia about its
     CoM in the stance, in the trunk frame, with the link lengths ``theta``
-    (4, 3): the trunk a uniform box of ``trunk_size`` at ``trunk_com_B``,
+    (4, 3): the trunk's believed inertia (a uniform box of ``trunk_size``
+    if set) at ``trunk_com_B``,
     the legs ``believed_legs``' links."""
     legs = believed_legs(nominal, theta)
     context = legs.CreateDefaultContext()
-    legs.SetPositions(context, stance_joint_positions(nominal.link_lengths,
-                                                      nominal.foot_radius))
+    legs.SetPositions(context, nominal.stance_joint_positions())
     bodies = [legs.get_body(index).index() for index in legs.GetBodyIndices(
         legs.GetModelInstanceByName("DefaultModelInstance"))]
     M = legs.CalcSpatialInertia(context, legs.world_frame(), bodies)
-    box = SpatialInertia.SolidBoxWithMass(nominal.trunk_mass, *nominal.trunk_size)
-    M += box.Shift(-np.asarray(nominal.trunk_com_B, dtype=float))
+    if nominal.trunk_size is not None:
+        trunk = SpatialInertia.SolidBoxWithMass(nominal.trunk_mass, *nominal.trunk_size)
+    else:
+        trunk = SpatialInertia.MakeFromCentralInertia(
+            nominal.trunk_mass, np.zeros(3), RotationalInertia(nominal.trunk_inertia_matrix()))
+    M += trunk.Shift(-np.asarray(nominal.trunk_com_B, dtype=float))
     return M.Shift(M.get_com()).CalcRotationalInertia().CopyToFullMatrix3()
 
 
@@ -160,7 +164,8 @@ class BalanceQpController(WitnessFreeLeafSystem):
         super().__init__()
         self._gains = gains.validate()
         self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
-        self._link_masses = np.asarray(nominal.link_masses, dtype=float)
+        self._weights, self._off_axis = nominal.gravity_weights()
+        self._p_BH = nominal.p_BH()
         self._mass = nominal.total_mass()
         self._gravity = nominal.gravity
         self._foot_bottom = np.array([0.0, 0.0, -nominal.foot_radius])
@@ -242,7 +247,7 @@ class BalanceQpController(WitnessFreeLeafSystem):
         moment = R @ self._inertia_B @ R.T @ angular
         W = np.concatenate([force - push[:3], moment - push[3:]])
         x_foot = self.GetInputPort("x_foot").Eval(context).reshape(NUM_LEGS, 3)
-        p_CF = (P_BH + x_foot - p_BC) @ R.T + self._foot_bottom
+        p_CF = (self._p_BH + x_foot - p_BC) @ R.T + self._foot_bottom
         return W, flat_grasp_matrix(p_CF)
 
     def _solve(self, context, discrete_state):
@@ -280,7 +285,7 @@ class BalanceQpController(WitnessFreeLeafSystem):
         stance = self.GetInputPort("load").Eval(context) > 0.0
         # The plan's feet where the plan puts them in the world.
         e_p, e_v = self._trunk_errors(context)
-        x_d = (P_BH + x_d + e_p) @ R - P_BH
+        x_d = (self._p_BH + x_d + e_p) @ R - self._p_BH
         xdot_d = xdot_d + e_v @ R
         F_W = context.get_discrete_state(self._state).value()[:NUM_JOINTS].reshape(NUM_LEGS, 3)
         # Forces on the feet in the (trunk-aligned) hip frames: the leg
@@ -288,5 +293,5 @@ class BalanceQpController(WitnessFreeLeafSystem):
         foot_force = np.where(stance[:, None], -F_W @ R,
                               g.kp_swing * (x_d - x) + g.kd_swing * (xdot_d - xdot))
         g_H = R.T @ np.array([0.0, 0.0, -self._gravity])
-        output.SetFromVector(joint_statics(q, self._theta, self._link_masses, g_H,
-                                           foot_force).ravel())
+        output.SetFromVector(joint_statics(q, self._theta, self._weights, g_H,
+                                           foot_force, off_axis=self._off_axis).ravel())

@@ -4,7 +4,6 @@ problem, and the neural network (22) tracking the problem's optimum."""
 import numpy as np
 from pydrake.systems.primitives import ZeroOrderHold
 
-from quad_drake.conventions import stance_feet_H, stance_joint_positions
 from quad_drake.forces.contact_load import ContactLoad
 from quad_drake.forces.distribution import (
     ForceDistributionProblem, infeasibility_reason, is_resistible)
@@ -71,10 +70,8 @@ def initial_wrench_problem(config: ForceOptimizerConfig, nominal, push_force_W, 
     ``push_force_W`` (N, as the optimizer would know it at the start)."""
     wrench = DesiredWrench(nominal, p_BQ, push_knowledge)
     context = wrench.CreateDefaultContext()
-    wrench.q_input.FixValue(context, stance_joint_positions(nominal.link_lengths,
-                                                            nominal.foot_radius))
-    wrench.x_foot_input.FixValue(context, stance_feet_H(
-        nominal.link_lengths[0], nominal.foot_radius).ravel())
+    wrench.q_input.FixValue(context, nominal.stance_joint_positions())
+    wrench.x_foot_input.FixValue(context, nominal.stance_feet_H().ravel())
     wrench.a_WB_input.FixValue(context, np.zeros(3))
     if push_knowledge == "measured":
         wrench.f_ext_input.FixValue(context, push_force_W)

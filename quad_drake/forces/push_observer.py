@@ -20,13 +20,15 @@ any measurement. Everything it uses is measured or believed:
   so v_B = −(ẋ_i + ω × r_BF,i) for each foot in contact (the trunk taken
   as level), averaged over them;
 * the legs' own momentum relative to the trunk, Σ_k m_k J_k(q; θ_b) q̇
-  for every link k (its believed midpoint CoM, the believed lengths θ_b),
+  for every link k (its believed CoM on the link's axis, at its fraction
+  of the believed length θ_b: the off-axis parts of the CoMs, a few
+  millimetres on the A1, are left out),
   and its moment about C, Σ_k m_k r_Ck × J_k q̇: without it a swinging leg
   reads as a push (in the crawl, 6 N and 15 N·m RMS of push that is not
   there in three-leg support; docs/results.md);
 * ω from the gyro (``omega_B``);
-* M, I, C from the nominal model (I: the trunk's box inertia plus the links
-  as point masses at their believed midpoints in the stance);
+* M, I, C from the nominal model (I: the trunk's believed inertia plus the
+  links as point masses at their believed on-axis CoMs in the stance);
 * F_i, contact and the foot positions from the foot sensors and encoders.
 
 A wrong nominal mass shows up in ŵ as a constant vertical force
@@ -45,9 +47,8 @@ import numpy as np
 from pydrake.systems.framework import BasicVector
 
 from quad_drake.framework import WitnessFreeLeafSystem
-from quad_drake.control.kinematics import (
-    LINK_COM_SCALES, foot_position, jacobian_basis, kinematic_basis)
-from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, P_BH, stance_joint_positions
+from quad_drake.control.kinematics import foot_position, jacobian_basis, kinematic_basis
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 from quad_drake.forces.wrench import NominalCom
 
 
@@ -66,18 +67,18 @@ class PushObserverConfig:
 
 def nominal_inertia(nominal) -> np.ndarray:
     """The whole robot's rotational inertia about its CoM in the stance
-    (kg·m², 3 × 3), from the nominal model: the trunk as a solid box of the
-    nominal mass and size, each link a point mass at its believed midpoint."""
-    size = np.asarray(nominal.trunk_size, dtype=float)
-    I = nominal.trunk_mass / 12.0 * np.diag([size[1]**2 + size[2]**2,
-                                             size[0]**2 + size[2]**2,
-                                             size[0]**2 + size[1]**2])
-    q = stance_joint_positions(nominal.link_lengths, nominal.foot_radius).reshape(NUM_LEGS, 3)
+    (kg·m², 3 × 3), from the nominal model: the trunk's believed inertia,
+    each link a point mass at its believed on-axis CoM."""
+    I = nominal.trunk_inertia_matrix()
+    q = nominal.stance_joint_positions().reshape(NUM_LEGS, 3)
     theta = nominal.theta()
+    p_BH = nominal.p_BH()
+    scales, _ = nominal.com_scales()
+    leg_masses = nominal.leg_masses()
     points, masses = [np.asarray(nominal.trunk_com_B, float)], [nominal.trunk_mass]
-    for k, mass in enumerate(nominal.link_masses):
-        points.append(P_BH + foot_position(q, theta * LINK_COM_SCALES[k]))
-        masses.append(np.full(NUM_LEGS, mass))
+    for k in range(3):
+        points.append(p_BH + foot_position(q, theta * scales[:, k]))
+        masses.append(leg_masses[:, k])
     points = np.vstack([np.atleast_2d(p) for p in points])
     masses = np.concatenate([np.atleast_1d(m) for m in masses])
     r = points - masses @ points / masses.sum()
@@ -106,8 +107,12 @@ class PushObserver(WitnessFreeLeafSystem):
         theta = nominal.theta() if theta_belief is None else np.asarray(
             theta_belief, dtype=float).reshape(NUM_LEGS, 3)
         # Link k's CoM is A(q) (θ ∘ s_k): (3 links, 4 legs, 3 lengths).
-        self._link_lengths = theta[None, :, :] * LINK_COM_SCALES[:, None, :]
-        self._link_masses = np.asarray(nominal.link_masses, dtype=float)
+        scales, _ = nominal.com_scales()
+        self._link_lengths = theta[None, :, :] * scales.transpose(1, 0, 2)
+        masses = np.asarray(nominal.link_masses, dtype=float)
+        # Each link's mass, the same for every leg (3) or per leg (3, 4, 1).
+        self._link_masses = masses if masses.size == 3 else nominal.leg_masses().T[:, :, None]
+        self._p_BH = nominal.p_BH()
         self._K = config.validate().bandwidth
         self._com = NominalCom(nominal)
         self._mass = nominal.total_mass()
@@ -138,7 +143,7 @@ class PushObserver(WitnessFreeLeafSystem):
         stance = self.contact_input.Eval(context) > 0.5
         v_B = np.zeros(3)
         if stance.any():
-            v_B = -(xdot + np.cross(omega, P_BH + x))[stance].mean(axis=0)
+            v_B = -(xdot + np.cross(omega, self._p_BH + x))[stance].mean(axis=0)
         q = self.q_input.Eval(context)
         legs = q.reshape(NUM_LEGS, 3)
         qdot = self.v_input.Eval(context).reshape(NUM_LEGS, 3)
@@ -147,9 +152,13 @@ class PushObserver(WitnessFreeLeafSystem):
         linear, angular = self._mass * v_B, self._inertia @ omega
         for mass, lengths in zip(self._link_masses, self._link_lengths):
             v_k = np.einsum("lijk,lk,lj->li", B, lengths, qdot)
-            r_Ck = P_BH + np.einsum("lij,lj->li", A, lengths) - p_BC
-            linear = linear + mass * v_k.sum(axis=0)
-            angular = angular + mass * np.cross(r_Ck, v_k).sum(axis=0)
+            r_Ck = self._p_BH + np.einsum("lij,lj->li", A, lengths) - p_BC
+            if np.ndim(mass):
+                linear = linear + (mass * v_k).sum(axis=0)
+                angular = angular + (mass * np.cross(r_Ck, v_k)).sum(axis=0)
+            else:
+                linear = linear + mass * v_k.sum(axis=0)
+                angular = angular + mass * np.cross(r_Ck, v_k).sum(axis=0)
         return np.concatenate([linear, angular])
 
     def _calc_w_ext(self, context, output):
@@ -158,7 +167,7 @@ class PushObserver(WitnessFreeLeafSystem):
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         F = self.F_meas_input.Eval(context).reshape(NUM_LEGS, 3)
-        p_CF = (P_BH + self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
+        p_CF = (self._p_BH + self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
                 + self._foot_bottom - self._com(self.q_input.Eval(context)))
         known = np.concatenate([F.sum(axis=0) + self._weight,
                                 np.cross(p_CF, F).sum(axis=0)])

@@ -12,8 +12,9 @@ from pydrake.systems.framework import ValueProducer
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.statics import flat_grasp_matrix
 from quad_drake.control.kernels import foot_positions
-from quad_drake.control.kinematics import LINK_COM_SCALES, POSITION_TABLE
-from quad_drake.conventions import LEG_SIDES, NUM_JOINTS, NUM_LEGS, P_BH
+from quad_drake.control.kinematics import POSITION_TABLE
+from quad_drake.conventions import LEG_SIDES, NUM_JOINTS, NUM_LEGS
+from quad_drake.leg_chain import leg_kinematics
 from quad_drake.control.nominal_model import NominalModel
 
 
@@ -21,22 +22,28 @@ class NominalCom:
     """p_BC(q): the robot's CoM in the trunk frame from the nominal masses (m).
 
     The trunk's own CoM is believed at ``NominalModel.trunk_com_B``, each
-    link's at its midpoint. Link positions are linear in the lengths, so each leg's
-    first moment is m_leg p_BH + A(q) w with the mass-weighted lengths
-    w = (Σ_k m_k s_k) ∘ θ (``LINK_COM_SCALES`` s_k): one kinematic pass."""
+    link's where ``NominalModel.com_scales`` puts it. Link positions are
+    linear in the lengths, so each leg's first moment is m_leg p_BH +
+    A(q) (θ ∘ ω) with the legs' weights ω (``NominalModel.gravity_weights``)
+    plus the off-axis part's chain: one kinematic pass (two off the axis)."""
 
     def __init__(self, nominal: NominalModel):
         masses = np.asarray(nominal.link_masses, dtype=float)
-        self._weighted = nominal.theta() * (masses @ LINK_COM_SCALES)
+        weights, self._off_axis = nominal.gravity_weights()
+        self._weighted = nominal.theta() * weights
         # The hips' share of the legs' first moment, and the trunk's own.
-        self._fixed_moment = (masses.sum() * P_BH.sum(axis=0)
-                              + nominal.trunk_mass * np.asarray(nominal.trunk_com_B, float))
+        p_BH = nominal.p_BH()
+        legs = (masses.sum() * p_BH.sum(axis=0) if masses.size == 3
+                else nominal.leg_masses().sum(axis=1) @ p_BH)
+        self._fixed_moment = legs + nominal.trunk_mass * np.asarray(nominal.trunk_com_B, float)
         self._total_mass = nominal.total_mass()
 
     def __call__(self, q) -> np.ndarray:
-        legs = foot_positions(np.asarray(q, dtype=float).reshape(NUM_JOINTS), self._weighted,
-                              LEG_SIDES, POSITION_TABLE)
-        return (self._fixed_moment + legs.sum(axis=0)) / self._total_mass
+        q = np.asarray(q, dtype=float).reshape(NUM_JOINTS)
+        legs = foot_positions(q, self._weighted, LEG_SIDES, POSITION_TABLE).sum(axis=0)
+        if self._off_axis is not None:
+            legs = legs + leg_kinematics(q, self._off_axis)[0].sum(axis=0)
+        return (self._fixed_moment + legs) / self._total_mass
 
 
 PUSH_KNOWLEDGE = ("measured", "estimated", "unknown")
@@ -75,6 +82,7 @@ class DesiredWrench(WitnessFreeLeafSystem):
         self._mass = nominal.total_mass()
         self._weight = np.array([0.0, 0.0, -self._mass * nominal.gravity])
         self._foot_bottom = np.array([0.0, 0.0, -nominal.foot_radius])
+        self._p_BH = nominal.p_BH()
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
         self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
         self.a_WB_input = self.DeclareVectorInputPort("a_WB_des", 3)
@@ -124,7 +132,7 @@ class DesiredWrench(WitnessFreeLeafSystem):
     def _calc_geometry(self, context, abstract_value):
         p_BC = self._com_cache.Eval(context)
         x_foot = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
-        p_CF = P_BH + x_foot + self._foot_bottom - p_BC
+        p_CF = self._p_BH + x_foot + self._foot_bottom - p_BC
         abstract_value.set_value((p_CF, flat_grasp_matrix(p_CF)))
 
     def _calc_measured_push(self, context, abstract_value):

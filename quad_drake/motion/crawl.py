@@ -39,9 +39,7 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from quad_drake.control.kinematics import foot_jacobian, foot_position
 from quad_drake.control.nominal_model import NominalModel
-from quad_drake.conventions import (
-    LEG_NAMES, LEG_SIDES, NUM_LEGS, P_BH, STANCE_HEIGHT, stance_feet_H,
-    stance_joint_positions)
+from quad_drake.conventions import LEG_NAMES, LEG_SIDES, NUM_LEGS
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.motion.base import MotionSample, MotionSource
 
@@ -169,11 +167,11 @@ class CrawlPlan:
         T = config.cycle_time()
         self.walk_time = config.cycles * T
         self.distance = config.forward_speed * self.walk_time
-        L1 = nominal.link_lengths[0]
+        self._p_BH = nominal.p_BH()
+        self._height = nominal.stance_height
         # Foot centres of the stance in the plan frame: the trunk at the origin
-        # at STANCE_HEIGHT.
-        self._stance_P = P_BH + stance_feet_H(L1, nominal.foot_radius) + [
-            0.0, 0.0, STANCE_HEIGHT]
+        # at the stance height.
+        self._stance_P = self._p_BH + nominal.stance_feet_H() + [0.0, 0.0, self._height]
         self.steps = self._schedule(T)
         self.end_time = self.steps[-1].touchdown + T / 2
         self._com = NominalCom(nominal)
@@ -258,9 +256,9 @@ class CrawlPlan:
         """Raises ValueError unless every planned foot (x_H: (n, 4, 3) in
         the hip frames) is below its hip and within 20–95 % of its leg's
         length L2 + L3 from the hip link's end."""
-        L1, L2, L3 = self._nominal.link_lengths
-        end = np.column_stack([np.zeros(NUM_LEGS), LEG_SIDES * L1, np.zeros(NUM_LEGS)])
-        reach = np.linalg.norm(x_H - end, axis=2) / (L2 + L3)
+        theta = self._nominal.theta()
+        end = np.column_stack([np.zeros(NUM_LEGS), LEG_SIDES * theta[:, 0], np.zeros(NUM_LEGS)])
+        reach = np.linalg.norm(x_H - end, axis=2) / (theta[:, 1] + theta[:, 2])
         if x_H[..., 2].max() >= 0 or not 0.2 <= reach.min() <= reach.max() <= 0.95:
             raise ValueError(
                 f"crawl: a planned foot leaves its leg's reach (from the hip link's end "
@@ -272,11 +270,10 @@ class CrawlPlan:
         """The nominal CoM's horizontal offset from the trunk origin (n, 2)
         with the trunk at p_PB (n, 2) and the feet as planned."""
         feet = np.array([self.feet_P(t)[0] for t in times])
-        p_PB3 = np.column_stack([p_PB, np.full(len(times), STANCE_HEIGHT)])
-        x_H = feet - p_PB3[:, None, :] - P_BH[None]
+        p_PB3 = np.column_stack([p_PB, np.full(len(times), self._height)])
+        x_H = feet - p_PB3[:, None, :] - self._p_BH[None]
         self._check_reach(x_H)
-        q0 = np.tile(stance_joint_positions(self._nominal.link_lengths,
-                                            self._nominal.foot_radius), (len(times), 1))
+        q0 = np.tile(self._nominal.stance_joint_positions(), (len(times), 1))
         q = self._leg_joint_angles(x_H, q0)
         return np.array([self._com(q_i)[:2] for q_i in q])
 
@@ -341,11 +338,11 @@ class CrawlPlan:
         """(p, v, a) of the trunk origin in P (3 each; m, m/s, m/s²)."""
         c = self.config
         if t <= c.start_time:
-            return np.array([0.0, 0.0, STANCE_HEIGHT]), np.zeros(3), np.zeros(3)
+            return np.array([0.0, 0.0, self._height]), np.zeros(3), np.zeros(3)
         if t >= self.end_time:
-            return np.array([self.distance, 0.0, STANCE_HEIGHT]), np.zeros(3), np.zeros(3)
+            return np.array([self.distance, 0.0, self._height]), np.zeros(3), np.zeros(3)
         traj = self._trunk
-        return (np.append(traj.value(t)[:, 0], STANCE_HEIGHT),
+        return (np.append(traj.value(t)[:, 0], self._height),
                 np.append(traj.EvalDerivative(t, 1)[:, 0], 0.0),
                 np.append(traj.EvalDerivative(t, 2)[:, 0], 0.0))
 
@@ -392,7 +389,7 @@ class CrawlPlan:
         feet, v, a, contact = self.feet_P(t)
         # Feet relative to the hips, which move with the (level) trunk.
         return MotionSample(
-            x=(feet - p_B - P_BH).ravel(), xdot=(v - v_B).ravel(),
+            x=(feet - p_B - self._p_BH).ravel(), xdot=(v - v_B).ravel(),
             xddot=(a - a_B).ravel(), contact=contact, load=self.load(t), a_WB=a_B,
             p_WB=p_B, v_WB=v_B)
 

@@ -3,7 +3,7 @@
 from dataclasses import dataclass
 
 import numpy as np
-from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, STANCE_HEIGHT, stance_feet_H
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 from quad_drake.motion.base import MotionSample, MotionSource
 
 
@@ -61,7 +61,8 @@ class DesiredFeet(MotionSource):
     def __init__(self, nominal, lift=0.0, sway_amplitude=0.0, sway_frequency=0.5):
         if sway_amplitude < 0 or not sway_frequency > 0:
             raise ValueError("sway_amplitude must be >= 0 and sway_frequency > 0")
-        self._x0 = stance_feet_H(nominal.link_lengths[0], nominal.foot_radius).ravel()
+        self._x0 = nominal.stance_feet_H().ravel()
+        self._stance_height = nominal.stance_height
         self._x0[2::3] += lift
         self._amplitude = sway_amplitude
         self._omega = 2 * np.pi * sway_frequency
@@ -79,5 +80,5 @@ class DesiredFeet(MotionSource):
             xddot=-z_ddot * self._z,
             contact=np.ones(NUM_LEGS), load=np.ones(NUM_LEGS),
             a_WB=np.array([0.0, 0.0, z_ddot]),
-            p_WB=np.array([0.0, 0.0, STANCE_HEIGHT + A * np.sin(w * t)]),
+            p_WB=np.array([0.0, 0.0, self._stance_height + A * np.sin(w * t)]),
             v_WB=np.array([0.0, 0.0, A * w * np.cos(w * t)]))

@@ -8,11 +8,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from quad_drake.framework import WitnessFreeLeafSystem
-from quad_drake.conventions import P_B_REAR_MIDDLE
 from quad_drake.plant.leg_kinematics import BodyState, trunk_rotation
 
 
 def _check_point(p_BQ):
+    if p_BQ is None:
+        return
     value = np.asarray(p_BQ, dtype=float)
     if value.shape != (3,) or not np.all(np.isfinite(value)):
         raise ValueError(f"p_BQ: must be 3 finite numbers, got {list(np.ravel(value))}")
@@ -31,8 +32,9 @@ class Sinusoid:
     phase: float = 0.0
     # Direction in the world frame (unit-normalized; +x is forward).
     direction_W: list[float] = field(default_factory=lambda: [1.0, 0.0, 0.0])
-    # Application point in the trunk frame (m); default the rear-middle point.
-    p_BQ: list[float] = field(default_factory=lambda: list(P_B_REAR_MIDDLE))
+    # Application point in the trunk frame (m); unset: the trunk's
+    # rear-middle point, between the rear hips (``Scenario.push``).
+    p_BQ: list[float] | None = None
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
@@ -88,8 +90,9 @@ class Impulse:
     start_time: float = 2.0
     # Direction in the horizontal plane, degrees from the world +x toward +y.
     heading_deg: float = 0.0
-    # Application point in the trunk frame (m); default the rear-middle point.
-    p_BQ: list[float] = field(default_factory=lambda: list(P_B_REAR_MIDDLE))
+    # Application point in the trunk frame (m); unset: the trunk's
+    # rear-middle point, between the rear hips (``Scenario.push``).
+    p_BQ: list[float] | None = None
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
@@ -165,6 +168,8 @@ class DisturbanceSource(WitnessFreeLeafSystem):
             push.validate()
         except ValueError as e:
             raise ValueError(f"DisturbanceSource: {e}") from e
+        if push.p_BQ is None:
+            raise ValueError("DisturbanceSource: p_BQ unset (Scenario.push resolves it)")
         self._force_W = push.force_function()
         self._p_BQ = np.asarray(push.p_BQ, dtype=float).reshape(3)
         self._num_velocities = plant.num_velocities()

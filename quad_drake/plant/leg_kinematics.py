@@ -9,8 +9,9 @@ is simple enough to evaluate directly: in H, a foot is
     p_HF = p₀ + R_x(q1) [p₁ + R_y(q2) (p₂ + R_y(q3) p₃)]
 
 with p₀ the hip ab/ad joint, p₁ … p₃ the offsets from joint to joint to
-the foot, all read from the plant itself at q = 0 (``LegGeometry.from_plant``,
-which refuses a plant of any other structure). Its Jacobian's columns are
+the foot, in the canonical joint angles: the simulated model's own
+description (``quad_drake.robot.description``, read from the same file as
+the plant; ``LegGeometry.from_plant``). Its Jacobian's columns are
 each joint's axis crossed with the foot's offset from that joint. The
 trunk's rotation is that of the floating base's quaternion (normalized,
 as Drake does) and its angular velocity the first three of its
@@ -26,11 +27,6 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from quad_drake.conventions import LEG_NAMES, NUM_LEGS
-from quad_drake.plant.model import TRUNK_BODY
-
-_AXES = (np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]), np.array([0.0, 1.0, 0.0]))
-_JOINTS = ("hip_abad", "hip_pitch", "knee")
 _ZERO = np.zeros(3)
 
 
@@ -90,39 +86,20 @@ class LegGeometry:
 
     # (4, 4, 3) per leg: p₀ (the ab/ad joint in H), p₁, p₂, p₃ (m).
     offsets: np.ndarray
-    # Where the trunk's pose and angular velocity are in the plant's state.
+    # Where the trunk's pose and angular velocity are in the plant's state
+    # (those of the floating root, which shares the trunk's frame).
     trunk: BodyState
+    # The model's sign of each leg-major joint (12): canonical q = sign q_model.
+    joint_signs: np.ndarray
 
     @classmethod
     def from_plant(cls, handles) -> "LegGeometry":
-        """Reads the offsets from ``handles.plant`` at q = 0; ValueError if a
-        leg is not an x, y, y chain of revolute joints whose frames are
-        aligned with its hip frame, or the trunk is neither free nor
-        welded (``BodyState.of``)."""
-        plant = handles.plant
-        context = plant.CreateDefaultContext()
-        q = plant.GetPositions(context)
-        q[handles.q_index] = 0.0
-        plant.SetPositions(context, q)
-        trunk = BodyState.of(plant, plant.GetBodyByName(TRUNK_BODY, handles.instance))
-        offsets = np.empty((NUM_LEGS, 4, 3))
-        for leg, name in enumerate(LEG_NAMES):
-            H = plant.GetFrameByName(f"{name}_hip_frame", handles.instance)
-            points = []
-            for joint_name, axis in zip(_JOINTS, _AXES):
-                joint = plant.GetJointByName(f"{name}_{joint_name}", handles.instance)
-                frame = joint.frame_on_child()
-                X_HJ = frame.CalcPose(context, H)
-                if (joint.type_name() != "revolute"
-                        or not np.allclose(X_HJ.rotation().matrix(), np.eye(3), atol=1e-12)
-                        or not np.allclose(joint.revolute_axis(), axis, atol=1e-12)):
-                    raise ValueError(f"closed-form sensors: {joint.name()} is not a revolute "
-                                     f"joint about {axis} aligned with {H.name()}")
-                points.append(X_HJ.translation())
-            points.append(plant.GetFrameByName(f"{name}_foot", handles.instance)
-                          .CalcPose(context, H).translation())
-            offsets[leg] = np.vstack([points[0], np.diff(points, axis=0)])
-        return cls(offsets=offsets, trunk=trunk)
+        """The geometry of ``handles``' robot; ValueError if its trunk is
+        neither free nor welded (``BodyState.of``)."""
+        description = handles.description
+        root = handles.plant.GetBodyByName(description.floating_body, handles.instance)
+        return cls(offsets=np.array(description.offsets), trunk=BodyState.of(handles.plant, root),
+                   joint_signs=np.array(description.joint_signs))
 
 
 @numba.njit(cache=True)

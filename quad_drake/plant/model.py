@@ -1,15 +1,17 @@
 """The quadruped as a MultibodyPlant: the truth of every diagram.
 
-The robot description is ``models/quadruped.urdf`` (installed as the package
-``quad_drake.models``), resolved through its ``package.xml`` with Drake's
-``PackageMap`` as ``package://quad_drake/quadruped.urdf``. Its parameters and
-their provenance are listed in ``models/README.md``.
+The robot is a ``RobotDescription`` (``quad_drake.robot``): its model file
+(the shipped ones in ``models/``, installed as the package
+``quad_drake.models`` and resolved through its ``package.xml`` with Drake's
+``PackageMap``), its names, its joints' signs and its stance. The paper's
+robot, ``package://quad_drake/quadruped.urdf``, is the default. Parameters
+and their provenance: ``models/README.md``.
 
-The orderings of legs, joints and forces are ``quad_drake.conventions``'.
+The orderings of legs, joints and forces are ``quad_drake.conventions``':
+``QuadrupedHandles`` maps them onto the plant's.
 """
 
 from dataclasses import dataclass
-from importlib.resources import files
 
 import numpy as np
 from pydrake.geometry import (
@@ -28,22 +30,14 @@ from pydrake.multibody.plant import (
     MultibodyPlantConfig,
 )
 
-from quad_drake.conventions import (
-    GRAVITY, JOINT_NAMES, STANCE_HEIGHT, stance_joint_positions)
+from quad_drake.conventions import GRAVITY
+from quad_drake.robot.config import Robot
+from quad_drake.robot.description import RobotDescription, described, package_xml_path
 
-TRUNK_BODY = "trunk"
 # The paper's ground friction coefficient (static = dynamic), the default.
 GROUND_FRICTION = 0.6
 GROUND_SIZE = 20.0  # m, side of the flat ground.
 GROUND_THICKNESS = 1.0  # m.
-
-PACKAGE_NAME = "quad_drake"
-MODEL_URL = f"package://{PACKAGE_NAME}/quadruped.urdf"
-
-
-def package_xml_path() -> str:
-    """The installed ``package.xml`` of the robot description."""
-    return str(files("quad_drake.models").joinpath("package.xml"))
 
 
 @dataclass
@@ -59,22 +53,49 @@ class QuadrupedHandles:
     v_index: np.ndarray
     # True if the trunk is welded to the world at the stance (test rig).
     weld_trunk: bool
+    # The robot (truth: the simulated model's own description).
+    description: RobotDescription
+    # Each leg-major joint's index in the plant's actuation vector (12).
+    actuator_index: np.ndarray
+
+    @property
+    def trunk(self):
+        """The trunk body (its frame is B)."""
+        return self.plant.GetBodyByName(self.description.trunk_body, self.instance)
+
+    @property
+    def root(self):
+        """The body the plant floats: the trunk or a body welded to it at
+        the trunk's frame (a pushed trunk's wrench enters through it)."""
+        return self.plant.GetBodyByName(self.description.floating_body, self.instance)
+
+    def actuation_map(self) -> np.ndarray | None:
+        """The 12 × 12 matrix from leg-major canonical joint torques to the
+        plant's actuation vector (the actuators' order, the model's joint
+        signs), or None where it is the identity (the paper's robot)."""
+        signs = self.description.joint_signs
+        if np.array_equal(self.actuator_index, np.arange(12)) and np.all(signs == 1.0):
+            return None
+        D = np.zeros((12, 12))
+        D[self.actuator_index, np.arange(12)] = signs
+        return D
 
 
 def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
                   weld_trunk: bool = False,
                   ground_friction: float = GROUND_FRICTION,
-                  joint_pd_gains=None, model_url=None) -> QuadrupedHandles:
-    """Adds the quadruped, flat ground with friction, and the stance default.
+                  joint_pd_gains=None, robot: Robot | None = None) -> QuadrupedHandles:
+    """Adds the quadruped ``robot`` (default the paper's), flat ground with
+    friction, and its stance as the default state.
 
     With ``weld_trunk`` the trunk is welded to the world at the stance pose
-    (CoM at ``STANCE_HEIGHT``), a rig for single-leg tests; the feet then
-    stand on the ground unless the joints move them off it. With
-    ``joint_pd_gains`` (Kp N·m/rad, Kd N·m·s/rad) every actuator gets Drake's
-    built-in PD, driven by the plant's desired-state input. ``model_url``
-    (a package URL or file path) replaces the project's description with
-    one of the same bodies and joints (e.g. other masses, in the tests).
+    (its frame's origin at the robot's stance height), a rig for single-leg
+    tests; the feet then stand on the ground unless the joints move them
+    off it. With ``joint_pd_gains`` (Kp N·m/rad, Kd N·m·s/rad) every
+    actuator gets Drake's built-in PD, driven by the plant's desired-state
+    input (in the model's joint signs).
     """
+    description = described(robot or Robot())
     plant_config = plant_config or MultibodyPlantConfig(
         time_step=1e-3, discrete_contact_approximation="sap",
         contact_model="point")
@@ -82,9 +103,9 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -GRAVITY])
     parser = Parser(plant)
     parser.package_map().AddPackageXml(package_xml_path())
-    model_url = model_url or MODEL_URL
-    (instance,) = (parser.AddModels(url=model_url) if "://" in str(model_url)
-                   else parser.AddModels(str(model_url)))
+    model = description.robot.model
+    (instance,) = (parser.AddModels(url=model) if "://" in model
+                   else parser.AddModels(model))
 
     ground = ProximityProperties()
     AddContactMaterial(
@@ -101,10 +122,11 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
         plant.world_body(), X_WG, ground_box, "ground_visual",
         np.array([0.75, 0.75, 0.7, 1.0]))
 
-    X_WB = RigidTransform([0.0, 0.0, STANCE_HEIGHT])
-    trunk = plant.GetBodyByName(TRUNK_BODY, instance)
+    # The floating root shares the trunk's frame (``describe`` checks it).
+    X_WB = RigidTransform([0.0, 0.0, description.stance_height])
+    root = plant.GetBodyByName(description.floating_body, instance)
     if weld_trunk:
-        plant.WeldFrames(plant.world_frame(), trunk.body_frame(), X_WB)
+        plant.WeldFrames(plant.world_frame(), root.body_frame(), X_WB)
     if joint_pd_gains is not None:
         # Drake's own joint PD in the plant (the benchmark's plant alone):
         # τ = Kp (q_d − q) + Kd (v_d − v) + actuation input.
@@ -115,13 +137,16 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
                 PdControllerGains(p=joint_pd_gains[0], d=joint_pd_gains[1]))
     plant.Finalize()
     if not weld_trunk:
-        plant.SetDefaultFloatingBaseBodyPose(trunk, X_WB)
+        plant.SetDefaultFloatingBaseBodyPose(root, X_WB)
 
-    joints = [plant.GetJointByName(name, instance) for name in JOINT_NAMES]
-    for joint, q0 in zip(joints, stance_joint_positions()):
+    joints = [plant.GetJointByName(name, instance) for name in description.joint_names]
+    for joint, q0 in zip(joints, description.to_model(description.stance_joint_positions())):
         joint.set_default_angle(q0)
+    actuator_start = {plant.get_joint_actuator(k).name(): plant.get_joint_actuator(k).input_start()
+                      for k in plant.GetJointActuatorIndices(instance)}
     return QuadrupedHandles(
         plant=plant, scene_graph=scene_graph, instance=instance,
         q_index=np.array([j.position_start() for j in joints]),
         v_index=np.array([j.velocity_start() for j in joints]),
-        weld_trunk=weld_trunk)
+        weld_trunk=weld_trunk, description=description,
+        actuator_index=np.array([actuator_start[n] for n in description.actuator_names]))

@@ -16,10 +16,9 @@ from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import ValueProducer
 
 from quad_drake.framework import SplitVector, WitnessFreeLeafSystem
-from quad_drake.conventions import LEG_NAMES, NUM_JOINTS, NUM_LEGS
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 from quad_drake.leg_chain import leg_kinematics
 from quad_drake.plant.leg_kinematics import LegGeometry, trunk_rotation
-from quad_drake.plant.model import TRUNK_BODY
 
 
 @dataclass
@@ -65,7 +64,6 @@ class SensorNoise:
                                          NUM_JOINTS), np.full(3, self.gyro_std)])
 
 
-_ORIGIN = np.zeros(3)
 
 
 class _PlantKinematics(WitnessFreeLeafSystem):
@@ -85,11 +83,12 @@ class _PlantKinematics(WitnessFreeLeafSystem):
                 allocate=Value(plant.CreateDefaultContext()).Clone,
                 calc=self._calc_plant_context),
             {self.plant_state_input.ticket()})
-        self._trunk_frame = plant.GetBodyByName(
-            TRUNK_BODY, handles.instance).body_frame()
-        self._foot_frames = [
-            plant.GetFrameByName(f"{leg}_foot", handles.instance)
-            for leg in LEG_NAMES]
+        description = handles.description
+        self._trunk_frame = handles.trunk.body_frame()
+        # Each foot sphere's centre: a point of the body that carries it.
+        self._feet = [(plant.GetBodyByName(body, handles.instance).body_frame(), p_BodyF)
+                      for body, p_BodyF in zip(description.foot_bodies,
+                                               np.array(description.p_foot_in_body))]
 
     def _calc_plant_context(self, context, abstract_value):
         self._plant.SetPositionsAndVelocities(
@@ -106,16 +105,16 @@ MEASUREMENTS = (("q", NUM_JOINTS), ("v", NUM_JOINTS), ("F_meas", NUM_JOINTS),
                 ("tau_contact", NUM_JOINTS), ("omega_B", 3))
 
 
-def leg_of_shank(handles) -> dict:
-    """{shank body index: leg index}: the foot sphere is the shank's."""
+def leg_of_foot_body(handles) -> dict:
+    """{index of the body carrying a foot sphere: leg index}."""
     plant = handles.plant
-    return {plant.GetBodyByName(f"{leg}_shank", handles.instance).index(): i
-            for i, leg in enumerate(LEG_NAMES)}
+    return {plant.GetBodyByName(body, handles.instance).index(): i
+            for i, body in enumerate(handles.description.foot_bodies)}
 
 
 def foot_forces(results: ContactResults, leg_of_body: dict) -> np.ndarray:
     """Ground reaction force on each foot, world frame (4, 3) (N), from the
-    plant's contact results and ``leg_of_shank``'s map."""
+    plant's contact results and ``leg_of_foot_body``'s map."""
     forces = np.zeros((NUM_LEGS, 3))
     for i in range(results.num_point_pair_contacts()):
         info = results.point_pair_contact_info(i)
@@ -159,7 +158,7 @@ class Measurements(WitnessFreeLeafSystem):
             self.noise_input = self.DeclareVectorInputPort(
                 "noise", len(self._noise_stds))
             tickets.add(self.noise_input.ticket())
-        self._leg_of_body = leg_of_shank(handles)
+        self._leg_of_body = leg_of_foot_body(handles)
         self.measurements_output = self.DeclareVectorOutputPort(
             "measurements", sum(n for _, n in MEASUREMENTS),
             self._calc_measurements, prerequisites_of_calc=tickets)
@@ -170,8 +169,9 @@ class Measurements(WitnessFreeLeafSystem):
         noise = self._no_noise
         if self._noise_stds is not None:
             noise = self._noise_stds * self.noise_input.Eval(context)
+        signs = geometry.joint_signs
         output.SetFromVector(measurement_vector(
-            state[self._q_index], state[self._v_state_index],
+            signs * state[self._q_index], signs * state[self._v_state_index],
             foot_forces(self.contact_results_input.Eval(context), self._leg_of_body),
             geometry.offsets, geometry.trunk.quaternion(state), geometry.trunk.omega(state),
             noise, self._gyro_bias))
@@ -270,7 +270,7 @@ class TrueKinematics(_PlantKinematics):
         self._instances = [handles.instance]
         self.contact_results_input = self.DeclareAbstractInputPort(
             "contact_results", AbstractValue.Make(ContactResults()))
-        self._leg_of_body = leg_of_shank(handles)
+        self._leg_of_body = leg_of_foot_body(handles)
         self._geometry = LegGeometry.from_plant(handles)
         self._q_index = handles.q_index
         self.truth_output = self.DeclareVectorOutputPort(
@@ -297,16 +297,17 @@ class TrueKinematics(_PlantKinematics):
         plant = self._plant
         plant_context = self.plant_context(context)
         speeds, touching = self._contact_truth(context)
-        x_foot, _ = leg_kinematics(self.plant_state_input.Eval(context)[self._q_index],
+        x_foot, _ = leg_kinematics(self._geometry.joint_signs
+                                   * self.plant_state_input.Eval(context)[self._q_index],
                                    self._geometry.offsets)
         trunk = self._trunk_frame.body()
         X_WB = plant.EvalBodyPoseInWorld(plant_context, trunk)
         V_WB = plant.EvalBodySpatialVelocityInWorld(plant_context, trunk)
         output.SetFromVector(np.concatenate(
             [X_WB.translation(), RollPitchYaw(X_WB.rotation()).vector()]
-            + [plant.CalcPointsPositions(plant_context, F, _ORIGIN,
+            + [plant.CalcPointsPositions(plant_context, frame, p_BodyF,
                                          plant.world_frame()).ravel()
-               for F in self._foot_frames]
+               for frame, p_BodyF in self._feet]
             + [plant.CalcCenterOfMassPositionInWorld(plant_context, self._instances),
                speeds, touching, x_foot.ravel(), V_WB.translational(),
                X_WB.rotation().inverse() @ V_WB.rotational()]))
@@ -319,7 +320,7 @@ class GroundTruth(SplitVector):
       plant_state: the plant's state [q; v].
       contact_results: the plant's ``contact_results`` output.
     Output ports:
-      p_WB (m): trunk CoM position in the world.
+      p_WB (m): the trunk frame's origin in the world (the paper robot's trunk CoM).
       rpy_WB (rad): trunk roll, pitch, yaw.
       p_WF (m): 12, the four foot centres in the world, leg-major.
       p_WCoM (m): the whole robot's centre of mass in the world.

@@ -38,7 +38,7 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.multibody.tree import JointActuatorIndex
 from pydrake.systems.framework import DiagramBuilder
 
-from quad_drake.conventions import LEG_NAMES, NUM_LEGS
+from quad_drake.conventions import LEG_NAMES, NUM_LEGS, stance_joint_positions
 from quad_drake.robot.config import Robot
 
 PACKAGE_NAME = "quad_drake"
@@ -74,6 +74,9 @@ class RobotDescription:
     joint_names: tuple
     actuator_names: tuple
     foot_frames: tuple
+    # The body carrying each foot sphere and the sphere's centre in it (4, 3) (m).
+    foot_bodies: tuple
+    p_foot_in_body: np.ndarray
     # The bodies of every leg's links (4, 3) and the welded groups lumped into them.
     link_bodies: tuple
     # +1 where the model's joint axis is the canonical one, -1 where it is
@@ -113,30 +116,27 @@ class RobotDescription:
     stance_height: float
     knee_directions: np.ndarray
 
+    def __post_init__(self):
+        # Shared by every system of a process (``described``): read-only.
+        for value in vars(self).values():
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)
+
     @property
     def total_mass(self) -> float:
         """Whole-robot mass (kg)."""
         return self.trunk_mass + float(self.link_masses.sum())
 
     def stance_joint_positions(self) -> np.ndarray:
-        """Canonical joint angles (rad, 12) of the stance: each foot centre
-        straight below its hip's lateral offset w, a foot radius above flat
-        ground with the level trunk's origin at ``stance_height``, each knee
-        bent by ``knee_directions``:
-        ``L2 sin q2 + L3 sin(q2 + q3) = 0``, ``L2 cos q2 + L3 cos(q2 + q3) = h``
-        with h the hip's height above the foot centre."""
-        L2, L3 = self.theta[:, 1], self.theta[:, 2]
-        h = self.stance_height + self.p_BH[:, 2] - self.foot_radii
-        cos_knee = (h**2 - L2**2 - L3**2) / (2.0 * L2 * L3)
-        if np.any(np.abs(cos_knee) > 1.0):
-            raise ValueError(f"robot.stance_height: {self.stance_height} m is out of the "
-                             f"legs' reach (hips {h.round(4).tolist()} m above the feet, "
-                             f"legs {(L2 + L3).round(4).tolist()} m long)")
-        q3 = -np.arccos(cos_knee)
-        q2 = np.arctan2(-L3 * np.sin(q3), L2 + L3 * np.cos(q3))
-        leg = np.stack([np.zeros(NUM_LEGS), q2 * self.knee_directions,
-                        q3 * self.knee_directions], axis=1)
-        return leg.ravel()
+        """Canonical joint angles (rad, 12) of the stance
+        (``conventions.stance_joint_positions``: each foot below its hip's
+        lateral offset, a foot radius above flat ground, the level trunk at
+        ``stance_height``, the knees bent by ``knee_directions``)."""
+        try:
+            return stance_joint_positions(self.theta, self.foot_radii, self.stance_height,
+                                          self.knee_directions, self.p_BH[:, 2])
+        except ValueError as e:
+            raise ValueError(f"robot.{e}") from None
 
     def to_model(self, q) -> np.ndarray:
         """Canonical joint quantities (12,) as the model's (q, v or τ): each
@@ -152,6 +152,32 @@ class RobotDescription:
         beyond = np.concatenate([outboard[:, 1:], np.zeros((NUM_LEGS, 1))], axis=1)
         w = beyond[:, :, None] * p + m[:, :, None] * c
         return np.concatenate([np.zeros((NUM_LEGS, 1, 3)), w], axis=1)
+
+
+_DESCRIPTIONS = {}
+# The description's numbers are the model file's decimals: the arithmetic
+# of reading them (frame compositions, inertia shifts) leaves noise below
+# this many significant digits, rounded away so that a file's 0.2 is 0.2.
+_SIGNIFICANT_DIGITS = 14
+
+
+def _decimals(values) -> np.ndarray:
+    """``values`` (one quantity: a vector, a matrix) rounded to
+    ``_SIGNIFICANT_DIGITS`` significant digits of its largest entry."""
+    values = np.asarray(values, dtype=float)
+    scale = np.max(np.abs(values))
+    if scale == 0.0:
+        return values
+    return np.round(values, _SIGNIFICANT_DIGITS - 1 - int(np.floor(np.log10(scale)))) + 0.0
+
+
+def described(robot: Robot) -> RobotDescription:
+    """``describe(robot)``, read once per process for equal fields (a
+    description is immutable)."""
+    key = repr(robot.resolved())
+    if key not in _DESCRIPTIONS:
+        _DESCRIPTIONS[key] = describe(robot)
+    return _DESCRIPTIONS[key]
 
 
 def _model_error(leg, message):
@@ -185,11 +211,13 @@ def describe(robot: Robot) -> RobotDescription:
     if not floating:
         raise ValueError(f"robot.trunk: {robot.trunk} is not free to move (welded to the "
                          f"world or jointed to another body)")
+    X_RootB = plant.CalcRelativeTransform(context, floating[0].body_frame(), trunk.body_frame())
+    if not X_RootB.IsNearlyIdentity(_OFFSET_TOLERANCE):
+        raise ValueError(f"robot.trunk: {floating[0].name()}, the root {robot.trunk} is welded "
+                         f"to, must share its frame (the plant floats the root)")
     joints = _leg_joints(plant, robot)
     for joint in (j for leg in joints for j in leg):
         joint.set_angle(context, 0.0)
-    plant.SetFreeBodyPose(context, floating[0], plant.CalcRelativeTransform(
-        context, floating[0].body_frame(), trunk.body_frame()))
     B = trunk.body_frame()
 
     def in_B(frame, point=np.zeros(3)):
@@ -217,6 +245,7 @@ def describe(robot: Robot) -> RobotDescription:
     offsets[:, 1] = origins[:, 1] - origins[:, 0]
     offsets[:, 2] = origins[:, 2] - origins[:, 1]
     offsets[:, 3] = p_BF - origins[:, 2]
+    offsets = np.array([_decimals(leg) for leg in offsets])
     for leg_index, leg in enumerate(LEG_NAMES):
         for k, name in ((1, joints[leg_index][1].name()), (2, joints[leg_index][2].name()),
                         (3, feet[leg_index][0])):
@@ -239,11 +268,9 @@ def describe(robot: Robot) -> RobotDescription:
                               np.empty((NUM_LEGS, 3, 3, 3)))
     for leg_index, leg_joints in enumerate(joints):
         for k, joint in enumerate(leg_joints):
-            mass, com, inertia = _lumped(plant, context, B, joint.child_body())
-            masses[leg_index, k] = mass
-            coms[leg_index, k] = com - origins[leg_index, k]
-            inertias[leg_index, k] = inertia
-    trunk_mass, trunk_com, trunk_inertia = _lumped(plant, context, B, trunk)
+            masses[leg_index, k], coms[leg_index, k], inertias[leg_index, k] = _lumped(
+                plant, context, B, joint.child_body(), joint.frame_on_child())
+    trunk_mass, trunk_com, trunk_inertia = _lumped(plant, context, B, trunk, B)
 
     actuators = _actuators(plant, robot, joints)
     flat_joints = [j for leg in joints for j in leg]
@@ -262,6 +289,8 @@ def describe(robot: Robot) -> RobotDescription:
         joint_names=tuple(j.name() for j in flat_joints),
         actuator_names=tuple(a.name() for a in actuators),
         foot_frames=tuple(robot.legs[leg][3] for leg in LEG_NAMES),
+        foot_bodies=tuple(body for body, _, _ in feet),
+        p_foot_in_body=np.array([centre for _, centre, _ in feet]),
         link_bodies=link_bodies, joint_signs=flat_signs, p_BH=origins[:, 0].copy(),
         offsets=offsets, theta=theta, sides=np.sign(lateral),
         link_masses=masses, link_coms=coms, link_inertias=inertias,
@@ -328,15 +357,17 @@ def _foot(plant, scene_graph, robot, leg, knee):
     return body, centre, radius
 
 
-def _lumped(plant, context, B, body):
-    """Mass (kg), CoM in B (m) and rotational inertia about it in B
-    (kg·m²) of ``body`` and the bodies welded to it."""
+def _lumped(plant, context, B, body, frame):
+    """Mass (kg), CoM from ``frame``'s origin expressed in B (m), and
+    rotational inertia about the CoM in B (kg·m²) of ``body`` and the
+    bodies welded to it, to the model's decimals."""
     group = [b.index() for b in plant.GetBodiesWeldedTo(body)]
-    M = plant.CalcSpatialInertia(context, B, group)
-    mass = M.get_mass()
-    com = M.get_com()
-    inertia = M.Shift(com).CalcRotationalInertia().CopyToFullMatrix3()
-    return mass, com, inertia
+    M_BFo_B = plant.CalcSpatialInertia(context, B, group)
+    mass = M_BFo_B.get_mass()
+    p_BFo = plant.CalcRelativeTransform(context, B, frame).translation()
+    com = M_BFo_B.get_com() - p_BFo
+    inertia = M_BFo_B.Shift(M_BFo_B.get_com()).CalcRotationalInertia().CopyToFullMatrix3()
+    return float(_decimals(mass)), _decimals(com), _decimals(inertia)
 
 
 def _actuators(plant, robot, joints):

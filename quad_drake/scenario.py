@@ -31,6 +31,7 @@ from quad_drake.forces.wrench import PUSH_KNOWLEDGE
 from quad_drake.motion.registry import MotionConfig
 from quad_drake.motion.stance import Stance
 from quad_drake.plant.disturbance import DisturbanceConfig, Sinusoid
+from quad_drake.plant.model import Payload
 from quad_drake.plant.sensors import SensorNoise
 from quad_drake.robot.config import Robot
 from quad_drake.robot.description import RobotDescription, described
@@ -124,6 +125,9 @@ class Scenario:
     # The ground's true Coulomb friction (truth; the force optimizer's mu is
     # what the controller believes).
     ground_friction: float = 0.6
+    # An unknown load on the trunk (truth only: the belief's mass is
+    # nominal_model's): a point mass (kg) at p_BP in the trunk frame (m).
+    payload: Payload = field(default_factory=Payload)
     # Rate of log.npz samples (Hz), rounded to a whole number of plant steps
     # (``period_of``).
     log_rate: float = 200.0
@@ -216,7 +220,7 @@ class Scenario:
                                 f"{', '.join(PUSH_KNOWLEDGE)}, got {self.push_knowledge!r}")
         self.belief()
         for name in ("controller", "motion", "disturbance", "sensor_noise",
-                     "force_optimizer", "push_observer", "trunk_estimator"):
+                     "force_optimizer", "push_observer", "trunk_estimator", "payload"):
             try:
                 getattr(self, name).validate()
             except ValueError as e:

@@ -73,7 +73,8 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     builder = DiagramBuilder()
     # The plant: the scenario's robot on flat ground (truth).
     handles = add_quadruped(builder, scenario.plant_config, scenario.weld_trunk,
-                            scenario.ground_friction, robot=scenario.robot)
+                            scenario.ground_friction, robot=scenario.robot,
+                            payload=scenario.payload)
     plant = handles.plant
     # Leg-major canonical torques in; the model's actuator order and joint
     # signs into the plant (a gain only where they differ).

@@ -13,6 +13,7 @@ from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
 from quad_drake.control.pd_gravity import PdGravity
 from quad_drake.control.task_space_pd import TaskSpacePd
 from quad_drake.conventions import stance_feet_H, stance_joint_positions
+from quad_drake.plant.model import Payload
 from quad_drake.robot.config import SHIPPED, Robot
 from quad_drake.station import MEASURED_PORTS, build_diagram
 
@@ -78,6 +79,21 @@ def test_no_belief_output_changes_when_only_the_plant_s_masses_change(config, he
                           ("push_observer", ["w_ext_C"]), ("foot_estimator", ["x_foot"])):
         same, heavier = (outputs_for_fixed_inputs(b, name, outputs) for b in built.values())
         for a, b in zip(same, heavier):
+            np.testing.assert_array_equal(a, b)
+
+
+def test_an_unknown_payload_changes_the_plant_and_no_belief_output():
+    scenario = named_scenario("paper_realistic", "{duration: 0.1}")
+    scenario.controller = CONTROLLERS[0]
+    built = [build_diagram(scenario)]
+    scenario.payload = Payload(mass=6.0, p_BP=[0.1, 0.0, 0.05])
+    built.append(build_diagram(scenario))
+    masses = [b.station.plant().CalcTotalMass(b.station.plant().CreateDefaultContext())
+              for b in built]
+    assert masses[1] == pytest.approx(masses[0] + 6.0)
+    for name, outputs in (("controller", ["tau"]), ("desired_wrench", ["W", "G"]),
+                          ("push_observer", ["w_ext_C"])):
+        for a, b in zip(*(outputs_for_fixed_inputs(b, name, outputs) for b in built)):
             np.testing.assert_array_equal(a, b)
 
 

@@ -11,7 +11,7 @@ The orderings of legs, joints and forces are ``quad_drake.conventions``':
 ``QuadrupedHandles`` maps them onto the plant's.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.geometry import (
@@ -22,7 +22,7 @@ from pydrake.geometry import (
 )
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
+from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains, SpatialInertia
 from pydrake.multibody.plant import (
     AddMultibodyPlant,
     CoulombFriction,
@@ -33,6 +33,27 @@ from pydrake.multibody.plant import (
 from quad_drake.conventions import GRAVITY
 from quad_drake.robot.config import Robot
 from quad_drake.robot.description import RobotDescription, described, package_xml_path
+
+@dataclass
+class Payload:
+    """A load the robot carries that its belief knows nothing of
+    (``payload: {mass: 6.0, p_BP: [0.0, 0.0, 0.05]}``): a point mass welded
+    to the trunk (truth only)."""
+
+    # Mass (kg); 0 is no payload.
+    mass: float = 0.0
+    # Where it sits in the trunk frame (m).
+    p_BP: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+
+    def validate(self):
+        """Raises ValueError naming the first unusable field."""
+        if not 0 <= self.mass < np.inf:
+            raise ValueError(f"mass: must be a finite number >= 0, got {self.mass}")
+        point = np.asarray(self.p_BP, dtype=float)
+        if point.shape != (3,) or not np.all(np.isfinite(point)):
+            raise ValueError(f"p_BP: must be 3 finite numbers, got {self.p_BP}")
+        return self
+
 
 # The paper's ground friction coefficient (static = dynamic), the default.
 GROUND_FRICTION = 0.6
@@ -84,7 +105,8 @@ class QuadrupedHandles:
 def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
                   weld_trunk: bool = False,
                   ground_friction: float = GROUND_FRICTION,
-                  joint_pd_gains=None, robot: Robot | None = None) -> QuadrupedHandles:
+                  joint_pd_gains=None, robot: Robot | None = None,
+                  payload: Payload | None = None) -> QuadrupedHandles:
     """Adds the quadruped ``robot`` (default the paper's), flat ground with
     friction, and its stance as the default state.
 
@@ -93,7 +115,8 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
     tests; the feet then stand on the ground unless the joints move them
     off it. With ``joint_pd_gains`` (Kp N·m/rad, Kd N·m·s/rad) every
     actuator gets Drake's built-in PD, driven by the plant's desired-state
-    input (in the model's joint signs).
+    input (in the model's joint signs). A ``payload`` of nonzero mass is a
+    point mass welded to the trunk.
     """
     description = described(robot or Robot())
     plant_config = plant_config or MultibodyPlantConfig(
@@ -121,6 +144,13 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
     plant.RegisterVisualGeometry(
         plant.world_body(), X_WG, ground_box, "ground_visual",
         np.array([0.75, 0.75, 0.7, 1.0]))
+
+    if payload is not None and payload.validate().mass > 0:
+        # A point mass to the dynamics: a solid sphere of 1 mm radius.
+        body = plant.AddRigidBody("payload", instance, SpatialInertia.SolidSphereWithMass(
+            payload.mass, 1e-3))
+        plant.WeldFrames(plant.GetBodyByName(description.trunk_body, instance).body_frame(),
+                         body.body_frame(), RigidTransform(np.asarray(payload.p_BP, float)))
 
     # The floating root shares the trunk's frame (``describe`` checks it).
     X_WB = RigidTransform([0.0, 0.0, description.stance_height])

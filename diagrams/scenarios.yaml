@@ -114,6 +114,32 @@ paper_realistic_hybrid:
   <<: *paper_realistic
   controller: *hybrid_law
 
+# The A1-class robot (models/a1/) standing 10 s under a 5 sin(2πt) N forward
+# push at its trunk's rear-middle point, with `paper_hybrid`'s law and link
+# lengths 10 % too long. Every gain it leaves unset is the paper's scaled to
+# the A1 by dynamic similarity (quad_drake/robot/similarity.py: μ = 0.416,
+# ℓ = 0.2); the three it states are `paper_hybrid`'s working values scaled
+# the same way (K_f dimensionless; Ω = 0.003 × 5.38 1/(N·s); k_I = 20 ×
+# 2.24 1/s). Plant and controller step every 1 ms, as `paper_realistic`.
+a1_stand_push: &a1_stand_push
+  <<: *paper
+  robot: {model: a1}
+  controller: &a1_hybrid_law !FuzzyAdaptive
+    K_f: 1.0
+    omega: 0.016
+    K_force_integral: 44.7
+  disturbance:
+    amplitude: 5.0
+    frequency: 1.0
+  plant_config:
+    time_step: 1.0e-3
+  simulator_config:
+    integration_scheme: explicit_euler
+    max_step_size: 1.0e-3
+  force_optimizer:
+    sample_period: 5.0e-3
+  log_rate: 200.0
+
 # The statically stable crawl the paper is framed for (Sec. III): legs
 # swing one at a time (RL, FL, RR, FR) at 0.1 m/s, 0.5 m per cycle, three
 # cycles (15 s of walking, the four-leg stance again at 20.65 s), three-

@@ -109,7 +109,8 @@ def compare(scenario, scenario_name, out_dir, baselines_file=DEFAULT_BASELINES_F
         runs[name] = result.logs
         statuses[name] = result.status
         results[name] = run_metrics(result.logs,
-                                    result.simulated_time / result.wall_time)
+                                    result.simulated_time / result.wall_time,
+                                    variant.description().effort_limits)
         if result.status in (STATUS_INTERRUPTED, STATUS_TERMINATED):
             # Stopped by a signal: the rows so far are written, no more run.
             break

@@ -330,7 +330,8 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
         "status": result.status,
         # JSON has no NaN: a metric the log cannot tell is null.
         "metrics": {key: value if math.isfinite(value) else None for key, value in
-                    run_metrics(result.logs, real_time_factor or math.nan).items()},
+                    run_metrics(result.logs, real_time_factor or math.nan,
+                                scenario.description().effort_limits).items()},
         "controller": controller_diagnostics(result),
     }
     write_atomically(out_dir / "summary.json", json.dumps(summary, indent=2) + "\n")

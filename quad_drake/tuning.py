@@ -57,13 +57,14 @@ from quad_drake.control.task_space_pd import TaskSpacePd
 from quad_drake.files import write_atomically
 from quad_drake.motion.crawl import Crawl
 from quad_drake.scenario import ScenarioError, load_scenario
+from quad_drake.robot.similarity import scaled
 from quad_drake.simulation import simulate
 
 # Family -> its tuning scenario in diagrams/scenarios.yaml.
 FAMILIES = {"stance": "tune_stance", "realistic": "tune_realistic", "crawl": "tune_crawl"}
-# Row name -> (starting config, gain groups: the fields each search
-# coordinate scales together).
-SEARCHES = {
+# Row name -> (starting config, every gain stated: the paper robot's,
+# gain groups: the fields each search coordinate scales together).
+SEARCHES = {name: (scaled(base), groups) for name, (base, groups) in {
     "fuzzy_adaptive": (FuzzyAdaptive(K_f=1.0, omega=0.003),
                        (("K_x",), ("K_f",), ("omega",), ("gamma1", "gamma2"))),
     "fuzzy_adaptive_hybrid": (FuzzyAdaptive(K_f=1.0, omega=0.003, K_force_integral=20.0),
@@ -74,7 +75,7 @@ SEARCHES = {
     "computed_torque": (ComputedTorque(), (("kp",), ("kd",))),
     "balance_qp": (BalanceQp(), (("kp_linear",), ("kd_linear",), ("kp_angular",),
                                  ("kd_angular",))),
-}
+}.items()}
 BUDGET = 24
 # The first lines of the chosen gains' file.
 BASELINES_HEADER = """\
@@ -148,7 +149,8 @@ def _simulated_row(scenario_file, family, config):
     scenario.controller = config
     result = simulate(scenario)
     logs = result.logs
-    metrics = run_metrics(logs, result.simulated_time / max(result.wall_time, 1e-9))
+    metrics = run_metrics(logs, result.simulated_time / max(result.wall_time, 1e-9),
+                          scenario.description().effort_limits)
     in_contact = not contact_lost(logs)
     fast_enough = True
     if isinstance(scenario.motion, Crawl):

@@ -22,6 +22,10 @@ METRICS = {
                   "speed integrated while the foot is truly down, through losses of contact "
                   "shorter than 20 ms (m)",
     "peak_torque_Nm": "largest applied joint torque after 0.1 s (N·m)",
+    "torque_over_limit_fraction": "fraction of the samples after 0.1 s at which a commanded "
+                                  "joint torque exceeds its actuator's effort limit (the "
+                                  "plant applies the limit)",
+    "torque_over_limit_longest_s": "longest stretch of consecutive such samples (s)",
     "infeasible_time_s": "time during which no admissible force balanced the desired wrench (s)",
     "real_time_factor": "simulated time / wall time",
 }
@@ -92,9 +96,10 @@ def settled(logs, t0=2.0):
     return logs["t"] >= min(t0, logs["t"][-1] / 2)
 
 
-def run_metrics(logs, real_time_factor) -> dict:
-    """``METRICS`` of one run's logs (keys of ``quad_drake.signals``); NaN
-    for a log too short to tell."""
+def run_metrics(logs, real_time_factor, effort_limits=None) -> dict:
+    """``METRICS`` of one run's logs (keys of ``quad_drake.signals``) and
+    the robot's actuator ``effort_limits`` (N·m, 12, leg-major; the torque
+    limit metrics are NaN without them); NaN for a log too short to tell."""
     if len(logs["t"]) < 2:
         return {key: float("nan") for key in METRICS} | {
             "real_time_factor": float(real_time_factor)}
@@ -104,7 +109,8 @@ def run_metrics(logs, real_time_factor) -> dict:
     if is_walk(logs):
         force_counted = ((logs["contact_planned"] > 0.5)
                          & (logs["contact_meas"] > 0.5))[late]
-    late_torque = logs["tau_applied"][logs["t"] >= min(0.1, logs["t"][-1])]
+    after = logs["t"] >= min(0.1, logs["t"][-1])
+    late_torque = logs["tau_applied"][after]
     # Each sample stands for the interval to the next one.
     intervals = np.diff(logs["t"], append=logs["t"][-1])
     metrics = {
@@ -114,6 +120,7 @@ def run_metrics(logs, real_time_factor) -> dict:
         "max_tilt_deg": float(np.degrees(np.abs(logs["rpy_WB"][:, :2]).max())),
         "max_slip_m": max_slip(logs),
         "peak_torque_Nm": float(np.abs(late_torque).max()),
+        **torque_limit_metrics(logs["t"][after], logs["tau"][after], effort_limits),
         "infeasible_time_s": float(np.sum(intervals[logs["feasible"] < 0.5])),
         "real_time_factor": float(real_time_factor),
     }
@@ -124,6 +131,22 @@ def run_metrics(logs, real_time_factor) -> dict:
     if len(pushed) and pushed[-1] < len(logs["t"]) - 1:
         metrics |= recovery_metrics(logs, pushed)
     return metrics
+
+
+def torque_limit_metrics(t, tau, effort_limits) -> dict:
+    """The torque limit metrics of the commanded torques ``tau`` (n, 12)
+    sampled at ``t`` (n)."""
+    if effort_limits is None or len(t) < 2:
+        return {"torque_over_limit_fraction": float("nan"),
+                "torque_over_limit_longest_s": float("nan")}
+    over = np.any(np.abs(tau) > np.asarray(effort_limits, dtype=float), axis=1)
+    period = float(np.median(np.diff(t)))
+    longest = run = 0
+    for flag in over:
+        run = run + 1 if flag else 0
+        longest = max(longest, run)
+    return {"torque_over_limit_fraction": float(over.mean()),
+            "torque_over_limit_longest_s": longest * period}
 
 
 def recovery_metrics(logs, pushed) -> dict:

@@ -29,23 +29,28 @@ from pydrake.systems.framework import ValueProducer
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.conventions import LEG_NAMES, LEG_SIDES, NUM_JOINTS, NUM_LEGS
 from quad_drake.control.nominal_model import NominalModel
+from quad_drake.robot.similarity import Similarity, scaled
 from quad_drake.wiring import declare_constant_output
 
 
 @dataclass
 class ComputedTorque:
     """The computed-torque baseline (``controller: !ComputedTorque {...}``);
-    its model is the scenario's belief."""
+    its model is the scenario's belief. An unset gain is the paper robot's
+    scaled by dynamic similarity (``quad_drake.robot.similarity``)."""
 
-    # Stiffness K_p (1/s²).
-    kp: float = 2500.0
-    # Damping K_d (1/s).
-    kd: float = 100.0
+    # The paper robot's values and units (kg, m, s exponents).
+    SCALED = {"kp": (2500.0, (0, 0, -2)), "kd": (100.0, (0, 0, -1))}
+
+    # Stiffness K_p (1/s²); unset 2500 on the paper robot.
+    kp: float | None = None
+    # Damping K_d (1/s); unset 100.
+    kd: float | None = None
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
         for name in ("kp", "kd"):
-            if not getattr(self, name) > 0:
+            if getattr(self, name) is not None and not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be > 0, got {getattr(self, name)}")
         return self
 
@@ -103,7 +108,7 @@ class ComputedTorqueController(WitnessFreeLeafSystem):
         super().__init__()
         self._plant = believed_legs(nominal, theta)
         model_context = self._plant.CreateDefaultContext()
-        self._gains = gains.validate()
+        self._gains = scaled(gains, Similarity.of(nominal.description)).validate()
         plant = self._plant
         self._feet = [plant.GetFrameByName(f"{leg}_foot") for leg in LEG_NAMES]
         self._hips = [plant.GetFrameByName(f"{leg}_hip_frame") for leg in LEG_NAMES]

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from quad_drake.robot.similarity import scaled
+
 
 @dataclass
 class FuzzyConfig:
@@ -26,10 +28,16 @@ class FuzzyConfig:
     num_memberships: int = 3
     # Half-range of the joint-angle centres about the stance angle (rad).
     q_span: float = 0.5
-    # Half-range of the reference velocity q̇_r centres about 0 (rad/s).
-    qdot_span: float = 2.0
-    # Half-range of the reference acceleration q̈_r centres about 0 (rad/s²).
-    qddot_span: float = 20.0
+    # The paper robot's values and units (kg, m, s exponents) of the spans a
+    # config may leave unset (quad_drake.robot.similarity).
+    SCALED = {"qdot_span": (2.0, (0, 0, -1)), "qddot_span": (20.0, (0, 0, -2))}
+
+    # Half-range of the reference velocity q̇_r centres about 0 (rad/s);
+    # unset 2 on the paper robot, scaled by similarity.
+    qdot_span: float | None = None
+    # Half-range of the reference acceleration q̈_r centres about 0
+    # (rad/s²); unset 20, scaled.
+    qddot_span: float | None = None
     # Gaussian width as a multiple of the spacing between centres.
     width: float = 1.0
 
@@ -37,7 +45,7 @@ class FuzzyConfig:
         if self.num_memberships < 2:
             raise ValueError("num_memberships: must be at least 2")
         for name in ("q_span", "qdot_span", "qddot_span", "width"):
-            if not getattr(self, name) > 0:
+            if getattr(self, name) is not None and not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be > 0")
         return self
 
@@ -80,7 +88,7 @@ class FuzzyApproximator:
     ``q_middle`` (J,) is the centre of each joint's angle range (rad)."""
 
     def __init__(self, config: FuzzyConfig, q_middle):
-        config.validate()
+        config = scaled(config).validate()
         nu = config.num_memberships
         self.num_joints = len(q_middle)
         self.nu = nu

@@ -85,6 +85,7 @@ from quad_drake.control.kinematics import JACOBIAN_TABLE
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import (
     LEG_SIDES, NUM_JOINTS, NUM_LEGS, P_BH)
+from quad_drake.robot.similarity import Similarity, scaled
 from quad_drake.statics import null_space_projector
 
 # Step of the forward difference for dĴ/dt q̇_r along q̇ (s).
@@ -94,33 +95,46 @@ _JDOT_STEP = 1e-6
 @dataclass
 class FuzzyAdaptive:
     """The paper's controller (``controller: !FuzzyAdaptive {...}``), with
-    the gains of Sec. V by default."""
+    the gains of Sec. V by default. A gain left unset is the paper's value
+    scaled to the robot by dynamic similarity (``quad_drake.robot.similarity``;
+    the paper robot's are the printed values)."""
 
-    # Γ¹, adaptation gain of Θ¹ (29).
-    gamma1: float = 100.0
-    # Γ², adaptation gain of Θ² (30).
-    gamma2: float = 100.0
-    # Ω, adaptation gain of the link lengths θ̂ (41) (1/(N·s)); 0 turns (41) off.
-    omega: float = 10.0
-    # K_f, gain of the force projection error e_J (32).
+    # The paper's values and units (kg, m, s exponents) of the scaled gains.
+    SCALED = {"gamma1": (100.0, (1, 2, -2)), "gamma2": (100.0, (1, 2, -2)),
+              "omega": (10.0, (-1, -1, 1)), "K_x": (150.0, (1, 0, -1)),
+              "Lambda": (100.0, (0, 0, -1)), "K_force_integral": (0.0, (0, 0, -1)),
+              "omega_J": (0.0, (0, 0, -1))}
+
+    # Γ¹, adaptation gain of Θ¹ (29) (N·m: Θ̇ = −Γ ξ s); unset 100 on the paper robot.
+    gamma1: float | None = None
+    # Γ², adaptation gain of Θ² (30) (N·m); unset 100.
+    gamma2: float | None = None
+    # Ω, adaptation gain of the link lengths θ̂ (41) (1/(N·s)); 0 turns (41)
+    # off; unset 10.
+    omega: float | None = None
+    # K_f, gain of the force projection error e_J (32) (dimensionless).
     K_f: float = 10.0
-    # K_x, task-space feedback gain (N·s/m), must exceed 1/2.
-    K_x: float = 150.0
-    # Λ, sliding-surface gain (1/s).
-    Lambda: float = 100.0
+    # K_x, task-space feedback gain (N·s/m), must exceed 1/2; unset 150.
+    K_x: float | None = None
+    # Λ, sliding-surface gain (1/s); unset 100.
+    Lambda: float | None = None
     # Not in the paper: integral force feedback k_I (1/s), η̇ = k_I (F_d − F),
-    # u ⊃ −Ĵᵀ η; 0 (the default) is the paper's law.
-    K_force_integral: float = 0.0
+    # u ⊃ −Ĵᵀ η; 0 (unset) is the paper's law.
+    K_force_integral: float | None = None
     # Not in the paper: Ω_J (1/s), a length-identification term driven by
     # the force projection error, the normalized gradient θ̂̇_i ⊃ −Ω_J
-    # (F_iᵀ B_i)ᵀ e_J,i / (1 N² + ‖F_iᵀ B_i‖²) (module docstring); 0 (the
-    # default) is the paper's law (41).
-    omega_J: float = 0.0
+    # (F_iᵀ B_i)ᵀ e_J,i / (1 N² + ‖F_iᵀ B_i‖²) (module docstring); 0 (unset)
+    # is the paper's law (41).
+    omega_J: float | None = None
     # The fuzzy approximator's membership functions.
     fuzzy: FuzzyConfig = field(default_factory=FuzzyConfig)
 
     def validate(self):
-        """Raises ValueError naming the first unusable field."""
+        """Raises ValueError naming the first unusable field (of the gains
+        as the paper robot would use them: scaling keeps every sign)."""
+        if any(getattr(self, name) is None for name in self.SCALED) or any(
+                getattr(self.fuzzy, name) is None for name in self.fuzzy.SCALED):
+            return scaled(self).validate()
         for name in ("gamma1", "gamma2", "Lambda"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be > 0")
@@ -147,7 +161,8 @@ class FuzzyAdaptive:
         ``torque_sensing`` "none", the law without e_J (the controller's
         ``torque_sensor`` argument)."""
         return FuzzyAdaptiveController(
-            nominal.stance_joint_positions(), nominal.believed_lengths(kinematic_error), self,
+            nominal.stance_joint_positions(), nominal.believed_lengths(kinematic_error),
+            scaled(self, Similarity.of(nominal.description)),
             torque_sensor=torque_sensing == "contact", p_BH=nominal.p_BH())
 
 
@@ -240,7 +255,7 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         super().__init__()
         # The believed hips in the trunk frame (m, (4, 3); default the paper robot's).
         self._p_BH = np.asarray(p_BH, dtype=float).reshape(NUM_LEGS, 3)
-        gains = (gains or FuzzyAdaptive()).validate()
+        gains = scaled(gains or FuzzyAdaptive()).validate()
         if not torque_sensor:
             # Without e_J: no K_f e_J term and no descent of e_J.
             gains = dataclasses.replace(gains, K_f=0.0, omega_J=0.0)

@@ -8,23 +8,28 @@ from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.kinematics import foot_jacobian, inverse_kinematics, joint_statics
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 from quad_drake.control.nominal_model import NominalModel
+from quad_drake.robot.similarity import Similarity, scaled
 from quad_drake.wiring import declare_constant_output
 
 
 @dataclass
 class PdGravity:
     """The joint PD + gravity baseline (``controller: !PdGravity {...}``);
-    the same gains for all 12 joints."""
+    the same gains for all 12 joints. An unset gain is the paper robot's
+    scaled by dynamic similarity (``quad_drake.robot.similarity``)."""
 
-    # Proportional gain (N·m/rad).
-    kp: float = 3000.0
-    # Derivative gain (N·m·s/rad).
-    kd: float = 100.0
+    # The paper robot's values and units (kg, m, s exponents).
+    SCALED = {"kp": (3000.0, (1, 2, -2)), "kd": (100.0, (1, 2, -1))}
+
+    # Proportional gain (N·m/rad); unset 3000 on the paper robot.
+    kp: float | None = None
+    # Derivative gain (N·m·s/rad); unset 100.
+    kd: float | None = None
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
         for name in ("kp", "kd"):
-            if not getattr(self, name) >= 0:
+            if getattr(self, name) is not None and not getattr(self, name) >= 0:
                 raise ValueError(f"{name}: must be >= 0, got {getattr(self, name)}")
         return self
 
@@ -57,7 +62,7 @@ class JointPdGravityController(WitnessFreeLeafSystem):
 
     def __init__(self, nominal: NominalModel, theta, gains: PdGravity = PdGravity()):
         super().__init__()
-        gains.validate()
+        gains = scaled(gains, Similarity.of(nominal.description)).validate()
         self._gains = gains
         self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
         self._weights, self._off_axis = nominal.gravity_weights()

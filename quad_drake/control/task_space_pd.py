@@ -10,6 +10,7 @@ import numpy as np
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.kinematics import joint_statics
 from quad_drake.control.nominal_model import NominalModel
+from quad_drake.robot.similarity import Similarity, scaled
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 from quad_drake.wiring import declare_constant_output
 
@@ -17,18 +18,22 @@ from quad_drake.wiring import declare_constant_output
 @dataclass
 class TaskSpacePd:
     """The task-space PD baseline (``controller: !TaskSpacePd {...}``), the
-    same gains on every foot axis."""
+    same gains on every foot axis. An unset gain is the paper robot's
+    scaled by dynamic similarity (``quad_drake.robot.similarity``)."""
 
-    # Stiffness (N/m).
-    kp: float = 20000.0
-    # Damping (N·s/m).
-    kd: float = 200.0
+    # The paper robot's values and units (kg, m, s exponents).
+    SCALED = {"kp": (20000.0, (1, 0, -2)), "kd": (200.0, (1, 0, -1))}
+
+    # Stiffness (N/m); unset 20000 on the paper robot.
+    kp: float | None = None
+    # Damping (N·s/m); unset 200.
+    kd: float | None = None
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
         for name in ("kp", "kd"):
             value = getattr(self, name)
-            if not 0 <= value < np.inf:
+            if value is not None and not 0 <= value < np.inf:
                 raise ValueError(f"{name}: must be a finite number >= 0, got {value}")
         return self
 
@@ -52,7 +57,7 @@ class TaskSpacePdController(WitnessFreeLeafSystem):
 
     def __init__(self, nominal: NominalModel, theta, gains: TaskSpacePd = TaskSpacePd()):
         super().__init__()
-        self._gains = gains.validate()
+        self._gains = scaled(gains, Similarity.of(nominal.description)).validate()
         self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
         self._weights, self._off_axis = nominal.gravity_weights()
         self._g_H = np.array([0.0, 0.0, -nominal.gravity])

@@ -47,6 +47,7 @@ from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 from quad_drake.forces.distribution import InequalityConstraints, add_admissible_set
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.framework import WitnessFreeLeafSystem
+from quad_drake.robot.similarity import Similarity, scaled
 from quad_drake.statics import flat_grasp_matrix
 from quad_drake.wiring import declare_constant_output
 
@@ -54,30 +55,41 @@ from quad_drake.wiring import declare_constant_output
 @dataclass
 class BalanceQp:
     """The QP balance controller (``controller: !BalanceQp {...}``; module
-    docstring)."""
+    docstring). An unset gain or weight is the paper robot's scaled by
+    dynamic similarity (``quad_drake.robot.similarity``)."""
+
+    # The paper robot's values and units (kg, m, s exponents).
+    SCALED = {"kp_linear": (100.0, (0, 0, -2)), "kd_linear": (20.0, (0, 0, -1)),
+              "kp_angular": (100.0, (0, 0, -2)), "kd_angular": (20.0, (0, 0, -1)),
+              "kp_swing": (5000.0, (1, 0, -2)), "kd_swing": (100.0, (1, 0, -1)),
+              "min_normal_N": (10.0, (1, 1, -2)), "force_weight": (1.0, (-2, -2, 4)),
+              "moment_weight": (10.0, (-2, -4, 4)), "alpha": (1.0e-4, (-2, -2, 4)),
+              "beta": (1.0e-4, (-2, -2, 4))}
 
     # Trunk position stiffness K_p (1/s²) and damping K_d (1/s), as
-    # accelerations (× the believed mass).
-    kp_linear: float = 100.0
-    kd_linear: float = 20.0
+    # accelerations (× the believed mass); unset 100 and 20 on the paper robot.
+    kp_linear: float | None = None
+    kd_linear: float | None = None
     # Orientation stiffness K_R (1/s²) and damping K_ω (1/s), as angular
-    # accelerations (× the believed inertia).
-    kp_angular: float = 100.0
-    kd_angular: float = 20.0
-    # Swing feet's PD in the hip frames: stiffness (N/m) and damping (N·s/m).
-    kp_swing: float = 5000.0
-    kd_swing: float = 100.0
+    # accelerations (× the believed inertia); unset 100 and 20.
+    kp_angular: float | None = None
+    kd_angular: float | None = None
+    # Swing feet's PD in the hip frames: stiffness (N/m) and damping
+    # (N·s/m); unset 5000 and 100.
+    kp_swing: float | None = None
+    kd_swing: float | None = None
     # Least normal force of a foot in full stance (N), scaled by its load
-    # weight: a barely loaded stance foot lifts under the model's errors.
-    min_normal_N: float = 10.0
+    # weight: a barely loaded stance foot lifts under the model's errors;
+    # unset 10.
+    min_normal_N: float | None = None
     # Weights of the wrench error's force rows (1/N²) and moment rows
-    # (1/(N·m)²) in S.
-    force_weight: float = 1.0
-    moment_weight: float = 10.0
+    # (1/(N·m)²) in S; unset 1 and 10.
+    force_weight: float | None = None
+    moment_weight: float | None = None
     # α: the forces' size (1/N², per unit of load weight); β: their change
-    # from the last solve (1/N²).
-    alpha: float = 1.0e-4
-    beta: float = 1.0e-4
+    # from the last solve (1/N²); unset 1e-4 each.
+    alpha: float | None = None
+    beta: float | None = None
     # Rate of the QP (Hz), rounded to whole plant steps (500 Hz: every 2 ms
     # of a 1 ms plant, every 1.5 ms step of a 1.5 ms plant).
     rate: float = 500.0
@@ -90,11 +102,11 @@ class BalanceQp:
         for name in ("kp_linear", "kd_linear", "kp_angular", "kd_angular", "kp_swing",
                      "kd_swing", "min_normal_N", "alpha", "beta"):
             value = getattr(self, name)
-            if not 0 <= value < np.inf:
+            if value is not None and not 0 <= value < np.inf:
                 raise ValueError(f"{name}: must be a finite number >= 0, got {value}")
         for name in ("force_weight", "moment_weight", "rate"):
             value = getattr(self, name)
-            if not 0 < value < np.inf:
+            if value is not None and not 0 < value < np.inf:
                 raise ValueError(f"{name}: must be a finite number > 0, got {value}")
         return self
 
@@ -162,7 +174,8 @@ class BalanceQpController(WitnessFreeLeafSystem):
     def __init__(self, nominal: NominalModel, theta, gains: BalanceQp, force_problem: dict,
                  plant_step):
         super().__init__()
-        self._gains = gains.validate()
+        gains = scaled(gains, Similarity.of(nominal.description)).validate()
+        self._gains = gains
         self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
         self._weights, self._off_axis = nominal.gravity_weights()
         self._p_BH = nominal.p_BH()

@@ -37,9 +37,11 @@ def run_one(run_id, scenario_yaml, point, controller, seed, runs_dir):
     record = {"id": run_id, "point": point, "controller": controller, "seed": seed,
               "scenario": scenario_yaml}
     try:
-        result = simulate(scenario_from_yaml(scenario_yaml, f"run {run_id}"))
+        scenario = scenario_from_yaml(scenario_yaml, f"run {run_id}")
+        result = simulate(scenario)
         logs = result.logs
-        metrics = run_metrics(logs, result.simulated_time / max(result.wall_time, 1e-9))
+        metrics = run_metrics(logs, result.simulated_time / max(result.wall_time, 1e-9),
+                              scenario.description().effort_limits)
         metrics["contact_lost"] = contact_lost(logs)
         metrics["simulated_time"] = result.simulated_time
         record.update(status=result.status, metrics={

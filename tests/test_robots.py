@@ -1,0 +1,79 @@
+"""The paper's method on robots of its leg class other than its own: the A1
+stands `a1_stand_push`, and so do the Go1 and a URDF the project never
+shipped with only `robot` changed (every gain the scenario leaves unset
+scaled by dynamic similarity)."""
+
+import json
+
+import numpy as np
+import pytest
+
+from conftest import named_scenario
+from quad_drake.analysis.metrics import run_metrics
+from quad_drake.robot.config import Robot
+from quad_drake.robot.similarity import PAPER, Similarity, scaled
+from quad_drake.robot.description import described
+from quad_drake.simulation import simulate
+
+from robot_models import unseen_robot_field, unseen_urdf
+
+
+def stood(scenario):
+    result = simulate(scenario)
+    assert result.status == "completed", result.status
+    logs = result.logs
+    metrics = run_metrics(logs, 1.0, scenario.description().effort_limits)
+    return logs, metrics
+
+
+def check_stood(logs, metrics):
+    # The issue's bounds: tilt ≤ 3°, slip ≤ 1 cm per stance, commanded
+    # torques over the limits at ≤ 0.1 % of samples, never 10 ms at a time;
+    # and four feet down throughout.
+    assert metrics["max_tilt_deg"] <= 3.0
+    assert metrics["max_slip_m"] <= 0.01
+    assert metrics["torque_over_limit_fraction"] <= 0.001
+    assert metrics["torque_over_limit_longest_s"] <= 0.01
+    assert np.all(logs["contact"][logs["t"] > 0.1] > 0.5)
+
+
+def test_the_a1_stands_its_push_10_s():
+    scenario = named_scenario("a1_stand_push")
+    logs, metrics = stood(scenario)
+    check_stood(logs, metrics)
+    # Measured 2026-12-18: tilt 0.008°, feet < 0.05 mm, 5.2 N·m at most of
+    # 33.5; the bounds are 10× those (the feet: 1 mm), far inside the issue's.
+    assert metrics["max_tilt_deg"] < 0.08
+    assert metrics["foot_rms_m"] < 1e-3
+    assert metrics["peak_torque_Nm"] < 33.5
+
+
+@pytest.mark.parametrize("robot", ["go1", "unseen"])
+def test_other_robots_stand_the_same_scenario_with_only_robot_changed(robot, tmp_path):
+    if robot == "unseen":
+        field = unseen_robot_field(unseen_urdf(tmp_path / "unseen.urdf"))
+    else:
+        field = {"model": robot}
+    scenario = named_scenario("a1_stand_push", "{duration: 5.0, robot: %s}" % json.dumps(field))
+    logs, metrics = stood(scenario)
+    check_stood(logs, metrics)
+
+
+def test_unset_gains_scale_by_dynamic_similarity_and_are_the_paper_s_on_it():
+    from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
+    from quad_drake.control.pd_gravity import PdGravity
+
+    a1 = Similarity.of(described(Robot(model="a1")))
+    assert a1.mass == pytest.approx(12.453 / 29.96)
+    assert a1.length == pytest.approx(0.2)
+    # N·m/rad: μℓ; N·s/m: μ/√ℓ; 1/s: 1/√ℓ.
+    assert scaled(PdGravity(), a1).kp == pytest.approx(3000.0 * a1.mass * a1.length)
+    law = scaled(FuzzyAdaptive(K_x=80.0), a1)
+    assert law.K_x == 80.0  # a gain the config states is used as given
+    assert law.Lambda == pytest.approx(100.0 / np.sqrt(0.2))
+    assert law.fuzzy.qddot_span == pytest.approx(20.0 / 0.2)
+    # On the paper robot every factor is exactly 1.
+    assert Similarity.of(described(Robot())) == PAPER
+    assert scaled(FuzzyAdaptive()) == FuzzyAdaptive(
+        gamma1=100.0, gamma2=100.0, omega=10.0, K_x=150.0, Lambda=100.0,
+        K_force_integral=0.0, omega_J=0.0, fuzzy=scaled(FuzzyAdaptive().fuzzy))

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from conftest import named_scenario
+from quad_drake.robot.similarity import scaled
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import stance_feet_H, stance_joint_positions
 from quad_drake.forces.balance_qp import BalanceQp, BalanceQpController, rotation_log
@@ -46,7 +47,7 @@ def test_at_its_plan_it_carries_the_believed_weight_on_every_foot():
 
 
 def test_a_position_error_asks_for_its_stiffness_and_a_foot_out_of_the_load_gets_nothing():
-    gains = BalanceQp(kp_linear=100.0)
+    gains = scaled(BalanceQp(kp_linear=100.0))
     system, context = controller_at_stance(gains, p_error=np.array([0.01, 0.0, 0.0]))
     W, _ = system.desired_wrench(context)
     assert W[0] == pytest.approx(MASS * 100.0 * 0.01)

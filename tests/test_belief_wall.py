@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from conftest import named_scenario
+from quad_drake.robot.similarity import scaled
 from quad_drake.control.computed_torque import ComputedTorque
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
 from quad_drake.control.pd_gravity import PdGravity
@@ -17,8 +18,11 @@ from quad_drake.plant.model import Payload
 from quad_drake.robot.config import SHIPPED, Robot
 from quad_drake.station import MEASURED_PORTS, build_diagram
 
-CONTROLLERS = [FuzzyAdaptive(K_f=1.0, omega=0.003, K_force_integral=20.0, omega_J=2.0),
-               PdGravity(), TaskSpacePd(), ComputedTorque()]
+# Every gain stated (a gain left unset scales with the robot's description,
+# like an unset belief).
+CONTROLLERS = [scaled(config) for config in (
+    FuzzyAdaptive(K_f=1.0, omega=0.003, K_force_integral=20.0, omega_J=2.0),
+    PdGravity(), TaskSpacePd(), ComputedTorque())]
 # The belief's systems: the estimators, the motion, the force optimizer's
 # chain and the controller.
 BELIEF = {"foot_estimator", "contact_estimator", "motion", "push_observer", "desired_wrench",

@@ -6,12 +6,14 @@ import numpy as np
 import pytest
 
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive, FuzzyAdaptiveController
+from quad_drake.robot.similarity import scaled
 from quad_drake.control.kinematics import foot_jacobian
 from quad_drake.conventions import stance_feet_H, stance_joint_positions
 
 TRUE_THETA = np.tile([0.4, 1.0, 1.0], (4, 1))
-GAINS = FuzzyAdaptive(gamma1=70.0, gamma2=40.0, omega=3.0, K_f=2.0,
-                           K_x=150.0, Lambda=100.0, K_force_integral=15.0)
+# Every gain stated (the fuzzy spans the paper robot's, scaled() fills them).
+GAINS = scaled(FuzzyAdaptive(gamma1=70.0, gamma2=40.0, omega=3.0, K_f=2.0,
+                             K_x=150.0, Lambda=100.0, K_force_integral=15.0))
 
 
 def fixed_controller(seed):

@@ -5,6 +5,7 @@ import pytest
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
 from conftest import named_scenario
+from quad_drake.robot.similarity import scaled
 from quad_drake.station import build_diagram
 from quad_drake.simulation import simulate
 
@@ -158,7 +159,7 @@ def test_lyapunov_function_of_eq_35_decreases_on_the_rig():
     # least-squares fit of Ξ on the visited states (the bases are nearly
     # collinear there, so the plain fit has enormous, meaningless entries).
     scenario, r = rig_samples(1.3)
-    gains = scenario.controller
+    gains = scaled(scenario.controller)  # the paper robot's: unset gains as printed
     window = r["t"] >= 0.3  # after lift-off
     A, b = r["features"][window], r["Xi"][window]
     Theta_star = np.stack([np.linalg.solve(A[:, j].T @ A[:, j] + np.eye(A.shape[2]),

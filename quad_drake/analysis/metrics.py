@@ -120,7 +120,7 @@ def run_metrics(logs, real_time_factor, effort_limits=None) -> dict:
         "max_tilt_deg": float(np.degrees(np.abs(logs["rpy_WB"][:, :2]).max())),
         "max_slip_m": max_slip(logs),
         "peak_torque_Nm": float(np.abs(late_torque).max()),
-        **torque_limit_metrics(logs["t"][after], logs["tau"][after], effort_limits),
+        **torque_limit_metrics(logs, after, effort_limits),
         "infeasible_time_s": float(np.sum(intervals[logs["feasible"] < 0.5])),
         "real_time_factor": float(real_time_factor),
     }
@@ -133,13 +133,14 @@ def run_metrics(logs, real_time_factor, effort_limits=None) -> dict:
     return metrics
 
 
-def torque_limit_metrics(t, tau, effort_limits) -> dict:
-    """The torque limit metrics of the commanded torques ``tau`` (n, 12)
-    sampled at ``t`` (n)."""
+def torque_limit_metrics(logs, after, effort_limits) -> dict:
+    """The torque limit metrics of the commanded torques (``tau``) at the
+    samples ``after`` (a mask)."""
+    t = logs["t"][after]
     if effort_limits is None or len(t) < 2:
         return {"torque_over_limit_fraction": float("nan"),
                 "torque_over_limit_longest_s": float("nan")}
-    over = np.any(np.abs(tau) > np.asarray(effort_limits, dtype=float), axis=1)
+    over = np.any(np.abs(logs["tau"][after]) > np.asarray(effort_limits, dtype=float), axis=1)
     period = float(np.median(np.diff(t)))
     longest = run = 0
     for flag in over:

@@ -134,7 +134,8 @@ class FuzzyAdaptive:
         as the paper robot would use them: scaling keeps every sign)."""
         if any(getattr(self, name) is None for name in self.SCALED) or any(
                 getattr(self.fuzzy, name) is None for name in self.fuzzy.SCALED):
-            return scaled(self).validate()
+            scaled(self).validate()
+            return self
         for name in ("gamma1", "gamma2", "Lambda"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be > 0")

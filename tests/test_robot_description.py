@@ -106,18 +106,24 @@ def _foot_point(plant, description, leg):
     return frame.body(), X_FB.multiply(p_BF)
 
 
-def test_gravity_torques_are_drakes(case):
-    description, plant = case
+def gravity_samples(description, plant, seed):
+    """(q, X_WB, g_B, Drake's canonical gravity torques, plant context) at
+    ``SAMPLES`` random configurations and trunk poses."""
     context = plant.CreateDefaultContext()
-    rng = np.random.default_rng(1)
+    rng = np.random.default_rng(seed)
     v_start = [plant.GetJointByName(n).velocity_start() for n in description.joint_names]
     g_W = plant.gravity_field().gravity_vector()
     for _ in range(SAMPLES):
         q = rng.uniform(-np.pi, np.pi, 12)
         X_WB = _pose(plant, context, description, q, rng)
         tau_drake = plant.CalcGravityGeneralizedForces(context)[v_start] * description.joint_signs
+        yield q, X_WB, X_WB.rotation().inverse().multiply(g_W), tau_drake, context
+
+
+def test_gravity_torques_are_drakes(case):
+    description, plant = case
+    for q, _, g_B, tau_drake, _ in gravity_samples(description, plant, 1):
         _, J_w = leg_kinematics(q, description.gravity_offsets)
-        g_B = X_WB.rotation().inverse().multiply(g_W)
         tau = np.einsum("lij,i->lj", J_w, g_B).ravel()
         np.testing.assert_allclose(tau, tau_drake, rtol=0, atol=1e-12)
 
@@ -129,17 +135,9 @@ def test_the_belief_without_errors_has_drakes_gravity_torques_and_centre_of_mass
     nominal = NominalModel().resolve(description)
     weights, off_axis = nominal.gravity_weights()
     com = NominalCom(nominal)
-    context = plant.CreateDefaultContext()
-    rng = np.random.default_rng(3)
-    v_start = [plant.GetJointByName(n).velocity_start() for n in description.joint_names]
-    g_W = plant.gravity_field().gravity_vector()
-    for _ in range(SAMPLES):
-        q = rng.uniform(-np.pi, np.pi, 12)
-        X_WB = _pose(plant, context, description, q, rng)
-        g_B = X_WB.rotation().inverse().multiply(g_W)
+    for q, X_WB, g_B, tau_drake, context in gravity_samples(description, plant, 3):
         tau = leg_gravity_torque(q.reshape(4, 3), nominal.theta(), weights, g_B,
                                  off_axis=off_axis)
-        tau_drake = plant.CalcGravityGeneralizedForces(context)[v_start] * description.joint_signs
         np.testing.assert_allclose(tau.ravel(), tau_drake, rtol=0, atol=1e-12)
         np.testing.assert_allclose(X_WB.multiply(com(q)),
                                    plant.CalcCenterOfMassPositionInWorld(context),

@@ -140,6 +140,30 @@ a1_stand_push: &a1_stand_push
     sample_period: 5.0e-3
   log_rate: 200.0
 
+# `a1_stand_push` under realistic uncertainty. The truth is menagerie's A1
+# (models/a1/); the belief is Unitree's older public file (unitree_ros:
+# trunk 6.0 kg, hips at (±0.1805, ±0.047) m, lateral offset 0.0838 m), with
+# `paper_realistic`'s per-leg, per-link length errors on top, its sensor
+# noise, the push estimated, the feet from the encoders and no joint-torque
+# sensor (the A1 has none).
+a1_realistic:
+  <<: *a1_stand_push
+  foot_sensing: encoders
+  torque_sensing: none
+  kinematic_error: [0.08, 0.10, -0.05, -0.06, 0.12, 0.07,
+                    0.10, -0.04, 0.09, -0.09, 0.06, 0.11]
+  nominal_model:
+    trunk_mass: 6.0
+    hip_positions: [0.1805, 0.047, 0.0]
+    link_lengths: [0.0838, 0.2, 0.2]
+  push_knowledge: estimated
+  sensor_noise:
+    q_std: 5.0e-4
+    v_std: 0.02
+    force_std: 1.0
+    gyro_std: 0.005
+    accel_std: 0.05
+
 # The statically stable crawl the paper is framed for (Sec. III): legs
 # swing one at a time (RL, FL, RR, FR) at 0.1 m/s, 0.5 m per cycle, three
 # cycles (15 s of walking, the four-leg stance again at 20.65 s), three-

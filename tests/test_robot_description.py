@@ -13,6 +13,7 @@ from pydrake.multibody.tree import JacobianWrtVariable
 
 from quad_drake.control.kinematics import foot_jacobian, foot_position, leg_gravity_torque
 from quad_drake.control.nominal_model import NominalModel
+from quad_drake.forces.balance_qp import composite_inertia
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.conventions import LEG_NAMES, PAPER_LINK_LENGTHS, P_BH, stance_joint_positions
 from quad_drake.leg_chain import leg_kinematics
@@ -142,6 +143,26 @@ def test_the_belief_without_errors_has_drakes_gravity_torques_and_centre_of_mass
         np.testing.assert_allclose(X_WB.multiply(com(q)),
                                    plant.CalcCenterOfMassPositionInWorld(context),
                                    rtol=0, atol=1e-12)
+
+
+def test_the_belief_s_composite_inertia_is_drakes_at_the_stance(case):
+    # The balance QP's I_B: the believed trunk and links about the whole
+    # robot's CoM, which without errors is the model's own.
+    description, plant = case
+    nominal = NominalModel().resolve(description)
+    context = plant.CreateDefaultContext()
+    _pose(plant, context, description, description.stance_joint_positions(),
+          np.random.default_rng(4))
+    B = plant.GetBodyByName(description.trunk_body).body_frame()
+    M = plant.CalcSpatialInertia(context, B, plant.GetBodyIndices(
+        plant.GetBodyByName(description.trunk_body).model_instance()))
+    I_drake = M.Shift(M.get_com()).CalcRotationalInertia().CopyToFullMatrix3()
+    I_belief = composite_inertia(nominal, nominal.theta())
+    # The paper robot's belief takes its trunk as the box its URDF prints to
+    # six decimals (DATASHEETS): 1e-6 kg·m² apart there.
+    np.testing.assert_allclose(I_belief, I_drake, rtol=0,
+                               atol=1e-5 if description.robot.model.endswith(
+                                   "quadruped.urdf") else 1e-12)
 
 
 def test_mass_and_centre_of_mass_are_drakes(case):

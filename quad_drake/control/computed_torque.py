@@ -66,12 +66,12 @@ def believed_legs(nominal: NominalModel, theta):
     the hips (trunk-aligned, the trunk welded to the world), joints
     ``<leg>_hip_abad`` (x), ``_hip_pitch`` and ``_knee`` (y), leg-major in
     q, link k of length θ_k (``theta`` (4, 3), m) with the nominal mass,
-    principal inertia and its believed CoM (``NominalModel.com_scales``:
+    inertia and its believed CoM (``NominalModel.com_scales``:
     along the link at its fraction of the length θ_k, plus its off-axis
     part), and a ``<leg>_foot`` frame at the shank's end; gravity
     −``nominal.gravity`` along z."""
     theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
-    inertias = np.asarray(nominal.link_inertias, dtype=float).reshape(3, 3)
+    inertias = nominal.leg_inertias()
     masses = nominal.leg_masses()
     scales, off_axis = nominal.com_scales()
     p_BH = nominal.p_BH()
@@ -88,7 +88,7 @@ def believed_legs(nominal: NominalModel, theta):
                 ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0]))):
             body = plant.AddRigidBody(f"{name}_{link}", SpatialInertia.MakeFromCentralInertia(
                 masses[leg, k], scales[leg, k, k] * np.array(ends[k]) + off_axis[leg, k],
-                RotationalInertia(*inertias[k])))
+                RotationalInertia(*inertias[leg, k])))
             plant.AddJoint(RevoluteJoint(f"{name}_{joint}", parent, body.body_frame(), axis))
             parent = plant.AddFrame(FixedOffsetFrame(
                 f"{name}_{'foot' if k == 2 else link + '_end'}", body.body_frame(),

@@ -43,9 +43,10 @@ class NominalModel:
     # joints themselves unless a lateral offset sits below the hip): (x, y,
     # z) of each; 9 (every leg, the y mirrored for right legs) or 36.
     link_coms: list[float] | None = None
-    # Each link's principal moments of inertia about its CoM (kg·m²): Ixx,
-    # Iyy, Izz of the hip, then the thigh, then the calf (the diagonal of
-    # the description's, in the trunk frame at q = 0); 9.
+    # Each link's inertia about its CoM in the trunk frame at q = 0
+    # (kg·m²), the hip's, then the thigh's, then the calf's: 9 (Ixx, Iyy,
+    # Izz of each, every leg), 18 (Ixx, Iyy, Izz, Ixy, Ixz, Iyz of each,
+    # every leg, mirrored in y for right legs) or 72 (per leg).
     link_inertias: list[float] | None = None
     # Trunk mass (kg), with what is welded to it.
     trunk_mass: float | None = None
@@ -81,7 +82,7 @@ class NominalModel:
         values = dict(
             link_lengths=_per_leg(d.theta), link_masses=_per_leg(d.link_masses),
             link_coms=_per_leg_coms(_coms_from_link_starts(d)),
-            link_inertias=np.array([np.diag(d.link_inertias[0, k]) for k in range(3)]).ravel(),
+            link_inertias=_per_leg_inertias(d.link_inertias),
             trunk_mass=d.trunk_mass, trunk_com_B=np.array(d.trunk_com_B),
             trunk_inertia=_six(d.trunk_inertia_B), hip_positions=_hips(d.p_BH),
             foot_radius=float(d.foot_radii[0]), trunk_size=None)
@@ -116,14 +117,17 @@ class NominalModel:
             raise ValueError(f"link_lengths: must be > 0, got {self.link_lengths}")
         if not min(self.link_masses) > 0:
             raise ValueError(f"link_masses: must be > 0, got {self.link_masses}")
-        inertias = np.asarray(self.link_inertias, dtype=float)
-        if inertias.shape != (9,) or not np.all((inertias > 0) & np.isfinite(inertias)):
-            raise ValueError(f"link_inertias: must be 9 finite numbers > 0 (Ixx, Iyy, Izz "
-                             f"per link), got {self.link_inertias}")
-        for k, (a, b, c) in enumerate(inertias.reshape(3, 3)):
-            if not (a + b >= c and b + c >= a and c + a >= b):
-                raise ValueError(f"link_inertias: link {k + 1}'s moments {[a, b, c]} "
-                                 f"violate the triangle inequality")
+        if len(self.link_inertias) not in (9, 18, 72) or not np.all(np.isfinite(
+                np.asarray(self.link_inertias, dtype=float))):
+            raise ValueError(f"link_inertias: must be 9, 18 or 72 finite numbers, got "
+                             f"{len(self.link_inertias)}")
+        for leg, links in enumerate(self.leg_inertias()):
+            for k, six in enumerate(links):
+                moments = np.linalg.eigvalsh(_matrix(six))
+                a, b, c = moments
+                if not (a > 0 and a + b >= c - 1e-12 * c):
+                    raise ValueError(f"link_inertias: link {k + 1} of leg {leg + 1} is not a "
+                                     f"physical inertia (principal moments {moments.tolist()})")
         for name in ("trunk_mass", "gravity", "foot_radius"):
             if not 0 < getattr(self, name) < np.inf:
                 raise ValueError(f"{name}: must be a finite number > 0, got {getattr(self, name)}")
@@ -175,6 +179,19 @@ class NominalModel:
         if hips.size == 3:
             return hips * np.array([[1, 1, 1], [1, -1, 1], [-1, 1, 1], [-1, -1, 1]])
         return hips.reshape(NUM_LEGS, 3)
+
+    def leg_inertias(self) -> np.ndarray:
+        """Each link's inertia about its CoM in the trunk frame at q = 0,
+        (4, 3, 6) (kg·m²): Ixx, Iyy, Izz, Ixy, Ixz, Iyz."""
+        inertias = np.asarray(self.link_inertias, dtype=float)
+        if inertias.size == 9:
+            return np.broadcast_to(np.concatenate([inertias.reshape(3, 3), np.zeros((3, 3))],
+                                                  axis=1), (NUM_LEGS, 3, 6)).copy()
+        if inertias.size == 18:
+            mirror = np.ones((NUM_LEGS, 3, 6))
+            mirror[1::2, :, [3, 5]] = -1.0  # right legs: Ixy, Iyz change sign
+            return inertias.reshape(1, 3, 6) * mirror
+        return inertias.reshape(NUM_LEGS, 3, 6)
 
     def leg_coms(self) -> np.ndarray:
         """Each link's CoM from its joint, trunk frame at q = 0 (4, 3, 3) (m)."""
@@ -248,8 +265,7 @@ class NominalModel:
         if self.trunk_size is not None:
             a, b, c = np.asarray(self.trunk_size, dtype=float)
             return self.trunk_mass / 12.0 * np.diag([b**2 + c**2, a**2 + c**2, a**2 + b**2])
-        xx, yy, zz, xy, xz, yz = np.asarray(self.trunk_inertia, dtype=float)
-        return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+        return _matrix(np.asarray(self.trunk_inertia, dtype=float))
 
 
 def check_kinematic_error(kinematic_error) -> np.ndarray:
@@ -301,6 +317,26 @@ def _hips(p_BH) -> np.ndarray:
     """(4, 3) as the front-left hip's 3 if the others mirror it, else 12."""
     signs = np.array([[1, 1, 1], [1, -1, 1], [-1, 1, 1], [-1, -1, 1]], dtype=float)
     return p_BH[0] if np.all(p_BH[0] * signs == p_BH) else np.asarray(p_BH).ravel()
+
+
+def _per_leg_inertias(inertias) -> np.ndarray:
+    """(4, 3, 3, 3) as 9 principal moments if every leg's are the same and
+    diagonal, 18 if the right legs mirror the left in y and the rear equal
+    the front, else 72."""
+    six = np.array([[_six(I) for I in links] for links in inertias])
+    mirror = np.ones((NUM_LEGS, 3, 6))
+    mirror[1::2, :, [3, 5]] = -1.0
+    if np.all(six[:, :, 3:] == 0.0) and np.all(six == six[0]):
+        return six[0, :, :3].ravel()
+    if np.all(six[0][None] * mirror == six):
+        return six[0].ravel()
+    return six.ravel()
+
+
+def _matrix(six) -> np.ndarray:
+    """The 3 × 3 inertia of Ixx, Iyy, Izz, Ixy, Ixz, Iyz."""
+    xx, yy, zz, xy, xz, yz = six
+    return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
 
 
 def _six(inertia) -> np.ndarray:

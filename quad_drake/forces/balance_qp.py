@@ -135,8 +135,9 @@ def composite_inertia(nominal: NominalModel, theta) -> np.ndarray:
     if nominal.trunk_size is not None:
         trunk = SpatialInertia.SolidBoxWithMass(nominal.trunk_mass, *nominal.trunk_size)
     else:
+        # Ixx, Iyy, Izz, Ixy, Ixz, Iyz: RotationalInertia's argument order.
         trunk = SpatialInertia.MakeFromCentralInertia(
-            nominal.trunk_mass, np.zeros(3), RotationalInertia(nominal.trunk_inertia_matrix()))
+            nominal.trunk_mass, np.zeros(3), RotationalInertia(*nominal.trunk_inertia))
     M += trunk.Shift(-np.asarray(nominal.trunk_com_B, dtype=float))
     return M.Shift(M.get_com()).CalcRotationalInertia().CopyToFullMatrix3()
 

@@ -191,6 +191,10 @@ class Scenario:
         if not 0 < self.simulator_config.max_step_size < float("inf"):
             raise ScenarioError(f"simulator_config.max_step_size: must be a finite number "
                                 f"> 0, got {self.simulator_config.max_step_size}")
+        try:
+            self.description().stance_joint_positions()
+        except ValueError as e:
+            raise ScenarioError(str(e)) from None
         stance_height = self.description().stance_height
         if not self.fall_height_m() < stance_height:
             raise ScenarioError(f"fall_height: must be below the stance height "

@@ -60,7 +60,8 @@ class InequalityConstraints:
     f_n ≥ 0 is implied by either friction model and needs no row.
     """
 
-    def __init__(self, num_feet, mu, f_min=None, f_max=None, friction="pyramid"):
+    def __init__(self, num_feet, mu, f_min=None, f_max=None, friction="pyramid",
+                 extra_rows=None):
         self.num_feet = num_feet
         self.mu_p = pyramid_coefficient(mu)
         self.friction = friction
@@ -79,6 +80,12 @@ class InequalityConstraints:
             rows.append(-np.eye(n))
             offsets.append(-np.asarray(f_min, dtype=float))
             feet.append(np.repeat(np.arange(num_feet), 3))
+        if extra_rows is not None:
+            # More linear rows A_x F ≤ c_x, each of one foot (torque limits).
+            A_x, c_x, foot_x = extra_rows
+            rows.append(np.asarray(A_x, dtype=float))
+            offsets.append(np.asarray(c_x, dtype=float))
+            feet.append(np.asarray(foot_x, dtype=int))
         # Linear rows: A F - c ≤ 0.
         self.A = np.vstack(rows) if rows else np.zeros((0, n))
         self.c = np.concatenate(offsets) if offsets else np.zeros(0)
@@ -137,6 +144,8 @@ class ForceDistributionProblem:
     b: (3k) linear cost; None → zero.
     f_min, f_max: (3k) per-force bounds (N); None → unbounded.
     friction: "pyramid" (eq. (10)) or "cone" (the paper's Φ of eq. (19)).
+    extra_rows: (A, c, foot) more linear rows A F ≤ c (A (m × 3k), c (m)),
+      each of the foot ``foot`` (m), e.g. ``torque_limit_rows``; None → none.
     """
 
     G: np.ndarray
@@ -147,6 +156,7 @@ class ForceDistributionProblem:
     f_min: np.ndarray | None = None
     f_max: np.ndarray | None = None
     friction: str = "pyramid"
+    extra_rows: tuple | None = None
 
     def __post_init__(self):
         G = np.asarray(self.G, dtype=float)
@@ -175,6 +185,16 @@ class ForceDistributionProblem:
         if self.friction not in FRICTION_MODELS:
             raise ValueError(f"friction: expected one of {FRICTION_MODELS}, "
                              f"got {self.friction!r}")
+        if self.extra_rows is not None:
+            A_x, c_x, foot_x = self.extra_rows
+            A_x = _as_array("extra_rows A", A_x)
+            if A_x.ndim != 2 or A_x.shape[1] != n:
+                raise ValueError(f"extra_rows A: expected shape (m, {n}), got {A_x.shape}")
+            c_x = _as_array("extra_rows c", c_x, (len(A_x),))
+            foot_x = np.asarray(foot_x, dtype=int)
+            if foot_x.shape != (len(A_x),) or np.any((foot_x < 0) | (foot_x >= n // 3)):
+                raise ValueError("extra_rows foot: one foot index per row")
+            self.extra_rows = (A_x, c_x, foot_x)
 
     @property
     def num_feet(self) -> int:
@@ -182,7 +202,7 @@ class ForceDistributionProblem:
 
     def constraints(self) -> InequalityConstraints:
         return InequalityConstraints(self.num_feet, self.mu, self.f_min,
-                                     self.f_max, self.friction)
+                                     self.f_max, self.friction, self.extra_rows)
 
     def residuals(self, F):
         """(‖G F − W‖, max Φ(F)): equality residual and worst violation."""
@@ -196,6 +216,30 @@ def paper_problem(G, W, mu=0.6, **kwargs) -> ForceDistributionProblem:
     return ForceDistributionProblem(
         G=G, W=W, mu=mu, f_min=np.tile(PAPER_F_MIN, k),
         f_max=np.tile(PAPER_F_MAX, k), **kwargs)
+
+
+def torque_limit_rows(J, tau_g, limits):
+    """The rows that keep each foot's joint torques within ``limits``:
+    with u = −τ_g − Jᵀ f for the ground's force f on the foot (the joint
+    statics of ``quad_drake.control.kinematics``), |u| ≤ limits is
+    −Jᵀ f ≤ limits + τ_g and Jᵀ f ≤ limits − τ_g, linear in f.
+
+    J (k, 3, 3): each stance foot's believed Jacobian, in the frame of its
+    force (m/rad); tau_g (k, 3) (N·m); limits (k, 3) (N·m): the effort
+    limits less any reserve. Returns ``extra_rows`` (A (6k × 3k), c (6k),
+    foot (6k)) for ``ForceDistributionProblem``."""
+    J = np.asarray(J, dtype=float)
+    tau_g = np.asarray(tau_g, dtype=float)
+    limits = np.asarray(limits, dtype=float)
+    k = len(J)
+    A = np.zeros((6 * k, 3 * k))
+    c = np.empty(6 * k)
+    for i in range(k):
+        A[6 * i:6 * i + 3, 3 * i:3 * i + 3] = -J[i].T
+        A[6 * i + 3:6 * i + 6, 3 * i:3 * i + 3] = J[i].T
+        c[6 * i:6 * i + 3] = limits[i] + tau_g[i]
+        c[6 * i + 3:6 * i + 6] = limits[i] - tau_g[i]
+    return A, c, np.repeat(np.arange(k), 6)
 
 
 def infeasibility_reason(problem: ForceDistributionProblem) -> str:
@@ -220,6 +264,9 @@ def infeasibility_reason(problem: ForceDistributionProblem) -> str:
         if shear > mu_p * fz:
             return (f"too much shear for μ = {problem.mu}: {shear:.3g} N of "
                     f"tangential force against at most μ_p·f_n = {mu_p * fz:.3g} N")
+    if problem.extra_rows is not None:
+        return ("no force satisfies friction, bounds and the extra rows (the actuators' "
+                "torque limits) together")
     return ("no force satisfies friction and bounds together (e.g. the moment "
             "puts the centre of pressure outside the support polygon)")
 
@@ -270,7 +317,7 @@ class ReferenceSolver:
             problem = ForceDistributionProblem(
                 G=G, W=W, mu=template.mu, Q=template.Q, b=template.b,
                 f_min=template.f_min, f_max=template.f_max,
-                friction=template.friction)
+                friction=template.friction, extra_rows=template.extra_rows)
             raise NotResistibleError(
                 f"not resistible ({result.get_solution_result()}): "
                 f"{infeasibility_reason(problem)}")

@@ -24,6 +24,10 @@ from quad_drake.robot.description import RobotDescription, described
 # What a shipped robot's datasheet says beyond its model file: the paper
 # robot's trunk is a uniform box (its URDF's inertia is that box's, printed
 # to six decimals).
+# Each leg's hip from the front-left one's: x mirrored for the rear legs, y
+# for the right ones.
+_HIP_MIRROR = np.array([[1.0, 1.0, 1.0], [1.0, -1.0, 1.0], [-1.0, 1.0, 1.0], [-1.0, -1.0, 1.0]])
+
 DATASHEETS = {"package://quad_drake/quadruped.urdf": {"trunk_size": [1.5, 0.5, 0.2]}}
 
 
@@ -177,7 +181,7 @@ class NominalModel:
         """The hip frames' origins in the trunk frame (4, 3) (m)."""
         hips = np.asarray(self.hip_positions, dtype=float)
         if hips.size == 3:
-            return hips * np.array([[1, 1, 1], [1, -1, 1], [-1, 1, 1], [-1, -1, 1]])
+            return hips * _HIP_MIRROR
         return hips.reshape(NUM_LEGS, 3)
 
     def leg_inertias(self) -> np.ndarray:
@@ -315,8 +319,7 @@ def _coms_from_link_starts(d: RobotDescription) -> np.ndarray:
 
 def _hips(p_BH) -> np.ndarray:
     """(4, 3) as the front-left hip's 3 if the others mirror it, else 12."""
-    signs = np.array([[1, 1, 1], [1, -1, 1], [-1, 1, 1], [-1, -1, 1]], dtype=float)
-    return p_BH[0] if np.all(p_BH[0] * signs == p_BH) else np.asarray(p_BH).ravel()
+    return p_BH[0] if np.all(p_BH[0] * _HIP_MIRROR == p_BH) else np.asarray(p_BH).ravel()
 
 
 def _per_leg_inertias(inertias) -> np.ndarray:

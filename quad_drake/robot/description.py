@@ -38,10 +38,9 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.multibody.tree import JointActuatorIndex
 from pydrake.systems.framework import DiagramBuilder
 
-from quad_drake.conventions import LEG_NAMES, NUM_LEGS, stance_joint_positions
+from quad_drake.conventions import KNEE_DIRECTIONS, LEG_NAMES, NUM_LEGS, stance_joint_positions
 from quad_drake.robot.config import Robot
 
-PACKAGE_NAME = "quad_drake"
 # Offsets outside θ below this are taken as zero (m): a model file's
 # printed decimals, not a design.
 _OFFSET_TOLERANCE = 1e-9
@@ -49,7 +48,7 @@ _OFFSET_TOLERANCE = 1e-9
 _AXIS_TOLERANCE = 1e-9
 _CANONICAL_AXES = (("x", 0), ("y", 1), ("y", 1))
 _JOINT_ROLES = ("ab/ad", "hip pitch", "knee")
-_KNEE_DIRECTIONS = {"backward": np.ones(NUM_LEGS), "outward": np.array([-1.0, -1.0, 1.0, 1.0])}
+_KNEE_DIRECTIONS = {"backward": np.ones(NUM_LEGS), "outward": KNEE_DIRECTIONS}
 
 
 def package_xml_path() -> str:

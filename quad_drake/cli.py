@@ -109,8 +109,17 @@ def _plot(args):
         return 2
     with np.load(log_path) as data:
         log = dict(data)
+    # The run's robot (its lengths and limits) from the scenario it recorded.
+    summary_path = Path(args.dir) / "summary.json"
+    robot = None
+    if summary_path.exists():
+        import json
+
+        from quad_drake.scenario import scenario_from_yaml
+        robot = scenario_from_yaml(json.loads(summary_path.read_text())["scenario"],
+                                   str(summary_path)).description()
     try:
-        paths = write_figures(log, Path(args.dir) / "figures")
+        paths = write_figures(log, Path(args.dir) / "figures", robot)
     except KeyError as e:
         print(f"quad-drake: {log_path} has no {e}: written by another version of "
               f"quad_drake; simulate the scenario again", file=sys.stderr)

@@ -49,7 +49,7 @@ SIGNALS = (
            "station.x_foot_true"),
     Signal("tau", 12, "N·m", "commanded joint torques", "controller.tau"),
     Signal("tau_applied", 12, "N·m", "joint torques the plant applied: the commanded ones "
-           "within the actuators' effort limits (500 N·m), as of the last plant step",
+           "within the actuators' effort limits, as of the last plant step",
            "station.tau_applied"),
     Signal("f_ext", 3, "N", "push force in the world frame", "station.f_ext_W"),
     Signal("p_WQ", 3, "m", "push application point in the world", "station.p_WQ"),
@@ -75,6 +75,10 @@ SIGNALS = (
            "resistible_wrench.W"),
     Signal("feasible", 0, "1", "1 where the sampled desired wrench was resistible by the "
            "stance feet", "resistible_wrench.feasible"),
+    Signal("leg_statics", 48, "m/rad, N·m", "per leg the believed foot Jacobian Ĵ(q; θ̂) "
+           "(3 × 3, row-major) and gravity torque τ_g (3) as sampled for the force problem's "
+           "torque-limit rows; zero where the robot has none that can bind",
+           "sampled_leg_statics.y"),
     Signal("p_CF", 12, "m", "foot contact points relative to the nominal CoM, as sampled for "
            "the network", "sampled_p_CF.y"),
     Signal("stance", 4, "1", "each foot's load weight in the network's problem: 0 out of it, 1 "
@@ -131,7 +135,7 @@ def add_logger(builder, period, sources=None):
 
 
 def markdown_table() -> str:
-    """The table of log.npz keys, as the README shows it."""
+    """The table of log.npz keys, as docs/outputs.md shows it."""
     lines = ["| key | shape | unit | meaning |", "|---|---|---|---|"]
     for s in SIGNALS:
         shape = "n" if s.width == 0 else f"n × {s.width}"

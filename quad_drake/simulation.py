@@ -193,7 +193,8 @@ def collect_log(built, context, scenario: Scenario, diverged=False) -> dict:
     logs["e_J"] = force_projection_error(
         logs["q"], logs["theta_hat"], logs["F_meas"], logs["tau_contact"])
     logs["F_qp"] = reference_forces(
-        scenario.force_optimizer, logs["W"], logs["p_CF"], logs["stance"])
+        scenario.force_optimizer, logs["W"], logs["p_CF"], logs["stance"],
+        scenario.force_optimizer.torque_rows(scenario.belief()), logs["leg_statics"])
     logs["w_ext_error"] = logs["w_ext"] - true_push_wrench(logs, scenario.belief())
     logs["stability_margin"] = stability_margins(logs)
     return logs
@@ -314,7 +315,7 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
     with atomic_path(out_dir / "log.npz") as tmp, open(tmp, "wb") as stream:
         np.savez_compressed(stream, **result.logs)
     if figures and len(result.logs["t"]) > 1:
-        write_figures(result.logs, out_dir / "figures")
+        write_figures(result.logs, out_dir / "figures", scenario.description())
     if meshcat is not None:
         meshcat.StopRecording()
         meshcat.PublishRecording()

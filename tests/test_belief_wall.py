@@ -27,7 +27,8 @@ CONTROLLERS = [scaled(config) for config in (
 # chain and the controller.
 BELIEF = {"foot_estimator", "contact_estimator", "motion", "push_observer", "desired_wrench",
           "force_optimizer", "resistible_wrench", "stance_load", "sampled_W", "sampled_G",
-          "sampled_p_CF", "sampled_w_ext_C", "controller"}
+          "sampled_p_CF", "sampled_w_ext_C", "controller", "leg_statics",
+          "sampled_leg_statics"}
 
 
 @pytest.fixture(scope="module")
@@ -114,7 +115,7 @@ def test_computed_torque_changes_with_its_belief():
 
 
 @pytest.mark.parametrize("name,text", [
-    ("paper_realistic", "{}"), ("paper", "{}"), ("crawl_realistic", "{}"),
+    ("paper_realistic", "{}"), ("paper", "{}"), ("crawl_realistic", "{}"), ("a1_realistic", "{}"),
     ("paper_realistic_hybrid", "{foot_sensing: adapted, torque_sensing: none}")])
 def test_belief_inputs_connect_only_to_measured_ports_and_other_belief_systems(name, text):
     built = build_diagram(named_scenario(name, text))

@@ -6,7 +6,7 @@ import pytest
 from quad_drake.bench.problems import random_feasible_problems
 from quad_drake.forces.distribution import (
     ForceDistributionProblem, NotResistibleError, friction_pyramid, is_resistible,
-    paper_problem, solve_reference, torque_limit_rows)
+    paper_problem, solve_reference)
 from quad_drake.statics import grasp_matrix
 from quad_drake.forces.network import solve_rnn
 
@@ -168,55 +168,3 @@ def test_bad_inputs_raise_value_error_naming_the_field(change, field):
     fields.update(change)
     with pytest.raises(ValueError, match=field):
         ForceDistributionProblem(**fields)
-
-
-def a1_stance_problem(extra_limits=None, W=None):
-    """The A1's four feet at its stance: the belief's Jacobians and gravity
-    torques, its weight as the wrench; with ``extra_limits`` (N·m, (4, 3))
-    the torque-limit rows."""
-    from quad_drake.control.kinematics import foot_jacobian, leg_gravity_torque
-    from quad_drake.control.nominal_model import NominalModel
-    from quad_drake.robot.config import Robot
-    from quad_drake.robot.description import described
-
-    nominal = NominalModel().resolve(described(Robot(model="a1")))
-    q = nominal.stance_joint_positions().reshape(4, 3)
-    J = foot_jacobian(q, nominal.theta())
-    weights, off_axis = nominal.gravity_weights()
-    tau_g = leg_gravity_torque(q, nominal.theta(), weights, off_axis=off_axis)
-    p_CF = nominal.p_BH() + nominal.stance_feet_H() - [0.0, 0.0, nominal.foot_radius]
-    G = grasp_matrix(p_CF - p_CF.mean(axis=0))
-    if W is None:
-        W = np.array([0.0, 0.0, nominal.total_mass() * nominal.gravity, 0.0, 0.0, 0.0])
-    rows = None if extra_limits is None else torque_limit_rows(J, tau_g, extra_limits)
-    return ForceDistributionProblem(G=G, W=W, mu=0.6, extra_rows=rows), J, tau_g
-
-
-def joint_torques(F, J, tau_g):
-    """u = −τ_g − Jᵀ f per foot (N·m, (4, 3))."""
-    return -tau_g - np.einsum("lij,li->lj", J, F.reshape(4, 3))
-
-
-def test_torque_limit_rows_bind_only_where_the_limits_are_reached():
-    free, J, tau_g = a1_stance_problem()
-    F_free = solve_reference(free)
-    # The A1's 33.5 N·m are far from what its stance needs: nothing changes.
-    limited = a1_stance_problem(np.full((4, 3), 33.5))[0]
-    np.testing.assert_allclose(solve_reference(limited), F_free, atol=1e-6)
-    # A wrench that leans on the front-left foot, and knees limited below
-    # what the free optimum asks of it: the forces move to the other feet.
-    W = np.array([0.0, 0.0, 122.0, 6.0, -8.0, 0.0])
-    free, _, _ = a1_stance_problem(W=W)
-    u_free = joint_torques(solve_reference(free), J, tau_g)
-    limit = np.full((4, 3), 33.5)
-    limit[:, 2] = 0.9 * np.abs(u_free[:, 2]).max()
-    problem = a1_stance_problem(limit, W)[0]
-    F = solve_reference(problem)
-    np.testing.assert_allclose(problem.G @ F, W, atol=1e-6)
-    assert np.all(np.abs(joint_torques(F, J, tau_g)) <= limit + 1e-6)
-    assert np.abs(joint_torques(F, J, tau_g)[:, 2]).max() == pytest.approx(limit[0, 2], rel=1e-4)
-
-
-def test_torque_limits_below_the_weight_s_are_not_resistible_and_say_why():
-    with pytest.raises(NotResistibleError, match="torque limits"):
-        solve_reference(a1_stance_problem(np.full((4, 3), 1.0))[0])

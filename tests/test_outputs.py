@@ -160,13 +160,13 @@ def test_graphviz_writes_the_built_diagram(tmp_path):
         assert system in text, system
 
 
-def test_the_readme_shows_the_signal_table_of_the_code():
+def test_docs_outputs_shows_the_signal_table_of_the_code():
     from pathlib import Path
 
     from quad_drake.signals import markdown_table
 
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
-    assert markdown_table() in readme
+    outputs = (Path(__file__).resolve().parents[1] / "docs" / "outputs.md").read_text()
+    assert markdown_table() in outputs
 
 
 def test_a_recorded_run_logs_the_same_as_an_unrecorded_one(tmp_path):
@@ -234,10 +234,10 @@ def test_a_seed_pydrake_cannot_take_is_a_one_line_error(tmp_path, capsys):
         assert "random_seed" in err and len(err.strip().splitlines()) == 1
 
 
-def test_the_readme_defines_every_metric_as_the_code_does():
+def test_docs_outputs_defines_every_metric_as_the_code_does():
     from pathlib import Path
 
     from quad_drake.analysis.metrics import markdown_table
 
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
-    assert markdown_table() in readme
+    outputs = (Path(__file__).resolve().parents[1] / "docs" / "outputs.md").read_text()
+    assert markdown_table() in outputs

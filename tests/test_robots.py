@@ -46,6 +46,11 @@ def test_the_a1_stands_its_push_10_s():
     assert metrics["max_tilt_deg"] < 0.08
     assert metrics["foot_rms_m"] < 1e-3
     assert metrics["peak_torque_Nm"] < 33.5
+    # The figures' desired angles are the A1's (its lengths, not the
+    # paper's): the feet track to < 1 mm, so the angles agree to 0.01 rad.
+    from quad_drake.analysis.figures import desired_joint_angles
+    q_des = desired_joint_angles(logs, scenario.description())
+    assert np.abs(q_des - logs["q"])[logs["t"] > 0.1].max() < 0.01
 
 
 @pytest.mark.parametrize("robot", ["go1", "unseen"])

@@ -8,8 +8,9 @@
   with the desired (the angles that put the feet at x_d with the true
   link lengths) and the tracking errors;
 * fig6_joint_velocities_legs12.png, fig7_joint_velocities_legs34.png;
-* fig8_torques_legs12.png, fig9_torques_legs34.png;
-* fig10_theta_hat.png: θ̂(t) against the paper's link lengths;
+* fig8_torques_legs12.png, fig9_torques_legs34.png, with the actuators'
+  effort limits (dashed, or named in the axis label where off scale);
+* fig10_theta_hat.png: θ̂(t) against the robot's true link lengths;
 * fig11_network_vs_qp.png: |F_des − F_qp| per leg;
 * for a walk, the gait figures of ``quad_drake.analysis.gait``.
 """
@@ -20,10 +21,14 @@ import numpy as np
 
 from quad_drake.analysis.gait import write_gait_figures
 from quad_drake.analysis.plotting import LEG_TITLES, plt, save_figure
-from quad_drake.conventions import JOINT_SUFFIXES, LEG_NAMES, LEG_SIDES
+from quad_drake.conventions import JOINT_SUFFIXES, LEG_NAMES
+from quad_drake.robot.config import Robot
+from quad_drake.robot.description import RobotDescription, described
 
-PAPER_LENGTHS = (0.4, 1.0, 1.0)
 COMPONENTS = ("f_o", "f_t", "f_n")
+# An effort limit beyond this multiple of a joint's largest torque is named
+# in the axis label instead of drawn (it would flatten the curve).
+_LIMIT_SHOWN_WITHIN = 1.5
 
 
 def _leg_grid(legs, rows, title):
@@ -49,7 +54,7 @@ def forces_figure(log, legs, path, number):
     return save_figure(fig, path)
 
 
-def _joint_figure(log, legs, path, title, key, unit, desired=None):
+def _joint_figure(log, legs, path, title, key, unit, desired=None, limits=None):
     t = log["t"]
     rows = 6 if desired is not None else 3
     fig, axes = _leg_grid(legs, rows, title)
@@ -64,18 +69,26 @@ def _joint_figure(log, legs, path, title, key, unit, desired=None):
                 error_ax.plot(t, 1e3 * (log[key][:, j] - desired[:, j]), color="C3")
                 error_ax.set_ylabel(f"{joint} error (m{unit})")
             ax.set_ylabel(f"{joint} ({unit})")
+            if limits is not None:
+                limit = limits[j]
+                if limit <= _LIMIT_SHOWN_WITHIN * np.abs(log[key][:, j]).max():
+                    for sign in (1.0, -1.0):
+                        ax.axhline(sign * limit, color="k", ls="--", lw=0.8,
+                                   label="effort limit" if sign > 0 else None)
+                else:
+                    ax.set_ylabel(f"{joint} ({unit}; limit ±{limit:g})")
             ax.legend(loc="best", fontsize="small")
     return save_figure(fig, path)
 
 
-def desired_joint_angles(log) -> np.ndarray:
-    """Joint angles that put each foot at x_des with the paper's lengths,
-    by Newton's method from the measured angles (rad, n × 12)."""
+def desired_joint_angles(log, robot: RobotDescription) -> np.ndarray:
+    """Joint angles that put each foot at x_des with the robot's true
+    lengths, by Newton's method from the measured angles (rad, n × 12)."""
     from quad_drake.control.kinematics import foot_jacobian, foot_position
 
     n = len(log["t"])
-    theta = np.tile(PAPER_LENGTHS, (4 * n, 1))
-    sides = np.tile(LEG_SIDES, n)
+    theta = np.tile(robot.theta, (n, 1))
+    sides = np.tile(robot.sides, n)
     q = log["q"].reshape(-1, 3).copy()
     x_des = log["x_des"].reshape(-1, 3)
     for _ in range(8):
@@ -84,14 +97,15 @@ def desired_joint_angles(log) -> np.ndarray:
     return q.reshape(n, 12)
 
 
-def theta_figure(log, path):
+def theta_figure(log, path, robot: RobotDescription):
     t = log["t"]
     fig, axes = plt.subplots(1, 3, figsize=(15, 3.5))
-    fig.suptitle("Link-length estimates θ̂(t) against the paper's values")
+    fig.suptitle("Link-length estimates θ̂(t) against the robot's true lengths")
     for k, ax in enumerate(axes):
         for leg, name in enumerate(LEG_NAMES):
-            ax.plot(t, log["theta_hat"][:, 3 * leg + k], label=name)
-        ax.axhline(PAPER_LENGTHS[k], color="k", ls="--", label="true")
+            ax.plot(t, log["theta_hat"][:, 3 * leg + k], f"C{leg}", label=name)
+            ax.axhline(robot.theta[leg, k], color=f"C{leg}", ls="--", lw=0.8)
+        ax.plot([], [], "k--", lw=0.8, label="true")
         ax.set_title(f"L{k + 1}")
         ax.set_xlabel("time (s)")
         ax.set_ylabel("length (m)")
@@ -112,11 +126,13 @@ def network_error_figure(log, path):
     return save_figure(fig, path)
 
 
-def write_figures(log, out_dir) -> list:
-    """All figures of this module into ``out_dir``; returns their paths."""
+def write_figures(log, out_dir, robot: RobotDescription | None = None) -> list:
+    """All figures of this module for a run of ``robot`` (default: the
+    paper's) into ``out_dir``; returns their paths."""
+    robot = robot or described(Robot())
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    q_des = desired_joint_angles(log)
+    q_des = desired_joint_angles(log, robot)
     written = []
     for legs, suffix, first in (((0, 1), "legs12", 0), ((2, 3), "legs34", 1)):
         written += [
@@ -127,8 +143,9 @@ def write_figures(log, out_dir) -> list:
             _joint_figure(log, legs, out_dir / f"fig{6 + first}_joint_velocities_{suffix}.png",
                           f"Fig. {6 + first}: joint velocities", "v", "rad/s"),
             _joint_figure(log, legs, out_dir / f"fig{8 + first}_torques_{suffix}.png",
-                          f"Fig. {8 + first}: joint torques", "tau", "N·m"),
+                          f"Fig. {8 + first}: joint torques", "tau", "N·m",
+                          limits=robot.effort_limits),
         ]
-    written.append(theta_figure(log, out_dir / "fig10_theta_hat.png"))
+    written.append(theta_figure(log, out_dir / "fig10_theta_hat.png", robot))
     written.append(network_error_figure(log, out_dir / "fig11_network_vs_qp.png"))
     return written + write_gait_figures(log, out_dir)

@@ -3,7 +3,7 @@ columns of ``quad-drake compare``, computed from the log in one place.
 
 Every metric is computed from the truth (the plant's feet, contact and
 trunk) unless its name says ``measured``. Each is defined once, in
-``METRICS`` and ``GAIT_METRICS`` below; the README repeats them.
+``METRICS`` and ``GAIT_METRICS`` below; docs/outputs.md repeats them.
 """
 
 import numpy as np
@@ -279,7 +279,7 @@ def gait_metrics(logs) -> dict:
 
 
 def markdown_table() -> str:
-    """The table of summary.json's metrics, as the README shows it."""
+    """The table of summary.json's metrics, as docs/outputs.md shows it."""
     lines = ["| metric | meaning |", "|---|---|"]
     lines += [f"| `{key}` | {meaning} |" for key, meaning in METRICS.items()]
     lines += [f"| `{key}` | {meaning} |" for key, meaning in ESTIMATE_METRICS.items()]

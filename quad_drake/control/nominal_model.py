@@ -27,6 +27,14 @@ from quad_drake.robot.description import RobotDescription, described
 # Each leg's hip from the front-left one's: x mirrored for the rear legs, y
 # for the right ones.
 _HIP_MIRROR = np.array([[1.0, 1.0, 1.0], [1.0, -1.0, 1.0], [-1.0, 1.0, 1.0], [-1.0, -1.0, 1.0]])
+# A link CoM's (x, y, z) for every leg from the front-left one's: y mirrored
+# for the right legs.
+_COM_MIRROR = np.ones((NUM_LEGS, 3, 3))
+_COM_MIRROR[:, :, 1] = np.array([1.0, -1.0, 1.0, -1.0])[:, None]
+# A link inertia's (Ixx, Iyy, Izz, Ixy, Ixz, Iyz) likewise: Ixy and Iyz
+# change sign for the right legs.
+_INERTIA_MIRROR = np.ones((NUM_LEGS, 3, 6))
+_INERTIA_MIRROR[1::2, :, [3, 5]] = -1.0
 
 DATASHEETS = {"package://quad_drake/quadruped.urdf": {"trunk_size": [1.5, 0.5, 0.2]}}
 
@@ -69,6 +77,9 @@ class NominalModel:
     gravity: float = GRAVITY
     # Foot sphere radius (m): the contact point is this far below the foot centre.
     foot_radius: float | None = None
+    # The actuators' effort limits (N·m), ab/ad, hip pitch, knee: 3 (every
+    # leg) or 12; the force problem's torque-limit rows use them.
+    effort_limits: list[float] | None = None
 
     def resolve(self, description: RobotDescription | None = None) -> "NominalModel":
         """This belief with every unset field the ``description``'s
@@ -89,7 +100,8 @@ class NominalModel:
             link_inertias=_per_leg_inertias(d.link_inertias),
             trunk_mass=d.trunk_mass, trunk_com_B=np.array(d.trunk_com_B),
             trunk_inertia=_six(d.trunk_inertia_B), hip_positions=_hips(d.p_BH),
-            foot_radius=float(d.foot_radii[0]), trunk_size=None)
+            foot_radius=float(d.foot_radii[0]), trunk_size=None,
+            effort_limits=_per_leg(d.effort_limits.reshape(NUM_LEGS, 3)))
         if self.trunk_inertia is None:
             values.update(datasheet)
         resolved = replace(self, **{name: _listed(value) for name, value in values.items()
@@ -112,7 +124,7 @@ class NominalModel:
     def validate(self):
         """Raises ValueError naming the first unusable field (of a resolved model)."""
         for name, size in (("link_lengths", 3), ("link_masses", 3), ("link_coms", 9),
-                           ("hip_positions", 3)):
+                           ("hip_positions", 3), ("effort_limits", 3)):
             n = len(getattr(self, name))
             if n not in (size, NUM_LEGS * size):
                 raise ValueError(f"{name}: must have {size} entries (every leg) or "
@@ -121,6 +133,8 @@ class NominalModel:
             raise ValueError(f"link_lengths: must be > 0, got {self.link_lengths}")
         if not min(self.link_masses) > 0:
             raise ValueError(f"link_masses: must be > 0, got {self.link_masses}")
+        if not min(self.effort_limits) > 0:
+            raise ValueError(f"effort_limits: must be > 0, got {self.effort_limits}")
         if len(self.link_inertias) not in (9, 18, 72) or not np.all(np.isfinite(
                 np.asarray(self.link_inertias, dtype=float))):
             raise ValueError(f"link_inertias: must be 9, 18 or 72 finite numbers, got "
@@ -172,6 +186,11 @@ class NominalModel:
         return np.broadcast_to(np.asarray(self.link_lengths, dtype=float).reshape(-1, 3),
                                (NUM_LEGS, 3)).copy()
 
+    def leg_effort_limits(self) -> np.ndarray:
+        """The believed effort limits of all joints, (4, 3) (N·m)."""
+        return np.broadcast_to(np.asarray(self.effort_limits, dtype=float).reshape(-1, 3),
+                               (NUM_LEGS, 3)).copy()
+
     def leg_masses(self) -> np.ndarray:
         """Link masses of all legs, (4, 3) (kg)."""
         return np.broadcast_to(np.asarray(self.link_masses, dtype=float).reshape(-1, 3),
@@ -192,18 +211,14 @@ class NominalModel:
             return np.broadcast_to(np.concatenate([inertias.reshape(3, 3), np.zeros((3, 3))],
                                                   axis=1), (NUM_LEGS, 3, 6)).copy()
         if inertias.size == 18:
-            mirror = np.ones((NUM_LEGS, 3, 6))
-            mirror[1::2, :, [3, 5]] = -1.0  # right legs: Ixy, Iyz change sign
-            return inertias.reshape(1, 3, 6) * mirror
+            return inertias.reshape(1, 3, 6) * _INERTIA_MIRROR
         return inertias.reshape(NUM_LEGS, 3, 6)
 
     def leg_coms(self) -> np.ndarray:
         """Each link's CoM from its joint, trunk frame at q = 0 (4, 3, 3) (m)."""
         coms = np.asarray(self.link_coms, dtype=float)
         if coms.size == 9:
-            mirror = np.ones((NUM_LEGS, 3, 3))
-            mirror[:, :, 1] = np.array([1.0, -1.0, 1.0, -1.0])[:, None]
-            return coms.reshape(1, 3, 3) * mirror
+            return coms.reshape(1, 3, 3) * _COM_MIRROR
         return coms.reshape(NUM_LEGS, 3, 3)
 
     def com_scales(self) -> tuple[np.ndarray, np.ndarray]:
@@ -302,9 +317,7 @@ def _per_leg(values) -> np.ndarray:
 def _per_leg_coms(coms) -> np.ndarray:
     """(4, 3, 3) as the front-left leg's 9 if the right legs mirror it in
     y and the rear legs equal the front ones, else 36."""
-    mirror = np.ones((NUM_LEGS, 3, 3))
-    mirror[:, :, 1] = np.array([1.0, -1.0, 1.0, -1.0])[:, None]
-    return coms[0].ravel() if np.all(coms[0][None] * mirror == coms) else coms.ravel()
+    return coms[0].ravel() if np.all(coms[0][None] * _COM_MIRROR == coms) else coms.ravel()
 
 
 def _coms_from_link_starts(d: RobotDescription) -> np.ndarray:
@@ -327,11 +340,9 @@ def _per_leg_inertias(inertias) -> np.ndarray:
     diagonal, 18 if the right legs mirror the left in y and the rear equal
     the front, else 72."""
     six = np.array([[_six(I) for I in links] for links in inertias])
-    mirror = np.ones((NUM_LEGS, 3, 6))
-    mirror[1::2, :, [3, 5]] = -1.0
     if np.all(six[:, :, 3:] == 0.0) and np.all(six == six[0]):
         return six[0, :, :3].ravel()
-    if np.all(six[0][None] * mirror == six):
+    if np.all(six[0][None] * _INERTIA_MIRROR == six):
         return six[0].ravel()
     return six.ravel()
 

@@ -145,7 +145,7 @@ class ForceDistributionProblem:
     f_min, f_max: (3k) per-force bounds (N); None → unbounded.
     friction: "pyramid" (eq. (10)) or "cone" (the paper's Φ of eq. (19)).
     extra_rows: (A, c, foot) more linear rows A F ≤ c (A (m × 3k), c (m)),
-      each of the foot ``foot`` (m), e.g. ``torque_limit_rows``; None → none.
+      each of the foot ``foot`` (m), e.g. ``TorqueLimits.rows`` (``quad_drake.forces.torque_limits``); None → none.
     """
 
     G: np.ndarray
@@ -218,30 +218,6 @@ def paper_problem(G, W, mu=0.6, **kwargs) -> ForceDistributionProblem:
         f_max=np.tile(PAPER_F_MAX, k), **kwargs)
 
 
-def torque_limit_rows(J, tau_g, limits):
-    """The rows that keep each foot's joint torques within ``limits``:
-    with u = −τ_g − Jᵀ f for the ground's force f on the foot (the joint
-    statics of ``quad_drake.control.kinematics``), |u| ≤ limits is
-    −Jᵀ f ≤ limits + τ_g and Jᵀ f ≤ limits − τ_g, linear in f.
-
-    J (k, 3, 3): each stance foot's believed Jacobian, in the frame of its
-    force (m/rad); tau_g (k, 3) (N·m); limits (k, 3) (N·m): the effort
-    limits less any reserve. Returns ``extra_rows`` (A (6k × 3k), c (6k),
-    foot (6k)) for ``ForceDistributionProblem``."""
-    J = np.asarray(J, dtype=float)
-    tau_g = np.asarray(tau_g, dtype=float)
-    limits = np.asarray(limits, dtype=float)
-    k = len(J)
-    A = np.zeros((6 * k, 3 * k))
-    c = np.empty(6 * k)
-    for i in range(k):
-        A[6 * i:6 * i + 3, 3 * i:3 * i + 3] = -J[i].T
-        A[6 * i + 3:6 * i + 6, 3 * i:3 * i + 3] = J[i].T
-        c[6 * i:6 * i + 3] = limits[i] + tau_g[i]
-        c[6 * i + 3:6 * i + 6] = limits[i] - tau_g[i]
-    return A, c, np.repeat(np.arange(k), 6)
-
-
 def infeasibility_reason(problem: ForceDistributionProblem) -> str:
     """A cheap explanation of why no admissible F balances W."""
     G, W = problem.G, problem.W
@@ -274,16 +250,18 @@ def infeasibility_reason(problem: ForceDistributionProblem) -> str:
 def add_admissible_set(prog, F, constraints: InequalityConstraints):
     """Adds Φ(F) ≤ 0 to the ``MathematicalProgram`` ``prog`` for its
     variables ``F`` (3k): the linear rows, and for the cone one Lorentz
-    cone per foot."""
+    cone per foot. Returns the linear rows' binding (None without any)."""
+    linear = None
     if len(constraints.c):
-        prog.AddLinearConstraint(constraints.A, np.full(len(constraints.c), -np.inf),
-                                 constraints.c, F)
+        linear = prog.AddLinearConstraint(
+            constraints.A, np.full(len(constraints.c), -np.inf), constraints.c, F)
     if constraints.friction == "cone":
         # z = [μ_p f_n, f_o, f_t] in the Lorentz cone.
         A_cone = np.array([[0.0, 0.0, constraints.mu_p],
                            [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
         for i in range(constraints.num_feet):
             prog.AddLorentzConeConstraint(A_cone, np.zeros(3), F[3 * i:3 * i + 3])
+    return linear
 
 
 class ReferenceSolver:
@@ -299,25 +277,33 @@ class ReferenceSolver:
                                            is_convex=True)
         self._equality = prog.AddLinearEqualityConstraint(
             template.G, template.W, self._F)
-        add_admissible_set(prog, self._F, template.constraints())
+        self._linear = add_admissible_set(prog, self._F, template.constraints())
         self._prog = prog
         self._solver = ClarabelSolver()
 
-    def solve(self, G=None, W=None, Q=None) -> np.ndarray:
+    def solve(self, G=None, W=None, Q=None, extra_rows=None) -> np.ndarray:
         """The optimal F for (G, W) (the template's when omitted), with the
-        cost weight Q instead of the template's when given."""
+        cost weight Q instead of the template's when given, and the extra
+        rows ``extra_rows`` (as many as the template's) in place of the
+        template's."""
         template = self._template
         G = template.G if G is None else np.asarray(G, dtype=float)
         W = template.W if W is None else np.asarray(W, dtype=float)
         self._equality.evaluator().UpdateCoefficients(G, W)
         if Q is not None:
             self._cost.evaluator().UpdateCoefficients(Q, template.b)
+        if extra_rows is not None:
+            constraints = InequalityConstraints(
+                template.num_feet, template.mu, template.f_min, template.f_max,
+                template.friction, extra_rows)
+            self._linear.evaluator().UpdateCoefficients(
+                constraints.A, np.full(len(constraints.c), -np.inf), constraints.c)
         result = self._solver.Solve(self._prog)
         if not result.is_success():
             problem = ForceDistributionProblem(
                 G=G, W=W, mu=template.mu, Q=template.Q, b=template.b,
-                f_min=template.f_min, f_max=template.f_max,
-                friction=template.friction, extra_rows=template.extra_rows)
+                f_min=template.f_min, f_max=template.f_max, friction=template.friction,
+                extra_rows=template.extra_rows if extra_rows is None else extra_rows)
             raise NotResistibleError(
                 f"not resistible ({result.get_solution_result()}): "
                 f"{infeasibility_reason(problem)}")

@@ -22,7 +22,8 @@ from pydrake.systems.framework import ValueProducer
 
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.forces.distribution import (
-    ForceDistributionProblem, NotResistibleError, ReferenceSolver)
+    ForceDistributionProblem, InequalityConstraints, NotResistibleError, ReferenceSolver)
+from quad_drake.forces.torque_limits import STATICS_PER_LEG
 from quad_drake.numerics import cholesky, cholesky_solve
 
 # δ of the least-squares problem: a tie-break among equally close forces
@@ -32,7 +33,7 @@ _REGULARIZATION = 1e-6
 
 class ClosestResistible:
     """F_ls of the module docstring for a fixed number of feet, the
-    program reused when G and W change."""
+    program reused when G, W and the torque rows change."""
 
     def __init__(self, template: ForceDistributionProblem):
         n = 3 * template.num_feet
@@ -41,15 +42,19 @@ class ClosestResistible:
         self._cost = prog.AddQuadraticCost(np.eye(n), np.zeros(n), self._F,
                                            is_convex=True)
         constraints = template.constraints()
-        prog.AddLinearConstraint(constraints.A, np.full(len(constraints.c), -np.inf),
-                                 constraints.c, self._F)
+        self._linear = prog.AddLinearConstraint(
+            constraints.A, np.full(len(constraints.c), -np.inf), constraints.c, self._F)
         self._prog = prog
         self._solver = ClarabelSolver()
         self._n = n
 
-    def solve(self, G, W) -> np.ndarray:
+    def solve(self, G, W, A=None, c=None) -> np.ndarray:
+        """F_ls for (G, W), with the linear rows A F ≤ c in place of the
+        template's when given."""
         self._cost.evaluator().UpdateCoefficients(
             G.T @ G + _REGULARIZATION * np.eye(self._n), -G.T @ W)
+        if A is not None:
+            self._linear.evaluator().UpdateCoefficients(A, np.full(len(c), -np.inf), c)
         result = self._solver.Solve(self._prog)
         if not result.is_success():
             raise RuntimeError(f"closest resistible wrench: {result.get_solution_result()}")
@@ -66,16 +71,20 @@ class ResistibleWrench(WitnessFreeLeafSystem):
       G: (6·3k) its balance matrix for all k feet, row-major.
       load: (k) each foot's load weight in [0, 1]; a foot with load > 0 is
         in stance (``NeuralForceOptimizer``).
+      leg_statics: (48) with ``torque_limits`` only: the data of the
+        torque-limit rows (``LegStatics``), which join friction and bounds.
     Output ports:
       W: (6) W if resistible by the stance feet, else G F_ls (N, N·m).
       feasible: (1) 1 if W was resistible, 0 if replaced.
     """
 
-    def __init__(self, num_feet=4, mu=0.6, f_min=None, f_max=None, friction="pyramid"):
+    def __init__(self, num_feet=4, mu=0.6, f_min=None, f_max=None, friction="pyramid",
+                 torque_limits=None):
         super().__init__()
         if friction != "pyramid":
             raise ValueError("ResistibleWrench: only the pyramid friction model")
         self._k = num_feet
+        self._torque_limits = torque_limits
         self._fields = dict(mu=mu, friction=friction)
         # The same bounds on every foot (as ForceOptimizerConfig gives), so
         # that one program serves any k stance feet.
@@ -85,11 +94,14 @@ class ResistibleWrench(WitnessFreeLeafSystem):
             if per_foot is not None and not np.all(per_foot == per_foot[0]):
                 raise ValueError("ResistibleWrench: the bounds must be the same on every foot")
             self._bounds.append(None if per_foot is None else per_foot[0])
-        # Stance-foot count -> (constraints, ReferenceSolver, ClosestResistible).
+        # Stance feet (their count without torque rows, which differ per
+        # leg) -> (template, its constraints, ReferenceSolver, ClosestResistible).
         self._solvers = {}
         self.W_input = self.DeclareVectorInputPort("W", 6)
         self.G_input = self.DeclareVectorInputPort("G", 18 * num_feet)
         self.load_input = self.DeclareVectorInputPort("load", num_feet)
+        self.leg_statics_input = None if torque_limits is None else self.DeclareVectorInputPort(
+            "leg_statics", STATICS_PER_LEG * num_feet)
         # [W' (6); feasible]: the inputs are sampled and held, so this is
         # computed once per sample.
         self._result = self.DeclareCacheEntry(
@@ -105,40 +117,52 @@ class ResistibleWrench(WitnessFreeLeafSystem):
                 self._result.Eval(context)[6:]),
             prerequisites_of_calc={self._result.ticket()})
 
-    def _solvers_for(self, feet):
+    def _solvers_for(self, feet, extra_rows):
         k = len(feet)
-        if k not in self._solvers:
+        key = k if extra_rows is None else tuple(feet)
+        if key not in self._solvers:
             f_min, f_max = self._bounds
             template = ForceDistributionProblem(
                 G=np.zeros((6, 3 * k)), W=np.zeros(6),
                 f_min=None if f_min is None else np.tile(f_min, k),
-                f_max=None if f_max is None else np.tile(f_max, k), **self._fields)
-            self._solvers[k] = (template.constraints(), ReferenceSolver(template),
-                                ClosestResistible(template))
-        return self._solvers[k]
+                f_max=None if f_max is None else np.tile(f_max, k), extra_rows=extra_rows,
+                **self._fields)
+            self._solvers[key] = (template, template.constraints(), ReferenceSolver(template),
+                                  ClosestResistible(template))
+        return self._solvers[key]
 
-    def closest(self, W, G, load):
-        """(W or its closest resistible wrench (6), 1.0 or 0.0)."""
+    def closest(self, W, G, load, leg_statics=None):
+        """(W or its closest resistible wrench (6), 1.0 or 0.0); with torque
+        rows, ``leg_statics`` (48) is their data."""
         feet = np.flatnonzero(np.asarray(load) > 0)
         if not len(feet):
             return np.zeros(6), float(np.allclose(W, 0.0))
         columns = (3 * feet[:, None] + np.arange(3)).ravel()
         G = np.asarray(G).reshape(6, 3 * self._k)[:, columns]
         W = np.asarray(W, dtype=float)
-        constraints, reference, closest = self._solvers_for(feet)
+        extra_rows = (None if self._torque_limits is None
+                      else self._torque_limits.rows(leg_statics, feet))
+        template, constraints, reference, closest = self._solvers_for(feet, extra_rows)
+        if extra_rows is not None:
+            constraints = InequalityConstraints(
+                len(feet), template.mu, template.f_min, template.f_max, template.friction,
+                extra_rows)
         # Usually the least-norm balancing force is admissible already, which
         # proves W resistible without a solver call.
         if least_norm_force_is_admissible(G, W, constraints.A, constraints.c):
             return W, 1.0
         try:
-            reference.solve(G, W)
+            reference.solve(G, W, extra_rows=extra_rows)
             return W, 1.0
         except NotResistibleError:
-            return G @ closest.solve(G, W), 0.0
+            A, c = (None, None) if extra_rows is None else (constraints.A, constraints.c)
+            return G @ closest.solve(G, W, A, c), 0.0
 
     def _calc_result(self, context, abstract_value):
-        W, feasible = self.closest(self.W_input.Eval(context), self.G_input.Eval(context),
-                                   self.load_input.Eval(context))
+        W, feasible = self.closest(
+            self.W_input.Eval(context), self.G_input.Eval(context),
+            self.load_input.Eval(context),
+            None if self.leg_statics_input is None else self.leg_statics_input.Eval(context))
         abstract_value.set_value(np.append(W, feasible))
 
 

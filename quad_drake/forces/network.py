@@ -45,6 +45,7 @@ from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.forces.distribution import (
     FRICTION_MODELS, PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, NotResistibleError,
     ReferenceSolver)
+from quad_drake.forces.torque_limits import STATICS_PER_LEG, TorqueLimits
 from quad_drake.numerics import cholesky, cholesky_inverse
 from quad_drake.statics import grasp_matrix
 
@@ -81,6 +82,12 @@ class ForceOptimizerConfig:
     # Time (s) over which a foot measured down after a late (or unplanned)
     # touchdown gains its load (``ContactLoad``).
     touchdown_ramp: float = 0.15
+    # Keep the joint torques each foot's force needs within the actuators'
+    # effort limits less ``torque_reserve`` (``quad_drake.forces.torque_limits``;
+    # rows that cannot bind are left out, so none on the paper robot).
+    torque_limits: bool = True
+    # The fraction of each effort limit left to the motion feedback.
+    torque_reserve: float = 0.2
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
@@ -88,6 +95,8 @@ class ForceOptimizerConfig:
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0):
                 raise ValueError(f"{name}: must be a finite number > 0, got {value}")
+        if not 0.0 <= self.torque_reserve < 1.0:
+            raise ValueError(f"torque_reserve: must be in [0, 1), got {self.torque_reserve}")
         if not (np.isfinite(self.sample_period) and self.sample_period >= 0):
             raise ValueError(f"sample_period: must be >= 0, got {self.sample_period}")
         if self.friction not in FRICTION_MODELS:
@@ -102,6 +111,15 @@ class ForceOptimizerConfig:
             mu=self.mu, friction=self.friction,
             f_min=np.tile(PAPER_F_MIN, num_feet) if bounds else None,
             f_max=np.tile(PAPER_F_MAX, num_feet) if bounds else None)
+
+    def torque_rows(self, nominal) -> TorqueLimits | None:
+        """The torque-limit rows of the belief ``nominal`` that can bind
+        under this config's bounds (None: none, or ``torque_limits`` off)."""
+        if not self.torque_limits:
+            return None
+        f_max_norm = (np.linalg.norm(np.maximum(np.abs(PAPER_F_MIN), np.abs(PAPER_F_MAX)))
+                      if self.paper_bounds else np.inf)
+        return TorqueLimits.of(nominal, self.torque_reserve, f_max_norm)
 
 
 @dataclass
@@ -121,6 +139,10 @@ class ActiveProblem:
     # wrench rows of offset filled per W (state size square, state size).
     M: np.ndarray
     offset: np.ndarray
+    # Every linear row of Φ for the current sample: A F ≤ c (the torque
+    # rows filled in).
+    A: np.ndarray
+    c: np.ndarray
 
 
 def equality_preconditioner(G, rtol=1e-9) -> np.ndarray:
@@ -188,17 +210,29 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
         inadmissible force; at the fixed point the clip is inactive.
         Zero for a foot out of the problem (its state F decays at 2Λ).
         Depends on the state and the load.
+
+    With ``torque_limits`` (``TorqueLimits``) the problem also keeps each
+    stance foot's joint torques within the limits, rows rebuilt from the
+    input port ``leg_statics`` (48, ``LegStatics``, held with W and G); the
+    clip of F_des then also scales each foot's force back into its rows
+    (the rows hold at f = 0 whenever the leg's own weight is within its
+    limits), and F_des also depends on G and leg_statics.
     """
 
     def __init__(self, num_feet=4, mu=0.6, Q=None, b=None, f_min=None,
                  f_max=None, friction="pyramid", gain=DEFAULT_GAIN,
-                 num_wrench_rows=6, precondition=True):
+                 num_wrench_rows=6, precondition=True, torque_limits=None):
         super().__init__()
         n, r = 3 * num_feet, num_wrench_rows
+        self._torque_limits = torque_limits
+        feet = np.arange(num_feet)
+        # The torque rows' places, filled per sample (_calc_active_problem).
+        extra_rows = None if torque_limits is None else torque_limits.rows(
+            np.zeros(STATICS_PER_LEG * num_feet), feet)
         # Validates every field the same way as the reference problem does.
         template = ForceDistributionProblem(
             G=np.zeros((r, n)), W=np.zeros(r), mu=mu, Q=Q, b=b,
-            f_min=f_min, f_max=f_max, friction=friction)
+            f_min=f_min, f_max=f_max, friction=friction, extra_rows=extra_rows)
         if not (np.isfinite(gain) and gain > 0):
             raise ValueError(f"gain: must be a finite number > 0, got {gain}")
         self._Q, self._b = template.Q, template.b
@@ -206,6 +240,8 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
         self._gain = float(gain)
         self._precondition = bool(precondition)
         self._n, self._m, self._r = n, self._constraints.num_rows, r
+        # The torque rows are the last m_τ of Φ.
+        self._num_torque_rows = 0 if extra_rows is None else len(extra_rows[1])
         # Per-foot limits of the clip of F_des: [f_o, f_t, f_n] bounds.
         self._mu_p = self._constraints.mu_p
         self._f_lo = (np.full((num_feet, 3), -np.inf) if template.f_min is None
@@ -219,6 +255,12 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
         self.W_input = self.DeclareVectorInputPort("W", r)
         self.G_input = self.DeclareVectorInputPort("G", r * n)
         self.load_input = self.DeclareVectorInputPort("load", num_feet)
+        self.leg_statics_input = None
+        problem_inputs = {self.G_input.ticket(), self.load_input.ticket()}
+        if torque_limits is not None:
+            self.leg_statics_input = self.DeclareVectorInputPort(
+                "leg_statics", STATICS_PER_LEG * num_feet)
+            problem_inputs.add(self.leg_statics_input.ticket())
         # What changes with the inputs only, not with the state the
         # integrator varies: see ActiveProblem.
         self._active_problem = self.DeclareCacheEntry(
@@ -228,26 +270,30 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
                     P=np.eye(r), columns=np.zeros(n),
                     rows=np.zeros(self._m), rate=np.zeros(n),
                     M=np.zeros((n + self._m + r, n + self._m + r)),
-                    offset=np.zeros(n + self._m + r))).Clone,
+                    offset=np.zeros(n + self._m + r), A=self._constraints.A,
+                    c=self._constraints.c)).Clone,
                 calc=self._calc_active_problem),
-            {self.G_input.ticket(), self.load_input.ticket()})
+            problem_inputs)
         # ActiveProblem.offset with P W in its λ rows.
         self._offset = self.DeclareCacheEntry(
             "offset",
             ValueProducer(allocate=Value(np.zeros(n + self._m + r)).Clone,
                           calc=self._calc_offset),
-            {self.W_input.ticket(), self.G_input.ticket(), self.load_input.ticket()})
+            problem_inputs | {self.W_input.ticket()})
         # F_des reads the load only to zero the feet out of the problem (in a
-        # diagram a held sample, ContactLoad's, so no algebraic loop).
+        # diagram a held sample, ContactLoad's, so no algebraic loop), and
+        # with torque rows the rows.
         self.F_des_output = self.DeclareVectorOutputPort(
             "F_des", n, self._calc_F_des,
-            prerequisites_of_calc={self.xc_ticket(), self.load_input.ticket()})
+            prerequisites_of_calc={self.xc_ticket(), self.load_input.ticket()}
+            | (problem_inputs if torque_limits is not None else set()))
 
     @classmethod
-    def from_config(cls, config: ForceOptimizerConfig, num_feet=4):
-        """The closed-loop network of a scenario."""
+    def from_config(cls, config: ForceOptimizerConfig, num_feet=4, torque_limits=None):
+        """The closed-loop network of a scenario (``torque_limits``:
+        ``config.torque_rows`` of its belief)."""
         return cls(num_feet=num_feet, gain=config.gain,
-                   precondition=config.precondition,
+                   precondition=config.precondition, torque_limits=torque_limits,
                    **config.problem_fields(num_feet))
 
     @classmethod
@@ -268,17 +314,23 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
         x = context.get_continuous_state_vector().CopyToVector()
         load = self.load_input.Eval(context)
         constraints = self._constraints
+        A, c = constraints.A, constraints.c
+        if self._torque_limits is not None:
+            p = self._active_problem.Eval(context)
+            A, c = p.A, p.c
         F_des = np.empty(self._n)
         # The common case, already admissible, is one compiled call.
         if not (constraints.friction == "pyramid" and masked_if_admissible(
-                x, self._n, constraints.A, constraints.c, load, F_des)):
-            F_des = self._admissible(x[:self._n]) * np.repeat(load > 0, 3)
+                x, self._n, A, c, load, F_des)):
+            F_des = self._admissible(x[:self._n], A, c) * np.repeat(load > 0, 3)
         output.SetFromVector(F_des)
 
-    def _admissible(self, F) -> np.ndarray:
+    def _admissible(self, F, A, c) -> np.ndarray:
         """F clipped per foot: f_n into [max(0, f_min), f_max], then each
         tangent into the bounds and the friction limit μ_p f_n (the pyramid;
-        the cone scales the tangential force to its radius first)."""
+        the cone scales the tangential force to its radius first), then
+        with torque rows (the last of A F ≤ c) each foot's force scaled
+        toward zero until its rows hold."""
         f = F.reshape(-1, 3).copy()
         f[:, 2] = np.clip(f[:, 2], np.maximum(self._f_lo[:, 2], 0.0), self._f_hi[:, 2])
         limit = self._mu_p * f[:, 2]
@@ -287,6 +339,18 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
             f[:, :2] *= (np.minimum(1.0, limit / np.maximum(shear, 1e-300)))[:, None]
         f[:, :2] = np.clip(f[:, :2], np.maximum(self._f_lo[:, :2], -limit[:, None]),
                            np.minimum(self._f_hi[:, :2], limit[:, None]))
+        m_tau = self._num_torque_rows
+        if m_tau:
+            # Along the segment from 0 (inside every row whose offset is
+            # ≥ 0) the rows hold up to s = c / (a·f) for each row a·f > c.
+            rows = slice(len(c) - m_tau, len(c))
+            feet = self._constraints.row_foot[self._constraints.num_cone_rows:][rows]
+            a_f = np.einsum("ij,ij->i", A[rows].reshape(m_tau, -1, 3)[np.arange(m_tau), feet],
+                            f[feet])
+            over = (a_f > c[rows]) & (c[rows] >= 0.0)
+            scale = np.ones(len(f))
+            np.minimum.at(scale, feet[over], c[rows][over] / a_f[over])
+            f *= scale[:, None]
         return f.ravel()
 
     def _contact_structure(self, active):
@@ -324,6 +388,18 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
         P = equality_metric(G) if self._precondition else np.eye(r)
         M = M.copy()
         rate = columns
+        A, c = self._constraints.A, self._constraints.c
+        m_tau = self._num_torque_rows
+        if m_tau:
+            # The torque rows of this sample in their places (see _contact_structure).
+            A_tau, c_tau, _ = self._torque_limits.rows(
+                self.leg_statics_input.Eval(context), np.arange(n // 3))
+            A, c = A.copy(), c.copy()
+            A[-m_tau:], c[-m_tau:] = A_tau, c_tau
+            M[:n, n + m - m_tau:n + m] = -columns[:, None] * A_tau.T * rows[m - m_tau:]
+            M[n + m - m_tau:n + m, :n] = A_tau
+            offset = offset.copy()
+            offset[n + m - m_tau:n + m] = -c_tau
         if ((load > 0) & (load < 1)).any():
             # Weighted cost ½ Fᵀ S^-½ Q S^-½ F (Σ |f_i|²/ℓ_i for Q = I), its
             # gradient flow's rate scaled by S = diag(ℓ): the stiffness stays
@@ -338,7 +414,7 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
         M[:n, n + m:] = rate[:, None] * G.T
         M[n + m:, :n] = -P @ G
         abstract_value.set_value(ActiveProblem(
-            P=P, columns=columns, rows=rows, rate=rate, M=M, offset=offset))
+            P=P, columns=columns, rows=rows, rate=rate, M=M, offset=offset, A=A, c=c))
 
     def _calc_offset(self, context, abstract_value):
         p = self._active_problem.Eval(context)
@@ -477,12 +553,14 @@ def weighted_cost(Q, load) -> np.ndarray:
     return Q / root[:, None] / root[None, :]
 
 
-def reference_forces(config: ForceOptimizerConfig, W, p_CF, load) -> np.ndarray:
+def reference_forces(config: ForceOptimizerConfig, W, p_CF, load, torque_limits=None,
+                     leg_statics=None) -> np.ndarray:
     """``solve_reference`` for each sample of a log (n × 12, N): the QP of
     the network's problem for the same W (n × 6), foot points p_CF (n × 12)
     and load weights (n × 4; the feet with weight > 0, their cost weighted
-    as the network's). Rows with no foot in stance, or a wrench the stance
-    feet cannot resist, are NaN."""
+    as the network's), with ``torque_limits``' rows from the sampled
+    ``leg_statics`` (n × 48) when given. Rows with no foot in stance, or a
+    wrench the stance feet cannot resist, are NaN."""
     F_qp = np.full((len(W), 12), np.nan)
     solvers = {}
     for i, (W_i, p_i, l_i) in enumerate(zip(W, p_CF, load)):
@@ -491,11 +569,16 @@ def reference_forces(config: ForceOptimizerConfig, W, p_CF, load) -> np.ndarray:
             continue
         G = grasp_matrix(p_i.reshape(4, 3)[feet])
         k = len(feet)
-        if k not in solvers:
-            solvers[k] = ReferenceSolver(ForceDistributionProblem(
-                G=G, W=W_i, **config.problem_fields(k)))
+        extra_rows = (None if torque_limits is None
+                      else torque_limits.rows(leg_statics[i], feet))
+        # The torque rows' count depends on which feet, not only how many.
+        key = k if torque_limits is None else tuple(feet)
+        if key not in solvers:
+            solvers[key] = ReferenceSolver(ForceDistributionProblem(
+                G=G, W=W_i, extra_rows=extra_rows, **config.problem_fields(k)))
         try:
-            F = solvers[k].solve(G, W_i, weighted_cost(np.eye(3 * k), l_i[feet]))
+            F = solvers[key].solve(G, W_i, weighted_cost(np.eye(3 * k), l_i[feet]),
+                                   extra_rows)
         except NotResistibleError:
             continue
         F_qp[i].reshape(4, 3)[feet] = F.reshape(-1, 3)

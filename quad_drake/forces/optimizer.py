@@ -10,6 +10,7 @@ from quad_drake.forces.distribution import (
 from quad_drake.forces.feasibility import ResistibleWrench
 from quad_drake.forces.network import ForceOptimizerConfig, NeuralForceOptimizer
 from quad_drake.forces.push_observer import PushObserver, PushObserverConfig
+from quad_drake.forces.torque_limits import LegStatics
 from quad_drake.forces.wrench import DesiredWrench
 from quad_drake.wiring import connect_inputs
 
@@ -32,7 +33,11 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
     f_ext_W when the push is measured) and the motion's (load_planned,
     a_WB_des). With ``push_knowledge`` "estimated"
     a "push_observer" (``PushObserver``, with the believed link lengths
-    ``theta_belief``) estimates the push wrench."""
+    ``theta_belief``) estimates the push wrench. Where the actuators'
+    limits can bind (``ForceOptimizerConfig.torque_rows``) "leg_statics"
+    (``LegStatics``; its input theta_hat left for the controller's) and its
+    hold "sampled_leg_statics" feed the torque rows of the network and of
+    "resistible_wrench"."""
     if push_knowledge == "estimated":
         push = builder.AddNamedSystem("push_observer",
                                       PushObserver(nominal, observer, theta_belief))
@@ -41,11 +46,21 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
     wrench = builder.AddNamedSystem(
         "desired_wrench", DesiredWrench(nominal, p_BQ, push_knowledge))
     connect_inputs(builder, wrench, signals)
+    torque_limits = config.torque_rows(nominal)
     network = builder.AddNamedSystem(
-        "force_optimizer", NeuralForceOptimizer.from_config(config))
+        "force_optimizer", NeuralForceOptimizer.from_config(config, torque_limits=torque_limits))
     resistible = builder.AddNamedSystem(
-        "resistible_wrench", ResistibleWrench(**config.problem_fields()))
+        "resistible_wrench", ResistibleWrench(**config.problem_fields(),
+                                              torque_limits=torque_limits))
     period = config.sample_period or plant_step
+    if torque_limits is not None:
+        statics = builder.AddNamedSystem("leg_statics", LegStatics(nominal))
+        builder.Connect(signals["q"], statics.q_input)
+        hold = builder.AddNamedSystem("sampled_leg_statics", ZeroOrderHold(
+            period, statics.statics_output.size()))
+        builder.Connect(statics.statics_output, hold.get_input_port())
+        builder.Connect(hold.get_output_port(), network.leg_statics_input)
+        builder.Connect(hold.get_output_port(), resistible.leg_statics_input)
     load = builder.AddNamedSystem("stance_load", ContactLoad(period, config.touchdown_ramp))
     connect_inputs(builder, load, signals)
     builder.Connect(load.load_output, resistible.load_input)

@@ -1,0 +1,139 @@
+"""The actuators' effort limits as rows of the force problem.
+
+A stance foot's force f (on the foot, N) costs its leg the joint torques
+u = −τ_g − Ĵᵀ f (the joint statics of ``quad_drake.control.kinematics``:
+τ_g the leg's generalized gravity force, Ĵ its foot Jacobian with the
+controller's lengths θ̂). Keeping |u| ≤ τ_lim = (1 − reserve) τ_max, the
+effort limits less a reserve left to the motion feedback, is linear in f:
+
+    −Ĵ_jᵀ f ≤ τ_lim,j + τ_g,j,     Ĵ_jᵀ f ≤ τ_lim,j − τ_g,j     (per joint j)
+
+Ĵ and τ_g move with q and θ̂, so the rows are rebuilt every sample of the
+force problem (``LegStatics`` supplies them). Rows that cannot bind are left
+out once, at construction: a joint whose torque stays below τ_lim for every
+admissible force (the per-foot bounds) at any q, with θ̂ up to
+``THETA_MARGIN`` times the belief's lengths. On the paper robot (500 N·m
+against forces of at most ‖(30, 30, 100)‖ N) no row remains, so it solves
+exactly the problem it solved before.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from quad_drake.conventions import NUM_LEGS
+from quad_drake.control.kinematics import foot_jacobian, leg_gravity_torque
+from quad_drake.framework import WitnessFreeLeafSystem
+
+# How far the adapted lengths θ̂ may grow past the belief's (a factor) before
+# the screening of rows that cannot bind no longer holds.
+THETA_MARGIN = 1.25
+# Below this lever arm (m) a row is not scaled further (a singular leg).
+_LEAST_ARM = 1e-3
+# Entries per leg of LegStatics' output: Ĵ (3 × 3, row-major), then τ_g (3).
+STATICS_PER_LEG = 12
+
+
+@dataclass(frozen=True)
+class TorqueLimits:
+    """Which joints' torque rows the force problem carries, and their bounds."""
+
+    # τ_lim (4, 3) (N·m): each joint's effort limit less the reserve.
+    limits: np.ndarray
+    # (4, 3) bool: the joints whose rows can bind; the others are left out.
+    joints: np.ndarray
+
+    @classmethod
+    def of(cls, nominal, reserve, f_max_norm) -> "TorqueLimits | None":
+        """The rows for the belief ``nominal`` with ``reserve`` (a fraction
+        of each limit) kept for the motion feedback, per-foot forces of
+        norm at most ``f_max_norm`` (N; inf without bounds); None when no
+        row can bind."""
+        limits = (1.0 - reserve) * nominal.leg_effort_limits()
+        joints = limits < worst_torques(nominal, f_max_norm)
+        if not joints.any():
+            return None
+        return cls(limits=limits, joints=joints)
+
+    def num_rows(self, leg) -> int:
+        """Rows of leg ``leg`` (two per joint that can bind)."""
+        return 2 * int(self.joints[leg].sum())
+
+    def rows(self, statics, feet):
+        """``extra_rows`` (A (m × 3k), c (m), foot (m)) of
+        ``ForceDistributionProblem`` for the stance legs ``feet`` (k
+        indices) from ``LegStatics``' output ``statics`` (48): A F ≤ c with
+        F the feet's forces in the order of ``feet``, each row's foot its
+        position in ``feet``; rows in N (divided by the joint's lever arm)."""
+        statics = np.asarray(statics, dtype=float).reshape(NUM_LEGS, STATICS_PER_LEG)
+        m = sum(self.num_rows(leg) for leg in feet)
+        A = np.zeros((m, 3 * len(feet)))
+        c = np.empty(m)
+        foot = np.empty(m, dtype=int)
+        start = 0
+        for i, leg in enumerate(feet):
+            J = statics[leg, :9].reshape(3, 3)
+            tau_g = statics[leg, 9:]
+            for j in np.flatnonzero(self.joints[leg]):
+                # Each row divided by |Ĵ_j| (the joint's lever arm): the same
+                # set, its Φ in N like the friction and bound rows', so that
+                # the network's multipliers converge at their rate.
+                arm = max(np.linalg.norm(J[:, j]), _LEAST_ARM)
+                A[start, 3 * i:3 * i + 3] = -J[:, j] / arm
+                A[start + 1, 3 * i:3 * i + 3] = J[:, j] / arm
+                c[start] = (self.limits[leg, j] + tau_g[j]) / arm
+                c[start + 1] = (self.limits[leg, j] - tau_g[j]) / arm
+                foot[start:start + 2] = i
+                start += 2
+        return A, c, foot
+
+
+def worst_torques(nominal, f_max_norm) -> np.ndarray:
+    """An upper bound (4, 3) (N·m) on |τ_g + Ĵᵀ f| over every q, |f| ≤
+    ``f_max_norm`` and θ̂ ≤ THETA_MARGIN θ: each joint's largest distance
+    to the foot (the ab/ad axis: √(w² + (L2 + L3)²); the pitch: L2 + L3; the
+    knee: L3) times the force plus the weight of the links beyond it."""
+    theta = THETA_MARGIN * nominal.theta()
+    w, L2, L3 = theta.T
+    reach = np.stack([np.hypot(w, L2 + L3), L2 + L3, L3], axis=1)
+    masses = nominal.leg_masses()
+    beyond = np.cumsum(masses[:, ::-1], axis=1)[:, ::-1]
+    return reach * (f_max_norm + nominal.gravity * beyond)
+
+
+class LegStatics(WitnessFreeLeafSystem):
+    """Each leg's believed foot Jacobian and gravity torque, the data of the
+    torque-limit rows (belief: the nominal masses, the controller's θ̂, the
+    trunk assumed level).
+
+    Input ports:
+      q (rad): measured joint positions (12), leg-major.
+      theta_hat (m): the controller's link lengths θ̂ (12).
+    Output ports:
+      statics: (48) per leg Ĵ(q; θ̂) in the hip frame (3 × 3, row-major, m/rad)
+        and τ_g(q; θ̂) (3, N·m).
+    """
+
+    def __init__(self, nominal):
+        super().__init__()
+        self._weights, self._off_axis = nominal.gravity_weights()
+        self._sides = nominal.description.sides
+        self._g_H = np.array([0.0, 0.0, -nominal.gravity])
+        self.q_input = self.DeclareVectorInputPort("q", 3 * NUM_LEGS)
+        self.theta_hat_input = self.DeclareVectorInputPort("theta_hat", 3 * NUM_LEGS)
+        self.statics_output = self.DeclareVectorOutputPort(
+            "statics", STATICS_PER_LEG * NUM_LEGS, self._calc_statics,
+            prerequisites_of_calc={self.q_input.ticket(), self.theta_hat_input.ticket()})
+
+    def statics(self, q, theta_hat) -> np.ndarray:
+        """The output for joint positions ``q`` (12) and lengths ``theta_hat`` (12)."""
+        q = np.asarray(q, dtype=float).reshape(NUM_LEGS, 3)
+        theta = np.asarray(theta_hat, dtype=float).reshape(NUM_LEGS, 3)
+        J = foot_jacobian(q, theta, self._sides)
+        tau_g = leg_gravity_torque(q, theta, self._weights, self._g_H, self._sides,
+                                   self._off_axis)
+        return np.concatenate([J.reshape(NUM_LEGS, 9), tau_g], axis=1).ravel()
+
+    def _calc_statics(self, context, output):
+        output.SetFromVector(self.statics(self.q_input.Eval(context),
+                                          self.theta_hat_input.Eval(context)))

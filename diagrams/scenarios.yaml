@@ -58,7 +58,7 @@ paper_sway: &paper_sway
 paper_literal_gains:
   <<: *paper
   duration: 2.0
-  controller: !FuzzyAdaptive {}
+  controller: !FuzzyAdaptive {K_f: 10.0, omega: 10.0}
 
 # Not in the paper: `paper` plus integral force feedback (η̇ = k_I (F_d − F),
 # u ⊃ −Ĵᵀ η), which removes the feet's internal squeeze that the paper's
@@ -116,17 +116,15 @@ paper_realistic_hybrid:
 
 # The A1-class robot (models/a1/) standing 10 s under a 5 sin(2πt) N forward
 # push at its trunk's rear-middle point, with `paper_hybrid`'s law and link
-# lengths 10 % too long. Every gain it leaves unset is the paper's scaled to
-# the A1 by dynamic similarity (quad_drake/robot/similarity.py: μ = 0.416,
-# ℓ = 0.2); the three it states are `paper_hybrid`'s working values scaled
-# the same way (K_f dimensionless; Ω = 0.003 × 5.38 1/(N·s); k_I = 20 ×
-# 2.24 1/s). Plant and controller step every 1 ms, as `paper_realistic`.
+# lengths 10 % too long. Every gain it leaves unset is the paper robot's
+# scaled to the A1 by dynamic similarity (quad_drake/robot/similarity.py:
+# μ = 0.416, ℓ = 0.2); the one it states is `paper_hybrid`'s k_I = 20 1/s
+# scaled the same way (× 1/√ℓ). Plant and controller step every 1 ms, as
+# `paper_realistic`.
 a1_stand_push: &a1_stand_push
   <<: *paper
   robot: {model: a1}
   controller: &a1_hybrid_law !FuzzyAdaptive
-    K_f: 1.0
-    omega: 0.016
     K_force_integral: 44.7
   disturbance:
     amplitude: 5.0
@@ -163,6 +161,34 @@ a1_realistic:
     force_std: 1.0
     gyro_std: 0.005
     accel_std: 0.05
+
+# `crawl` on the A1: the crawl's fields scaled to it by dynamic similarity
+# (0.045 m/s, 0.1 m per cycle of 2.24 s, 2 cm swings, load ramps of 67 ms),
+# the stability margin `crawl`'s 8 cm scaled the same way (1.6 cm: the
+# default 1 cm leaves 1.3 cm, docs/results.md), `a1_stand_push`'s law and
+# link errors, no push; 3 cycles (the four-leg stance again at 8.8 s; 12 s
+# leave a larger robot's scaled, longer cycles room to end).
+a1_crawl: &a1_crawl
+  <<: *a1_stand_push
+  duration: 12.0
+  disturbance:
+    amplitude: 0.0
+  motion: &a1_crawl_gait !Crawl
+    stability_margin: 0.016
+
+# `a1_crawl` carrying an unknown 6 kg payload (48 % of the A1's 12.45 kg)
+# at the trunk's centre: the belief does not know it.
+a1_payload:
+  <<: *a1_crawl
+  payload:
+    mass: 6.0
+    p_BP: [0.0, 0.0, 0.0]
+
+# `a1_crawl` on the Go1-class robot (models/go1/), everything else scaled
+# to it as to the A1.
+go1_crawl:
+  <<: *a1_crawl
+  robot: {model: go1}
 
 # The statically stable crawl the paper is framed for (Sec. III): legs
 # swing one at a time (RL, FL, RR, FR) at 0.1 m/s, 0.5 m per cycle, three

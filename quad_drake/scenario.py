@@ -227,6 +227,8 @@ class Scenario:
                      "force_optimizer", "push_observer", "trunk_estimator", "payload"):
             try:
                 getattr(self, name).validate()
+                if hasattr(getattr(self, name), "for_robot"):
+                    getattr(self, name).for_robot(self.description())
             except ValueError as e:
                 raise ScenarioError(f"{name}.{e}") from e
         try:

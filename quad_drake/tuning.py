@@ -155,7 +155,8 @@ def _simulated_row(scenario_file, family, config):
     fast_enough = True
     if isinstance(scenario.motion, Crawl):
         speed = metrics.get("mean_speed_mps", float("nan"))
-        fast_enough = speed >= MIN_SPEED_FRACTION * scenario.motion.forward_speed
+        fast_enough = speed >= MIN_SPEED_FRACTION * scenario.motion.for_robot(
+            scenario.description()).forward_speed
     admissible = (result.status == "completed" and in_contact and fast_enough
                   and metrics["max_slip_m"] <= MAX_SLIP_M)
     return {"status": result.status, "in_contact": in_contact, "admissible": admissible,

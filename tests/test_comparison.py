@@ -49,6 +49,11 @@ def test_metrics_on_a_hand_made_log():
             "contact": np.ones((n, 4)), "v_slip": np.zeros((n, 4)),
             "p_WB": np.zeros((n, 3)), "v_WB": np.zeros((n, 3)), "f_ext": np.zeros((n, 3))}
     logs |= {"p_WB_est": logs["p_WB"], "v_WB_est": logs["v_WB"], "rpy_WB_est": logs["rpy_WB"]}
+    # The trunk 3 cm below its plan for one sample after 0.5 s, 5 cm before.
+    logs["p_WB_des"] = np.zeros((n, 3))
+    logs["p_WB"] = logs["p_WB"].copy()
+    logs["p_WB"][20, 2], logs["p_WB"][60, 2] = -0.05, -0.03
+    logs["p_WB_est"] = logs["p_WB"]
     # A foot slipping at 2 cm/s for 10 samples of 10 ms: 2 mm, counted from
     # the slip speed, not from its centre's drift (which also rolls).
     logs["v_slip"][200:210, 1] = 0.02
@@ -61,7 +66,7 @@ def test_metrics_on_a_hand_made_log():
     row = run_metrics(logs, 0.5, np.full(12, 1000.0))
     assert row == pytest.approx({
         "foot_rms_m": 0.005, "foot_rms_measured_m": 0.001 * np.sqrt(3), "force_rms_N": 5.0, "max_tilt_deg": 1.0,
-        "max_slip_m": 0.002, "peak_torque_Nm": 7.0,
+        "max_height_error_m": 0.03, "max_slip_m": 0.002, "peak_torque_Nm": 7.0,
         "torque_over_limit_fraction": 5 / 391, "torque_over_limit_longest_s": 0.03,
         "infeasible_time_s": 0.5,
         "real_time_factor": 0.5, "tilt_est_error_rms_deg": 0.0,

@@ -17,7 +17,8 @@ from quad_drake.simulation import simulate
 from quad_drake.statics import grasp_matrix, support_margin
 
 NOMINAL = NominalModel().resolve()
-CONFIG = Crawl(stability_margin=0.08)
+# The crawl as the plan uses it: every unset field the paper robot's.
+CONFIG = Crawl(stability_margin=0.08).for_robot(NOMINAL.description)
 
 
 @pytest.fixture(scope="module")
@@ -125,7 +126,7 @@ def test_an_unreachable_margin_and_bad_fields_are_clear_errors():
     with pytest.raises(ValueError, match="duty_factor"):
         Crawl(duty_factor=0.7).validate()
     with pytest.raises(ValueError, match="load_ramp"):
-        Crawl(load_ramp=0.5).validate()
+        Crawl(load_ramp=0.5).for_robot(NOMINAL.description)
     with pytest.raises(ValueError, match="cycles"):
         Crawl(cycles=0).validate()
 

@@ -78,7 +78,76 @@ def test_unset_gains_scale_by_dynamic_similarity_and_are_the_paper_s_on_it():
     assert law.Lambda == pytest.approx(100.0 / np.sqrt(0.2))
     assert law.fuzzy.qddot_span == pytest.approx(20.0 / 0.2)
     # On the paper robot every factor is exactly 1.
-    assert Similarity.of(described(Robot())) == PAPER
+    paper = Similarity.of(described(Robot()))
+    assert (paper.mass, paper.length) == (PAPER.mass, PAPER.length) == (1.0, 1.0)
     assert scaled(FuzzyAdaptive()) == FuzzyAdaptive(
-        gamma1=100.0, gamma2=100.0, omega=10.0, K_x=150.0, Lambda=100.0,
+        gamma1=100.0, gamma2=100.0, omega=0.003, K_x=150.0, Lambda=100.0,
         K_force_integral=0.0, omega_J=0.0, fuzzy=scaled(FuzzyAdaptive().fuzzy))
+
+
+def test_leg_damping_the_rule_fills_in_is_capped_at_the_control_step(tmp_path):
+    from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
+    from quad_drake.control.pd_gravity import PdGravity
+    from quad_drake.robot.similarity import STEP_FRACTION
+    from quad_drake.scenario import scenario_from_yaml
+
+    field = unseen_robot_field(unseen_urdf(tmp_path / "unseen.urdf"))
+    unseen = scenario_from_yaml("{robot: %s}" % json.dumps(field)).description()
+    # Its 0.3 kg calf without a rotor: the lightest task-space inertia is
+    # 0.098 kg, the A1's (with its 0.01 kg·m² rotor) 0.32 kg.
+    assert unseen.leg_task_masses.min() == pytest.approx(0.0985, abs=1e-3)
+    free, capped = (Similarity.of(unseen, step) for step in (None, 1e-3))
+    K_x = scaled(FuzzyAdaptive(), free).K_x
+    assert K_x == pytest.approx(150.0 * free.mass / np.sqrt(free.length))
+    cap = STEP_FRACTION * unseen.leg_task_masses.min() / 1e-3
+    assert K_x > cap and scaled(FuzzyAdaptive(), capped).K_x == pytest.approx(cap)
+    assert scaled(FuzzyAdaptive(K_x=150.0), capped).K_x == 150.0  # stated: as given
+    # A joint PD keeps its ratio kp / kd when capped.
+    pd_free, pd = scaled(PdGravity(), free), scaled(PdGravity(), capped)
+    assert pd.kd == pytest.approx(STEP_FRACTION * unseen.leg_joint_inertias.min() / 1e-3)
+    assert pd.kp / pd.kd == pytest.approx(pd_free.kp / pd_free.kd)
+    # The shipped robots at 1 ms, and the paper robot at 1.5 ms, are below it.
+    for robot, step in (("a1", 1e-3), ("go1", 1e-3), ("paper", 1.5e-3)):
+        description = described(Robot(model=robot))
+        assert scaled(FuzzyAdaptive(), Similarity.of(description, step)) == scaled(
+            FuzzyAdaptive(), Similarity.of(description))
+
+
+def walked(scenario):
+    """The walk's logs and metrics, checked against the issue's bounds: 3
+    cycles at ≥ 90 % of the commanded speed, the margin > 0 throughout, no
+    support foot lost, slip ≤ 1 cm per stance, tilt ≤ 3°, the commanded
+    torques within the limits."""
+    logs, metrics = stood(scenario)
+    crawl = scenario.motion.for_robot(scenario.description())
+    assert crawl.cycles == 3
+    assert metrics["mean_speed_mps"] >= 0.9 * crawl.forward_speed
+    assert metrics["distance_m"] >= 0.9 * crawl.cycles * crawl.step_length
+    assert metrics["min_stability_margin_m"] > 0.0
+    assert metrics["lost_support_time_s"] == 0.0
+    assert metrics["max_slip_m"] <= 0.01
+    assert metrics["max_tilt_deg"] <= 3.0
+    assert metrics["torque_over_limit_fraction"] <= 0.001
+    assert metrics["torque_over_limit_longest_s"] <= 0.01
+    return logs, metrics
+
+
+@pytest.mark.parametrize("name", ["a1_crawl", "go1_crawl", "a1_payload"])
+def test_the_shipped_robots_crawl_three_cycles(name):
+    # Measured 2026-12-19: 96 % of the speed, margins ≥ 1.7 cm, slip ≤ 1.1 mm,
+    # tilt ≤ 0.25°, at most 16 N·m (a1_payload: the unknown 6 kg on board).
+    logs, metrics = walked(named_scenario(name))
+    assert metrics["max_slip_m"] < 0.005
+    assert metrics["max_tilt_deg"] < 1.0
+
+
+def test_an_unseen_urdf_crawls_with_the_defaults_rule(tmp_path):
+    from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
+    from quad_drake.motion.crawl import Crawl
+
+    field = unseen_robot_field(unseen_urdf(tmp_path / "unseen.urdf"))
+    scenario = named_scenario("a1_crawl", "{robot: %s}" % json.dumps(field))
+    # Only these two stated: every other gain and crawl field is the rule's.
+    scenario.controller = FuzzyAdaptive(K_force_integral=20.0)
+    scenario.motion = Crawl()
+    walked(scenario.validate())

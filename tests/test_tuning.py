@@ -92,7 +92,7 @@ def test_each_tuning_run_scores_three_periods_of_its_slowest_input(family):
     if isinstance(scenario.motion, Sway):
         periods.append(1.0 / scenario.motion.frequency)
     if family == "crawl":
-        crawl = scenario.motion
+        crawl = scenario.motion.for_robot(scenario.description())
         assert crawl.cycles >= 3
         periods = [crawl.step_length / crawl.forward_speed]
         # The whole walk and its return to the stance are inside the run.

@@ -95,25 +95,33 @@ _JDOT_STEP = 1e-6
 @dataclass
 class FuzzyAdaptive:
     """The paper's controller (``controller: !FuzzyAdaptive {...}``), with
-    the gains of Sec. V by default. A gain left unset is the paper's value
-    scaled to the robot by dynamic similarity (``quad_drake.robot.similarity``;
-    the paper robot's are the printed values)."""
+    the gains of Sec. V by default except K_f and Ω: the printed K_f = 10
+    and Ω = 10 make the paper robot fall within 0.25 s
+    (``paper_literal_gains``), so the defaults are the project's `paper`
+    values, K_f = 1 and Ω = 0.003. A gain left unset is the paper robot's
+    value scaled to the robot by dynamic similarity
+    (``quad_drake.robot.similarity``)."""
 
-    # The paper's values and units (kg, m, s exponents) of the scaled gains.
+    # The paper robot's values and units (kg, m, s exponents) of the scaled gains.
     SCALED = {"gamma1": (100.0, (1, 2, -2)), "gamma2": (100.0, (1, 2, -2)),
-              "omega": (10.0, (-1, -1, 1)), "K_x": (150.0, (1, 0, -1)),
+              "omega": (0.003, (-1, 0, 2)), "K_x": (150.0, (1, 0, -1)),
               "Lambda": (100.0, (0, 0, -1)), "K_force_integral": (0.0, (0, 0, -1)),
               "omega_J": (0.0, (0, 0, -1))}
+    # The leg damping gain the rule caps at the control step (similarity).
+    DAMPING = {"K_x": ("task", ())}
+    DIAGRAM_ARGUMENTS = ("plant_step",)
 
     # Γ¹, adaptation gain of Θ¹ (29) (N·m: Θ̇ = −Γ ξ s); unset 100 on the paper robot.
     gamma1: float | None = None
     # Γ², adaptation gain of Θ² (30) (N·m); unset 100.
     gamma2: float | None = None
-    # Ω, adaptation gain of the link lengths θ̂ (41) (1/(N·s)); 0 turns (41)
-    # off; unset 10.
+    # Ω, adaptation gain of the link lengths θ̂ (41) (m/N = s²/kg: θ̂̇ in m/s
+    # from Z(q, s)ᵀ F in N/s); 0 turns (41) off; unset 0.003 on the paper
+    # robot (printed: 10).
     omega: float | None = None
-    # K_f, gain of the force projection error e_J (32) (dimensionless).
-    K_f: float = 10.0
+    # K_f, gain of the force projection error e_J (32) (dimensionless;
+    # printed: 10).
+    K_f: float = 1.0
     # K_x, task-space feedback gain (N·s/m), must exceed 1/2; unset 150.
     K_x: float | None = None
     # Λ, sliding-surface gain (1/s); unset 100.
@@ -156,14 +164,16 @@ class FuzzyAdaptive:
             raise ValueError(f"fuzzy.{e}") from e
         return self
 
-    def make_controller(self, nominal: NominalModel, kinematic_error, torque_sensing="contact"):
+    def make_controller(self, nominal: NominalModel, kinematic_error, torque_sensing="contact",
+                        plant_step=None):
         """The controller of a scenario: fuzzy centres about the nominal
         stance, θ̂(0) the believed (wrong) link lengths; with
         ``torque_sensing`` "none", the law without e_J (the controller's
-        ``torque_sensor`` argument)."""
+        ``torque_sensor`` argument); unset gains scaled to the robot, K_x
+        capped at the control step ``plant_step`` (s)."""
         return FuzzyAdaptiveController(
             nominal.stance_joint_positions(), nominal.believed_lengths(kinematic_error),
-            scaled(self, Similarity.of(nominal.description)),
+            scaled(self, Similarity.of(nominal.description, plant_step)),
             torque_sensor=torque_sensing == "contact", p_BH=nominal.p_BH())
 
 

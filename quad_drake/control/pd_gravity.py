@@ -20,6 +20,9 @@ class PdGravity:
 
     # The paper robot's values and units (kg, m, s exponents).
     SCALED = {"kp": (3000.0, (1, 2, -2)), "kd": (100.0, (1, 2, -1))}
+    # The leg damping gain the rule caps at the control step, with its stiffness.
+    DAMPING = {"kd": ("joint", ("kp",))}
+    DIAGRAM_ARGUMENTS = ("plant_step",)
 
     # Proportional gain (N·m/rad); unset 3000 on the paper robot.
     kp: float | None = None
@@ -33,9 +36,12 @@ class PdGravity:
                 raise ValueError(f"{name}: must be >= 0, got {getattr(self, name)}")
         return self
 
-    def make_controller(self, nominal: NominalModel, kinematic_error, torque_sensing="contact"):
-        """Joint PD with the believed (wrong) lengths."""
-        return JointPdGravityController(nominal, nominal.believed_lengths(kinematic_error), self)
+    def make_controller(self, nominal: NominalModel, kinematic_error, torque_sensing="contact",
+                        plant_step=None):
+        """Joint PD with the believed (wrong) lengths; unset gains scaled to
+        the robot, capped at the control step ``plant_step`` (s)."""
+        return JointPdGravityController(nominal, nominal.believed_lengths(kinematic_error), self,
+                                        plant_step)
 
 
 class JointPdGravityController(WitnessFreeLeafSystem):
@@ -60,9 +66,10 @@ class JointPdGravityController(WitnessFreeLeafSystem):
       theta_hat (m): the link lengths it believes, leg-major (12); constant.
     """
 
-    def __init__(self, nominal: NominalModel, theta, gains: PdGravity = PdGravity()):
+    def __init__(self, nominal: NominalModel, theta, gains: PdGravity = PdGravity(),
+                 plant_step=None):
         super().__init__()
-        gains = scaled(gains, Similarity.of(nominal.description)).validate()
+        gains = scaled(gains, Similarity.of(nominal.description, plant_step)).validate()
         self._gains = gains
         self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
         self._weights, self._off_axis = nominal.gravity_weights()

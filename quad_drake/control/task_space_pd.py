@@ -23,6 +23,9 @@ class TaskSpacePd:
 
     # The paper robot's values and units (kg, m, s exponents).
     SCALED = {"kp": (20000.0, (1, 0, -2)), "kd": (200.0, (1, 0, -1))}
+    # The leg damping gain the rule caps at the control step, with its stiffness.
+    DAMPING = {"kd": ("task", ("kp",))}
+    DIAGRAM_ARGUMENTS = ("plant_step",)
 
     # Stiffness (N/m); unset 20000 on the paper robot.
     kp: float | None = None
@@ -37,8 +40,10 @@ class TaskSpacePd:
                 raise ValueError(f"{name}: must be a finite number >= 0, got {value}")
         return self
 
-    def make_controller(self, nominal: NominalModel, kinematic_error, torque_sensing="contact"):
-        return TaskSpacePdController(nominal, nominal.believed_lengths(kinematic_error), self)
+    def make_controller(self, nominal: NominalModel, kinematic_error, torque_sensing="contact",
+                        plant_step=None):
+        return TaskSpacePdController(nominal, nominal.believed_lengths(kinematic_error), self,
+                                     plant_step)
 
 
 class TaskSpacePdController(WitnessFreeLeafSystem):
@@ -55,9 +60,10 @@ class TaskSpacePdController(WitnessFreeLeafSystem):
       theta_hat (m): the believed link lengths (12); constant.
     """
 
-    def __init__(self, nominal: NominalModel, theta, gains: TaskSpacePd = TaskSpacePd()):
+    def __init__(self, nominal: NominalModel, theta, gains: TaskSpacePd = TaskSpacePd(),
+                 plant_step=None):
         super().__init__()
-        self._gains = scaled(gains, Similarity.of(nominal.description)).validate()
+        self._gains = scaled(gains, Similarity.of(nominal.description, plant_step)).validate()
         self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
         self._weights, self._off_axis = nominal.gravity_weights()
         self._g_H = np.array([0.0, 0.0, -nominal.gravity])

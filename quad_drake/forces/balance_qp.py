@@ -96,6 +96,8 @@ class BalanceQp:
 
     # make_controller also takes the diagram's force problem and plant step.
     DIAGRAM_ARGUMENTS = ("force_problem", "plant_step")
+    # The leg damping gain the rule caps at the control step, with its stiffness.
+    DAMPING = {"kd_swing": ("task", ("kp_swing",))}
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
@@ -175,7 +177,7 @@ class BalanceQpController(WitnessFreeLeafSystem):
     def __init__(self, nominal: NominalModel, theta, gains: BalanceQp, force_problem: dict,
                  plant_step):
         super().__init__()
-        gains = scaled(gains, Similarity.of(nominal.description)).validate()
+        gains = scaled(gains, Similarity.of(nominal.description, plant_step)).validate()
         self._gains = gains
         self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
         self._weights, self._off_axis = nominal.gravity_weights()

@@ -42,6 +42,7 @@ from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import LEG_NAMES, LEG_SIDES, NUM_LEGS
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.motion.base import MotionSample, MotionSource
+from quad_drake.robot.similarity import Similarity, scaled
 
 # The lateral sequence, leg indices in LEG_NAMES order.
 LEG_ORDER = tuple(LEG_NAMES.index(name) for name in ("RL", "FL", "RR", "FR"))
@@ -60,57 +61,77 @@ LATERAL_WEIGHT = 10.0
 
 @dataclass
 class Crawl:
-    """Walk forward in a statically stable crawl (``motion: !Crawl {...}``)."""
+    """Walk forward in a statically stable crawl (``motion: !Crawl {...}``).
 
-    # Average forward speed of the trunk while walking (m/s).
-    forward_speed: float = 0.1
+    A field left unset is the paper robot's value scaled to the robot by
+    dynamic similarity (``quad_drake.robot.similarity``: lengths by the leg
+    length ratio ℓ, speeds by √ℓ, times by √ℓ); the values below are the
+    paper robot's."""
+
+    # The paper robot's values and units (kg, m, s exponents).
+    SCALED = {"forward_speed": (0.1, (0, 1, -1)), "step_length": (0.5, (0, 1, 0)),
+              "step_height": (0.1, (0, 1, 0)), "stability_margin": (0.08, (0, 1, 0)),
+              "load_ramp": (0.15, (0, 0, 1)), "search_speed": (0.05, (0, 1, -1)),
+              "search_depth": (0.02, (0, 1, 0))}
+
+    # Average forward speed of the trunk while walking (m/s); 0.1.
+    forward_speed: float | None = None
     # Fraction of the cycle each foot is on the ground; > 0.75 so that
     # four-leg phases exist between the swings.
     duty_factor: float = 0.85
     # How far each foot moves per cycle (m); the cycle is step_length /
-    # forward_speed.
-    step_length: float = 0.5
-    # Swing foot's rise above the ground (m).
-    step_height: float = 0.1
-    # The CoM's least distance inside the support triangle (m).
-    stability_margin: float = 0.05
+    # forward_speed; 0.5.
+    step_length: float | None = None
+    # Swing foot's rise above the ground (m); 0.1.
+    step_height: float | None = None
+    # The CoM's least distance inside the support triangle (m); 0.08 (at
+    # 0.05 the paper robot's third support foot briefly lifts: `crawl`).
+    stability_margin: float | None = None
     # Cycles of walking (the trunk advances step_length per cycle).
     cycles: int = 3
     # Standing time before the trunk starts to move (s).
     start_time: float = 1.0
     # Time over which a foot's load ramps to zero before lift-off and back
     # after touchdown (s); four times this must fit in the four-leg phases
-    # of half a cycle.
-    load_ramp: float = 0.15
+    # of half a cycle; 0.15.
+    load_ramp: float | None = None
     # Touchdown search: a foot planned on the ground but not measured down
-    # keeps moving down at this speed (m/s), at most this far (m) below its
-    # foothold. Its swing ended at the ground with zero velocity: a trunk
-    # rocking by a millimetre leaves it just above the ground.
-    search_speed: float = 0.05
-    search_depth: float = 0.02
+    # keeps moving down at this speed (m/s; 0.05), at most this far (m;
+    # 0.02) below its foothold. Its swing ended at the ground with zero
+    # velocity: a trunk rocking by a millimetre leaves it just above the ground.
+    search_speed: float | None = None
+    search_depth: float | None = None
 
     def validate(self):
+        """Raises ValueError naming the first unusable field (unset fields
+        are checked once scaled, ``for_robot``)."""
         for name in ("forward_speed", "step_length", "step_height", "load_ramp",
                      "search_speed", "search_depth"):
             value = getattr(self, name)
-            if not (np.isfinite(value) and value > 0):
+            if value is not None and not (np.isfinite(value) and value > 0):
                 raise ValueError(f"{name}: must be a finite number > 0, got {value}")
         if not 0.75 < self.duty_factor < 1.0:
             raise ValueError(f"duty_factor: must lie in (0.75, 1) so that four-leg "
                              f"phases exist, got {self.duty_factor}")
-        if not (np.isfinite(self.stability_margin) and self.stability_margin >= 0):
+        if self.stability_margin is not None and not (
+                np.isfinite(self.stability_margin) and self.stability_margin >= 0):
             raise ValueError(f"stability_margin: must be >= 0, got {self.stability_margin}")
         if not (isinstance(self.cycles, int) and self.cycles >= 1):
             raise ValueError(f"cycles: must be an integer >= 1, got {self.cycles}")
         if not (np.isfinite(self.start_time) and self.start_time >= 0):
             raise ValueError(f"start_time: must be >= 0, got {self.start_time}")
-        four_leg = (self.duty_factor - 0.75) * 2 * self.cycle_time()
-        if 4 * self.load_ramp > four_leg:
-            raise ValueError(
-                f"load_ramp: four times it ({4 * self.load_ramp:g} s) must fit in the "
-                f"four-leg phases of a half cycle, (duty_factor − 0.75) · 2 · cycle = "
-                f"{four_leg:g} s")
+        if None not in (self.load_ramp, self.step_length, self.forward_speed):
+            four_leg = (self.duty_factor - 0.75) * 2 * self.cycle_time()
+            if 4 * self.load_ramp > four_leg:
+                raise ValueError(
+                    f"load_ramp: four times it ({4 * self.load_ramp:g} s) must fit in the "
+                    f"four-leg phases of a half cycle, (duty_factor − 0.75) · 2 · cycle = "
+                    f"{four_leg:g} s")
         return self
+
+    def for_robot(self, description) -> "Crawl":
+        """This crawl with its unset fields scaled to ``description``'s robot, checked."""
+        return scaled(self, Similarity.of(description)).validate()
 
     def cycle_time(self) -> float:
         return self.step_length / self.forward_speed
@@ -161,9 +182,12 @@ class CrawlPlan:
     """
 
     def __init__(self, config: Crawl, nominal: NominalModel):
-        config.validate()
+        config = config.for_robot(nominal.description)
         self.config = config
         self._nominal = nominal
+        # The path program's weights are rates⁴: they scale by 1/ℓ² (ℓ the
+        # leg length ratio to the paper robot) with the walk's times.
+        self._weight_scale = Similarity.of(nominal.description).length ** -2
         T = config.cycle_time()
         self.walk_time = config.cycles * T
         self.distance = config.forward_speed * self.walk_time
@@ -309,7 +333,7 @@ class CrawlPlan:
         D2 = (np.eye(n)[:-2] - 2 * np.eye(n, k=1)[:-2] + np.eye(n, k=2)[:-2]) / GRID_STEP**2
         for axis in range(2):
             target = x_nom if axis == 0 else np.zeros(n)
-            weight = LAG_WEIGHT if axis == 0 else LATERAL_WEIGHT
+            weight = (LAG_WEIGHT if axis == 0 else LATERAL_WEIGHT) * self._weight_scale
             Q = D2.T @ D2 + weight * np.eye(n)
             prog.AddQuadraticCost(2 * Q, -2 * weight * target, p[:, axis], is_convex=True)
         # At rest at both ends (three equal points: zero velocity and

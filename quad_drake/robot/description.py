@@ -35,7 +35,7 @@ import numpy as np
 from pydrake.geometry import Sphere
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
-from pydrake.multibody.tree import JointActuatorIndex
+from pydrake.multibody.tree import JacobianWrtVariable, JointActuatorIndex
 from pydrake.systems.framework import DiagramBuilder
 
 from quad_drake.conventions import KNEE_DIRECTIONS, LEG_NAMES, NUM_LEGS, stance_joint_positions
@@ -114,6 +114,14 @@ class RobotDescription:
     # behind the hip-foot line, -1 ahead) (4,).
     stance_height: float
     knee_directions: np.ndarray
+    # Each leg's lightest task-space inertia at the stance (4,) (kg): the
+    # smallest eigenvalue of (J M⁻¹ Jᵀ)⁻¹ for the foot centre with the trunk
+    # held, M the leg's joint-space inertia (with its reflected rotor
+    # inertia); and the smallest eigenvalue of M (4,) (kg·m²). The fastest
+    # mode a task-space damping K_x (a joint damping K_d) acts on decays at
+    # K_x (K_d) over these.
+    leg_task_masses: np.ndarray
+    leg_joint_inertias: np.ndarray
 
     def __post_init__(self):
         # Shared by every system of a process (``described``): read-only.
@@ -283,6 +291,13 @@ def describe(robot: Robot) -> RobotDescription:
     stance_height = robot.stance_height
     if stance_height is None:
         stance_height = float(np.max(foot_radii + np.hypot(theta[:, 1], theta[:, 2])))
+    try:
+        q_stance = stance_joint_positions(theta, foot_radii, stance_height, knee_directions,
+                                          origins[:, 0, 2]).reshape(NUM_LEGS, 3)
+    except ValueError as e:
+        raise ValueError(f"robot.{e}") from None
+    leg_task_masses, leg_joint_inertias = _leg_inertias(plant, context, B, joints, signs,
+                                                        q_stance, feet)
     return RobotDescription(
         robot=robot, trunk_body=trunk.name(), floating_body=floating[0].name(),
         joint_names=tuple(j.name() for j in flat_joints),
@@ -300,7 +315,28 @@ def describe(robot: Robot) -> RobotDescription:
         position_lower=position_lower, position_upper=position_upper,
         reflected_inertias=np.array([a.default_reflected_inertia() for a in actuators]),
         joint_damping=np.array([j.default_damping() for j in flat_joints]),
-        stance_height=float(stance_height), knee_directions=knee_directions)
+        stance_height=float(stance_height), knee_directions=knee_directions,
+        leg_task_masses=_decimals(leg_task_masses),
+        leg_joint_inertias=_decimals(leg_joint_inertias))
+
+
+def _leg_inertias(plant, context, B, joints, signs, q_stance, feet):
+    """``RobotDescription.leg_task_masses`` (4,) (kg) and
+    ``leg_joint_inertias`` (4,) (kg·m²) from the model's plant."""
+    for leg, leg_joints in enumerate(joints):
+        for joint, sign, angle in zip(leg_joints, signs[leg], q_stance[leg]):
+            joint.set_angle(context, sign * angle)
+    M = plant.CalcMassMatrix(context)
+    masses, inertias = np.empty(NUM_LEGS), np.empty(NUM_LEGS)
+    for leg, (leg_joints, (body, centre, _)) in enumerate(zip(joints, feet)):
+        columns = [joint.velocity_start() for joint in leg_joints]
+        J = plant.CalcJacobianTranslationalVelocity(
+            context, JacobianWrtVariable.kV, plant.GetBodyByName(body).body_frame(),
+            np.asarray(centre, dtype=float), B, B)[:, columns]
+        M_leg = M[np.ix_(columns, columns)]
+        masses[leg] = 1.0 / np.linalg.eigvalsh(J @ np.linalg.solve(M_leg, J.T)).max()
+        inertias[leg] = np.linalg.eigvalsh(M_leg).min()
+    return masses, inertias
 
 
 def _leg_joints(plant, robot):

@@ -77,6 +77,22 @@ def test_limits_below_the_weight_s_are_not_resistible_and_say_why():
         solve_reference(problem(WEIGHT, limits_of(1.0, 1.0)))
 
 
+def test_a_limit_the_leg_s_own_weight_exceeds_keeps_zero_force_admissible():
+    # Limits below the legs' own gravity torques (1e-3 N·m): no force can
+    # meet them, and the rows then ask only for no more torque than f = 0.
+    tiny = limits_of(1e-3, 1e-3)
+    A, c, _ = tiny.rows(STATICS, FEET)
+    assert np.all(c >= 0.0) and np.any(c == 0.0)
+    resistible = ResistibleWrench(torque_limits=tiny)
+    context = resistible.CreateDefaultContext()
+    resistible.W_input.FixValue(context, WEIGHT)
+    resistible.G_input.FixValue(context, G.ravel())
+    resistible.load_input.FixValue(context, np.ones(4))
+    resistible.leg_statics_input.FixValue(context, STATICS)
+    assert resistible.feasible_output.Eval(context)[0] == 0.0
+    assert np.all(np.isfinite(resistible.W_output.Eval(context)))
+
+
 def test_only_rows_that_can_bind_are_kept():
     config = ForceOptimizerConfig()
     # The paper robot's 500 N·m cannot be reached with the paper's bounds.
@@ -160,11 +176,12 @@ def test_the_fallback_replaces_a_wrench_the_torque_limits_cannot_resist():
 
 
 def test_in_closed_loop_the_feet_ask_no_more_than_the_believed_limits():
-    # The A1 believed to have 5.75 N·m actuators (its own 33.5 N·m stay the
-    # truth): 4.6 N·m after the reserve, below the 4.75 N·m its rear knees
-    # hold at the unlimited optimum, above what the weight needs in all.
+    # The A1 believed to have 6.3 N·m actuators (its own 33.5 N·m stay the
+    # truth): 5.04 N·m after the reserve, below what its rear knees hold at
+    # the unlimited optimum with θ̂ 10 % long, above what the weight needs
+    # in all (at 6.0 N·m it is not resistible).
     scenario = named_scenario("a1_stand_push", "{duration: 3.0, nominal_model: "
-                              "{effort_limits: [5.75, 5.75, 5.75]}}")
+                              "{effort_limits: [6.3, 6.3, 6.3]}}")
     result = simulate(scenario)
     assert result.status == "completed"
     logs = result.logs
@@ -172,10 +189,10 @@ def test_in_closed_loop_the_feet_ask_no_more_than_the_believed_limits():
     assert np.all(logs["feasible"][after] == 1.0)
     u = np.array([joint_torques(F, s) for F, s in
                   zip(logs["F_des"][after], logs["leg_statics"][after])])
-    limit = 0.8 * 5.75
+    limit = 0.8 * 6.3
     assert np.abs(u).max() <= limit * (1 + 1e-9)
     # The rows bind, and the network tracks the QP that has them: measured
-    # 0.57 N RMS per foot (of ≈ 30 N), the multipliers catching up as the
+    # 0.51 N RMS per foot (of ≈ 30 N), the multipliers catching up as the
     # rows move with q every 5 ms sample.
     assert np.abs(u).max() >= limit * (1 - 1e-3)
     error = np.linalg.norm((logs["F_des"] - logs["F_qp"])[after].reshape(-1, 4, 3), axis=2)

@@ -81,8 +81,11 @@ class TorqueLimits:
                 arm = max(np.linalg.norm(J[:, j]), _LEAST_ARM)
                 A[start, 3 * i:3 * i + 3] = -J[:, j] / arm
                 A[start + 1, 3 * i:3 * i + 3] = J[:, j] / arm
-                c[start] = (self.limits[leg, j] + tau_g[j]) / arm
-                c[start + 1] = (self.limits[leg, j] - tau_g[j]) / arm
+                # Where the leg's own weight alone is past a limit (c < 0:
+                # θ̂ far off), the row asks only that the force not add to
+                # it, so that f = 0 stays admissible and the set is never empty.
+                c[start] = max(self.limits[leg, j] + tau_g[j], 0.0) / arm
+                c[start + 1] = max(self.limits[leg, j] - tau_g[j], 0.0) / arm
                 foot[start:start + 2] = i
                 start += 2
         return A, c, foot

@@ -41,8 +41,10 @@ def add_controller(builder, config: ControllerConfig, nominal, kinematic_error,
                    sources: dict, torque_sensing="contact", **diagram):
     """Adds the controller ``config`` selects, named "controller", its inputs
     connected by name from ``sources`` (name -> OutputPort); ``diagram``
-    holds what a config's ``DIAGRAM_ARGUMENTS`` may ask for."""
-    extra = {name: diagram[name] for name in getattr(config, "DIAGRAM_ARGUMENTS", ())}
+    holds what a config's ``DIAGRAM_ARGUMENTS`` may ask for (what it
+    leaves out, the config's default)."""
+    extra = {name: diagram[name] for name in getattr(config, "DIAGRAM_ARGUMENTS", ())
+             if name in diagram}
     controller = builder.AddNamedSystem(
         "controller", config.make_controller(nominal, kinematic_error, torque_sensing,
                                              **extra))

@@ -19,21 +19,20 @@ function, and wires them by signal name.
 
 from dataclasses import dataclass
 
-import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, MatrixGain, RandomSource
+from pydrake.systems.primitives import MatrixGain, RandomSource
 
 from quad_drake.controllers import add_controller
 from quad_drake.estimation.sensing import add_estimators, connect_adapted_feet
-from quad_drake.forces.optimizer import add_force_optimizer
+from quad_drake.forces.optimizer import add_force_optimizer, connect_leg_statics
 from quad_drake.motion.base import motion_signals
 from quad_drake.motion.registry import add_motion
 from quad_drake.plant.imu import add_accelerometer
 from quad_drake.plant.model import add_quadruped
 from quad_drake.plant.sensors import MEASUREMENTS, TRUTH, GroundTruth, QuadrupedSensors
 from quad_drake.scenario import Scenario
-from quad_drake.signals import SIGNALS_BY_KEY, add_logger
+from quad_drake.signals import add_logger
 from quad_drake.visualization import add_visualization
 
 # The station's exported outputs that a controller may read: the measured
@@ -206,15 +205,7 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
     builder.Connect(controller.GetOutputPort("tau"),
                     station.GetInputPort("actuation"))
     connect_adapted_feet(builder, controller)
-    sources = {}
-    if builder.HasSubsystemNamed("leg_statics"):
-        # The torque rows see the controller's θ̂ (a state output: no loop).
-        builder.Connect(controller.GetOutputPort("theta_hat"),
-                        builder.GetSubsystemByName("leg_statics").GetInputPort("theta_hat"))
-    else:
-        sources["leg_statics"] = builder.AddNamedSystem(
-            "no_leg_statics", ConstantVectorSource(np.zeros(SIGNALS_BY_KEY["leg_statics"].width))
-        ).get_output_port()
+    sources = connect_leg_statics(builder, controller)
 
     # The logger of every signal of quad_drake.signals; F_des is the
     # controller's own where it distributes the forces itself.

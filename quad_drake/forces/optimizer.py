@@ -2,7 +2,7 @@
 problem, and the neural network (22) tracking the problem's optimum."""
 
 import numpy as np
-from pydrake.systems.primitives import ZeroOrderHold
+from pydrake.systems.primitives import ConstantVectorSource, ZeroOrderHold
 
 from quad_drake.forces.contact_load import ContactLoad
 from quad_drake.forces.distribution import (
@@ -10,7 +10,8 @@ from quad_drake.forces.distribution import (
 from quad_drake.forces.feasibility import ResistibleWrench
 from quad_drake.forces.network import ForceOptimizerConfig, NeuralForceOptimizer
 from quad_drake.forces.push_observer import PushObserver, PushObserverConfig
-from quad_drake.forces.torque_limits import LegStatics
+from quad_drake.conventions import NUM_LEGS
+from quad_drake.forces.torque_limits import STATICS_PER_LEG, LegStatics
 from quad_drake.forces.wrench import DesiredWrench
 from quad_drake.wiring import connect_inputs
 
@@ -77,6 +78,19 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
             builder.Connect(hold.get_output_port(), sink)
     builder.Connect(resistible.W_output, network.W_input)
     return network
+
+
+def connect_leg_statics(builder, controller) -> dict:
+    """Connects the controller's θ̂ (a state output: no loop) to
+    "leg_statics" where ``add_force_optimizer`` added it; returns the
+    logger's source for the signal "leg_statics" where it did not (zeros)."""
+    if builder.HasSubsystemNamed("leg_statics"):
+        builder.Connect(controller.GetOutputPort("theta_hat"),
+                        builder.GetSubsystemByName("leg_statics").GetInputPort("theta_hat"))
+        return {}
+    zeros = builder.AddNamedSystem("no_leg_statics", ConstantVectorSource(
+        np.zeros(STATICS_PER_LEG * NUM_LEGS)))
+    return {"leg_statics": zeros.get_output_port()}
 
 
 def initial_wrench_problem(config: ForceOptimizerConfig, nominal, push_force_W, p_BQ,

@@ -41,6 +41,19 @@ def limits_of(knee, other=33.5):
     return TorqueLimits(limits=limits, joints=np.ones((4, 3), dtype=bool))
 
 
+def fallback_at(W, torque_limits=None):
+    """A ResistibleWrench (with ``torque_limits``' rows) and its context at
+    the A1's stance with every foot down and the wrench ``W``."""
+    resistible = ResistibleWrench(torque_limits=torque_limits)
+    context = resistible.CreateDefaultContext()
+    resistible.W_input.FixValue(context, W)
+    resistible.G_input.FixValue(context, G.ravel())
+    resistible.load_input.FixValue(context, np.ones(4))
+    if torque_limits is not None:
+        resistible.leg_statics_input.FixValue(context, STATICS)
+    return resistible, context
+
+
 def problem(W, torque_limits=None, **fields):
     rows = None if torque_limits is None else torque_limits.rows(STATICS, FEET)
     return ForceDistributionProblem(G=G, W=W, mu=0.6, extra_rows=rows, **fields)
@@ -83,12 +96,7 @@ def test_a_limit_the_leg_s_own_weight_exceeds_keeps_zero_force_admissible():
     tiny = limits_of(1e-3, 1e-3)
     A, c, _ = tiny.rows(STATICS, FEET)
     assert np.all(c >= 0.0) and np.any(c == 0.0)
-    resistible = ResistibleWrench(torque_limits=tiny)
-    context = resistible.CreateDefaultContext()
-    resistible.W_input.FixValue(context, WEIGHT)
-    resistible.G_input.FixValue(context, G.ravel())
-    resistible.load_input.FixValue(context, np.ones(4))
-    resistible.leg_statics_input.FixValue(context, STATICS)
+    resistible, context = fallback_at(WEIGHT, tiny)
     assert resistible.feasible_output.Eval(context)[0] == 0.0
     assert np.all(np.isfinite(resistible.W_output.Eval(context)))
 
@@ -154,12 +162,7 @@ def test_f_des_is_scaled_into_the_torque_rows_during_a_transient():
 
 def test_the_fallback_replaces_a_wrench_the_torque_limits_cannot_resist():
     limits = limits_of(1.5)
-    resistible = ResistibleWrench(torque_limits=limits)
-    context = resistible.CreateDefaultContext()
-    resistible.W_input.FixValue(context, WEIGHT)
-    resistible.G_input.FixValue(context, G.ravel())
-    resistible.load_input.FixValue(context, np.ones(4))
-    resistible.leg_statics_input.FixValue(context, STATICS)
+    resistible, context = fallback_at(WEIGHT, limits)
     assert resistible.feasible_output.Eval(context)[0] == 0.0
     W = resistible.W_output.Eval(context)
     # What replaces it is resistible within the limits, and below the weight.
@@ -167,11 +170,7 @@ def test_the_fallback_replaces_a_wrench_the_torque_limits_cannot_resist():
     assert np.all(np.abs(joint_torques(F)) <= limits.limits + 1e-6)
     assert 0.0 < W[2] < WEIGHT[2]
     # Without the rows the weight passes.
-    unlimited = ResistibleWrench()
-    context = unlimited.CreateDefaultContext()
-    unlimited.W_input.FixValue(context, WEIGHT)
-    unlimited.G_input.FixValue(context, G.ravel())
-    unlimited.load_input.FixValue(context, np.ones(4))
+    unlimited, context = fallback_at(WEIGHT)
     assert unlimited.feasible_output.Eval(context)[0] == 1.0
 
 

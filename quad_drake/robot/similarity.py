@@ -96,10 +96,23 @@ def scaled(config, similarity: Similarity = PAPER):
     ``similarity.damping_cap`` (its filled stiffnesses scaled alike); a
     field ``fuzzy`` or another config of the same kind is filled in
     likewise."""
+    return _carried(config, similarity, stated_too=False)
+
+
+def transferred(config, similarity: Similarity):
+    """``config``, whose gains are the paper robot's (a set tuned on it),
+    carried to the robot of ``similarity``: ``scaled``, with the fields it
+    states scaled as paper-robot values too. The identity on the paper
+    robot below the caps."""
+    return _carried(config, similarity, stated_too=True)
+
+
+def _carried(config, similarity, stated_too):
     changes = {}
     for name, (paper_value, units) in getattr(type(config), "SCALED", {}).items():
-        if getattr(config, name) is None:
-            changes[name] = paper_value * similarity.factor(units)
+        value = getattr(config, name)
+        if value is None or stated_too:
+            changes[name] = (paper_value if value is None else value) * similarity.factor(units)
     for name, (space, paired) in getattr(type(config), "DAMPING", {}).items():
         cap = similarity.damping_cap(space)
         if name in changes and changes[name] > cap:
@@ -110,29 +123,5 @@ def scaled(config, similarity: Similarity = PAPER):
     for field in dataclasses.fields(config):
         value = getattr(config, field.name)
         if dataclasses.is_dataclass(value) and hasattr(type(value), "SCALED"):
-            changes[field.name] = scaled(value, similarity)
+            changes[field.name] = _carried(value, similarity, stated_too)
     return dataclasses.replace(config, **changes)
-
-
-def transferred(config, similarity: Similarity):
-    """``config``, whose gains are the paper robot's (a set tuned on it),
-    carried to the robot of ``similarity``: every field of its ``SCALED``
-    map, stated or not, scaled by its units' factor, its ``DAMPING`` fields
-    capped at the control step; nested configs likewise. The identity on
-    the paper robot below the caps."""
-    base = dataclasses.replace(config, **{name: None for name in getattr(
-        type(config), "SCALED", {})})
-    table = {name: (getattr(config, name) if getattr(config, name) is not None else value,
-                    units) for name, (value, units) in getattr(type(config), "SCALED", {}).items()}
-    changes = {name: value * similarity.factor(units) for name, (value, units) in table.items()}
-    for name, (space, paired) in getattr(type(config), "DAMPING", {}).items():
-        cap = similarity.damping_cap(space)
-        if changes[name] > cap:
-            ratio = cap / changes[name]
-            for field_name in (name,) + paired:
-                changes[field_name] *= ratio
-    for field in dataclasses.fields(config):
-        value = getattr(config, field.name)
-        if dataclasses.is_dataclass(value) and hasattr(type(value), "SCALED"):
-            changes[field.name] = transferred(value, similarity)
-    return dataclasses.replace(base, **changes)

@@ -162,19 +162,21 @@ a1_realistic:
     gyro_std: 0.005
     accel_std: 0.05
 
-# `crawl` on the A1: the crawl's fields scaled to it by dynamic similarity
-# (0.045 m/s, 0.1 m per cycle of 2.24 s, 2 cm swings, load ramps of 67 ms),
-# the stability margin `crawl`'s 8 cm scaled the same way (1.6 cm: the
-# default 1 cm leaves 1.3 cm, docs/results.md), `a1_stand_push`'s law and
-# link errors, no push; 3 cycles (the four-leg stance again at 8.8 s; 12 s
-# leave a larger robot's scaled, longer cycles room to end).
+# `crawl` on the A1: every crawl field scaled to it by dynamic similarity
+# (0.045 m/s, 0.1 m per cycle of 2.24 s, 2 cm swings, load ramps of 67 ms,
+# `crawl`'s 8 cm margin as 1.6 cm), `a1_stand_push`'s law and link errors,
+# no push, and as `crawl` without the paper's per-foot bounds (the actuators'
+# torque limits bound the forces instead); 3 cycles (the four-leg stance
+# again at 8.8 s; 12 s leave a larger robot's longer cycles room to end).
 a1_crawl: &a1_crawl
   <<: *a1_stand_push
   duration: 12.0
   disturbance:
     amplitude: 0.0
-  motion: &a1_crawl_gait !Crawl
-    stability_margin: 0.016
+  motion: !Crawl {}
+  force_optimizer:
+    sample_period: 5.0e-3
+    paper_bounds: false
 
 # `a1_crawl` carrying an unknown 6 kg payload (48 % of the A1's 12.45 kg)
 # at the trunk's centre: the belief does not know it.

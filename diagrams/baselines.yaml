@@ -171,3 +171,115 @@ sets:
     task_space_pd: !TaskSpacePd
       kp: 20000.0
       kd: 118.9207115002721
+- family: a1_stance
+  scenario: tune_a1_stance
+  time_step: 0.001
+  controllers:
+    balance_qp: !BalanceQp
+      kp_linear: 4000.0
+      kd_linear: 357.77087639996637
+      kp_angular: 4000.0
+      kd_angular: 357.77087639996637
+      kp_swing: 10391.355140186915
+      kd_swing: 92.94310588719921
+      min_normal_N: 4.156542056074766
+      force_weight: 5.788094883755614
+      moment_weight: 1447.0237209389031
+      alpha: 0.0005788094883755614
+      beta: 0.0005788094883755614
+      rate: 500.0
+    computed_torque: !ComputedTorque
+      kp: 1600000.0
+      kd: 447.21359549995793
+    fuzzy_adaptive: !FuzzyAdaptive
+      gamma1: 4.156542056074766
+      gamma2: 4.156542056074766
+      omega: 0.005774030354131534
+      K_f: 8.0
+      K_x: 278.8293176615976
+      Lambda: 223.60679774997897
+      K_force_integral: 0.0
+      omega_J: 0.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 4.47213595499958
+        qddot_span: 100.0
+        width: 1.0
+    fuzzy_adaptive_hybrid: !FuzzyAdaptive
+      gamma1: 16.626168224299064
+      gamma2: 16.626168224299064
+      omega: 0.005774030354131534
+      K_f: 4.0
+      K_x: 278.8293176615976
+      Lambda: 223.60679774997897
+      K_force_integral: 178.88543819998318
+      omega_J: 0.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 4.47213595499958
+        qddot_span: 100.0
+        width: 1.0
+    pd_gravity:
+      kp: 705.3885777930102
+      kd: 3.7177242354879687
+    task_space_pd: !TaskSpacePd
+      kp: 395439.15095137205
+      kd: 221.05720562301718
+- family: a1_crawl
+  scenario: tune_a1_crawl
+  time_step: 0.001
+  controllers:
+    balance_qp: !BalanceQp
+      kp_linear: 1000.0
+      kd_linear: 89.44271909999159
+      kp_angular: 500.0
+      kd_angular: 44.721359549995796
+      kp_swing: 10391.355140186915
+      kd_swing: 92.94310588719921
+      min_normal_N: 4.156542056074766
+      force_weight: 5.788094883755614
+      moment_weight: 1447.0237209389031
+      alpha: 0.0005788094883755614
+      beta: 0.0005788094883755614
+      rate: 500.0
+    computed_torque: !ComputedTorque
+      kp: 50000.0
+      kd: 188.03015465431966
+    fuzzy_adaptive: !FuzzyAdaptive
+      gamma1: 4.156542056074766
+      gamma2: 4.156542056074766
+      omega: 0.0003608768971332209
+      K_f: 0.25
+      K_x: 69.7073294153994
+      Lambda: 223.60679774997897
+      K_force_integral: 0.0
+      omega_J: 0.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 4.47213595499958
+        qddot_span: 100.0
+        width: 1.0
+    fuzzy_adaptive_hybrid: !FuzzyAdaptive
+      gamma1: 33.25233644859813
+      gamma2: 33.25233644859813
+      omega: 0.0003608768971332209
+      K_f: 0.5
+      K_x: 278.8293176615976
+      Lambda: 223.60679774997897
+      K_force_integral: 44.721359549995796
+      omega_J: 0.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 4.47213595499958
+        qddot_span: 100.0
+        width: 1.0
+    pd_gravity:
+      kp: 62.348130841121495
+      kd: 1.8588621177439844
+    task_space_pd: !TaskSpacePd
+      kp: 17476.106574022873
+      kd: 131.44140087475577

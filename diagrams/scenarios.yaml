@@ -115,17 +115,23 @@ paper_realistic_hybrid:
   controller: *hybrid_law
 
 # The A1-class robot (models/a1/) standing 10 s under a 5 sin(2πt) N forward
-# push at its trunk's rear-middle point, with `paper_hybrid`'s law and link
-# lengths 10 % too long. Every gain it leaves unset is the paper robot's
-# scaled to the A1 by dynamic similarity (quad_drake/robot/similarity.py:
-# μ = 0.416, ℓ = 0.2); the one it states is `paper_hybrid`'s k_I = 20 1/s
-# scaled the same way (× 1/√ℓ). Plant and controller step every 1 ms, as
-# `paper_realistic`.
+# push at its trunk's rear-middle point, with link lengths 10 % too long and
+# the hybrid law as `quad-drake tune` chose it for the A1 standing (family
+# a1_stance, diagrams/baselines.yaml). Plant and controller step every
+# 1 ms, as `paper_realistic`.
 a1_stand_push: &a1_stand_push
   <<: *paper
   robot: {model: a1}
-  controller: &a1_hybrid_law !FuzzyAdaptive
-    K_force_integral: 44.7
+  controller: !FuzzyAdaptive
+    gamma1: 16.626168224299064
+    gamma2: 16.626168224299064
+    omega: 0.005774030354131534
+    K_f: 4.0
+    K_x: 278.8293176615976
+    Lambda: 223.60679774997897
+    K_force_integral: 178.88543819998318
+    omega_J: 0.0
+    fuzzy: {qdot_span: 4.47213595499958, qddot_span: 100.0}
   disturbance:
     amplitude: 5.0
     frequency: 1.0
@@ -164,13 +170,25 @@ a1_realistic:
 
 # `crawl` on the A1: every crawl field scaled to it by dynamic similarity
 # (0.045 m/s, 0.1 m per cycle of 2.24 s, 2 cm swings, load ramps of 67 ms,
-# `crawl`'s 8 cm margin as 1.6 cm), `a1_stand_push`'s law and link errors,
-# no push, and as `crawl` without the paper's per-foot bounds (the actuators'
-# torque limits bound the forces instead); 3 cycles (the four-leg stance
-# again at 8.8 s; 12 s leave a larger robot's longer cycles room to end).
+# `crawl`'s 8 cm margin as 1.6 cm), `a1_stand_push`'s link errors, the
+# hybrid law as `quad-drake tune` chose it for the A1 crawling (family
+# a1_crawl), no push, and as `crawl` without the paper's per-foot bounds
+# (the actuators' torque limits bound the forces instead); 3 cycles (the
+# four-leg stance again at 8.8 s; 12 s leave a larger robot's longer
+# cycles room to end).
 a1_crawl: &a1_crawl
   <<: *a1_stand_push
   duration: 12.0
+  controller: !FuzzyAdaptive
+    gamma1: 33.25233644859813
+    gamma2: 33.25233644859813
+    omega: 0.0003608768971332209
+    K_f: 0.5
+    K_x: 278.8293176615976
+    Lambda: 223.60679774997897
+    K_force_integral: 44.721359549995796
+    omega_J: 0.0
+    fuzzy: {qdot_span: 4.47213595499958, qddot_span: 100.0}
   disturbance:
     amplitude: 0.0
   motion: !Crawl {}
@@ -186,11 +204,13 @@ a1_payload:
     mass: 6.0
     p_BP: [0.0, 0.0, 0.0]
 
-# `a1_crawl` on the Go1-class robot (models/go1/), everything else scaled
-# to it as to the A1.
+# `a1_crawl` on the Go1-class robot (models/go1/), which has no tuning
+# family of its own: the hybrid law's gains by the defaults' rule (k_I =
+# `paper_hybrid`'s 20 1/s × 1/√ℓ), every crawl field scaled to it.
 go1_crawl:
   <<: *a1_crawl
   robot: {model: go1}
+  controller: !FuzzyAdaptive {K_force_integral: 43.3}
 
 # The statically stable crawl the paper is framed for (Sec. III): legs
 # swing one at a time (RL, FL, RR, FR) at 0.1 m/s, 0.5 m per cycle, three
@@ -295,3 +315,28 @@ tune_crawl:
   motion: !Crawl
     stability_margin: 0.08
     step_length: 0.4
+
+# The A1's own families: `tune_stance` and `tune_crawl` carried to the A1 —
+# the push 20 N × μ at 0.7 Hz / √ℓ, the sway 3 cm × ℓ at 0.8 Hz / √ℓ, the
+# crawl 0.08 m per cycle, the same length errors — from `a1_stand_push` and
+# `a1_crawl`.
+tune_a1_stance:
+  <<: *a1_stand_push
+  duration: 6.5
+  kinematic_error: [-0.05, 0.12, 0.04, 0.10, -0.06, 0.08,
+                    0.03, 0.09, -0.10, -0.08, 0.05, 0.12]
+  disturbance:
+    amplitude: 8.3
+    frequency: 1.57
+    direction_W: [1.0, 1.0, 0.0]
+  motion: !Sway
+    amplitude: 0.006
+    frequency: 1.79
+
+tune_a1_crawl:
+  <<: *a1_crawl
+  duration: 10.0
+  kinematic_error: [-0.05, 0.12, 0.04, 0.10, -0.06, 0.08,
+                    0.03, 0.09, -0.10, -0.08, 0.05, 0.12]
+  motion: !Crawl
+    step_length: 0.08

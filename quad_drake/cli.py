@@ -217,7 +217,8 @@ def main(argv=None):
                      "(about 40 min on 2 cores)")
     tune.add_argument("--scenario_file", default=DEFAULT_SCENARIO_FILE)
     tune.add_argument("--out", default="out/tune")
-    tune.add_argument("--family", action="append", choices=["stance", "realistic", "crawl"],
+    from quad_drake.tuning import FAMILIES
+    tune.add_argument("--family", action="append", choices=list(FAMILIES),
                       help="tune only this family (repeatable; default: all)")
     tune.add_argument("--workers", type=positive_int, default=2,
                       help="simulations run at once, one per process (default: 2)")

@@ -34,7 +34,7 @@ from quad_drake.scenario import ScenarioError
 from quad_drake.simulation import (
     STATUS_INTERRUPTED, STATUS_TERMINATED, simulate)
 from quad_drake.robot.similarity import Similarity, transferred
-from quad_drake.tuning import family_of, load_baselines
+from quad_drake.tuning import PAPER_FAMILIES, family_of, load_baselines
 
 DEFAULT_BASELINES_FILE = str(files("quad_drake.diagrams").joinpath("baselines.yaml"))
 # The adaptive law with the paper's printed gains (Sec. V; the defaults but
@@ -53,11 +53,15 @@ def compared_controllers(scenario, baselines_file=DEFAULT_BASELINES_FILE):
     if tuned is None:
         raise ScenarioError(f"{baselines_file}: no tuned controllers for the family "
                             f"'{family}' (run quad-drake tune)")
-    # Tuned on the paper robot; on another robot, carried to it by the
-    # defaults' rule (quad_drake/robot/similarity.py), every row alike.
-    similarity = Similarity.of(scenario.description(), scenario.plant_config.time_step or 1e-3)
-    controllers = {"paper_law": PAPER_LAW, **{
-        name: transferred(config, similarity) for name, config in tuned.controllers.items()}}
+    controllers = {"paper_law": PAPER_LAW, **tuned.controllers}
+    if family in PAPER_FAMILIES:
+        # Tuned on the paper robot; on another robot without a family of its
+        # own, carried to it by the defaults' rule
+        # (quad_drake/robot/similarity.py), every row alike.
+        similarity = Similarity.of(scenario.description(),
+                                   scenario.plant_config.time_step or 1e-3)
+        controllers.update({name: transferred(config, similarity)
+                            for name, config in tuned.controllers.items()})
     for oracle, row in ORACLES.items():
         if row in controllers:
             controllers[oracle] = controllers[row]

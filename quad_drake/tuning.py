@@ -57,11 +57,17 @@ from quad_drake.control.task_space_pd import TaskSpacePd
 from quad_drake.files import write_atomically
 from quad_drake.motion.crawl import Crawl
 from quad_drake.scenario import ScenarioError, load_scenario
-from quad_drake.robot.similarity import scaled
+from quad_drake.robot.similarity import Similarity, scaled, transferred
 from quad_drake.simulation import simulate
 
-# Family -> its tuning scenario in diagrams/scenarios.yaml.
-FAMILIES = {"stance": "tune_stance", "realistic": "tune_realistic", "crawl": "tune_crawl"}
+# Family -> its tuning scenario in diagrams/scenarios.yaml: the paper robot's
+# three, and the A1's own standing and crawling (a shipped robot's family is
+# "<robot>_<kind>"; a robot without its own is compared with the paper
+# robot's sets carried to it by the defaults' rule).
+FAMILIES = {"stance": "tune_stance", "realistic": "tune_realistic", "crawl": "tune_crawl",
+            "a1_stance": "tune_a1_stance", "a1_crawl": "tune_a1_crawl"}
+# The families tuned on the paper robot.
+PAPER_FAMILIES = ("stance", "realistic", "crawl")
 # Row name -> (starting config, every gain stated: the paper robot's,
 # gain groups: the fields each search coordinate scales together).
 SEARCHES = {name: (scaled(base), groups) for name, (base, groups) in {
@@ -91,12 +97,17 @@ _SMALLEST_STEP = 0.25
 
 
 def family_of(scenario) -> str:
-    """The tuning family an evaluation scenario belongs to."""
+    """The tuning family an evaluation scenario belongs to: its kind
+    (stance, realistic, crawl), prefixed by its shipped robot's name where
+    that robot has a family of its own."""
     if isinstance(scenario.motion, Crawl):
-        return "crawl"
-    if scenario.sensor_noise.any() or scenario.foot_sensing != "exact":
-        return "realistic"
-    return "stance"
+        kind = "crawl"
+    elif scenario.sensor_noise.any() or scenario.foot_sensing != "exact":
+        kind = "realistic"
+    else:
+        kind = "stance"
+    own = f"{scenario.robot.model}_{kind}"
+    return own if own in FAMILIES else kind
 
 
 @dataclass
@@ -127,6 +138,13 @@ def load_baselines(filename) -> Baselines:
         return yaml_load_typed(schema=Baselines, filename=str(filename))
     except (RuntimeError, OSError) as e:
         raise ScenarioError(f"{filename}: {e}") from e
+
+
+def search_base(name, scenario):
+    """``SEARCHES[name]``'s starting config carried to the robot of the
+    tuning ``scenario`` by the defaults' rule (the paper robot's as it is)."""
+    return transferred(SEARCHES[name][0], Similarity.of(
+        scenario.description(), scenario.plant_config.time_step or 1e-3))
 
 
 def gains_of(base, groups, exponents) -> dict:
@@ -238,11 +256,13 @@ def tune(scenario_file, out_dir, workers=2, progress=sys.stderr, families=tuple(
     if (out_dir / "tuning.json").exists():
         recorded = {_key(r): r for r in json.loads(
             (out_dir / "tuning.json").read_text())["runs"] if r["status"] != "invalid"}
-    active = {}
+    active, bases = {}, {}
     for family in families:
+        tuning_scenario = load_scenario(scenario_file, FAMILIES[family])
         for name in searches:
-            base, groups = SEARCHES[name]
-            active[(family, name)] = coordinate_search(base, groups, budget)
+            bases[(family, name)] = search_base(name, tuning_scenario)
+            active[(family, name)] = coordinate_search(bases[(family, name)], SEARCHES[name][1],
+                                                       budget)
     requests = {key: search.send(None) for key, search in active.items()}
     rows, done_runs = [], 0
     context = multiprocessing.get_context("spawn")
@@ -251,7 +271,7 @@ def tune(scenario_file, out_dir, workers=2, progress=sys.stderr, families=tuple(
             futures = {}
             results = {key: [] for key in requests}
             for (family, name), points in requests.items():
-                base, groups = SEARCHES[name]
+                base, groups = bases[(family, name)], SEARCHES[name][1]
                 for exponents in points:
                     gains = gains_of(base, groups, exponents)
                     row = {"family": family, "controller": name, "gains": gains,
@@ -296,7 +316,7 @@ def tune(scenario_file, out_dir, workers=2, progress=sys.stderr, families=tuple(
             best = choose([r for r in rows if r["family"] == family
                            and r["controller"] == name])
             if best is not None:
-                controllers[name] = dataclasses.replace(copy.deepcopy(SEARCHES[name][0]),
+                controllers[name] = dataclasses.replace(copy.deepcopy(bases[(family, name)]),
                                                         **best["gains"])
                 best["chosen"] = True
         chosen.sets.append(BaselineSet(family=family, scenario=FAMILIES[family],

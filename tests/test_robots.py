@@ -55,12 +55,17 @@ def test_the_a1_stands_its_push_10_s():
 
 @pytest.mark.parametrize("robot", ["go1", "unseen"])
 def test_other_robots_stand_the_same_scenario_with_only_robot_changed(robot, tmp_path):
+    from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
+
     if robot == "unseen":
         field = unseen_robot_field(unseen_urdf(tmp_path / "unseen.urdf"))
     else:
         field = {"model": robot}
     scenario = named_scenario("a1_stand_push", "{duration: 5.0, robot: %s}" % json.dumps(field))
-    logs, metrics = stood(scenario)
+    # Neither has a tuning family: only the law's k_I stated, every other
+    # gain the defaults' rule's (the issue's user, on a URDF of their own).
+    scenario.controller = FuzzyAdaptive(K_force_integral=20.0)
+    logs, metrics = stood(scenario.validate())
     check_stood(logs, metrics)
 
 

@@ -10,16 +10,18 @@ import pytest
 from conftest import SCENARIO_FILE, named_scenario
 from quad_drake.comparison import compared_controllers
 from quad_drake.control.pd_gravity import PdGravity
+from quad_drake.motion.crawl import Crawl
 from quad_drake.motion.stance import Sway
 from quad_drake.tuning import (
     BUDGET, FAMILIES, SEARCHES, choose, coordinate_search, family_of, gains_of,
-    load_baselines)
+    load_baselines, search_base)
 
 DIAGRAMS = Path(SCENARIO_FILE).parent
 BASELINES_FILE = DIAGRAMS / "baselines.yaml"
 RECORD_FILE = DIAGRAMS / "tuning_record.json"
 EVALUATION = ("paper", "paper_sway", "paper_hybrid", "paper_realistic",
-              "paper_realistic_hybrid", "crawl", "crawl_push", "crawl_realistic")
+              "paper_realistic_hybrid", "crawl", "crawl_push", "crawl_realistic",
+              "a1_stand_push", "a1_crawl", "a1_payload")
 
 
 def row(foot, force, admissible=True, slip=1e-3, **gains):
@@ -91,7 +93,7 @@ def test_each_tuning_run_scores_three_periods_of_its_slowest_input(family):
     periods = [1.0 / scenario.disturbance.frequency]
     if isinstance(scenario.motion, Sway):
         periods.append(1.0 / scenario.motion.frequency)
-    if family == "crawl":
+    if isinstance(scenario.motion, Crawl):
         crawl = scenario.motion.for_robot(scenario.description())
         assert crawl.cycles >= 3
         periods = [crawl.step_length / crawl.forward_speed]
@@ -110,7 +112,8 @@ def test_the_stored_gains_are_the_record_s_choices_within_the_budget():
         assert tuned.scenario == FAMILIES[tuned.family]
         assert tuned.time_step == named_scenario(tuned.scenario).plant_config.time_step
         assert set(tuned.controllers) == set(SEARCHES)
-        for name, (base, groups) in SEARCHES.items():
+        for name, (_, groups) in SEARCHES.items():
+            base = search_base(name, named_scenario(tuned.scenario))
             rows = [r for r in record["runs"]
                     if r["family"] == tuned.family and r["controller"] == name]
             assert sum(r["status"] != "invalid" for r in rows) <= BUDGET
@@ -138,3 +141,20 @@ def test_compare_runs_the_family_s_set_the_printed_law_and_the_oracle():
     assert controllers["scenario"] == PdGravity(kp=1.0)
     _, tuned = compared_controllers(named_scenario("crawl_realistic"), BASELINES_FILE)
     assert tuned.family == "crawl"
+
+
+def test_a_robot_with_a_family_of_its_own_is_compared_with_its_own_set():
+    from quad_drake.robot.similarity import Similarity, transferred
+
+    controllers, tuned = compared_controllers(named_scenario("a1_crawl"), BASELINES_FILE)
+    assert tuned.family == "a1_crawl"
+    assert controllers["pd_gravity"] == tuned.controllers["pd_gravity"]
+    # a1_crawl states the A1's tuned hybrid law: no row of its own.
+    assert "scenario" not in controllers
+    # The Go1 has none: the paper robot's crawl set carried to it by the rule.
+    go1 = named_scenario("go1_crawl")
+    controllers, tuned = compared_controllers(go1, BASELINES_FILE)
+    assert tuned.family == "crawl"
+    carried = transferred(tuned.controllers["pd_gravity"], Similarity.of(go1.description(), 1e-3))
+    assert controllers["pd_gravity"] == carried
+    assert carried.kp < tuned.controllers["pd_gravity"].kp / 10

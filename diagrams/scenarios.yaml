@@ -122,7 +122,7 @@ paper_realistic_hybrid:
 a1_stand_push: &a1_stand_push
   <<: *paper
   robot: {model: a1}
-  controller: !FuzzyAdaptive
+  controller: &a1_stance_law !FuzzyAdaptive
     gamma1: 16.626168224299064
     gamma2: 16.626168224299064
     omega: 0.005774030354131534
@@ -149,9 +149,14 @@ a1_stand_push: &a1_stand_push
 # trunk 6.0 kg, hips at (±0.1805, ±0.047) m, lateral offset 0.0838 m), with
 # `paper_realistic`'s per-leg, per-link length errors on top, its sensor
 # noise, the push estimated, the feet from the encoders and no joint-torque
-# sensor (the A1 has none).
+# sensor (the A1 has none). The law without its force integral: the tuned
+# k_I winds up against forces the wrong belief cannot get and the robot
+# falls at 2.9 s (docs/results.md).
 a1_realistic:
   <<: *a1_stand_push
+  controller: !FuzzyAdaptive
+    <<: *a1_stance_law
+    K_force_integral: 0.0
   foot_sensing: encoders
   torque_sensing: none
   kinematic_error: [0.08, 0.10, -0.05, -0.06, 0.12, 0.07,

@@ -110,7 +110,8 @@ def test_tuned_it_stands_the_paper_push_level_without_slipping():
 
 def test_tuned_it_walks_the_crawl_keeping_its_support():
     scenario, metrics = tuned_metrics("crawl", "crawl")
-    planned = scenario.motion.cycles * scenario.motion.step_length
+    crawl = scenario.motion.for_robot(scenario.description())
+    planned = crawl.cycles * crawl.step_length
     assert metrics["distance_m"] >= 0.9 * planned
     assert metrics["min_stability_margin_m"] > 0
     assert metrics["max_slip_m"] <= 0.01

@@ -58,8 +58,7 @@ def compared_controllers(scenario, baselines_file=DEFAULT_BASELINES_FILE):
         # Tuned on the paper robot; on another robot without a family of its
         # own, carried to it by the defaults' rule
         # (quad_drake/robot/similarity.py), every row alike.
-        similarity = Similarity.of(scenario.description(),
-                                   scenario.plant_config.time_step or 1e-3)
+        similarity = Similarity.of(scenario.description(), scenario.plant_step())
         controllers.update({name: transferred(config, similarity)
                             for name, config in tuned.controllers.items()})
     for oracle, row in ORACLES.items():

@@ -148,6 +148,11 @@ class Scenario:
             return 1.0 / rate
         return max(1, round(1.0 / (rate * step))) * step
 
+    def plant_step(self) -> float:
+        """The step (s) at which the controllers and sensors sample: the
+        plant's, or 1 ms for a continuous plant."""
+        return self.plant_config.time_step or 1e-3
+
     def description(self) -> RobotDescription:
         """The robot's description (read once per process per robot)."""
         try:

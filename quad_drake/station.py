@@ -105,13 +105,13 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     if scenario.sensor_noise.any():
         noise = builder.AddNamedSystem("sensor_noise", RandomSource(
             RandomDistribution.kGaussian, sensors.noise_input.size(),
-            scenario.plant_config.time_step or 1e-3))
+            scenario.plant_step()))
         builder.Connect(noise.get_output_port(), sensors.noise_input)
 
     # The IMU's accelerometer, held every plant step (the gyro is a
     # measurement above), its noise from its own source.
     accelerometer = add_accelerometer(builder, handles, trunk,
-                                      scenario.plant_config.time_step or 1e-3,
+                                      scenario.plant_step(),
                                       scenario.sensor_noise.accel_std)
 
     # The ground truth, for logs and tests.
@@ -169,7 +169,7 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
     station = builder.AddSystem(build_station(scenario, meshcat))
     signals = {name: station.GetOutputPort(name) for name in MEASURED_PORTS}
     nominal = scenario.belief()
-    plant_step = scenario.plant_config.time_step or 1e-3
+    plant_step = scenario.plant_step()
 
     # What the belief makes of the sensors: the feet (foot_sensing), their
     # contact flags from the measured forces, the trunk's state from the

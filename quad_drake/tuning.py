@@ -144,7 +144,7 @@ def search_base(name, scenario):
     """``SEARCHES[name]``'s starting config carried to the robot of the
     tuning ``scenario`` by the defaults' rule (the paper robot's as it is)."""
     return transferred(SEARCHES[name][0], Similarity.of(
-        scenario.description(), scenario.plant_config.time_step or 1e-3))
+        scenario.description(), scenario.plant_step()))
 
 
 def gains_of(base, groups, exponents) -> dict:

@@ -49,16 +49,19 @@ def test_bench_speed_quick_compares_with_the_plant_alone_and_the_floor(tmp_path)
     assert saved["runs"]["paper_again"]["status"] == "completed"
     # The design's floor (its fewest Python systems, no work) stands as the
     # plant alone does, costs more than the plant and less than `paper`.
+    # A busy machine only ever adds time, so each is compared by the faster
+    # of its two runs (one run of the plant alone once took 229 µs, its floor
+    # 190 µs, on a machine where the two otherwise measure 120 and 195 µs).
     for step, runs in saved["design_floor"].items():
         assert len(runs) == 2
-        for run, alone in zip(runs, saved["plant_alone"][step]):
+        for run in runs:
             assert abs(run["trunk_height_m"] - 1.0) < 0.05
             assert run["contacts_at_end"] == 4
-            assert alone["us_per_step"] < run["us_per_step"]
+        assert (min(run["us_per_step"] for run in saved["plant_alone"][step])
+                < min(run["us_per_step"] for run in runs))
     for suffix in ("", "_1ms"):
-        assert all(floor < paper for floor, paper in zip(
-            saved[f"wall_ratio_floor_to_plant{suffix}_each"],
-            saved[f"wall_ratio_paper_to_plant{suffix}_each"]))
+        assert (min(saved[f"wall_ratio_floor_to_plant{suffix}_each"])
+                < min(saved[f"wall_ratio_paper_to_plant{suffix}_each"]))
     # The cache makes the kernel's first call cheaper than compiling it.
     jit = saved["jit"]
     assert 0 < jit["first_call_with_cache_s"] < jit["first_call_without_cache_s"]

@@ -69,6 +69,22 @@ paper_hybrid:
     <<: *paper_law
     K_force_integral: 20.0
 
+# `paper_hybrid` on a 15° slope rising toward +x (quad_drake.terrain): the
+# stance solved on the slope with the trunk level, the force problem in
+# each foot's contact frame about the slope's normal.
+slope_stand: &slope_stand
+  <<: *paper
+  controller: *hybrid_law
+  terrain: !Slope
+    angle_deg: 15.0
+    heading_deg: 0.0
+
+# `slope_stand` believed flat: the contact frames and the friction pyramid
+# about the world's z while the ground's normal leans 15°.
+slope_stand_believed_flat:
+  <<: *slope_stand
+  believed_terrain: !Flat {}
+
 # `paper_sway` plus the same integral force feedback.
 paper_sway_hybrid:
   <<: *paper_sway
@@ -209,9 +225,17 @@ a1_payload:
     mass: 6.0
     p_BP: [0.0, 0.0, 0.0]
 
-# `a1_crawl` on the Go1-class robot (models/go1/), which has no tuning
-# family of its own: the hybrid law's gains by the defaults' rule (k_I =
-# `paper_hybrid`'s 20 1/s × 1/√ℓ), every crawl field scaled to it.
+# `a1_stand_push` on the Go1-class robot (models/go1/), with the hybrid
+# law as `quad-drake tune` chose it for the Go1 standing (family
+# go1_stance).
+go1_stand_push:
+  <<: *a1_stand_push
+  robot: {model: go1}
+  controller: !FuzzyAdaptive {K_force_integral: 43.3}
+
+# `a1_crawl` on the Go1-class robot, every crawl field scaled to it, with
+# the hybrid law as `quad-drake tune` chose it for the Go1 crawling (family
+# go1_crawl).
 go1_crawl:
   <<: *a1_crawl
   robot: {model: go1}
@@ -321,11 +345,12 @@ tune_crawl:
     stability_margin: 0.08
     step_length: 0.4
 
-# The A1's own families: `tune_stance` and `tune_crawl` carried to the A1 —
-# the push 20 N × μ at 0.7 Hz / √ℓ, the sway 3 cm × ℓ at 0.8 Hz / √ℓ, the
-# crawl 0.08 m per cycle, the same length errors — from `a1_stand_push` and
-# `a1_crawl`.
-tune_a1_stance:
+# The A1's and the Go1's own families: `tune_stance` and `tune_crawl`
+# carried to each robot — the push 20 N × μ at 0.7 Hz / √ℓ, the sway
+# 3 cm × ℓ at 0.8 Hz / √ℓ, the crawl 0.4 m × ℓ per cycle, the same length
+# errors. The A1's (ℓ = 0.2, μ = 0.416), from `a1_stand_push` and
+# `a1_crawl`:
+tune_a1_stance: &tune_a1_stance
   <<: *a1_stand_push
   duration: 6.5
   kinematic_error: [-0.05, 0.12, 0.04, 0.10, -0.06, 0.08,
@@ -338,10 +363,29 @@ tune_a1_stance:
     amplitude: 0.006
     frequency: 1.79
 
-tune_a1_crawl:
+tune_a1_crawl: &tune_a1_crawl
   <<: *a1_crawl
   duration: 10.0
   kinematic_error: [-0.05, 0.12, 0.04, 0.10, -0.06, 0.08,
                     0.03, 0.09, -0.10, -0.08, 0.05, 0.12]
   motion: !Crawl
     step_length: 0.08
+
+# The Go1's (ℓ = 0.213, μ = 0.425): the A1's on the Go1, with the push
+# 8.5 N at 1.52 Hz, the sway 6.4 mm at 1.73 Hz, the crawl 0.085 m per cycle.
+tune_go1_stance:
+  <<: *tune_a1_stance
+  robot: {model: go1}
+  disturbance:
+    amplitude: 8.5
+    frequency: 1.52
+    direction_W: [1.0, 1.0, 0.0]
+  motion: !Sway
+    amplitude: 0.0064
+    frequency: 1.73
+
+tune_go1_crawl:
+  <<: *tune_a1_crawl
+  robot: {model: go1}
+  motion: !Crawl
+    step_length: 0.085

@@ -12,6 +12,7 @@ import math
 import typing
 from dataclasses import dataclass, field
 
+import numpy as np
 import yaml
 
 from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
@@ -28,6 +29,7 @@ from quad_drake.forces.network import ForceOptimizerConfig
 from quad_drake.forces.optimizer import check_initial_wrench, initial_wrench_problem
 from quad_drake.forces.push_observer import PushObserverConfig
 from quad_drake.forces.wrench import PUSH_KNOWLEDGE
+from quad_drake.motion.crawl import Crawl
 from quad_drake.motion.registry import MotionConfig
 from quad_drake.motion.stance import Stance
 from quad_drake.plant.disturbance import DisturbanceConfig, Sinusoid
@@ -35,6 +37,7 @@ from quad_drake.plant.model import Payload
 from quad_drake.plant.sensors import SensorNoise
 from quad_drake.robot.config import Robot
 from quad_drake.robot.description import RobotDescription, described
+from quad_drake.terrain import Flat, Steps, TerrainConfig, is_level_plane
 
 
 TORQUE_SENSING = ("contact", "none")
@@ -125,6 +128,13 @@ class Scenario:
     # The ground's true Coulomb friction (truth; the force optimizer's mu is
     # what the controller believes).
     ground_friction: float = 0.6
+    # The ground (truth: the plant's boxes, the starting stance on it),
+    # chosen by its tag: !Flat {}, !Slope {angle_deg, heading_deg} or
+    # !Steps {rise, run, count, start_x} (quad_drake.terrain).
+    terrain: TerrainConfig = field(default_factory=Flat)
+    # The ground the controller plans on and takes its feet's contact
+    # frames from (belief); unset: the true terrain.
+    believed_terrain: TerrainConfig | None = None
     # An unknown load on the trunk (truth only: the belief's mass is
     # nominal_model's): a point mass (kg) at p_BP in the trunk frame (m).
     payload: Payload = field(default_factory=Payload)
@@ -137,6 +147,9 @@ class Scenario:
     # The run stops early ("fell") when the trunk frame's origin drops
     # below this (m); unset: half the robot's stance height.
     fall_height: float | None = None
+    # The run stops early ("infeasible", naming the cause) when the desired
+    # wrench stays unresistible by the stance feet longer than this (s).
+    infeasible_after: float = 0.5
 
     def period_of(self, rate) -> float:
         """1/rate (s) rounded to a whole number of plant steps (for a
@@ -161,11 +174,17 @@ class Scenario:
             raise ScenarioError(str(e)) from None
 
     def belief(self) -> NominalModel:
-        """``nominal_model`` resolved against the robot's description."""
+        """``nominal_model`` resolved against the robot's description,
+        standing on the believed terrain."""
         try:
-            return self.nominal_model.resolve(self.description())
+            resolved = self.nominal_model.resolve(self.description())
         except ValueError as e:
             raise ScenarioError(f"nominal_model.{e}") from None
+        return resolved.on_terrain(self.believed_ground())
+
+    def believed_ground(self):
+        """``believed_terrain``, or the true terrain where it is unset."""
+        return self.terrain if self.believed_terrain is None else self.believed_terrain
 
     def push(self):
         """``disturbance`` with its point resolved: unset, the trunk's
@@ -182,10 +201,24 @@ class Scenario:
             return self.fall_height
         return 0.5 * self.description().stance_height
 
+    def _check_start_on_flat(self):
+        """Stairs start ahead of the robot: every foot of the stance (and
+        its radius) on the ground before the first riser."""
+        for name in ("terrain", "believed_terrain"):
+            terrain = getattr(self, name)
+            if not isinstance(terrain, Steps):
+                continue
+            d = self.description()
+            front = float(np.max(d.p_BH[:, 0] + d.foot_radii))
+            if not front < terrain.start_x:
+                raise ScenarioError(f"{name}.start_x: the robot starts on the flat before "
+                                    f"the first riser, its front feet reaching x = "
+                                    f"{front:.3f} m; got start_x {terrain.start_x}")
+
     def validate(self) -> "Scenario":
         """Raises ScenarioError naming the first unusable field; each
         config checks its own fields."""
-        for name in ("duration", "log_rate", "recording_rate"):
+        for name in ("duration", "log_rate", "recording_rate", "infeasible_after"):
             value = getattr(self, name)
             if not 0 < value < float("inf"):
                 raise ScenarioError(f"{name}: must be a finite number > 0, got {value}")
@@ -196,10 +229,22 @@ class Scenario:
         if not 0 < self.simulator_config.max_step_size < float("inf"):
             raise ScenarioError(f"simulator_config.max_step_size: must be a finite number "
                                 f"> 0, got {self.simulator_config.max_step_size}")
+        for name in ("terrain", "believed_terrain"):
+            try:
+                if getattr(self, name) is not None:
+                    getattr(self, name).validate()
+            except ValueError as e:
+                raise ScenarioError(f"{name}.{e}") from e
         try:
-            self.description().stance_joint_positions()
+            self.description().stance_joint_positions(self.terrain)
         except ValueError as e:
             raise ScenarioError(str(e)) from None
+        self._check_start_on_flat()
+        if isinstance(self.motion, Crawl) and not all(
+                is_level_plane(t) for t in (self.terrain, self.believed_ground())):
+            raise ScenarioError("motion: the crawl plans its footholds on flat ground only "
+                                "(no foothold planner for slopes or steps yet); stand or "
+                                "sway on this terrain")
         stance_height = self.description().stance_height
         if not self.fall_height_m() < stance_height:
             raise ScenarioError(f"fall_height: must be below the stance height "
@@ -292,12 +337,19 @@ def _checked(data, schema, path="", current=None) -> dict:
         expected = fields[key]
         below = getattr(current, key, None)
         members = _union_members(expected)
+        if members is not None and value is None and type(None) in typing.get_args(expected):
+            result[key] = None
+            continue
         if members is not None:
             if not isinstance(value, dict):
                 raise ScenarioError(f"{name}: expected a tagged map such as "
                                     f"!{members[0].__name__} {{...}}, got {value!r}")
             value = dict(value)
-            tag = value.pop("_tag", None) or f"!{type(below).__name__}"
+            # Untagged: the current config's type, or (none set) the
+            # union's first, as Drake's writer leaves it untagged.
+            tag = value.pop("_tag", None) or (
+                f"!{type(below).__name__}" if type(below) in members
+                else f"!{members[0].__name__}")
             chosen = next((t for t in members if f"!{t.__name__}" == tag), None)
             if chosen is None:
                 raise ScenarioError(

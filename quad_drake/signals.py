@@ -41,8 +41,9 @@ SIGNALS = (
            "trunk_estimator.v_WB_est"),
     Signal("rpy_WB_est", 3, "rad", "the belief's trunk roll, pitch (the IMU's attitude "
            "filter) and yaw (the gyro's integral: unobservable)", "trunk_estimator.rpy_WB_est"),
-    Signal("F_meas", 12, "N", "measured ground force on each foot, [f_o, f_t, f_n] per foot",
-           "station.F_meas"),
+    Signal("F_meas", 12, "N", "measured ground force on each foot, [f_o, f_t, f_n] per foot "
+           "in its believed contact frame (the sensors measure in the world frame, the "
+           "world's on flat ground)", "station.F_meas"),
     Signal("x_foot", 12, "m", "the belief's foot positions in the hip frames, as foot_sensing "
            "gives them (exact: the foot sensor; encoders, adapted: A(q) θ)", "foot_estimator.x_foot"),
     Signal("x_foot_true", 12, "m", "true foot positions in the hip frames (truth)",
@@ -66,10 +67,14 @@ SIGNALS = (
            "(negative outside; minus the distance to a segment with two feet; NaN with none)",
            None),
     Signal("F_des", 12, "N", "the desired foot forces the controller applies, [f_o, f_t, f_n] "
-           "per foot: the force optimizer's F_g^d, or a controller's own (!BalanceQp's QP)",
+           "per foot in its believed contact frame (the world's on flat ground): the force "
+           "optimizer's F_g^d, or a controller's own (!BalanceQp's QP)",
            "force_optimizer.F_des"),
+    Signal("friction_ratio_measured", 4, "1", "each foot's |f_tangent| / f_n of F_meas about "
+           "the true ground normal under the foot (truth), where the foot is truly down and "
+           "fully loaded by the plan; NaN elsewhere", None),
     Signal("F_qp", 12, "N", "the reference QP solved for the network's W, p_CF and stance at "
-           "each sample; NaN where it has no solution", None),
+           "each sample, in F_des's frames; NaN where it has no solution", None),
     Signal("W", 6, "N, N·m", "wrench the network balances, about the nominal CoM: the desired "
            "one as sampled, or where no admissible force supplies it the closest one that can",
            "resistible_wrench.W"),

@@ -32,6 +32,7 @@ from quad_drake.control.kinematics import foot_jacobian
 from quad_drake.conventions import LEG_SIDES
 from quad_drake.files import atomic_path, write_atomically
 from quad_drake.forces.network import reference_forces
+from quad_drake.forces.optimizer import contact_frame_rotation
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.scenario import Scenario, scenario_to_yaml
 from quad_drake.signals import SIGNALS_BY_KEY
@@ -53,7 +54,8 @@ class RunMonitor:
     signal (``diverged``); the trunk's fall (``fell_at``); SIGINT or
     SIGTERM (``signalled``)."""
 
-    def __init__(self, built, name, duration, stream, fall_height, check_period):
+    def __init__(self, built, name, duration, stream, fall_height, check_period,
+                 infeasible_after=math.inf):
         self._built = built
         self._station = built.station
         self._name = name
@@ -64,6 +66,12 @@ class RunMonitor:
         self._start = time.perf_counter()
         self._next_print = self._start
         self.fell_at = None
+        # The desired wrench unresistible since (s), and the run's stop for
+        # it: (since, at, why).
+        self._infeasible_after = infeasible_after
+        self._infeasible_since = None
+        self.infeasible = None
+        self._resistible = built.diagram.GetSubsystemByName("resistible_wrench")
         # STATUS_INTERRUPTED or STATUS_TERMINATED once a signal came.
         self.stop_status = None
         # "<system>: <what>" of the first non-finite value, and its time.
@@ -78,6 +86,20 @@ class RunMonitor:
         (a compiled kernel turns it into a SystemError)."""
         self.stop_status = (STATUS_INTERRUPTED if signum == signal.SIGINT
                             else STATUS_TERMINATED)
+
+    def _check_feasible(self, root_context, t) -> bool:
+        """True once the sampled desired wrench has been unresistible for
+        longer than ``infeasible_after``, with ``infeasible`` set."""
+        context = self._resistible.GetMyContextFromRoot(root_context)
+        if self._resistible.feasible_output.Eval(context)[0] > 0.5:
+            self._infeasible_since = None
+            return False
+        if self._infeasible_since is None:
+            self._infeasible_since = t
+        if t - self._infeasible_since <= self._infeasible_after:
+            return False
+        self.infeasible = (self._infeasible_since, t, self._resistible.reason(context))
+        return True
 
     def __call__(self, root_context) -> bool:
         """The checks at ``root_context``; True if the run must end (why:
@@ -113,6 +135,8 @@ class RunMonitor:
             station.GetMyContextFromRoot(root_context))
         if p_WB[2] < self._fall_height:
             self.fell_at = t
+            return True
+        if self._check_feasible(root_context, t):
             return True
         if self._stream is not None:
             now = time.perf_counter()
@@ -168,6 +192,20 @@ def true_push_wrench(logs, nominal) -> np.ndarray:
     return np.hstack([f, np.cross(logs["p_WQ"] - p_WC.reshape(-1, 3), f)])
 
 
+def friction_ratios(logs, F_meas_W, terrain) -> np.ndarray:
+    """``friction_ratio_measured`` (n × 4): |f_tangent| / f_n of the
+    world-frame measured forces ``F_meas_W`` about the true ``terrain``'s
+    normal under each foot's true centre, where the foot is truly down and
+    the plan loads it fully; NaN elsewhere."""
+    F = F_meas_W.reshape(-1, 4, 3)
+    n = np.array([[terrain.normal_at(p[:2]) for p in feet]
+                  for feet in logs["p_WF"].reshape(-1, 4, 3)])
+    f_n = np.einsum("ijk,ijk->ij", F, n)
+    tangent = np.linalg.norm(F - f_n[..., None] * n, axis=2)
+    counted = (logs["contact"] > 0.5) & (logs["load_planned"] >= 1.0) & (f_n > 0)
+    return np.where(counted, tangent / np.where(counted, f_n, 1.0), np.nan)
+
+
 def stability_margins(logs) -> np.ndarray:
     """The ``stability_margin`` of every sample (n, m)."""
     feet = logs["p_WF"].reshape(-1, 4, 3)[:, :, :2]
@@ -190,12 +228,17 @@ def collect_log(built, context, scenario: Scenario, diverged=False) -> dict:
     logs = {"t": times.copy()}
     for key, columns in built.log_columns.items():
         logs[key] = data[:, columns].copy()
+    belief = scenario.belief()
+    R_WC = belief.contact_frames()
+    F_meas_W = logs["F_meas"] if R_WC is None else logs["F_meas"] @ contact_frame_rotation(
+        R_WC).T
     logs["e_J"] = force_projection_error(
-        logs["q"], logs["theta_hat"], logs["F_meas"], logs["tau_contact"])
+        logs["q"], logs["theta_hat"], F_meas_W, logs["tau_contact"])
     logs["F_qp"] = reference_forces(
         scenario.force_optimizer, logs["W"], logs["p_CF"], logs["stance"],
-        scenario.force_optimizer.torque_rows(scenario.belief()), logs["leg_statics"])
-    logs["w_ext_error"] = logs["w_ext"] - true_push_wrench(logs, scenario.belief())
+        scenario.force_optimizer.torque_rows(belief), logs["leg_statics"], R_WC)
+    logs["friction_ratio_measured"] = friction_ratios(logs, F_meas_W, scenario.terrain)
+    logs["w_ext_error"] = logs["w_ext"] - true_push_wrench(logs, belief)
     logs["stability_margin"] = stability_margins(logs)
     return logs
 
@@ -228,7 +271,8 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
     # for the logger anyway.
     monitor = RunMonitor(built, scenario_name, scenario.duration,
                         progress_stream, scenario.fall_height_m(),
-                        check_period=scenario.period_of(scenario.log_rate))
+                        check_period=scenario.period_of(scenario.log_rate),
+                        infeasible_after=scenario.infeasible_after)
     status = "completed"
     wall_start = time.perf_counter()
     # Ctrl-C (also for a run started in the background, where the shell
@@ -249,6 +293,10 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
         elif monitor.diverged is not None:
             message, t = monitor.diverged
             status = f"diverged: {message} at t = {t:.4f} s"
+        elif monitor.infeasible is not None:
+            since, t, why = monitor.infeasible
+            status = (f"infeasible: the desired wrench was not resistible by the stance feet "
+                      f"from t = {since:.3f} s to {t:.3f} s: {why}")
     except RuntimeError as e:
         status = f"stopped: {_one_line(e)} at t = {context.get_time():.4f} s"
         # A non-finite state that reached the plant before the next check

@@ -25,7 +25,8 @@ from pydrake.systems.primitives import MatrixGain, RandomSource
 
 from quad_drake.controllers import add_controller
 from quad_drake.estimation.sensing import add_estimators, connect_adapted_feet
-from quad_drake.forces.optimizer import add_force_optimizer, connect_leg_statics
+from quad_drake.forces.optimizer import (
+    add_contact_frames, add_force_optimizer, connect_leg_statics)
 from quad_drake.motion.base import motion_signals
 from quad_drake.motion.registry import add_motion
 from quad_drake.plant.imu import add_accelerometer
@@ -71,10 +72,10 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     """The station of ``scenario``; with ``meshcat``, also its visualization
     at the scenario's recording rate."""
     builder = DiagramBuilder()
-    # The plant: the scenario's robot on flat ground (truth).
+    # The plant: the scenario's robot on its terrain (truth).
     handles = add_quadruped(builder, scenario.plant_config, scenario.weld_trunk,
                             scenario.ground_friction, robot=scenario.robot,
-                            payload=scenario.payload)
+                            payload=scenario.payload, terrain=scenario.terrain)
     plant = handles.plant
     # Leg-major canonical torques in; the model's actuator order and joint
     # signs into the plant (a gain only where they differ).
@@ -189,6 +190,12 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
         signals, plant_step, scenario.push_knowledge, scenario.push_observer,
         nominal.believed_lengths(scenario.kinematic_error))
     signals["F_des"] = optimizer.GetOutputPort("F_des")
+    # Off flat ground the network's forces are in the believed contact
+    # frames; the controllers get them in the world frame, the log gets the
+    # measured ones in the contact frames.
+    world_F_des, logged = add_contact_frames(builder, nominal, signals["F_des"],
+                                             signals["F_meas"])
+    signals.update(world_F_des)
     signals["load"] = builder.GetSubsystemByName("stance_load").GetOutputPort("load")
     signals["w_ext_C"] = builder.GetSubsystemByName("desired_wrench").GetOutputPort("w_ext_C")
     if scenario.trunk_state_source == "truth":
@@ -205,7 +212,7 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
     builder.Connect(controller.GetOutputPort("tau"),
                     station.GetInputPort("actuation"))
     connect_adapted_feet(builder, controller)
-    sources = connect_leg_statics(builder, controller)
+    sources = connect_leg_statics(builder, controller) | logged
 
     # The logger of every signal of quad_drake.signals; F_des is the
     # controller's own where it distributes the forces itself.

@@ -61,11 +61,12 @@ from quad_drake.robot.similarity import Similarity, scaled, transferred
 from quad_drake.simulation import simulate
 
 # Family -> its tuning scenario in diagrams/scenarios.yaml: the paper robot's
-# three, and the A1's own standing and crawling (a shipped robot's family is
-# "<robot>_<kind>"; a robot without its own is compared with the paper
-# robot's sets carried to it by the defaults' rule).
+# three, and the A1's and the Go1's own standing and crawling (a shipped
+# robot's family is "<robot>_<kind>"; a robot without its own is compared
+# with the paper robot's sets carried to it by the defaults' rule).
 FAMILIES = {"stance": "tune_stance", "realistic": "tune_realistic", "crawl": "tune_crawl",
-            "a1_stance": "tune_a1_stance", "a1_crawl": "tune_a1_crawl"}
+            "a1_stance": "tune_a1_stance", "a1_crawl": "tune_a1_crawl",
+            "go1_stance": "tune_go1_stance", "go1_crawl": "tune_go1_crawl"}
 # The families tuned on the paper robot.
 PAPER_FAMILIES = ("stance", "realistic", "crawl")
 # Row name -> (starting config, every gain stated: the paper robot's,

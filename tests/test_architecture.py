@@ -8,7 +8,8 @@ PACKAGE = Path(__file__).resolve().parents[1] / "quad_drake"
 
 # Lowest first; a module may import its own layer and the ones before it.
 LAYERS = (
-    ("conventions", "files", "framework", "leg_chain", "numerics", "statics", "wiring"),
+    ("conventions", "files", "framework", "leg_chain", "numerics", "statics", "terrain",
+     "wiring"),
     ("robot",),
     ("plant",),
     ("estimation",),
@@ -59,8 +60,9 @@ def test_every_module_is_in_a_layer_and_imports_only_lower_layers():
 
 def test_truth_does_not_import_the_belief():
     # The plant, its sensors and the push never read the controllers' model
-    # (they may use the systems' base class).
+    # (they may use the systems' base class, and the terrain's geometry,
+    # which truth and belief evaluate each with its own terrain).
     for path in (PACKAGE / "plant").rglob("*.py"):
         for module in imports(path):
             assert top_level(module) in ("conventions", "framework", "leg_chain",
-                                         "robot", "plant"), (path, module)
+                                         "robot", "plant", "terrain"), (path, module)

@@ -59,6 +59,10 @@ def test_metrics_on_a_hand_made_log():
     logs["v_slip"][200:210, 1] = 0.02
     logs["p_WF"][-1, 0] = 0.05
     logs["feasible"][100:150] = 0.0  # 50 samples of 10 ms
+    # The friction the stance used: 5 N of shear on 70 N, one foot's
+    # 7 N for one sample before 0.1 s, which does not count.
+    logs["friction_ratio_measured"] = np.full((n, 4), 5.0 / 70.0)
+    logs["friction_ratio_measured"][5, 2] = 0.1
     # Commanded torques within a 1000 N·m limit but for 3 samples of one joint
     # in a row and 2 more apart (of the 391 samples after 0.1 s).
     logs["tau"][50:53, 4] = -1001.0
@@ -68,6 +72,6 @@ def test_metrics_on_a_hand_made_log():
         "foot_rms_m": 0.005, "foot_rms_measured_m": 0.001 * np.sqrt(3), "force_rms_N": 5.0, "max_tilt_deg": 1.0,
         "max_height_error_m": 0.03, "max_slip_m": 0.002, "peak_torque_Nm": 7.0,
         "torque_over_limit_fraction": 5 / 391, "torque_over_limit_longest_s": 0.03,
-        "infeasible_time_s": 0.5,
+        "infeasible_time_s": 0.5, "max_friction_ratio_measured": 5.0 / 70.0,
         "real_time_factor": 0.5, "tilt_est_error_rms_deg": 0.0,
         "velocity_est_error_rms_mps": 0.0, "position_est_error_max_m": 0.0}, rel=1e-12)

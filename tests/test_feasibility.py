@@ -77,11 +77,14 @@ def test_no_foot_in_contact_asks_for_nothing():
 def test_a_push_beyond_the_bounds_keeps_F_des_admissible_and_is_flagged(text):
     result = simulate(named_scenario("paper_hybrid", text))
     logs = result.logs
-    assert result.status == "completed" or result.status.startswith("stopped: trunk fell")
+    # A wrench unresistible for longer than infeasible_after stops the run
+    # with the cause named.
+    assert result.status == "completed" or result.status.startswith(
+        ("stopped: trunk fell", "infeasible: the desired wrench was not resistible"))
     for key, value in logs.items():
         # NaN by definition: F_qp where the QP has no solution, the margin
-        # with no foot on the ground.
-        if key not in ("F_qp", "stability_margin"):
+        # with no foot on the ground, the friction ratio of a foot not down.
+        if key not in ("F_qp", "stability_margin", "friction_ratio_measured"):
             assert np.all(np.isfinite(value)), key
     F = logs["F_des"].reshape(-1, 4, 3)
     assert np.all(F[..., 2] >= 0.0) and np.all(F[..., 2] <= 100.0)

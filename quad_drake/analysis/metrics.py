@@ -29,6 +29,10 @@ METRICS = {
                                   "plant applies the limit)",
     "torque_over_limit_longest_s": "longest stretch of consecutive such samples (s)",
     "infeasible_time_s": "time during which no admissible force balanced the desired wrench (s)",
+    "max_friction_ratio_measured": "largest |f_tangent| / f_n of a measured foot force about "
+                                   "the true ground normal under the foot, over the feet truly "
+                                   "down and fully loaded by the plan, after 0.1 s: the "
+                                   "friction the stance used (the ground gives at most μ)",
     "real_time_factor": "simulated time / wall time",
 }
 # The trunk state estimator's errors against the truth, over the whole run.
@@ -76,6 +80,12 @@ RECOVERY_S = 2.0
 # A foot off the ground for less than this stays in its stance for the
 # slip metric (s): chatter at touchdown does not restart the count.
 CHATTER_S = 0.02
+
+
+def _nanmax(values) -> float:
+    """The largest finite entry, NaN if none."""
+    finite = values[np.isfinite(values)]
+    return float(finite.max()) if finite.size else float("nan")
 
 
 def is_walk(logs) -> bool:
@@ -127,6 +137,9 @@ def run_metrics(logs, real_time_factor, effort_limits=None) -> dict:
         "peak_torque_Nm": float(np.abs(late_torque).max()),
         **torque_limit_metrics(logs, after, effort_limits),
         "infeasible_time_s": float(np.sum(intervals[logs["feasible"] < 0.5])),
+        "max_friction_ratio_measured": (_nanmax(logs["friction_ratio_measured"][after])
+                                        if "friction_ratio_measured" in logs
+                                        else float("nan")),
         "real_time_factor": float(real_time_factor),
     }
     metrics |= estimate_metrics(logs)

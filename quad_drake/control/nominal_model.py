@@ -20,6 +20,7 @@ import numpy as np
 from quad_drake.conventions import GRAVITY, NUM_LEGS, stance_feet_H, stance_joint_positions
 from quad_drake.robot.config import Robot
 from quad_drake.robot.description import RobotDescription, described
+from quad_drake.terrain import Flat, contact_frames, stance_heights
 
 # What a shipped robot's datasheet says beyond its model file: the paper
 # robot's trunk is a uniform box (its URDF's inertia is that box's, printed
@@ -249,19 +250,51 @@ class NominalModel:
         """Each leg's knee bend (4): +1 behind its hip-foot line, -1 ahead."""
         return self.description.knee_directions
 
+    @property
+    def terrain(self):
+        """The ground the belief stands on (``quad_drake.terrain``; the
+        scenario's ``believed_terrain``, set by ``Scenario.belief``): its
+        stance has every foot on it."""
+        return getattr(self, "_terrain", None) or Flat()
+
+    def on_terrain(self, terrain) -> "NominalModel":
+        """This resolved belief, standing on ``terrain``."""
+        object.__setattr__(self, "_terrain", terrain)
+        return self
+
+    def contact_frames(self) -> np.ndarray | None:
+        """R_WC (4 × 3 × 3) = [o t n] of each foot's believed contact frame
+        at its stance foothold on the believed terrain
+        (``terrain.contact_frames``), or None on flat ground (the world
+        frame): the frame of the foot's forces [f_o, f_t, f_n]."""
+        p_xy = self.p_BH()[:, :2] + np.column_stack(
+            [np.zeros(NUM_LEGS), self.description.sides * self.theta()[:, 0]])
+        return contact_frames(self.terrain, p_xy)
+
+    def _stance_heights(self, theta):
+        """The trunk's height over each foot (4) in the stance on the
+        believed terrain (``terrain.stance_heights``)."""
+        return stance_heights(self.terrain, self.p_BH(), theta[:, 0], self.description.sides,
+                              self.foot_radius, self.stance_height)
+
+    def _lengths(self, link_lengths):
+        return self.theta() if link_lengths is None else np.broadcast_to(
+            np.asarray(link_lengths, dtype=float).reshape(-1, 3), (NUM_LEGS, 3))
+
     def stance_joint_positions(self, link_lengths=None) -> np.ndarray:
         """The stance's joint angles (rad, 12) for the believed lengths (or
-        ``link_lengths``, 3 or (4, 3))."""
+        ``link_lengths``, 3 or (4, 3)), every foot on the believed terrain."""
+        theta = self._lengths(link_lengths)
         return stance_joint_positions(
             self.link_lengths if link_lengths is None else link_lengths, self.foot_radius,
-            self.stance_height, self.knee_directions, self.p_BH()[:, 2])
+            self._stance_heights(theta), self.knee_directions, self.p_BH()[:, 2])
 
     def stance_feet_H(self, link_lengths=None) -> np.ndarray:
-        """The stance's foot centres in the hip frames (4, 3) (m)."""
-        theta = self.theta() if link_lengths is None else np.broadcast_to(
-            np.asarray(link_lengths, dtype=float).reshape(-1, 3), (NUM_LEGS, 3))
+        """The stance's foot centres in the hip frames (4, 3) (m), every
+        foot on the believed terrain."""
+        theta = self._lengths(link_lengths)
         return stance_feet_H(theta[:, 0] if not np.all(theta[:, 0] == theta[0, 0])
-                             else theta[0, 0], self.foot_radius, self.stance_height,
+                             else theta[0, 0], self.foot_radius, self._stance_heights(theta),
                              self.p_BH()[:, 2])
 
     def gravity_weights(self) -> tuple[np.ndarray, np.ndarray | None]:

@@ -48,7 +48,7 @@ from quad_drake.forces.distribution import InequalityConstraints, add_admissible
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.robot.similarity import Similarity, scaled
-from quad_drake.statics import flat_grasp_matrix
+from quad_drake.statics import flat_grasp_matrix, grasp_matrix
 from quad_drake.wiring import declare_constant_output
 
 
@@ -168,8 +168,9 @@ class BalanceQpController(WitnessFreeLeafSystem):
       w_ext_C: the push wrench as push_knowledge gives it [N; N·m about C].
     Output ports:
       tau (N·m): joint torques (12).
-      F_des (N): the forces of the last solve, [f_x, f_y, f_z] per foot in
-        the world (the contact frames on flat ground) (12).
+      F_des (N): the forces of the last solve, [f_o, f_t, f_n] per foot in
+        its believed contact frame (``NominalModel.contact_frames``; the
+        world frame on flat ground) (12).
       theta_hat (m): the believed link lengths (12); constant.
       qp_failures: the number of solves that failed so far (1).
     """
@@ -185,6 +186,8 @@ class BalanceQpController(WitnessFreeLeafSystem):
         self._mass = nominal.total_mass()
         self._gravity = nominal.gravity
         self._foot_bottom = np.array([0.0, 0.0, -nominal.foot_radius])
+        # The feet's believed contact frames, None on flat ground.
+        self._R_WC = nominal.contact_frames()
         self._com = NominalCom(nominal)
         self._inertia_B = composite_inertia(nominal, self._theta)
         self._S = np.diag([gains.force_weight] * 3 + [gains.moment_weight] * 3)
@@ -222,7 +225,8 @@ class BalanceQpController(WitnessFreeLeafSystem):
         constraints = InequalityConstraints(NUM_LEGS, force_problem["mu"],
                                             force_problem.get("f_min"),
                                             force_problem.get("f_max"),
-                                            force_problem.get("friction", "pyramid"))
+                                            force_problem.get("friction", "pyramid"),
+                                            facets=force_problem.get("facets", 4))
         prog = MathematicalProgram()
         self._F = prog.NewContinuousVariables(n, "F")
         self._cost = prog.AddQuadraticCost(np.eye(n), np.zeros(n), self._F, is_convex=True)
@@ -247,7 +251,8 @@ class BalanceQpController(WitnessFreeLeafSystem):
                      - self.GetInputPort(f"{x}_WB_est").Eval(context) for x in ("p", "v"))
 
     def desired_wrench(self, context) -> tuple[np.ndarray, np.ndarray]:
-        """(W (6), G (6 × 12)) about the believed CoM, world frame."""
+        """(W (6), G (6 × 12)) about the believed CoM, world frame; G of
+        the feet's forces in their contact frames."""
         g = self._gains
         R = self._rotation(context)
         q = self.GetInputPort("q").Eval(context)
@@ -264,7 +269,8 @@ class BalanceQpController(WitnessFreeLeafSystem):
         W = np.concatenate([force - push[:3], moment - push[3:]])
         x_foot = self.GetInputPort("x_foot").Eval(context).reshape(NUM_LEGS, 3)
         p_CF = (self._p_BH + x_foot - p_BC) @ R.T + self._foot_bottom
-        return W, flat_grasp_matrix(p_CF)
+        return W, (flat_grasp_matrix(p_CF) if self._R_WC is None
+                   else grasp_matrix(p_CF, self._R_WC))
 
     def _solve(self, context, discrete_state):
         g = self._gains
@@ -304,6 +310,8 @@ class BalanceQpController(WitnessFreeLeafSystem):
         x_d = (self._p_BH + x_d + e_p) @ R - self._p_BH
         xdot_d = xdot_d + e_v @ R
         F_W = context.get_discrete_state(self._state).value()[:NUM_JOINTS].reshape(NUM_LEGS, 3)
+        if self._R_WC is not None:
+            F_W = np.einsum("lij,lj->li", self._R_WC, F_W)
         # Forces on the feet in the (trunk-aligned) hip frames: the leg
         # pushes −f for the ground to return f.
         foot_force = np.where(stance[:, None], -F_W @ R,

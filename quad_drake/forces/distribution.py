@@ -32,6 +32,9 @@ PAPER_F_MIN = np.array([-30.0, -30.0, -100.0])
 PAPER_F_MAX = np.array([30.0, 30.0, 100.0])
 
 FRICTION_MODELS = ("pyramid", "cone")
+# The paper's pyramid has four facets; a finer polyhedron inscribed in the
+# same cone has any even number from 4 up to this.
+MAX_FACETS = 64
 
 
 class NotResistibleError(ValueError):
@@ -43,34 +46,53 @@ def pyramid_coefficient(mu) -> float:
     return float(mu) / np.sqrt(2.0)
 
 
-def friction_pyramid(mu, num_feet) -> np.ndarray:
-    """S (4k × 3k), block diagonal S_i of eq. (10): S_i f_i ≤ 0 (eq. (11))."""
-    mu_p = pyramid_coefficient(mu)
-    S_i = np.array([[1.0, 0.0, -mu_p], [-1.0, 0.0, -mu_p],
-                    [0.0, 1.0, -mu_p], [0.0, -1.0, -mu_p]])
+def friction_pyramid(mu, num_feet, facets=4) -> np.ndarray:
+    """S (Nk × 3k), block diagonal S_i: S_i f_i ≤ 0 keeps each foot's force
+    in the N-facet polyhedron inscribed in the cone of μ (its edges on the
+    cone): facet j, outward along φ_j = 2πj/N in the (f_o, f_t) plane, is
+    cos φ_j f_o + sin φ_j f_t ≤ μ cos(π/N) f_n. N = 4 is the paper's
+    pyramid, eq. (10): |f_o|, |f_t| ≤ μ/√2 f_n (eq. (11)), rows in its order."""
+    if facets == 4:
+        mu_p = pyramid_coefficient(mu)
+        S_i = np.array([[1.0, 0.0, -mu_p], [-1.0, 0.0, -mu_p],
+                        [0.0, 1.0, -mu_p], [0.0, -1.0, -mu_p]])
+    else:
+        phi = 2.0 * np.pi * np.arange(facets) / facets
+        S_i = np.column_stack([np.cos(phi), np.sin(phi),
+                               np.full(facets, -mu * np.cos(np.pi / facets))])
     return np.kron(np.eye(num_feet), S_i)
+
+
+def check_facets(facets):
+    """Raises ValueError unless ``facets`` is an even integer in [4, MAX_FACETS]."""
+    if isinstance(facets, bool) or not isinstance(facets, (int, np.integer)) or not (
+            4 <= facets <= MAX_FACETS and facets % 2 == 0):
+        raise ValueError(f"friction_facets: must be an even integer in [4, {MAX_FACETS}], "
+                         f"got {facets!r}")
 
 
 class InequalityConstraints:
     """Φ(F) ≤ 0 of eq. (17): friction rows, then bound rows.
 
-    Friction: the pyramid S F ≤ 0 (4 rows per foot, eq. (11)), or the
-    paper's cone Φ_i = √(f_o² + f_t²) − μ_p f_n (one row per foot, eq. (19)).
+    Friction: the pyramid S F ≤ 0 (``facets`` rows per foot, 4 the paper's,
+    eq. (11)), or the paper's cone Φ_i = √(f_o² + f_t²) − μ_p f_n (one row
+    per foot, eq. (19)).
     Bounds (when given): F − f_max ≤ 0, then f_min − F ≤ 0 (3k rows each).
     f_n ≥ 0 is implied by either friction model and needs no row.
     """
 
     def __init__(self, num_feet, mu, f_min=None, f_max=None, friction="pyramid",
-                 extra_rows=None):
+                 extra_rows=None, facets=4):
         self.num_feet = num_feet
         self.mu_p = pyramid_coefficient(mu)
         self.friction = friction
+        self.facets = facets
         n = 3 * num_feet
         rows, offsets, feet = [], [], []
         if friction == "pyramid":
-            rows.append(friction_pyramid(mu, num_feet))
-            offsets.append(np.zeros(4 * num_feet))
-            feet.append(np.repeat(np.arange(num_feet), 4))
+            rows.append(friction_pyramid(mu, num_feet, facets))
+            offsets.append(np.zeros(facets * num_feet))
+            feet.append(np.repeat(np.arange(num_feet), facets))
         self.num_cone_rows = num_feet if friction == "cone" else 0
         if f_max is not None:
             rows.append(np.eye(n))
@@ -146,6 +168,7 @@ class ForceDistributionProblem:
     friction: "pyramid" (eq. (10)) or "cone" (the paper's Φ of eq. (19)).
     extra_rows: (A, c, foot) more linear rows A F ≤ c (A (m × 3k), c (m)),
       each of the foot ``foot`` (m), e.g. ``TorqueLimits.rows`` (``quad_drake.forces.torque_limits``); None → none.
+    facets: the pyramid's facet count (``friction_pyramid``; 4 the paper's).
     """
 
     G: np.ndarray
@@ -157,6 +180,7 @@ class ForceDistributionProblem:
     f_max: np.ndarray | None = None
     friction: str = "pyramid"
     extra_rows: tuple | None = None
+    facets: int = 4
 
     def __post_init__(self):
         G = np.asarray(self.G, dtype=float)
@@ -185,6 +209,7 @@ class ForceDistributionProblem:
         if self.friction not in FRICTION_MODELS:
             raise ValueError(f"friction: expected one of {FRICTION_MODELS}, "
                              f"got {self.friction!r}")
+        check_facets(self.facets)
         if self.extra_rows is not None:
             A_x, c_x, foot_x = self.extra_rows
             A_x = _as_array("extra_rows A", A_x)
@@ -202,7 +227,7 @@ class ForceDistributionProblem:
 
     def constraints(self) -> InequalityConstraints:
         return InequalityConstraints(self.num_feet, self.mu, self.f_min,
-                                     self.f_max, self.friction, self.extra_rows)
+                                     self.f_max, self.friction, self.extra_rows, self.facets)
 
     def residuals(self, F):
         """(‖G F − W‖, max Φ(F)): equality residual and worst violation."""
@@ -228,18 +253,29 @@ def infeasibility_reason(problem: ForceDistributionProblem) -> str:
                 f"(rank {np.linalg.matrix_rank(G)} of {len(W)} rows; "
                 f"least-squares residual {gap:.3g})")
     k = problem.num_feet
-    if G.shape[0] == 6 and np.allclose(G[:3], np.tile(np.eye(3), k)):
-        fx, fy, fz = W[:3]
+    # Every foot in one contact frame R (flat ground: the world's; a
+    # plane): the net force's parts along its tangents and normal.
+    R = G[:3, :3]
+    if G.shape[0] == 6 and np.allclose(G[:3], np.tile(R, k)) and np.allclose(
+            R.T @ R, np.eye(3)):
+        fx, fy, fz = R.T @ W[:3]
         mu_p = pyramid_coefficient(problem.mu)
         if fz <= 0:
             return f"the wrench needs a net pull from the ground (f_n sum {fz:.3g} N ≤ 0)"
         if problem.f_max is not None and fz > problem.f_max[2::3].sum():
             return (f"too heavy for the bounds: needs {fz:.3g} N of normal force, "
                     f"the feet may give at most {problem.f_max[2::3].sum():.3g} N")
-        shear = np.hypot(fx, fy) if problem.friction == "cone" else max(abs(fx), abs(fy))
-        if shear > mu_p * fz:
+        if problem.friction == "cone":
+            shear, most = np.hypot(fx, fy), mu_p * fz
+        else:
+            # The net force against the polyhedron's own facets (the same on
+            # every foot, so the sum's limit is the feet's summed).
+            S = friction_pyramid(problem.mu, 1, problem.facets)
+            shear, most = float(np.max(S[:, :2] @ [fx, fy])), float(-S[0, 2] * fz)
+        if shear > most:
             return (f"too much shear for μ = {problem.mu}: {shear:.3g} N of "
-                    f"tangential force against at most μ_p·f_n = {mu_p * fz:.3g} N")
+                    f"tangential force against at most {most:.3g} N "
+                    f"({problem.friction}, {problem.facets} facets)")
     if problem.extra_rows is not None:
         return ("no force satisfies friction, bounds and the extra rows (the actuators' "
                 "torque limits) together")
@@ -295,7 +331,7 @@ class ReferenceSolver:
         if extra_rows is not None:
             constraints = InequalityConstraints(
                 template.num_feet, template.mu, template.f_min, template.f_max,
-                template.friction, extra_rows)
+                template.friction, extra_rows, template.facets)
             self._linear.evaluator().UpdateCoefficients(
                 constraints.A, np.full(len(constraints.c), -np.inf), constraints.c)
         result = self._solver.Solve(self._prog)
@@ -303,7 +339,8 @@ class ReferenceSolver:
             problem = ForceDistributionProblem(
                 G=G, W=W, mu=template.mu, Q=template.Q, b=template.b,
                 f_min=template.f_min, f_max=template.f_max, friction=template.friction,
-                extra_rows=template.extra_rows if extra_rows is None else extra_rows)
+                extra_rows=template.extra_rows if extra_rows is None else extra_rows,
+                facets=template.facets)
             raise NotResistibleError(
                 f"not resistible ({result.get_solution_result()}): "
                 f"{infeasibility_reason(problem)}")

@@ -22,7 +22,8 @@ from pydrake.systems.framework import ValueProducer
 
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.forces.distribution import (
-    ForceDistributionProblem, InequalityConstraints, NotResistibleError, ReferenceSolver)
+    ForceDistributionProblem, InequalityConstraints, NotResistibleError, ReferenceSolver,
+    infeasibility_reason)
 from quad_drake.forces.torque_limits import STATICS_PER_LEG
 from quad_drake.numerics import cholesky, cholesky_solve
 
@@ -79,13 +80,13 @@ class ResistibleWrench(WitnessFreeLeafSystem):
     """
 
     def __init__(self, num_feet=4, mu=0.6, f_min=None, f_max=None, friction="pyramid",
-                 torque_limits=None):
+                 torque_limits=None, facets=4):
         super().__init__()
         if friction != "pyramid":
             raise ValueError("ResistibleWrench: only the pyramid friction model")
         self._k = num_feet
         self._torque_limits = torque_limits
-        self._fields = dict(mu=mu, friction=friction)
+        self._fields = dict(mu=mu, friction=friction, facets=facets)
         # The same bounds on every foot (as ForceOptimizerConfig gives), so
         # that one program serves any k stance feet.
         self._bounds = []
@@ -146,7 +147,7 @@ class ResistibleWrench(WitnessFreeLeafSystem):
         if extra_rows is not None:
             constraints = InequalityConstraints(
                 len(feet), template.mu, template.f_min, template.f_max, template.friction,
-                extra_rows)
+                extra_rows, template.facets)
         # Usually the least-norm balancing force is admissible already, which
         # proves W resistible without a solver call.
         if least_norm_force_is_admissible(G, W, constraints.A, constraints.c):
@@ -157,6 +158,23 @@ class ResistibleWrench(WitnessFreeLeafSystem):
         except NotResistibleError:
             A, c = (None, None) if extra_rows is None else (constraints.A, constraints.c)
             return G @ closest.solve(G, W, A, c), 0.0
+
+    def reason(self, context) -> str:
+        """Why the stance feet cannot resist the input W at ``context``
+        (``infeasibility_reason``; a run's ``infeasible`` status)."""
+        load = self.load_input.Eval(context)
+        feet = np.flatnonzero(load > 0)
+        if not len(feet):
+            return "no foot in stance"
+        columns = (3 * feet[:, None] + np.arange(3)).ravel()
+        G = self.G_input.Eval(context).reshape(6, 3 * self._k)[:, columns]
+        extra_rows = (None if self._torque_limits is None else self._torque_limits.rows(
+            self.leg_statics_input.Eval(context), feet))
+        template = self._solvers_for(feet, extra_rows)[0]
+        return infeasibility_reason(ForceDistributionProblem(
+            G=G, W=self.W_input.Eval(context), mu=template.mu, f_min=template.f_min,
+            f_max=template.f_max, friction=template.friction, extra_rows=extra_rows,
+            facets=template.facets))
 
     def _calc_result(self, context, abstract_value):
         W, feasible = self.closest(

@@ -44,7 +44,7 @@ from pydrake.systems.framework import ValueProducer
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.forces.distribution import (
     FRICTION_MODELS, PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, NotResistibleError,
-    ReferenceSolver)
+    ReferenceSolver, check_facets, friction_pyramid)
 from quad_drake.forces.torque_limits import STATICS_PER_LEG, TorqueLimits
 from quad_drake.numerics import cholesky, cholesky_inverse
 from quad_drake.statics import grasp_matrix
@@ -70,6 +70,10 @@ class ForceOptimizerConfig:
     mu: float = 0.6
     # Friction model: "pyramid" (eq. (10)) or "cone" (the paper's Φ).
     friction: str = "pyramid"
+    # The pyramid's facets: 4 is the paper's (|f_o|, |f_t| ≤ μ/√2 f_n); an
+    # even N > 4 is the finer polyhedron inscribed in the same cone
+    # (``friction_pyramid``). The cone is friction: cone.
+    friction_facets: int = 4
     # Period (s) at which the network's problem (W, G and the stance feet)
     # is sampled and held; the network integrates continuously in between.
     # 0 samples it at every plant step.
@@ -102,13 +106,17 @@ class ForceOptimizerConfig:
         if self.friction not in FRICTION_MODELS:
             raise ValueError(f"friction: expected one of {', '.join(FRICTION_MODELS)}, "
                              f"got {self.friction!r}")
+        check_facets(self.friction_facets)
+        if self.friction == "cone" and self.friction_facets != 4:
+            raise ValueError("friction_facets: the cone has none; set it only with "
+                             "friction: pyramid")
         return self
 
     def problem_fields(self, num_feet=4) -> dict:
         """Keyword arguments of ForceDistributionProblem for this config."""
         bounds = self.paper_bounds
         return dict(
-            mu=self.mu, friction=self.friction,
+            mu=self.mu, friction=self.friction, facets=self.friction_facets,
             f_min=np.tile(PAPER_F_MIN, num_feet) if bounds else None,
             f_max=np.tile(PAPER_F_MAX, num_feet) if bounds else None)
 
@@ -221,7 +229,7 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
 
     def __init__(self, num_feet=4, mu=0.6, Q=None, b=None, f_min=None,
                  f_max=None, friction="pyramid", gain=DEFAULT_GAIN,
-                 num_wrench_rows=6, precondition=True, torque_limits=None):
+                 num_wrench_rows=6, precondition=True, torque_limits=None, facets=4):
         super().__init__()
         n, r = 3 * num_feet, num_wrench_rows
         self._torque_limits = torque_limits
@@ -232,7 +240,8 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
         # Validates every field the same way as the reference problem does.
         template = ForceDistributionProblem(
             G=np.zeros((r, n)), W=np.zeros(r), mu=mu, Q=Q, b=b,
-            f_min=f_min, f_max=f_max, friction=friction, extra_rows=extra_rows)
+            f_min=f_min, f_max=f_max, friction=friction, extra_rows=extra_rows,
+            facets=facets)
         if not (np.isfinite(gain) and gain > 0):
             raise ValueError(f"gain: must be a finite number > 0, got {gain}")
         self._Q, self._b = template.Q, template.b
@@ -244,6 +253,11 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
         self._num_torque_rows = 0 if extra_rows is None else len(extra_rows[1])
         # Per-foot limits of the clip of F_des: [f_o, f_t, f_n] bounds.
         self._mu_p = self._constraints.mu_p
+        self._facet_rows = friction_pyramid(mu, 1, facets)
+        # The tangents' box clip: the pyramid's μ_p, or for a finer
+        # polyhedron the cone's μ, which bounds it (the clip is then the
+        # bounds' alone; the polyhedron's own scaling comes first).
+        self._box_mu = self._mu_p if facets == 4 else float(mu)
         self._f_lo = (np.full((num_feet, 3), -np.inf) if template.f_min is None
                       else template.f_min.reshape(num_feet, 3))
         self._f_hi = (np.full((num_feet, 3), np.inf) if template.f_max is None
@@ -302,7 +316,7 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
         """A network with the structure of ``problem``."""
         return cls(num_feet=problem.num_feet, mu=problem.mu, Q=problem.Q,
                    b=problem.b, f_min=problem.f_min, f_max=problem.f_max,
-                   friction=problem.friction, gain=gain,
+                   friction=problem.friction, gain=gain, facets=problem.facets,
                    num_wrench_rows=problem.G.shape[0], precondition=precondition)
 
     def network_forces(self, context) -> np.ndarray:
@@ -333,10 +347,17 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
         toward zero until its rows hold."""
         f = F.reshape(-1, 3).copy()
         f[:, 2] = np.clip(f[:, 2], np.maximum(self._f_lo[:, 2], 0.0), self._f_hi[:, 2])
-        limit = self._mu_p * f[:, 2]
+        limit = self._box_mu * f[:, 2]
         if self._constraints.friction == "cone":
             shear = np.hypot(f[:, 0], f[:, 1])
             f[:, :2] *= (np.minimum(1.0, limit / np.maximum(shear, 1e-300)))[:, None]
+        elif self._constraints.facets != 4:
+            # Scaled toward the normal into the finer polyhedron (symmetric
+            # about both tangents, so the bounds' clip below keeps it in).
+            S = self._facet_rows
+            reach = np.max(f[:, :2] @ S[:, :2].T, axis=1)
+            most = -S[0, 2] * f[:, 2]
+            f[:, :2] *= (np.minimum(1.0, most / np.maximum(reach, 1e-300)))[:, None]
         f[:, :2] = np.clip(f[:, :2], np.maximum(self._f_lo[:, :2], -limit[:, None]),
                            np.minimum(self._f_hi[:, :2], limit[:, None]))
         m_tau = self._num_torque_rows
@@ -554,12 +575,13 @@ def weighted_cost(Q, load) -> np.ndarray:
 
 
 def reference_forces(config: ForceOptimizerConfig, W, p_CF, load, torque_limits=None,
-                     leg_statics=None) -> np.ndarray:
+                     leg_statics=None, R_WC=None) -> np.ndarray:
     """``solve_reference`` for each sample of a log (n × 12, N): the QP of
     the network's problem for the same W (n × 6), foot points p_CF (n × 12)
     and load weights (n × 4; the feet with weight > 0, their cost weighted
     as the network's), with ``torque_limits``' rows from the sampled
-    ``leg_statics`` (n × 48) when given. Rows with no foot in stance, or a
+    ``leg_statics`` (n × 48) when given, in the feet's contact frames
+    ``R_WC`` (4 × 3 × 3; None: the world's). Rows with no foot in stance, or a
     wrench the stance feet cannot resist, are NaN."""
     F_qp = np.full((len(W), 12), np.nan)
     solvers = {}
@@ -567,7 +589,7 @@ def reference_forces(config: ForceOptimizerConfig, W, p_CF, load, torque_limits=
         feet = np.flatnonzero(l_i > 0)
         if not len(feet):
             continue
-        G = grasp_matrix(p_i.reshape(4, 3)[feet])
+        G = grasp_matrix(p_i.reshape(4, 3)[feet], None if R_WC is None else R_WC[feet])
         k = len(feet)
         extra_rows = (None if torque_limits is None
                       else torque_limits.rows(leg_statics[i], feet))

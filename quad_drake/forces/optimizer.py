@@ -2,7 +2,7 @@
 problem, and the neural network (22) tracking the problem's optimum."""
 
 import numpy as np
-from pydrake.systems.primitives import ConstantVectorSource, ZeroOrderHold
+from pydrake.systems.primitives import ConstantVectorSource, MatrixGain, ZeroOrderHold
 
 from quad_drake.forces.contact_load import ContactLoad
 from quad_drake.forces.distribution import (
@@ -78,6 +78,34 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
             builder.Connect(hold.get_output_port(), sink)
     builder.Connect(resistible.W_output, network.W_input)
     return network
+
+
+def contact_frame_rotation(R_WC) -> np.ndarray:
+    """The 12 × 12 block-diagonal map of the feet's contact-frame forces
+    [f_o, f_t, f_n] to the world frame (its transpose the other way)."""
+    R = np.zeros((3 * NUM_LEGS, 3 * NUM_LEGS))
+    for leg in range(NUM_LEGS):
+        R[3 * leg:3 * leg + 3, 3 * leg:3 * leg + 3] = R_WC[leg]
+    return R
+
+
+def add_contact_frames(builder, nominal, F_des, F_meas) -> tuple[dict, dict]:
+    """Where the believed terrain is not flat, adds "F_des_to_world" (the
+    network's contact-frame F_des into the world frame, for the
+    controllers, which apply forces through world-frame Jacobians) and
+    "F_meas_to_contact" (the sensors' world-frame F_meas into the believed
+    contact frames, for the log). Returns ({"F_des": the controllers'
+    source}, {"F_meas": the logger's source}); both empty on flat ground,
+    where the contact frames are the world's."""
+    R_WC = nominal.contact_frames()
+    if R_WC is None:
+        return {}, {}
+    R = contact_frame_rotation(R_WC)
+    to_world = builder.AddNamedSystem("F_des_to_world", MatrixGain(R))
+    builder.Connect(F_des, to_world.get_input_port())
+    to_contact = builder.AddNamedSystem("F_meas_to_contact", MatrixGain(R.T))
+    builder.Connect(F_meas, to_contact.get_input_port())
+    return {"F_des": to_world.get_output_port()}, {"F_meas": to_contact.get_output_port()}
 
 
 def connect_leg_statics(builder, controller) -> dict:

@@ -42,6 +42,9 @@ class TorqueLimits:
     limits: np.ndarray
     # (4, 3) bool: the joints whose rows can bind; the others are left out.
     joints: np.ndarray
+    # The feet's contact frames R_WC (4, 3, 3) the force problem's forces
+    # are in (``NominalModel.contact_frames``); None: the world frame.
+    R_WC: np.ndarray | None = None
 
     @classmethod
     def of(cls, nominal, reserve, f_max_norm) -> "TorqueLimits | None":
@@ -53,7 +56,7 @@ class TorqueLimits:
         joints = limits < worst_torques(nominal, f_max_norm)
         if not joints.any():
             return None
-        return cls(limits=limits, joints=joints)
+        return cls(limits=limits, joints=joints, R_WC=nominal.contact_frames())
 
     def num_rows(self, leg) -> int:
         """Rows of leg ``leg`` (two per joint that can bind)."""
@@ -73,6 +76,9 @@ class TorqueLimits:
         start = 0
         for i, leg in enumerate(feet):
             J = statics[leg, :9].reshape(3, 3)
+            if self.R_WC is not None:
+                # Ĵᵀ f_W = (R_WCᵀ Ĵ)ᵀ f_C: the rows act on the contact-frame force.
+                J = self.R_WC[leg].T @ J
             tau_g = statics[leg, 9:]
             for j in np.flatnonzero(self.joints[leg]):
                 # Each row divided by |Ĵ_j| (the joint's lever arm): the same

@@ -1,8 +1,9 @@
 """The wrench the feet must supply, and its balance matrix (paper Sec. III).
 
 Belief side: computed from measured joint angles and foot positions, the
-measured push, and the ``NominalModel``; the trunk is taken as level, as the
-controller measures no orientation.
+measured push, and the ``NominalModel`` (with the believed terrain's contact
+frames); the trunk is taken as level, as the controller measures no
+orientation.
 """
 
 import numpy as np
@@ -10,7 +11,7 @@ from pydrake.common.value import Value
 from pydrake.systems.framework import ValueProducer
 
 from quad_drake.framework import WitnessFreeLeafSystem
-from quad_drake.statics import flat_grasp_matrix
+from quad_drake.statics import flat_grasp_matrix, grasp_matrix
 from quad_drake.control.kernels import foot_positions
 from quad_drake.control.kinematics import POSITION_TABLE
 from quad_drake.conventions import LEG_SIDES, NUM_JOINTS, NUM_LEGS
@@ -67,7 +68,9 @@ class DesiredWrench(WitnessFreeLeafSystem):
         moment about C (N·m)].
     Output ports:
       W: [force (N); moment about C (N·m)], what the feet must supply (6).
-      G: the 6 × 12 balance matrix for these feet, row-major (72).
+      G: the 6 × 12 balance matrix for these feet, row-major (72), of their
+        forces in their believed contact frames (``NominalModel.contact_frames``,
+        the world's on flat ground): G_i = [R_i; [p_i]× R_i], eqs. (12)–(14).
       p_CF (m): the feet's contact points relative to C (12).
       w_ext_C: the push wrench W assumes, [force (N); moment about C (N·m)].
     """
@@ -83,6 +86,8 @@ class DesiredWrench(WitnessFreeLeafSystem):
         self._weight = np.array([0.0, 0.0, -self._mass * nominal.gravity])
         self._foot_bottom = np.array([0.0, 0.0, -nominal.foot_radius])
         self._p_BH = nominal.p_BH()
+        # The feet's believed contact frames (None on flat ground).
+        self._R_WC = nominal.contact_frames()
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
         self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
         self.a_WB_input = self.DeclareVectorInputPort("a_WB_des", 3)
@@ -133,7 +138,8 @@ class DesiredWrench(WitnessFreeLeafSystem):
         p_BC = self._com_cache.Eval(context)
         x_foot = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
         p_CF = self._p_BH + x_foot + self._foot_bottom - p_BC
-        abstract_value.set_value((p_CF, flat_grasp_matrix(p_CF)))
+        abstract_value.set_value((p_CF, flat_grasp_matrix(p_CF) if self._R_WC is None
+                                  else grasp_matrix(p_CF, self._R_WC)))
 
     def _calc_measured_push(self, context, abstract_value):
         p_BC = self._com_cache.Eval(context)

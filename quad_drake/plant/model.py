@@ -20,7 +20,7 @@ from pydrake.geometry import (
     ProximityProperties,
     SceneGraph,
 )
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains, SpatialInertia
 from pydrake.multibody.plant import (
@@ -33,6 +33,7 @@ from pydrake.multibody.plant import (
 from quad_drake.conventions import GRAVITY
 from quad_drake.robot.config import Robot
 from quad_drake.robot.description import RobotDescription, described, package_xml_path
+from quad_drake.terrain import Flat
 
 @dataclass
 class Payload:
@@ -57,8 +58,24 @@ class Payload:
 
 # The paper's ground friction coefficient (static = dynamic), the default.
 GROUND_FRICTION = 0.6
-GROUND_SIZE = 20.0  # m, side of the flat ground.
-GROUND_THICKNESS = 1.0  # m.
+
+
+def add_terrain(plant, terrain, friction=GROUND_FRICTION):
+    """Registers ``terrain``'s boxes (``quad_drake.terrain``) with the
+    world body, for contact (Coulomb ``friction``) and the recording: thick
+    boxes rather than a HalfSpace, which SceneGraph warns about (no
+    deformable contact)."""
+    ground = ProximityProperties()
+    AddContactMaterial(
+        dissipation=20.0, point_stiffness=1.0e6,
+        friction=CoulombFriction(friction, friction), properties=ground)
+    for k, (R_WG, p_WG, size) in enumerate(terrain.boxes()):
+        name = "ground" if k == 0 else f"ground_{k}"
+        X_WG = RigidTransform(RotationMatrix(R_WG), p_WG)
+        box = Box(*size)
+        plant.RegisterCollisionGeometry(plant.world_body(), X_WG, box, name, ground)
+        plant.RegisterVisualGeometry(plant.world_body(), X_WG, box, f"{name}_visual",
+                                     np.array([0.75, 0.75, 0.7, 1.0]))
 
 
 @dataclass
@@ -106,9 +123,10 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
                   weld_trunk: bool = False,
                   ground_friction: float = GROUND_FRICTION,
                   joint_pd_gains=None, robot: Robot | None = None,
-                  payload: Payload | None = None) -> QuadrupedHandles:
-    """Adds the quadruped ``robot`` (default the paper's), flat ground with
-    friction, and its stance as the default state.
+                  payload: Payload | None = None, terrain=None) -> QuadrupedHandles:
+    """Adds the quadruped ``robot`` (default the paper's), the ``terrain``
+    (``quad_drake.terrain``; default flat) with friction, and its stance on
+    that terrain as the default state.
 
     With ``weld_trunk`` the trunk is welded to the world at the stance pose
     (its frame's origin at the robot's stance height), a rig for single-leg
@@ -130,20 +148,7 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
     (instance,) = (parser.AddModels(url=model) if "://" in model
                    else parser.AddModels(model))
 
-    ground = ProximityProperties()
-    AddContactMaterial(
-        dissipation=20.0, point_stiffness=1.0e6,
-        friction=CoulombFriction(ground_friction, ground_friction),
-        properties=ground)
-    # A thick box rather than a HalfSpace, which SceneGraph warns about
-    # (no deformable contact); its top face is the plane z = 0.
-    X_WG = RigidTransform([0.0, 0.0, -0.5 * GROUND_THICKNESS])
-    ground_box = Box(GROUND_SIZE, GROUND_SIZE, GROUND_THICKNESS)
-    plant.RegisterCollisionGeometry(
-        plant.world_body(), X_WG, ground_box, "ground", ground)
-    plant.RegisterVisualGeometry(
-        plant.world_body(), X_WG, ground_box, "ground_visual",
-        np.array([0.75, 0.75, 0.7, 1.0]))
+    add_terrain(plant, terrain or Flat(), ground_friction)
 
     if payload is not None and payload.validate().mass > 0:
         # A point mass to the dynamics: a solid sphere of 1 mm radius.
@@ -170,7 +175,7 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
         plant.SetDefaultFloatingBaseBodyPose(root, X_WB)
 
     joints = [plant.GetJointByName(name, instance) for name in description.joint_names]
-    for joint, q0 in zip(joints, description.to_model(description.stance_joint_positions())):
+    for joint, q0 in zip(joints, description.to_model(description.stance_joint_positions(terrain))):
         joint.set_default_angle(q0)
     actuator_start = {plant.get_joint_actuator(k).name(): plant.get_joint_actuator(k).input_start()
                       for k in plant.GetJointActuatorIndices(instance)}

@@ -40,6 +40,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from quad_drake.conventions import KNEE_DIRECTIONS, LEG_NAMES, NUM_LEGS, stance_joint_positions
 from quad_drake.robot.config import Robot
+from quad_drake.terrain import stance_heights
 
 # Offsets outside θ below this are taken as zero (m): a model file's
 # printed decimals, not a design.
@@ -134,13 +135,18 @@ class RobotDescription:
         """Whole-robot mass (kg)."""
         return self.trunk_mass + float(self.link_masses.sum())
 
-    def stance_joint_positions(self) -> np.ndarray:
+    def stance_joint_positions(self, terrain=None) -> np.ndarray:
         """Canonical joint angles (rad, 12) of the stance
         (``conventions.stance_joint_positions``: each foot below its hip's
         lateral offset, a foot radius above flat ground, the level trunk at
-        ``stance_height``, the knees bent by ``knee_directions``)."""
+        ``stance_height``, the knees bent by ``knee_directions``); on
+        ``terrain`` (``quad_drake.terrain``), each foot resting on it, the
+        trunk at ``stance_height`` above the ground at the world origin."""
+        height = self.stance_height if terrain is None else stance_heights(
+            terrain, self.p_BH, self.theta[:, 0], self.sides, self.foot_radii,
+            self.stance_height)
         try:
-            return stance_joint_positions(self.theta, self.foot_radii, self.stance_height,
+            return stance_joint_positions(self.theta, self.foot_radii, height,
                                           self.knee_directions, self.p_BH[:, 2])
         except ValueError as e:
             raise ValueError(f"robot.{e}") from None

@@ -1,0 +1,242 @@
+"""The terrain: its geometry and contact frames, the plant's boxes and the
+stance on them, and the force problem in each foot's contact frame."""
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import named_scenario
+from quad_drake.forces.distribution import (
+    ForceDistributionProblem, friction_pyramid, infeasibility_reason)
+from quad_drake.forces.optimizer import contact_frame_rotation
+from quad_drake.forces.torque_limits import LegStatics, TorqueLimits
+from quad_drake.forces.wrench import DesiredWrench
+from quad_drake.scenario import ScenarioError
+from quad_drake.simulation import simulate
+from quad_drake.statics import grasp_matrix
+from quad_drake.station import build_diagram, build_station
+from quad_drake.terrain import Flat, Slope, Steps, contact_frame, contact_frames
+
+TERRAINS = [Slope(15.0, 0.0), Slope(20.0, 90.0), Slope(10.0, 210.0)]
+
+
+@pytest.mark.parametrize("terrain", TERRAINS)
+def test_a_slope_rises_along_its_heading_and_its_frame_is_the_papers(terrain):
+    a, h = math.radians(terrain.angle_deg), math.radians(terrain.heading_deg)
+    uphill = np.array([math.cos(h), math.sin(h)])
+    assert terrain.height_at(2.0 * uphill) == pytest.approx(2.0 * math.tan(a))
+    # Across the fall line the height does not change.
+    assert terrain.height_at([-uphill[1], uphill[0]]) == pytest.approx(0.0, abs=1e-15)
+    R = contact_frame(terrain, [0.3, -0.2])
+    np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-15)
+    assert np.linalg.det(R) == pytest.approx(1.0)
+    o, t, n = R.T
+    # n is normal to the surface: along the plane's two tangents z changes
+    # by the height's change.
+    for d in (uphill, np.array([-uphill[1], uphill[0]])):
+        step = np.append(d, terrain.height_at(d) - terrain.height_at([0, 0]))
+        assert np.dot(step, n) == pytest.approx(0.0, abs=1e-12)
+    assert n[2] == pytest.approx(math.cos(a))
+    # o is the world x on the tangent plane: no y part in it beyond what
+    # the projection adds, and t = n × o.
+    x = np.array([1.0, 0.0, 0.0])
+    np.testing.assert_allclose(o, (x - x @ n * n) / np.linalg.norm(x - x @ n * n))
+    np.testing.assert_allclose(t, np.cross(n, o))
+
+
+def test_flat_ground_and_steps_have_world_contact_frames():
+    assert contact_frames(Flat(), np.zeros((4, 2))) is None
+    assert contact_frames(Steps(), np.zeros((4, 2))) is None
+    assert contact_frames(Slope(0.0), np.zeros((4, 2))) is None
+    np.testing.assert_array_equal(contact_frame(Flat(), [1.0, 2.0]), np.eye(3))
+
+
+def test_steps_rise_tread_by_tread_and_stay_at_the_top():
+    steps = Steps(rise=0.1, run=0.6, count=3, start_x=0.5)
+    heights = [steps.height_at([x, 0.0]) for x in (0.0, 0.49, 0.51, 1.2, 1.8, 5.0)]
+    np.testing.assert_allclose(heights, [0.0, 0.0, 0.1, 0.2, 0.3, 0.3])
+
+
+@pytest.mark.parametrize("terrain, message", [
+    (Slope(angle_deg=75.0), "angle_deg"), (Steps(rise=-0.1), "rise"),
+    (Steps(count=0), "count"), (Steps(start_x=9.5), "start_x")])
+def test_an_unusable_terrain_is_named(terrain, message):
+    with pytest.raises(ValueError, match=message):
+        terrain.validate()
+
+
+@pytest.mark.parametrize("text, message", [
+    ("{terrain: !Steps {start_x: 0.3}}", "terrain.start_x: the robot starts on the flat"),
+    ("{terrain: !Slope {angle_deg: 61.0}}", "terrain.angle_deg"),
+    ("{believed_terrain: !Steps {run: 0.0}}", "believed_terrain.run"),
+    ("{terrain: !Hill {}}", "unknown type !Hill"),
+    ("{motion: !Crawl {}, terrain: !Slope {angle_deg: 5.0}}", "crawl plans its footholds")])
+def test_a_scenario_names_its_unusable_terrain(text, message):
+    with pytest.raises(ScenarioError, match=message):
+        named_scenario("paper", text)
+
+
+@pytest.mark.parametrize("robot, terrain", [
+    ("paper", "!Slope {angle_deg: 15.0}"), ("paper", "!Slope {angle_deg: 12.0, heading_deg: 60.0}"),
+    ("a1", "!Slope {angle_deg: 15.0, heading_deg: 90.0}"), ("paper", "!Steps {start_x: 0.9}")])
+def test_every_run_starts_standing_on_the_true_terrain(robot, terrain):
+    scenario = named_scenario("paper", "{robot: {model: %s}, terrain: %s}" % (robot, terrain))
+    station = build_station(scenario)
+    context = station.CreateDefaultContext()
+    p_WF = station.GetOutputPort("p_WF").Eval(context).reshape(4, 3)
+    r = scenario.description().foot_radii
+    truth = scenario.terrain
+    for foot, radius in zip(p_WF, r):
+        # The foot sphere touches the surface: its centre is r along the
+        # normal from it.
+        n = truth.normal_at(foot[:2])
+        depth = (foot[2] - truth.height_at(foot[:2])) * n[2]
+        assert depth == pytest.approx(radius, abs=1e-9)
+    # The trunk level at the stance height above the ground at the origin.
+    np.testing.assert_allclose(station.GetOutputPort("rpy_WB").Eval(context), 0.0, atol=1e-12)
+    assert station.GetOutputPort("p_WB").Eval(context)[2] == pytest.approx(
+        scenario.description().stance_height)
+
+
+def test_the_plants_boxes_carry_the_robot_where_the_terrain_says():
+    # Half a second standing with joint PD: the feet rest on the slope.
+    scenario = named_scenario("stand", "{duration: 0.5, terrain: !Slope {angle_deg: 10.0}}")
+    result = simulate(scenario)
+    assert result.status == "completed"
+    p_WF = result.logs["p_WF"][-1].reshape(4, 3)
+    heights = np.array([scenario.terrain.height_at(p[:2]) for p in p_WF])
+    # Resting within the contact's compliance (1e6 N/m: < 1 mm).
+    np.testing.assert_allclose(p_WF[:, 2] - heights, 0.03 / math.cos(math.radians(10.0)),
+                               atol=1e-3)
+    assert np.all(result.logs["contact"][-1] == 1.0)
+
+
+def test_the_grasp_matrix_takes_the_believed_contact_frames():
+    scenario = named_scenario("slope_stand")
+    nominal = scenario.belief()
+    R_WC = nominal.contact_frames()
+    np.testing.assert_allclose(R_WC[0], contact_frame(Slope(15.0), [0.0, 0.0]))
+    wrench = DesiredWrench(nominal, scenario.push().p_BQ)
+    context = wrench.CreateDefaultContext()
+    wrench.q_input.FixValue(context, nominal.stance_joint_positions())
+    wrench.x_foot_input.FixValue(context, nominal.stance_feet_H().ravel())
+    wrench.a_WB_input.FixValue(context, np.zeros(3))
+    wrench.f_ext_input.FixValue(context, np.zeros(3))
+    G = wrench.G_output.Eval(context).reshape(6, 12)
+    p_CF = wrench.p_CF_output.Eval(context).reshape(4, 3)
+    np.testing.assert_allclose(G, grasp_matrix(p_CF) @ contact_frame_rotation(R_WC),
+                               atol=1e-12)
+    # The believed stance puts every foot centre on the believed slope.
+    p_BF = nominal.p_BH() + nominal.stance_feet_H()
+    z_W = p_BF[:, 2] + nominal.stance_height
+    slope = scenario.terrain
+    np.testing.assert_allclose(
+        z_W, [slope.height_at(p[:2]) + 0.03 / math.cos(math.radians(15.0)) for p in p_BF],
+        atol=1e-12)
+
+
+def test_the_torque_rows_act_on_the_contact_frame_forces():
+    # The A1's rows on a slope: the same joint torque of a force whichever
+    # frame the force is written in.
+    scenario = named_scenario("a1_stand_push", "{terrain: !Slope {angle_deg: 12.0}}")
+    nominal = scenario.belief()
+    limits = TorqueLimits.of(nominal, 0.2, np.inf)
+    flat = TorqueLimits(limits.limits, limits.joints)
+    statics_system = LegStatics(nominal)
+    context = statics_system.CreateDefaultContext()
+    statics_system.q_input.FixValue(context, nominal.stance_joint_positions())
+    statics_system.GetInputPort("theta_hat").FixValue(context, nominal.theta().ravel())
+    statics = statics_system.statics_output.Eval(context)
+    feet = np.arange(4)
+    A_C, c_C, _ = limits.rows(statics, feet)
+    A_W, c_W, _ = flat.rows(statics, feet)
+    F_C = np.random.default_rng(0).normal(0.0, 40.0, 12)
+    F_W = contact_frame_rotation(limits.R_WC) @ F_C
+    np.testing.assert_allclose(A_C @ F_C, A_W @ F_W, atol=1e-9)
+    np.testing.assert_allclose(c_C, c_W, rtol=1e-12)
+
+
+@pytest.mark.parametrize("facets", [4, 8, 16])
+def test_the_polyhedron_is_inscribed_in_the_cone(facets):
+    mu = 0.6
+    S = friction_pyramid(mu, 1, facets)
+    assert S.shape == (facets, 3)
+    # Every vertex of the polygon f_n = 1 lies on the cone's circle: the
+    # polyhedron's edges are on the cone.
+    phi = 2 * np.pi * (np.arange(facets) + 0.5) / facets
+    vertices = np.column_stack([mu * np.cos(phi), mu * np.sin(phi), np.ones(facets)])
+    assert np.max(S @ vertices.T) == pytest.approx(0.0, abs=1e-12)
+    # Its inradius, the shear it admits in its worst direction.
+    assert -S[0, 2] == pytest.approx(mu * np.cos(np.pi / facets))
+
+
+def test_the_shear_reason_is_stated_in_the_common_contact_frame():
+    # Four feet on a 35° slope with μ = 0.6: the weight's share along the
+    # fall line is tan 35° = 0.70 of the normal, past the pyramid's 0.42.
+    R = contact_frame(Slope(35.0), [0.0, 0.0])
+    feet = np.array([[0.7, 0.6, -1.0], [0.7, -0.6, -1.0], [-0.7, 0.6, -1.0], [-0.7, -0.6, -1.0]])
+    G = grasp_matrix(feet, np.stack([R] * 4))
+    problem = ForceDistributionProblem(G=G, W=[0.0, 0.0, 300.0, 0.0, 0.0, 0.0], mu=0.6)
+    assert "too much shear" in infeasibility_reason(problem)
+
+
+@pytest.fixture(scope="module")
+def slope_stand():
+    scenario = named_scenario("slope_stand")
+    return scenario, simulate(scenario)
+
+
+def test_slope_stand_stands_ten_seconds_on_its_feet(slope_stand):
+    scenario, result = slope_stand
+    logs = result.logs
+    assert result.status == "completed" and result.simulated_time == pytest.approx(10.0)
+    down = logs["t"] > 0.05
+    assert np.all(logs["contact"][down] == 1.0)
+    # Slip per stance (Drake's slip speed integrated): well under 1 cm.
+    slip = np.sum(logs["v_slip"][down] * np.diff(logs["t"], append=logs["t"][-1])[down, None],
+                  axis=0)
+    assert np.all(slip < 0.01)
+    # The trunk held level as designed (±3°), the CoM inside the support
+    # polygon along gravity.
+    assert np.degrees(np.abs(logs["rpy_WB"][:, :2]).max()) < 3.0
+    assert np.nanmin(logs["stability_margin"][down]) > 0.0
+
+
+def test_on_a_slope_the_forces_stay_in_the_pyramid_about_the_believed_normal(slope_stand):
+    scenario, result = slope_stand
+    F = result.logs["F_des"].reshape(-1, 4, 3)
+    mu_p = scenario.force_optimizer.mu / math.sqrt(2)
+    assert np.all(np.abs(F[..., :2]) <= 1.01 * mu_p * F[..., 2:])
+
+
+def test_on_a_slope_the_mean_force_is_the_weight_in_the_contact_frames(slope_stand):
+    scenario, result = slope_stand
+    logs = result.logs
+    # Nine whole periods of the 1 Hz push, which averages out.
+    window = (logs["t"] >= 1.0) & (logs["t"] < 10.0)
+    R = scenario.belief().contact_frames()[0]
+    weight = scenario.description().total_mass * 9.81
+    expected = R.T @ np.array([0.0, 0.0, weight])
+    for key in ("F_meas", "F_des"):
+        total = logs[key][window].reshape(-1, 4, 3).sum(axis=1).mean(axis=0)
+        assert np.linalg.norm(total - expected) < 0.02 * weight, key
+    # The friction used is the slope's tangent plus the push's share.
+    used = result.logs["friction_ratio_measured"][logs["t"] > 0.1]
+    assert math.tan(math.radians(15.0)) < np.nanmax(used) < scenario.force_optimizer.mu
+
+
+def test_a_slope_believed_flat_ends_with_a_status_that_names_why():
+    result = simulate(named_scenario("slope_stand_believed_flat", "{duration: 4.0}"))
+    assert result.status.startswith(("stopped: trunk fell", "infeasible: ")), result.status
+    for key in ("F_des", "F_meas", "tau", "p_WB"):
+        assert np.all(np.isfinite(result.logs[key])), key
+
+
+def test_flat_ground_builds_no_contact_frame_rotation():
+    built = build_diagram(named_scenario("paper"))
+    names = {system.get_name() for system in built.diagram.GetSystems()}
+    assert not names & {"F_des_to_world", "F_meas_to_contact"}
+    built = build_diagram(named_scenario("slope_stand"))
+    names = {system.get_name() for system in built.diagram.GetSystems()}
+    assert {"F_des_to_world", "F_meas_to_contact"} <= names

@@ -78,9 +78,11 @@ slope_stand: &slope_stand
   terrain: !Slope
     angle_deg: 15.0
     heading_deg: 0.0
+  infeasible_after: 0.5
 
 # `slope_stand` believed flat: the contact frames and the friction pyramid
-# about the world's z while the ground's normal leans 15°.
+# about the world's z while the ground's normal leans 15°. The desired wrench
+# unresistible for 0.5 s stops a run (`infeasible`, naming why).
 slope_stand_believed_flat:
   <<: *slope_stand
   believed_terrain: !Flat {}
@@ -268,6 +270,39 @@ crawl: &crawl
   force_optimizer:
     sample_period: 6.0e-3
     paper_bounds: false
+
+# `crawl` up a 10° slope rising toward +x: footholds on the slope, the
+# trunk level, its height following the footholds, the force problem in
+# the slope's contact frame.
+crawl_slope: &crawl_slope
+  <<: *crawl
+  terrain: !Slope
+    angle_deg: 10.0
+    heading_deg: 0.0
+  infeasible_after: 0.5
+
+# `crawl_slope` walking down it (the slope rising toward −x).
+crawl_slope_down:
+  <<: *crawl_slope
+  terrain: !Slope
+    angle_deg: 10.0
+    heading_deg: 180.0
+
+# `crawl` up three steps of 0.1 m rise and 0.6 m run, the first riser
+# 0.9 m ahead of the trunk's start (its front feet at 0.78 m), for six
+# cycles (3 m): every foot ends on the top tread.
+crawl_steps:
+  <<: *crawl
+  duration: 39.0
+  terrain: !Steps
+    rise: 0.1
+    run: 0.6
+    count: 3
+    start_x: 0.9
+  infeasible_after: 0.5
+  motion: !Crawl
+    stability_margin: 0.08
+    cycles: 6
 
 # `crawl` with the paper's printed law (no integral force feedback).
 crawl_paper_law:

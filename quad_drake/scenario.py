@@ -29,7 +29,6 @@ from quad_drake.forces.network import ForceOptimizerConfig
 from quad_drake.forces.optimizer import check_initial_wrench, initial_wrench_problem
 from quad_drake.forces.push_observer import PushObserverConfig
 from quad_drake.forces.wrench import PUSH_KNOWLEDGE
-from quad_drake.motion.crawl import Crawl
 from quad_drake.motion.registry import MotionConfig
 from quad_drake.motion.stance import Stance
 from quad_drake.plant.disturbance import DisturbanceConfig, Sinusoid
@@ -37,7 +36,7 @@ from quad_drake.plant.model import Payload
 from quad_drake.plant.sensors import SensorNoise
 from quad_drake.robot.config import Robot
 from quad_drake.robot.description import RobotDescription, described
-from quad_drake.terrain import Flat, Steps, TerrainConfig, is_level_plane
+from quad_drake.terrain import Flat, Steps, TerrainConfig
 
 
 TORQUE_SENSING = ("contact", "none")
@@ -148,8 +147,10 @@ class Scenario:
     # below this (m); unset: half the robot's stance height.
     fall_height: float | None = None
     # The run stops early ("infeasible", naming the cause) when the desired
-    # wrench stays unresistible by the stance feet longer than this (s).
-    infeasible_after: float = 0.5
+    # wrench stays unresistible by the stance feet longer than this (s);
+    # unset: never (a robot may ride out a lifted foot, as paper_realistic's
+    # does for 0.8 s at a time).
+    infeasible_after: float | None = None
 
     def period_of(self, rate) -> float:
         """1/rate (s) rounded to a whole number of plant steps (for a
@@ -220,6 +221,8 @@ class Scenario:
         config checks its own fields."""
         for name in ("duration", "log_rate", "recording_rate", "infeasible_after"):
             value = getattr(self, name)
+            if value is None and name == "infeasible_after":
+                continue
             if not 0 < value < float("inf"):
                 raise ScenarioError(f"{name}: must be a finite number > 0, got {value}")
         # The project's plant is discrete (SAP); its step sets the samplers'.
@@ -240,11 +243,6 @@ class Scenario:
         except ValueError as e:
             raise ScenarioError(str(e)) from None
         self._check_start_on_flat()
-        if isinstance(self.motion, Crawl) and not all(
-                is_level_plane(t) for t in (self.terrain, self.believed_ground())):
-            raise ScenarioError("motion: the crawl plans its footholds on flat ground only "
-                                "(no foothold planner for slopes or steps yet); stand or "
-                                "sway on this terrain")
         stance_height = self.description().stance_height
         if not self.fall_height_m() < stance_height:
             raise ScenarioError(f"fall_height: must be below the stance height "

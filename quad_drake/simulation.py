@@ -272,7 +272,8 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
     monitor = RunMonitor(built, scenario_name, scenario.duration,
                         progress_stream, scenario.fall_height_m(),
                         check_period=scenario.period_of(scenario.log_rate),
-                        infeasible_after=scenario.infeasible_after)
+                        infeasible_after=(math.inf if scenario.infeasible_after is None
+                                          else scenario.infeasible_after))
     status = "completed"
     wall_start = time.perf_counter()
     # Ctrl-C (also for a run started in the background, where the shell

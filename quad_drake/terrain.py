@@ -130,6 +130,10 @@ class Steps:
                              f"got {self.start_x}")
         return self
 
+    def edges(self) -> np.ndarray:
+        """The risers' x (m), where a foot must not land."""
+        return self.start_x + self.run * np.arange(self.count)
+
     def tread_at(self, x) -> int:
         """The tread (0 the ground before the first riser, ``count`` the top)
         under the world x (m)."""

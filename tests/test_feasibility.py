@@ -1,6 +1,8 @@
 """ResistibleWrench and the bounded network: unresistible wrenches, fewer
 than three feet, and pushes beyond the force bounds in closed loop."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -77,10 +79,7 @@ def test_no_foot_in_contact_asks_for_nothing():
 def test_a_push_beyond_the_bounds_keeps_F_des_admissible_and_is_flagged(text):
     result = simulate(named_scenario("paper_hybrid", text))
     logs = result.logs
-    # A wrench unresistible for longer than infeasible_after stops the run
-    # with the cause named.
-    assert result.status == "completed" or result.status.startswith(
-        ("stopped: trunk fell", "infeasible: the desired wrench was not resistible"))
+    assert result.status == "completed" or result.status.startswith("stopped: trunk fell")
     for key, value in logs.items():
         # NaN by definition: F_qp where the QP has no solution, the margin
         # with no foot on the ground, the friction ratio of a foot not down.
@@ -96,6 +95,19 @@ def test_a_push_beyond_the_bounds_keeps_F_des_admissible_and_is_flagged(text):
     beyond = (push > 125.0) & (t < 0.3)
     if beyond.any():
         assert np.all(logs["feasible"][beyond] == 0.0)
+
+
+def test_a_wrench_unresistible_for_longer_than_stated_stops_the_run_naming_why():
+    # The sideways push lifts two feet for longer than 0.2 s.
+    result = simulate(named_scenario(
+        "paper_hybrid", "{duration: 1.5, infeasible_after: 0.2, disturbance: "
+        "{amplitude: 100.0, direction_W: [0.0, 1.0, 0.0]}}"))
+    assert result.status.startswith("infeasible: the desired wrench was not resistible by "
+                                    "the stance feet from t = "), result.status
+    since, until = (float(x) for x in re.findall(r"t = ([\d.]+) s to ([\d.]+) s",
+                                                   result.status)[0])
+    assert until - since == pytest.approx(0.2, abs=0.01)
+    assert np.all(result.logs["feasible"][result.logs["t"] >= since + 0.01] == 0.0)
 
 
 @pytest.mark.parametrize("feet", [1, 2, 3, 4])

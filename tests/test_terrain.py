@@ -16,7 +16,8 @@ from quad_drake.scenario import ScenarioError
 from quad_drake.simulation import simulate
 from quad_drake.statics import grasp_matrix
 from quad_drake.station import build_diagram, build_station
-from quad_drake.terrain import Flat, Slope, Steps, contact_frame, contact_frames
+from quad_drake.terrain import (
+    Flat, Slope, Steps, contact_frame, contact_frames, foot_centre_heights)
 
 TERRAINS = [Slope(15.0, 0.0), Slope(20.0, 90.0), Slope(10.0, 210.0)]
 
@@ -70,8 +71,7 @@ def test_an_unusable_terrain_is_named(terrain, message):
     ("{terrain: !Steps {start_x: 0.3}}", "terrain.start_x: the robot starts on the flat"),
     ("{terrain: !Slope {angle_deg: 61.0}}", "terrain.angle_deg"),
     ("{believed_terrain: !Steps {run: 0.0}}", "believed_terrain.run"),
-    ("{terrain: !Hill {}}", "unknown type !Hill"),
-    ("{motion: !Crawl {}, terrain: !Slope {angle_deg: 5.0}}", "crawl plans its footholds")])
+    ("{terrain: !Hill {}}", "unknown type !Hill")])
 def test_a_scenario_names_its_unusable_terrain(text, message):
     with pytest.raises(ScenarioError, match=message):
         named_scenario("paper", text)
@@ -240,3 +240,74 @@ def test_flat_ground_builds_no_contact_frame_rotation():
     built = build_diagram(named_scenario("slope_stand"))
     names = {system.get_name() for system in built.diagram.GetSystems()}
     assert {"F_des_to_world", "F_meas_to_contact"} <= names
+
+
+def _plan(name, text="{}"):
+    from quad_drake.motion.crawl import CrawlPlan
+    scenario = named_scenario(name, text)
+    return scenario, CrawlPlan(scenario.motion, scenario.belief())
+
+
+@pytest.mark.parametrize("name", ["crawl_slope", "crawl_slope_down", "crawl_steps"])
+def test_the_crawls_footholds_lie_on_the_believed_surface_off_the_edges(name):
+    scenario, plan = _plan(name)
+    terrain, r = scenario.believed_ground(), scenario.belief().foot_radius
+    margin = r + plan.config.edge_margin
+    for step in plan.steps:
+        n = terrain.normal_at(step.p_to[:2])
+        assert step.p_to[2] == pytest.approx(terrain.height_at(step.p_to[:2]) + r / n[2])
+        for edge in getattr(terrain, "edges", lambda: [])():
+            assert abs(step.p_to[0] - edge) >= margin - 1e-12
+    # Every foot ends on the top tread of the stairs.
+    if isinstance(terrain, Steps):
+        last = {step.leg: step.p_to for step in plan.steps}
+        assert all(terrain.tread_at(p[0]) == terrain.count for p in last.values())
+
+
+@pytest.mark.parametrize("name", ["crawl_slope", "crawl_steps"])
+def test_a_swing_stays_above_the_ground_as_a_swing_over_flat_ground_does(name):
+    from quad_drake.motion.crawl import _bump
+    scenario, plan = _plan(name)
+    terrain, r = scenario.believed_ground(), scenario.belief().foot_radius
+    h = plan.config.step_height
+    for step in plan.steps:
+        for tau in np.linspace(0.05, 0.95, 37):
+            feet, _, _, _ = plan.feet_P(step.lift_off + tau * (step.touchdown - step.lift_off))
+            p = feet[step.leg]
+            # The foot centre over where it would rest (on stairs, anywhere
+            # within its radius: over an edge).
+            reach = (-r, 0.0, r) if isinstance(terrain, Steps) else (0.0,)
+            rest = max(foot_centre_heights(terrain, [p[:2] + [dx, 0.0]], r)[0] for dx in reach)
+            assert p[2] - rest >= _bump(tau)[0] * h - 1e-9
+
+
+def test_the_trunk_height_follows_the_footholds_and_the_flat_plan_is_level():
+    scenario, plan = _plan("crawl_slope")
+    start = plan._stance_P[:, 2]
+    for t in (0.0, 5.0, 10.0, plan.end_time + 1.0):
+        feet, _ = plan.footholds_at(t)
+        rise = np.mean(feet[:, 2] - start)
+        # Smoothed: within the rise of one foothold's step (0.5 m × tan 10° / 4).
+        assert plan.trunk_P(t)[0][2] == pytest.approx(
+            scenario.description().stance_height + rise, abs=0.025)
+    _, flat = _plan("crawl")
+    assert {step.rise for step in flat.steps} == {flat.config.step_height}
+    assert all(flat.trunk_P(t)[0][2] == 1.0 for t in (0.0, 3.3, 11.0))
+
+
+@pytest.fixture(scope="module")
+def crawl_up_the_slope():
+    scenario = named_scenario("crawl_slope")
+    return scenario, simulate(scenario)
+
+
+def test_crawl_slope_walks_up_its_three_cycles(crawl_up_the_slope):
+    from quad_drake.analysis.metrics import gait_metrics, max_slip
+    scenario, result = crawl_up_the_slope
+    assert result.status == "completed"
+    walk = gait_metrics(result.logs)
+    # At least 90 % of the commanded 1.5 m, each foot slipping less than
+    # 1 cm per stance, the trunk level within 3°.
+    assert walk["distance_m"] >= 0.9 * 1.5
+    assert max_slip(result.logs) < 0.01
+    assert np.degrees(np.abs(result.logs["rpy_WB"][:, :2]).max()) < 3.0

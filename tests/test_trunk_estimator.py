@@ -15,14 +15,16 @@ from quad_drake.estimation.trunk import (
 G = 9.8
 H = 1e-3
 FEET_H = stance_feet_H(0.4, 0.03)
+# Each foot centre a foot radius above flat ground (m).
+GROUND = np.full(4, 0.03)
 
 
 def run_kernel(steps, gyro, accel, r_B, rdot_B=np.zeros((4, 3)), stance=np.ones(4),
                config=TrunkEstimator(), state=None):
     params = config.parameters()
-    state = initial_state(r_B, 0.03, params, G) if state is None else state
+    state = initial_state(r_B, GROUND, params, G) if state is None else state
     for _ in range(steps):
-        state = estimate_step(state, H, gyro, accel, r_B, rdot_B, stance, 0.03, G, params)
+        state = estimate_step(state, H, gyro, accel, r_B, rdot_B, stance, GROUND, G, params)
     return state
 
 
@@ -58,13 +60,13 @@ def test_the_velocity_follows_the_legs_of_a_trunk_moving_over_still_feet():
     # reads it), then coasts: the feet move back in B as it passes over them.
     r_B0 = P_BH + FEET_H
     params = TrunkEstimator().parameters()
-    state = initial_state(r_B0, 0.03, params, G)
+    state = initial_state(r_B0, GROUND, params, G)
     x, v = 0.0, 0.0
     for k in range(1000):
         a = 1.0 if k < 200 else 0.0
         state = estimate_step(state, H, np.zeros(3), np.array([a, 0.0, G]),
                               r_B0 - [x, 0.0, 0.0], np.tile([-v, 0.0, 0.0], (4, 1)),
-                              np.ones(4), 0.03, G, params)
+                              np.ones(4), GROUND, G, params)
         x, v = x + v * H + 0.5 * a * H * H, v + a * H
     np.testing.assert_allclose(state[_X + 3:_X + 6], [v, 0.0, 0.0], atol=2e-3)
     np.testing.assert_allclose(state[_X:_X + 3], [x, 0.0, 1.0], atol=2e-3)
@@ -113,9 +115,9 @@ def test_a_vibrating_trunk_s_attitude_is_not_biased_toward_level():
     roll = np.radians(2.0)
     R_WB = RollPitchYaw(roll, 0.0, 0.0).ToRotationMatrix().matrix()
     params = TrunkEstimator().parameters()
-    state = initial_state(P_BH + FEET_H, 0.03, params, G)
+    state = initial_state(P_BH + FEET_H, GROUND, params, G)
     for k in range(60000):
         shake = 6.0 * np.sin(2 * np.pi * 40.0 * k * H) * np.array([0.0, 1.0, 0.0])
         state = estimate_step(state, H, np.zeros(3), R_WB.T @ [0.0, 0.0, G] + shake,
-                              P_BH + FEET_H, np.zeros((4, 3)), np.ones(4), 0.03, G, params)
+                              P_BH + FEET_H, np.zeros((4, 3)), np.ones(4), GROUND, G, params)
     assert rpy_of_quaternion(state[:4])[0] == pytest.approx(roll, abs=np.radians(0.1))

@@ -24,7 +24,8 @@ plant):
   world: the process is the accelerometer rotated by R̂ plus gravity; each
   foot gives three measurements of p_WF − p_WB = R̂ (p_BH + x_foot), three of
   v_WB = −R̂ (ω × (p_BH + x_foot) + ẋ_foot) and its height (the foot radius
-  on flat ground); a foot the contact flags call up keeps its kinematics
+  on flat ground, its centre's height on the believed terrain below its
+  estimate otherwise); a foot the contact flags call up keeps its kinematics
   but its velocity and height are inflated by ``swing_inflation`` and its
   position becomes a random walk of ``foot_swing_std``. The horizontal
   position is observable only relative to the feet: it drifts as the feet
@@ -43,6 +44,7 @@ import numpy as np
 
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 from quad_drake.framework import WitnessFreeLeafSystem
+from quad_drake.terrain import foot_centre_heights, is_level_plane
 from quad_drake.plant.leg_kinematics import trunk_rotation
 
 # The estimator's state: quaternion (w, x, y, z) of R̂_WB, b̂ (rad/s), the
@@ -137,11 +139,12 @@ def _scalar_update(x, P, i, j, ci, cj, y, variance):
 
 
 @numba.njit(cache=True)
-def estimate_step(state, h, gyro, accel, r_B, rdot_B, stance, foot_radius, gravity, params):
+def estimate_step(state, h, gyro, accel, r_B, rdot_B, stance, ground, gravity, params):
     """The estimator's state after one step of ``h`` s (module docstring):
     the gyro (rad/s) and accelerometer (m/s²) in the trunk frame, the feet
     r_B = p_BH + x_foot (4, 3, m) and their rates (4, 3, m/s) in the trunk
-    frame, the contact flags (4), the believed foot radius (m) and g;
+    frame, the contact flags (4), each foot centre's height on the ground
+    below it (4, m; the foot radius on flat ground) and g;
     ``TrunkEstimator.parameters()``. Compiled."""
     kp, ki, gate, accel_std, stance_std, swing_std = params[:6]
     position_std, velocity_std, height_std, inflation, filter_s = params[6:11]
@@ -220,7 +223,7 @@ def estimate_step(state, h, gyro, accel, r_B, rdot_B, stance, foot_radius, gravi
             _scalar_update(x, P, 6 + 3 * foot + k, k, 1.0, -1.0, r_W[k], position_std ** 2)
         for k in range(3):
             _scalar_update(x, P, 3 + k, -1, 1.0, 0.0, v_W[k], scale * velocity_std ** 2)
-        _scalar_update(x, P, 6 + 3 * foot + 2, -1, 1.0, 0.0, foot_radius,
+        _scalar_update(x, P, 6 + 3 * foot + 2, -1, 1.0, 0.0, ground[foot],
                        scale * height_std ** 2)
     P = 0.5 * (P + P.T)
     rate = (x[3:6] - state[_X + 3:_X + 6]) / h
@@ -230,14 +233,15 @@ def estimate_step(state, h, gyro, accel, r_B, rdot_B, stance, foot_radius, gravi
     return out
 
 
-def initial_state(r_B, foot_radius, params, gravity) -> np.ndarray:
+def initial_state(r_B, ground, params, gravity) -> np.ndarray:
     """Level, yaw 0, over the world origin, at the height the feet ``r_B``
-    (4, 3, m, trunk frame) give on flat ground, at rest (the accelerometer's
-    filter at ``gravity``, m/s²)."""
+    (4, 3, m, trunk frame) give with their centres at the heights ``ground``
+    (4, m: the believed terrain's, a foot radius on flat ground), at rest
+    (the accelerometer's filter at ``gravity``, m/s²)."""
     state = np.zeros(STATE_SIZE)
     state[_Q] = 1.0
     state[_ACCEL + 2] = gravity
-    height = foot_radius - float(np.mean(r_B[:, 2]))
+    height = float(np.mean(ground)) - float(np.mean(r_B[:, 2]))
     x = np.zeros(18)
     x[2] = height
     x[6:] = (r_B + x[:3]).ravel()
@@ -282,6 +286,9 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
         self._params = config.validate().parameters()
         self._period = float(period)
         self._foot_radius = float(nominal.foot_radius)
+        # The believed ground where it is more than the plane z = 0: each
+        # foot's height measurement is its centre's height there.
+        self._terrain = None if is_level_plane(nominal.terrain) else nominal.terrain
         self._p_BH = nominal.p_BH()
         self._gravity = float(nominal.gravity)
         self.omega_B_input = self.DeclareVectorInputPort("omega_B", 3)
@@ -317,13 +324,22 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
 
     def _initialize(self, context, discrete_state):
         r_B, _ = self._feet_B(context)
-        discrete_state.set_value(initial_state(r_B, self._foot_radius, self._params,
+        discrete_state.set_value(initial_state(r_B, self._ground(r_B), self._params,
                                                self._gravity))
+
+    def _ground(self, p_WF):
+        """Each foot centre's height (4, m) on the believed terrain below
+        the world points ``p_WF`` (4, 3)."""
+        if self._terrain is None:
+            return np.full(NUM_LEGS, self._foot_radius)
+        return foot_centre_heights(self._terrain, p_WF[:, :2], self._foot_radius)
 
     def _update(self, context, discrete_state):
         r_B, rdot_B = self._feet_B(context)
+        state = context.get_discrete_state(self._state_index).value()
         discrete_state.set_value(estimate_step(
-            context.get_discrete_state(self._state_index).value(), self._period,
+            state, self._period,
             self.omega_B_input.Eval(context), self.accel_B_input.Eval(context),
-            r_B, rdot_B, self.contact_input.Eval(context), self._foot_radius,
+            r_B, rdot_B, self.contact_input.Eval(context),
+            self._ground(state[_X + 6:_X + 18].reshape(NUM_LEGS, 3)),
             self._gravity, self._params))

@@ -12,6 +12,12 @@ Belief side: planned once, from the ``NominalModel``, in the plan frame P
   middle of its next stance, from the nominal forward progress
   x_nom(t) = forward_speed (t − start_time), clipped at the walk's distance;
   the last step of every leg lands in the four-leg stance at that distance.
+  On terrain (the belief's, ``NominalModel.terrain``) each foothold is on
+  its surface, moved to the nearer side of any step edge it would land
+  within a foot radius plus ``edge_margin`` of; the trunk's height follows
+  the mean rise of the four footholds (a smoothing program like the
+  path's), and a swing's rise clears the higher of its footholds and the
+  ground between them by ``step_height``.
 * The trunk's horizontal path is a quadratic program on a 20 ms grid: least
   acceleration and least lag behind x_nom, subject to the whole robot's
   (nominal) CoM lying inside the support triangle of the three other feet
@@ -43,6 +49,7 @@ from quad_drake.conventions import LEG_NAMES, LEG_SIDES, NUM_LEGS
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.motion.base import MotionSample, MotionSource
 from quad_drake.robot.similarity import Similarity, scaled
+from quad_drake.terrain import foot_centre_heights, is_level_plane
 
 # The lateral sequence, leg indices in LEG_NAMES order.
 LEG_ORDER = tuple(LEG_NAMES.index(name) for name in ("RL", "FL", "RR", "FR"))
@@ -72,7 +79,7 @@ class Crawl:
     SCALED = {"forward_speed": (0.1, (0, 1, -1)), "step_length": (0.5, (0, 1, 0)),
               "step_height": (0.1, (0, 1, 0)), "stability_margin": (0.08, (0, 1, 0)),
               "load_ramp": (0.15, (0, 0, 1)), "search_speed": (0.05, (0, 1, -1)),
-              "search_depth": (0.02, (0, 1, 0))}
+              "search_depth": (0.02, (0, 1, 0)), "edge_margin": (0.05, (0, 1, 0))}
 
     # Average forward speed of the trunk while walking (m/s); 0.1.
     forward_speed: float | None = None
@@ -101,12 +108,15 @@ class Crawl:
     # velocity: a trunk rocking by a millimetre leaves it just above the ground.
     search_speed: float | None = None
     search_depth: float | None = None
+    # On steps, a foothold's least distance from a step edge beyond the foot
+    # radius (m); 0.05.
+    edge_margin: float | None = None
 
     def validate(self):
         """Raises ValueError naming the first unusable field (unset fields
         are checked once scaled, ``for_robot``)."""
         for name in ("forward_speed", "step_length", "step_height", "load_ramp",
-                     "search_speed", "search_depth"):
+                     "search_speed", "search_depth", "edge_margin"):
             value = getattr(self, name)
             if value is not None and not (np.isfinite(value) and value > 0):
                 raise ValueError(f"{name}: must be a finite number > 0, got {value}")
@@ -150,6 +160,9 @@ class Step:
     # Foot centre at lift-off and at touchdown (m).
     p_from: np.ndarray
     p_to: np.ndarray
+    # The swing's rise (m): step_height above the higher foothold and the
+    # ground between.
+    rise: float
 
 
 def smoothstep(s):
@@ -193,12 +206,16 @@ class CrawlPlan:
         self.distance = config.forward_speed * self.walk_time
         self._p_BH = nominal.p_BH()
         self._height = nominal.stance_height
+        # The believed ground, where it is more than the plane z = 0.
+        self._terrain = None if is_level_plane(nominal.terrain) else nominal.terrain
+        self._foot_radius = nominal.foot_radius
         # Foot centres of the stance in the plan frame: the trunk at the origin
         # at the stance height.
         self._stance_P = self._p_BH + nominal.stance_feet_H() + [0.0, 0.0, self._height]
         self.steps = self._schedule(T)
         self.end_time = self.steps[-1].touchdown + T / 2
         self._com = NominalCom(nominal)
+        self._trunk_z = self._plan_height()
         self._trunk = self._plan_trunk()
 
     # -- the schedule --------------------------------------------------------
@@ -242,9 +259,53 @@ class CrawlPlan:
                 ahead = self.distance
                 done.add(leg)
             p_to = self._stance_P[leg] + [ahead, 0.0, 0.0]
-            steps.append(Step(leg, lift_off, lift_off + swing, feet[leg].copy(), p_to))
+            rise = c.step_height
+            if self._terrain is not None:
+                p_to, rise = self._on_ground(feet[leg], p_to)
+            steps.append(Step(leg, lift_off, lift_off + swing, feet[leg].copy(), p_to, rise))
             feet[leg] = p_to
         return steps
+
+    def _ground(self, p_xy) -> float:
+        """The height (m) of a foot centre resting on the believed terrain
+        above ``p_xy``."""
+        return float(foot_centre_heights(self._terrain, [p_xy], self._foot_radius)[0])
+
+    def _on_ground(self, p_from, p_to):
+        """(the foothold ``p_to`` moved off the step edges and onto the
+        believed surface, the swing's rise from ``p_from``)."""
+        c = self.config
+        p_to = p_to.copy()
+        clearance = self._foot_radius + c.edge_margin
+        for edge in getattr(self._terrain, "edges", lambda: ())():
+            if abs(p_to[0] - edge) < clearance:
+                # The nearer tread; ahead on a tie.
+                p_to[0] = edge - clearance if p_to[0] < edge else edge + clearance
+        p_to[2] = self._ground(p_to[:2])
+        # The rise that keeps the foot at least as high above the ground,
+        # all along the swing, as a swing over flat ground is (b(τ)
+        # step_height): the ground above the chord from p_from to p_to
+        # (on steps within a foot radius ahead or behind, the sphere's reach
+        # over an edge), over the bump's b(τ).
+        r = self._foot_radius
+        edges = getattr(self._terrain, "edges", lambda: ())()
+        reach = (-r, 0.0, r) if len(edges) else (0.0,)
+        # The grid of the swing, and where the sphere's reach meets an edge
+        # (on either side of it: the ground jumps there).
+        grid = np.linspace(0.05, 0.95, 91)
+        table = np.linspace(0.0, 1.0, 2001)
+        dx = p_to[0] - p_from[0]
+        crossings = [(e + d - p_from[0]) / dx for e in edges for d in (-r, r)] if dx else []
+        s_at = np.array([s for s in crossings if 0.0 < s < 1.0])
+        tau = np.concatenate([grid, np.interp(s_at, _quintic(table)[0], table)])
+        tau = np.concatenate([tau, tau + 1e-6, tau - 1e-6])
+        tau = tau[(tau > 0.0) & (tau < 1.0)]
+        s, _, _ = _quintic(tau)
+        b, _, _ = _bump(tau)
+        excess = [max(self._ground(p_from[:2] + si * (p_to[:2] - p_from[:2]) + [d, 0.0])
+                      for d in reach) - (p_from[2] + si * (p_to[2] - p_from[2]))
+                  for si in s]
+        return p_to, c.step_height + max(0.0, float(np.max(np.array(excess) / b)))
 
     def footholds_at(self, t):
         """(feet (4, 3), contact (4)): each foot's current foothold (its
@@ -294,18 +355,56 @@ class CrawlPlan:
         """The nominal CoM's horizontal offset from the trunk origin (n, 2)
         with the trunk at p_PB (n, 2) and the feet as planned."""
         feet = np.array([self.feet_P(t)[0] for t in times])
-        p_PB3 = np.column_stack([p_PB, np.full(len(times), self._height)])
+        p_PB3 = np.column_stack([p_PB, [self._z(t)[0] for t in times]])
         x_H = feet - p_PB3[:, None, :] - self._p_BH[None]
         self._check_reach(x_H)
         q0 = np.tile(self._nominal.stance_joint_positions(), (len(times), 1))
         q = self._leg_joint_angles(x_H, q0)
         return np.array([self._com(q_i)[:2] for q_i in q])
 
+    def _grid(self):
+        t0, t1 = self.config.start_time, self.end_time
+        return np.linspace(t0, t1, int(np.ceil((t1 - t0) / GRID_STEP)) + 1)
+
+    def _plan_height(self):
+        """The trunk's height as a trajectory (None on the plane z = 0):
+        least vertical acceleration and least distance from the stance
+        height plus the mean rise of the four current footholds, at rest at
+        both ends."""
+        if self._terrain is None:
+            return None
+        times = self._grid()
+        n = len(times)
+        start = self._stance_P[:, 2]
+        target = self._height + np.array(
+            [np.mean(self.footholds_at(t)[0][:, 2] - start) for t in times])
+        D2 = (np.eye(n)[:-2] - 2 * np.eye(n, k=1)[:-2] + np.eye(n, k=2)[:-2]) / GRID_STEP**2
+        weight = LAG_WEIGHT * self._weight_scale
+        prog = MathematicalProgram()
+        z = prog.NewContinuousVariables(n, "z")
+        prog.AddQuadraticCost(2 * (D2.T @ D2 + weight * np.eye(n)), -2 * weight * target, z,
+                              is_convex=True)
+        for rows, value in ((slice(0, 3), target[0]), (slice(n - 3, n), target[-1])):
+            prog.AddBoundingBoxConstraint(value, value, z[rows])
+        heights = ClarabelSolver().Solve(prog).GetSolution(z)
+        return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
+            times, heights.reshape(1, -1), np.zeros(1), np.zeros(1))
+
+    def _z(self, t):
+        """(z, ż, z̈) of the trunk origin in P at t."""
+        traj = self._trunk_z
+        if traj is None:
+            return self._height, 0.0, 0.0
+        t = float(np.clip(t, traj.start_time(), traj.end_time()))
+        inside = self.config.start_time < t < self.end_time
+        return (float(traj.value(t)[0, 0]),
+                float(traj.EvalDerivative(t, 1)[0, 0]) if inside else 0.0,
+                float(traj.EvalDerivative(t, 2)[0, 0]) if inside else 0.0)
+
     def _plan_trunk(self):
         c = self.config
-        t0, t1 = c.start_time, self.end_time
-        count = int(np.ceil((t1 - t0) / GRID_STEP)) + 1
-        times = np.linspace(t0, t1, count)
+        times = self._grid()
+        count = len(times)
         x_nom = self.x_nominal(times)
         # Support triangles: for each grid time in a constraint window, the
         # three other feet's contact points.
@@ -361,14 +460,15 @@ class CrawlPlan:
     def trunk_P(self, t):
         """(p, v, a) of the trunk origin in P (3 each; m, m/s, m/s²)."""
         c = self.config
+        z, zdot, zddot = self._z(t)
         if t <= c.start_time:
-            return np.array([0.0, 0.0, self._height]), np.zeros(3), np.zeros(3)
+            return np.array([0.0, 0.0, z]), np.zeros(3), np.zeros(3)
         if t >= self.end_time:
-            return np.array([self.distance, 0.0, self._height]), np.zeros(3), np.zeros(3)
+            return np.array([self.distance, 0.0, z]), np.zeros(3), np.zeros(3)
         traj = self._trunk
-        return (np.append(traj.value(t)[:, 0], self._height),
-                np.append(traj.EvalDerivative(t, 1)[:, 0], 0.0),
-                np.append(traj.EvalDerivative(t, 2)[:, 0], 0.0))
+        return (np.append(traj.value(t)[:, 0], z),
+                np.append(traj.EvalDerivative(t, 1)[:, 0], zdot),
+                np.append(traj.EvalDerivative(t, 2)[:, 0], zddot))
 
     def com_P(self, t):
         """The nominal whole-robot CoM's horizontal position in P (m, 2)."""
@@ -380,8 +480,8 @@ class CrawlPlan:
         contact (4) at t."""
         feet, contact = self.footholds_at(t)
         v, a = np.zeros((NUM_LEGS, 3)), np.zeros((NUM_LEGS, 3))
-        h = np.array([0.0, 0.0, self.config.step_height])
         for step, tau, duration in self.swings_at(t):
+            h = np.array([0.0, 0.0, step.rise])
             s, ds, dds = _quintic(tau)
             b, db, ddb = _bump(tau)
             delta = step.p_to - step.p_from

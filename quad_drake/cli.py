@@ -165,6 +165,20 @@ def _sweep(args):
     return 0 if status == "completed" else 130
 
 
+def _slope_limit(args):
+    from quad_drake.forces.static_limit import slope_limit_table
+
+    scenario = load_scenario(args.scenario_file, args.scenario_name, args.scenario_text)
+    print(f"The steepest slope the belief's level stance of {args.scenario_name} holds "
+          f"(degrees; the force problem's feasibility LP):\n")
+    print("| heading (deg) | polyhedron | no push | with the push's peaks |")
+    print("|---|---|---|---|")
+    for row in slope_limit_table(scenario, args.heading or [0.0, 45.0, 90.0]):
+        print(f"| {row['heading_deg']:g} | {row['polyhedron']} | {row['no_push_deg']:.2f} | "
+              f"{row['push_deg']:.2f} |")
+    return 0
+
+
 def _signals(args):
     from quad_drake.signals import markdown_table
 
@@ -236,6 +250,13 @@ def main(argv=None):
     sweep.add_argument("--dashboard", action="store_true",
                        help="serve Dask's dashboard on 127.0.0.1:8787")
     sweep.set_defaults(run=_sweep)
+    limit = commands.add_parser(
+        "slope-limit", help="the steepest slope a scenario's stance holds, per heading and "
+                            "friction polyhedron (the feasibility LP)")
+    add_scenario_arguments(limit)
+    limit.add_argument("--heading", type=float, action="append",
+                       help="the slope's heading (deg; repeatable; default: 0, 45, 90)")
+    limit.set_defaults(run=_slope_limit)
     signals = commands.add_parser("signals", help="the keys of log.npz, as a table")
     signals.set_defaults(run=_signals)
     plot = commands.add_parser("plot", help="figures from a saved run")

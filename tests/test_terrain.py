@@ -311,3 +311,39 @@ def test_crawl_slope_walks_up_its_three_cycles(crawl_up_the_slope):
     assert walk["distance_m"] >= 0.9 * 1.5
     assert max_slip(result.logs) < 0.01
     assert np.degrees(np.abs(result.logs["rpy_WB"][:, :2]).max()) < 3.0
+
+
+@pytest.mark.parametrize("fields, heading, expected", [
+    # The pyramid along a tangent: tan α = μ/√2; the cone as the project
+    # writes it (radius μ/√2) at any heading; 8 facets: tan α = μ cos 22.5°.
+    ({"friction": "pyramid"}, 0.0, math.atan(0.6 / math.sqrt(2))),
+    ({"friction": "pyramid"}, 90.0, math.atan(0.6 / math.sqrt(2))),
+    ({"friction": "cone"}, 45.0, math.atan(0.6 / math.sqrt(2))),
+    ({"friction": "pyramid", "friction_facets": 8}, 0.0, math.atan(0.6 * math.cos(math.pi / 8))),
+])
+def test_the_static_slope_limit_is_the_polyhedrons_own(fields, heading, expected):
+    from quad_drake.forces.network import ForceOptimizerConfig
+    from quad_drake.forces.static_limit import RESOLUTION_DEG, static_slope_limit
+
+    nominal = named_scenario("slope_stand").belief()
+    config = ForceOptimizerConfig(paper_bounds=False, **fields)
+    assert static_slope_limit(config, nominal, heading) == pytest.approx(
+        math.degrees(expected), abs=2 * RESOLUTION_DEG)
+
+
+def test_the_pushs_peaks_and_the_bounds_lower_the_limit():
+    from quad_drake.forces.static_limit import peak_push_forces, slope_limit_table
+
+    scenario = named_scenario("slope_stand")
+    np.testing.assert_allclose(np.sort(peak_push_forces(scenario.disturbance, 10.0)[:, 0]),
+                               [-15.0, 15.0], atol=0.01)
+    rows = {(r["heading_deg"], r["polyhedron"]): r for r in slope_limit_table(scenario, [0.0])}
+    pyramid = rows[(0.0, "pyramid (4 facets)")]
+    assert pyramid["push_deg"] < pyramid["no_push_deg"]
+    # With the paper's 30 N tangential bounds the finer polyhedron stops
+    # where four feet's 120 N hold the weight's share: sin α = 120 / (m g).
+    weight = scenario.description().total_mass * 9.81
+    assert rows[(0.0, "8 facets")]["no_push_deg"] == pytest.approx(
+        math.degrees(math.asin(120.0 / weight)), abs=0.05)
+    # slope_stand's 15° is within the limit with its push.
+    assert 15.0 < pyramid["push_deg"]

@@ -283,3 +283,115 @@ sets:
     task_space_pd: !TaskSpacePd
       kp: 17476.106574022873
       kd: 131.44140087475577
+- family: go1_stance
+  scenario: tune_go1_stance
+  time_step: 0.001
+  controllers:
+    balance_qp: !BalanceQp
+      kp_linear: 3755.868544600939
+      kd_linear: 346.6811120139516
+      kp_angular: 3755.868544600939
+      kd_angular: 346.6811120139516
+      kp_swing: 9984.712010380037
+      kd_swing: 92.16273204964885
+      min_normal_N: 4.2534873164218965
+      force_weight: 5.5272577306241635
+      moment_weight: 1218.2895216169993
+      alpha: 0.0005527257730624164
+      beta: 0.0005527257730624164
+      rate: 500.0
+    computed_torque: !ComputedTorque
+      kp: 1502347.4178403756
+      kd: 433.3513900174394
+    fuzzy_adaptive: !FuzzyAdaptive
+      gamma1: 4.5299639919893195
+      gamma2: 4.5299639919893195
+      omega: 0.006009186838601295
+      K_f: 8.0
+      K_x: 276.48819614894654
+      Lambda: 216.6756950087197
+      K_force_integral: 0.0
+      omega_J: 0.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 4.3335139001743945
+        qddot_span: 93.89671361502349
+        width: 1.0
+    fuzzy_adaptive_hybrid: !FuzzyAdaptive
+      gamma1: 9.059927983978639
+      gamma2: 9.059927983978639
+      omega: 0.006009186838601295
+      K_f: 4.0
+      K_x: 276.48819614894654
+      Lambda: 216.6756950087197
+      K_force_integral: 173.3405560069758
+      omega_J: 0.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 4.3335139001743945
+        qddot_span: 93.89671361502349
+        width: 1.0
+    pd_gravity:
+      kp: 543.5956790387183
+      kd: 4.181330990360519
+    task_space_pd: !TaskSpacePd
+      kp: 379964.49804790603
+      kd: 184.3254640992977
+- family: go1_crawl
+  scenario: tune_go1_crawl
+  time_step: 0.001
+  controllers:
+    balance_qp: !BalanceQp
+      kp_linear: 938.9671361502348
+      kd_linear: 86.6702780034879
+      kp_angular: 938.9671361502348
+      kd_angular: 346.6811120139516
+      kp_swing: 9984.712010380037
+      kd_swing: 92.16273204964885
+      min_normal_N: 4.2534873164218965
+      force_weight: 5.5272577306241635
+      moment_weight: 1218.2895216169993
+      alpha: 0.0005527257730624164
+      beta: 0.0005527257730624164
+      rate: 500.0
+    computed_torque: !ComputedTorque
+      kp: 11737.089201877934
+      kd: 216.6756950087197
+    fuzzy_adaptive: !FuzzyAdaptive
+      gamma1: 2.2649819959946598
+      gamma2: 2.2649819959946598
+      omega: 0.0007511483548251619
+      K_f: 0.5
+      K_x: 138.24409807447327
+      Lambda: 216.6756950087197
+      K_force_integral: 0.0
+      omega_J: 0.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 4.3335139001743945
+        qddot_span: 93.89671361502349
+        width: 1.0
+    fuzzy_adaptive_hybrid: !FuzzyAdaptive
+      gamma1: 36.239711935914556
+      gamma2: 36.239711935914556
+      omega: 0.00037557417741258093
+      K_f: 1.0
+      K_x: 276.48819614894654
+      Lambda: 216.6756950087197
+      K_force_integral: 10.833784750435987
+      omega_J: 0.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 4.3335139001743945
+        qddot_span: 93.89671361502349
+        width: 1.0
+    pd_gravity:
+      kp: 271.7978395193592
+      kd: 4.181330990360519
+    task_space_pd: !TaskSpacePd
+      kp: 16792.217073738564
+      kd: 154.99862200107668

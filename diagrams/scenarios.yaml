@@ -233,7 +233,16 @@ a1_payload:
 go1_stand_push:
   <<: *a1_stand_push
   robot: {model: go1}
-  controller: !FuzzyAdaptive {K_force_integral: 43.3}
+  controller: !FuzzyAdaptive
+    gamma1: 9.059927983978639
+    gamma2: 9.059927983978639
+    omega: 0.006009186838601295
+    K_f: 4.0
+    K_x: 276.48819614894654
+    Lambda: 216.6756950087197
+    K_force_integral: 173.3405560069758
+    omega_J: 0.0
+    fuzzy: &go1_fuzzy {qdot_span: 4.3335139001743945, qddot_span: 93.89671361502349}
 
 # `a1_crawl` on the Go1-class robot, every crawl field scaled to it, with
 # the hybrid law as `quad-drake tune` chose it for the Go1 crawling (family
@@ -241,7 +250,16 @@ go1_stand_push:
 go1_crawl:
   <<: *a1_crawl
   robot: {model: go1}
-  controller: !FuzzyAdaptive {K_force_integral: 43.3}
+  controller: !FuzzyAdaptive
+    gamma1: 36.239711935914556
+    gamma2: 36.239711935914556
+    omega: 0.00037557417741258093
+    K_f: 1.0
+    K_x: 276.48819614894654
+    Lambda: 216.6756950087197
+    K_force_integral: 10.833784750435987
+    omega_J: 0.0
+    fuzzy: *go1_fuzzy
 
 # The statically stable crawl the paper is framed for (Sec. III): legs
 # swing one at a time (RL, FL, RR, FR) at 0.1 m/s, 0.5 m per cycle, three

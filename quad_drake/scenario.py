@@ -149,7 +149,8 @@ class Scenario:
     # The run stops early ("infeasible", naming the cause) when the desired
     # wrench stays unresistible by the stance feet longer than this (s);
     # unset: never (a robot may ride out a lifted foot, as paper_realistic's
-    # does for 0.8 s at a time).
+    # does for 0.8 s at a time), and a wrench unresistible at t = 0 is a
+    # scenario error.
     infeasible_after: float | None = None
 
     def period_of(self, rate) -> float:
@@ -283,7 +284,9 @@ class Scenario:
             self.contact_detection.validate(self.sensor_noise.force_std)
         except ValueError as e:
             raise ScenarioError(f"contact_detection.{e}") from e
-        if not self.weld_trunk:
+        if not self.weld_trunk and self.infeasible_after is None:
+            # (With infeasible_after set, an unresistible start is a run
+            # that stops "infeasible", as a sweep past the limit wants.)
             # The push as sensed at t = 0 (the body it acts on does not matter).
             push = self.disturbance.force_W(0.0)
             try:

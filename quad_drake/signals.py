@@ -71,8 +71,9 @@ SIGNALS = (
            "optimizer's F_g^d, or a controller's own (!BalanceQp's QP)",
            "force_optimizer.F_des"),
     Signal("friction_ratio_measured", 4, "1", "each foot's |f_tangent| / f_n of F_meas about "
-           "the true ground normal under the foot (truth), where the foot is truly down and "
-           "fully loaded by the plan; NaN elsewhere", None),
+           "the true ground normal under the foot (truth), where the foot is truly down, "
+           "fully loaded by the plan and carries at least a tenth of those feet's mean normal "
+           "force; NaN elsewhere", None),
     Signal("F_qp", 12, "N", "the reference QP solved for the network's W, p_CF and stance at "
            "each sample, in F_des's frames; NaN where it has no solution", None),
     Signal("W", 6, "N, N·m", "wrench the network balances, about the nominal CoM: the desired "

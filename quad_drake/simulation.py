@@ -195,14 +195,20 @@ def true_push_wrench(logs, nominal) -> np.ndarray:
 def friction_ratios(logs, F_meas_W, terrain) -> np.ndarray:
     """``friction_ratio_measured`` (n × 4): |f_tangent| / f_n of the
     world-frame measured forces ``F_meas_W`` about the true ``terrain``'s
-    normal under each foot's true centre, where the foot is truly down and
-    the plan loads it fully; NaN elsewhere."""
+    normal under each foot's true centre, where the foot is truly down, the
+    plan loads it fully and it carries at least a tenth of those feet's mean
+    normal force; NaN elsewhere."""
     F = F_meas_W.reshape(-1, 4, 3)
     n = np.array([[terrain.normal_at(p[:2]) for p in feet]
                   for feet in logs["p_WF"].reshape(-1, 4, 3)])
     f_n = np.einsum("ijk,ijk->ij", F, n)
     tangent = np.linalg.norm(F - f_n[..., None] * n, axis=2)
     counted = (logs["contact"] > 0.5) & (logs["load_planned"] >= 1.0) & (f_n > 0)
+    # A foot carrying under a tenth of the counted feet's mean normal force
+    # (the light diagonal of a three-leg phase) states its friction
+    # within its force noise, not what the stance needs.
+    mean = np.where(counted, f_n, 0.0).sum(axis=1) / np.maximum(counted.sum(axis=1), 1)
+    counted &= f_n >= 0.1 * mean[:, None]
     return np.where(counted, tangent / np.where(counted, f_n, 1.0), np.nan)
 
 

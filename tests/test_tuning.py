@@ -21,7 +21,7 @@ BASELINES_FILE = DIAGRAMS / "baselines.yaml"
 RECORD_FILE = DIAGRAMS / "tuning_record.json"
 EVALUATION = ("paper", "paper_sway", "paper_hybrid", "paper_realistic",
               "paper_realistic_hybrid", "crawl", "crawl_push", "crawl_realistic",
-              "a1_stand_push", "a1_crawl", "a1_payload")
+              "a1_stand_push", "a1_crawl", "a1_payload", "go1_stand_push", "go1_crawl")
 
 
 def row(foot, force, admissible=True, slip=1e-3, **gains):
@@ -143,18 +143,26 @@ def test_compare_runs_the_family_s_set_the_printed_law_and_the_oracle():
     assert tuned.family == "crawl"
 
 
-def test_a_robot_with_a_family_of_its_own_is_compared_with_its_own_set():
+@pytest.mark.parametrize("name, family", [
+    ("a1_crawl", "a1_crawl"), ("go1_crawl", "go1_crawl"), ("go1_stand_push", "go1_stance")])
+def test_a_robot_with_a_family_of_its_own_is_compared_with_its_own_set(name, family):
+    controllers, tuned = compared_controllers(named_scenario(name), BASELINES_FILE)
+    assert tuned.family == family
+    assert controllers["pd_gravity"] == tuned.controllers["pd_gravity"]
+    # The scenario states its family's tuned hybrid law: no row of its own.
+    assert "scenario" not in controllers
+
+
+def test_a_robot_without_a_family_is_compared_with_the_paper_robots_sets_carried(tmp_path):
+    from robot_models import unseen_robot_field, unseen_urdf
+
     from quad_drake.robot.similarity import Similarity, transferred
 
-    controllers, tuned = compared_controllers(named_scenario("a1_crawl"), BASELINES_FILE)
-    assert tuned.family == "a1_crawl"
-    assert controllers["pd_gravity"] == tuned.controllers["pd_gravity"]
-    # a1_crawl states the A1's tuned hybrid law: no row of its own.
-    assert "scenario" not in controllers
-    # The Go1 has none: the paper robot's crawl set carried to it by the rule.
-    go1 = named_scenario("go1_crawl")
-    controllers, tuned = compared_controllers(go1, BASELINES_FILE)
+    field = unseen_robot_field(unseen_urdf(tmp_path / "unseen.urdf"))
+    unseen = named_scenario("a1_crawl", "{robot: %s}" % json.dumps(field))
+    controllers, tuned = compared_controllers(unseen, BASELINES_FILE)
     assert tuned.family == "crawl"
-    carried = transferred(tuned.controllers["pd_gravity"], Similarity.of(go1.description(), 1e-3))
+    carried = transferred(tuned.controllers["pd_gravity"],
+                          Similarity.of(unseen.description(), 1e-3))
     assert controllers["pd_gravity"] == carried
     assert carried.kp < tuned.controllers["pd_gravity"].kp / 10

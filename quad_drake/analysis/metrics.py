@@ -31,8 +31,9 @@ METRICS = {
     "infeasible_time_s": "time during which no admissible force balanced the desired wrench (s)",
     "max_friction_ratio_measured": "largest |f_tangent| / f_n of a measured foot force about "
                                    "the true ground normal under the foot, over the feet truly "
-                                   "down and fully loaded by the plan, after 0.1 s: the "
-                                   "friction the stance used (the ground gives at most μ)",
+                                   "down, fully loaded by the plan and carrying a tenth of their "
+                                   "mean normal force or more, after 0.1 s: the friction the "
+                                   "stance used (the ground gives at most μ)",
     "real_time_factor": "simulated time / wall time",
 }
 # The trunk state estimator's errors against the truth, over the whole run.

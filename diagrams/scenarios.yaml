@@ -219,6 +219,37 @@ a1_crawl: &a1_crawl
     sample_period: 5.0e-3
     paper_bounds: false
 
+# `a1_stand_push` on `slope_stand`'s 15° slope.
+a1_slope_stand:
+  <<: *a1_stand_push
+  terrain: !Slope
+    angle_deg: 15.0
+    heading_deg: 0.0
+  infeasible_after: 0.5
+
+# `a1_crawl` up a 10° slope, and up three steps of 4 cm (13 % of its
+# standing height) and 0.25 m run, the first riser 0.26 m ahead of the
+# trunk's start (its front feet at 0.2 m), for 10 cycles: every foot ends
+# on the top tread.
+a1_crawl_slope:
+  <<: *a1_crawl
+  terrain: !Slope
+    angle_deg: 10.0
+    heading_deg: 0.0
+  infeasible_after: 0.5
+
+a1_crawl_steps:
+  <<: *a1_crawl
+  duration: 28.0
+  terrain: !Steps
+    rise: 0.04
+    run: 0.25
+    count: 3
+    start_x: 0.26
+  motion: !Crawl
+    cycles: 10
+  infeasible_after: 0.5
+
 # `a1_crawl` carrying an unknown 6 kg payload (48 % of the A1's 12.45 kg)
 # at the trunk's centre: the belief does not know it.
 a1_payload:

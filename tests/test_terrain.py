@@ -248,7 +248,8 @@ def _plan(name, text="{}"):
     return scenario, CrawlPlan(scenario.motion, scenario.belief())
 
 
-@pytest.mark.parametrize("name", ["crawl_slope", "crawl_slope_down", "crawl_steps"])
+@pytest.mark.parametrize("name", ["crawl_slope", "crawl_slope_down", "crawl_steps", "a1_crawl_slope",
+                                  "a1_crawl_steps"])
 def test_the_crawls_footholds_lie_on_the_believed_surface_off_the_edges(name):
     scenario, plan = _plan(name)
     terrain, r = scenario.believed_ground(), scenario.belief().foot_radius
@@ -264,7 +265,7 @@ def test_the_crawls_footholds_lie_on_the_believed_surface_off_the_edges(name):
         assert all(terrain.tread_at(p[0]) == terrain.count for p in last.values())
 
 
-@pytest.mark.parametrize("name", ["crawl_slope", "crawl_steps"])
+@pytest.mark.parametrize("name", ["crawl_slope", "crawl_steps", "a1_crawl_steps"])
 def test_a_swing_stays_above_the_ground_as_a_swing_over_flat_ground_does(name):
     from quad_drake.motion.crawl import _bump
     scenario, plan = _plan(name)

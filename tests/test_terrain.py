@@ -181,10 +181,15 @@ def test_the_shear_reason_is_stated_in_the_common_contact_frame():
     assert "too much shear" in infeasibility_reason(problem)
 
 
+def simulated(name):
+    """(the named scenario, its run)."""
+    scenario = named_scenario(name)
+    return scenario, simulate(scenario)
+
+
 @pytest.fixture(scope="module")
 def slope_stand():
-    scenario = named_scenario("slope_stand")
-    return scenario, simulate(scenario)
+    return simulated("slope_stand")
 
 
 def test_slope_stand_stands_ten_seconds_on_its_feet(slope_stand):
@@ -298,8 +303,7 @@ def test_the_trunk_height_follows_the_footholds_and_the_flat_plan_is_level():
 
 @pytest.fixture(scope="module")
 def crawl_up_the_slope():
-    scenario = named_scenario("crawl_slope")
-    return scenario, simulate(scenario)
+    return simulated("crawl_slope")
 
 
 def test_crawl_slope_walks_up_its_three_cycles(crawl_up_the_slope):

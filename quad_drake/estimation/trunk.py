@@ -289,6 +289,7 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
         # The believed ground where it is more than the plane z = 0: each
         # foot's height measurement is its centre's height there.
         self._terrain = None if is_level_plane(nominal.terrain) else nominal.terrain
+        self._flat_ground = np.full(NUM_LEGS, self._foot_radius)
         self._p_BH = nominal.p_BH()
         self._gravity = float(nominal.gravity)
         self.omega_B_input = self.DeclareVectorInputPort("omega_B", 3)
@@ -331,7 +332,7 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
         """Each foot centre's height (4, m) on the believed terrain below
         the world points ``p_WF`` (4, 3)."""
         if self._terrain is None:
-            return np.full(NUM_LEGS, self._foot_radius)
+            return self._flat_ground
         return foot_centre_heights(self._terrain, p_WF[:, :2], self._foot_radius)
 
     def _update(self, context, discrete_state):

@@ -352,3 +352,12 @@ def test_the_pushs_peaks_and_the_bounds_lower_the_limit():
         math.degrees(math.asin(120.0 / weight)), abs=0.05)
     # slope_stand's 15° is within the limit with its push.
     assert 15.0 < pyramid["push_deg"]
+
+
+def test_the_slope_limit_command_prints_each_polyhedrons_limit(capsys):
+    from quad_drake.cli import main
+
+    assert main(["slope-limit", "--scenario_name", "slope_stand", "--heading", "90"]) == 0
+    table = capsys.readouterr().out
+    assert "| 90 | pyramid (4 facets) | 22.99 | 22.75 |" in table
+    assert table.count("\n| 90 |") == 3

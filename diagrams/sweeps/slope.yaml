@@ -3,7 +3,7 @@
 # +x (heading 0) and toward +x+y (45), with the paper's four-facet pyramid
 # and an eight-facet one, every compared controller. "Stood": completed
 # (no fall, the desired wrench never unresistible for 0.5 s), every foot
-# down, slip ≤ 1 cm. The steepest slope each stance can hold, from the
+# down, slip ≤ 1 cm, tilt ≤ 5° (the sweeps' default). The steepest slope each stance can hold, from the
 # force problem's feasibility LP: `quad-drake slope-limit --scenario_name
 # slope_stand` (docs/results.md states each controller's steepest stood
 # slope as a fraction of it).

@@ -136,7 +136,7 @@ class RunMonitor:
         if p_WB[2] < self._fall_height:
             self.fell_at = t
             return True
-        if self._check_feasible(root_context, t):
+        if self._infeasible_after < math.inf and self._check_feasible(root_context, t):
             return True
         if self._stream is not None:
             now = time.perf_counter()

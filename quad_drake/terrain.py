@@ -192,6 +192,15 @@ def foot_centre_heights(terrain, p_xy, foot_radius) -> np.ndarray:
                      for p, r in zip(p_xy, radii)])
 
 
+def stance_footholds_xy(p_BH, hip_link_lengths, sides) -> np.ndarray:
+    """The stance's foot centres (k × 2, m) in the horizontal plane, the
+    level trunk over the world origin: each below its hip (``p_BH``, k × 3)
+    at its lateral offset (``hip_link_lengths``, k) toward ``sides`` (k)."""
+    p_BH = np.asarray(p_BH, dtype=float)
+    return p_BH[:, :2] + np.column_stack(
+        [np.zeros(len(p_BH)), np.asarray(sides) * hip_link_lengths])
+
+
 def stance_heights(terrain, p_BH, hip_link_lengths, sides, foot_radius,
                    stance_height) -> np.ndarray:
     """Each leg's (4) trunk height over its own foot, as
@@ -202,8 +211,7 @@ def stance_heights(terrain, p_BH, hip_link_lengths, sides, foot_radius,
     ``terrain``: ``stance_height`` less the foot's rise above flat ground
     (exactly ``stance_height`` where the ground under it is at z = 0)."""
     radius = np.broadcast_to(np.asarray(foot_radius, dtype=float), (len(p_BH),))
-    p_xy = np.asarray(p_BH, dtype=float)[:, :2] + np.column_stack(
-        [np.zeros(len(p_BH)), np.asarray(sides) * hip_link_lengths])
+    p_xy = stance_footholds_xy(p_BH, hip_link_lengths, sides)
     ground = terrain.height_at(np.zeros(2))
     rise = foot_centre_heights(terrain, p_xy, radius) - radius - ground
     return stance_height - rise

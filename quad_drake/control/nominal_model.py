@@ -20,7 +20,7 @@ import numpy as np
 from quad_drake.conventions import GRAVITY, NUM_LEGS, stance_feet_H, stance_joint_positions
 from quad_drake.robot.config import Robot
 from quad_drake.robot.description import RobotDescription, described
-from quad_drake.terrain import Flat, contact_frames, stance_heights
+from quad_drake.terrain import Flat, contact_frames, stance_footholds_xy, stance_heights
 
 # What a shipped robot's datasheet says beyond its model file: the paper
 # robot's trunk is a uniform box (its URDF's inertia is that box's, printed
@@ -267,9 +267,8 @@ class NominalModel:
         at its stance foothold on the believed terrain
         (``terrain.contact_frames``), or None on flat ground (the world
         frame): the frame of the foot's forces [f_o, f_t, f_n]."""
-        p_xy = self.p_BH()[:, :2] + np.column_stack(
-            [np.zeros(NUM_LEGS), self.description.sides * self.theta()[:, 0]])
-        return contact_frames(self.terrain, p_xy)
+        return contact_frames(self.terrain, stance_footholds_xy(
+            self.p_BH(), self.theta()[:, 0], self.description.sides))
 
     def _stance_heights(self, theta):
         """The trunk's height over each foot (4) in the stance on the

@@ -30,7 +30,7 @@ def holds(config, nominal, slope: Slope, push_forces_W, p_BQ) -> bool:
     ``push_forces_W`` (k × 3, N) at ``p_BQ`` (m, trunk frame)."""
     on_slope = copy.copy(nominal).on_terrain(slope)
     try:
-        on_slope.stance_joint_positions()
+        q = on_slope.stance_joint_positions()
     except ValueError:
         return False  # the stance is out of the legs' reach
     rows = config.torque_rows(on_slope)
@@ -38,7 +38,7 @@ def holds(config, nominal, slope: Slope, push_forces_W, p_BQ) -> bool:
     if rows is not None:
         statics = LegStatics(on_slope)
         context = statics.CreateDefaultContext()
-        statics.q_input.FixValue(context, on_slope.stance_joint_positions())
+        statics.q_input.FixValue(context, q)
         statics.GetInputPort("theta_hat").FixValue(context, on_slope.theta().ravel())
         extra = rows.rows(statics.statics_output.Eval(context), np.arange(4))
     for push in np.atleast_2d(push_forces_W):

@@ -276,8 +276,9 @@ class CrawlPlan:
         believed surface, the swing's rise from ``p_from``)."""
         c = self.config
         p_to = p_to.copy()
+        edges = getattr(self._terrain, "edges", lambda: ())()
         clearance = self._foot_radius + c.edge_margin
-        for edge in getattr(self._terrain, "edges", lambda: ())():
+        for edge in edges:
             if abs(p_to[0] - edge) < clearance:
                 # The nearer tread; ahead on a tie.
                 p_to[0] = edge - clearance if p_to[0] < edge else edge + clearance
@@ -288,7 +289,6 @@ class CrawlPlan:
         # (on steps within a foot radius ahead or behind, the sphere's reach
         # over an edge), over the bump's b(τ).
         r = self._foot_radius
-        edges = getattr(self._terrain, "edges", lambda: ())()
         reach = (-r, 0.0, r) if len(edges) else (0.0,)
         # The grid of the swing, and where the sphere's reach meets an edge
         # (on either side of it: the ground jumps there).

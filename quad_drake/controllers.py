@@ -11,8 +11,9 @@ rpy_WB_est, omega_B_est, the planned trunk path p_WB_des, v_WB_des,
 a_WB_des and the push wrench w_ext_C; tau_contact only with
 ``torque_sensing`` "contact"). A config whose ``DIAGRAM_ARGUMENTS`` names
 ``force_problem`` (the force optimizer's admissible set, as
-``ForceOptimizerConfig.problem_fields()``) or ``plant_step`` (s) gets them
-too. Adding a controller is its module and one line below.
+``ForceOptimizerConfig.problem_fields()``), ``force_cost`` (its cost weight
+Q, ``ForceOptimizerConfig.cost_weight``, None for the identity) or
+``plant_step`` (s) gets them too. Adding a controller is its module and one line below.
 """
 
 import typing

@@ -208,6 +208,8 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
                                 scenario.kinematic_error, signals,
                                 torque_sensing=scenario.torque_sensing,
                                 force_problem=scenario.force_optimizer.problem_fields(),
+                                force_cost=scenario.force_optimizer.cost_weight(
+                                    nominal.contact_frames()),
                                 plant_step=plant_step)
     builder.Connect(controller.GetOutputPort("tau"),
                     station.GetInputPort("actuation"))

@@ -4,12 +4,15 @@ import numpy as np
 import pytest
 
 from conftest import named_scenario
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
+
 from quad_drake.simulation import simulate
 from quad_drake.forces.distribution import (
-    PAPER_F_MAX, PAPER_F_MIN, paper_problem, solve_reference)
+    PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, paper_problem, solve_reference)
 from quad_drake.statics import grasp_matrix
 from quad_drake.forces.network import (
-    CLOSED_LOOP_GAIN, NeuralForceOptimizer, network_simulator)
+    CLOSED_LOOP_GAIN, TERRAIN_HORIZONTAL_WEIGHT, ForceOptimizerConfig, NeuralForceOptimizer,
+    horizontal_cost, network_simulator)
 
 FEET = np.array([[0.8, 0.6, -1.0], [0.7, -0.65, -0.95],
                  [-0.75, 0.7, -1.05], [-0.8, -0.6, -1.0]])
@@ -105,6 +108,103 @@ def test_cone_rows_use_the_papers_phi_gradient():
         W_STAND - G @ x[:12]])
     np.testing.assert_allclose(derivatives.get_vector().CopyToVector(), expected,
                                rtol=1e-12, atol=1e-10)
+
+
+def slope_frames(angle_deg):
+    """Every foot's contact frame [o t n] on a slope rising toward +x."""
+    a = np.radians(angle_deg)
+    R = np.array([[np.cos(a), 0.0, -np.sin(a)], [0.0, 1.0, 0.0], [np.sin(a), 0.0, np.cos(a)]])
+    return np.tile(R, (4, 1, 1))
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_metric_rates_are_eq_22_in_the_metric_of_q_inverse(seed):
+    rng = np.random.default_rng(seed)
+    R_WC = slope_frames(rng.uniform(0.0, 20.0))
+    w = rng.uniform(2.0, 20.0)
+    Q = horizontal_cost(w, R_WC)
+    # ½ Fᵀ Q F is ½ (|horizontal|² + vertical²/w) of the feet's world forces.
+    F = rng.normal(0, 30, 12)
+    world = np.einsum("kij,kj->ki", R_WC, F.reshape(4, 3))
+    assert 0.5 * F @ Q @ F == pytest.approx(
+        0.5 * (np.sum(world[:, :2] ** 2) + np.sum(world[:, 2] ** 2) / w), rel=1e-12)
+    system = NeuralForceOptimizer(mu=0.6, Q=Q, gain=700.0, metric_rates=True)
+    context = system.CreateDefaultContext()
+    G = grasp_matrix(FEET + rng.normal(0, 0.05, FEET.shape), R_WC)
+    W = W_STAND + rng.normal(0, 5, 6)
+    system.W_input.FixValue(context, W)
+    system.G_input.FixValue(context, G.ravel())
+    system.load_input.FixValue(context, np.ones(4))
+    x = rng.normal(0, 30, system.num_continuous_states())
+    context.SetContinuousState(x)
+    derivatives = system.AllocateTimeDerivatives()
+    system.CalcTimeDerivatives(context, derivatives)
+    H = np.linalg.inv(Q)
+    mu_p = 0.6 / np.sqrt(2)
+    S_i = np.array([[1, 0, -mu_p], [-1, 0, -mu_p], [0, 1, -mu_p], [0, -1, -mu_p]])
+    A = np.kron(np.eye(4), S_i)
+    # Each row scaled to its printed loop gain: a H aᵀ = |a|².
+    A *= np.sqrt(np.sum(A * A, axis=1) / np.sum((A @ H) * A, axis=1))[:, None]
+    np.testing.assert_allclose(np.sum((A @ H) * A, axis=1), 1 + mu_p**2, rtol=1e-12)
+    F, mult, lam = x[:12], x[12:28], x[28:]
+    expected = 700.0 * np.concatenate([
+        H @ (-2 * Q @ F - A.T @ mult + G.T @ lam),
+        np.maximum(0.0, mult + A @ F) - mult,
+        np.linalg.inv(G @ H @ G.T) @ (W - G @ F)])
+    np.testing.assert_allclose(derivatives.get_vector().CopyToVector(), expected,
+                               rtol=1e-9, atol=1e-7)
+    with pytest.raises(ValueError, match="block diagonal"):
+        NeuralForceOptimizer(Q=np.eye(12) + 0.1 * np.eye(12, k=3) + 0.1 * np.eye(12, k=-3),
+                             metric_rates=True)
+
+
+def test_metric_rates_refuse_what_they_do_not_cover():
+    Q = horizontal_cost(8.0, slope_frames(12.0))
+    with pytest.raises(ValueError, match="pyramid"):
+        NeuralForceOptimizer(Q=Q, friction="cone", metric_rates=True)
+    with pytest.raises(ValueError, match="pyramid"):
+        ForceOptimizerConfig(friction="cone", horizontal_weight=4.0).validate()
+    with pytest.raises(ValueError, match="horizontal_weight"):
+        ForceOptimizerConfig(horizontal_weight=0.5).validate()
+    # Unset: the paper's Q on level ground and with the cone.
+    assert ForceOptimizerConfig().cost_weight(None) is None
+    assert ForceOptimizerConfig(friction="cone").cost_weight(slope_frames(12.0)) is None
+    np.testing.assert_array_equal(ForceOptimizerConfig().cost_weight(slope_frames(12.0)),
+                                  horizontal_cost(TERRAIN_HORIZONTAL_WEIGHT, slope_frames(12.0)))
+
+
+def test_horizontal_weight_shares_a_slopes_pull_by_the_normal_forces():
+    """`crawl_slope_down` at 7.75 s: three feet on a 10° slope walked down,
+    the rear one higher, the CoM 8 cm inside the support triangle. The
+    paper's Q = I shares the downhill pull about equally, which puts the
+    light foot on its pyramid (μ/√2 = 0.42); w = 16 brings the three
+    feet's friction ratios within 30 % of each other. The metric network,
+    stepped as the closed loop steps it (explicit Euler, 1.5 ms, Λ = 500),
+    converges to that optimum; the printed rates with the same Q do not."""
+    p_CF = np.array([[0.572, 0.748, -0.941], [0.822, -0.553, -0.982], [-0.786, -0.554, -0.703]])
+    W = np.array([-6.8, 4.7, 293.6, 0.0, 0.0, 0.0])
+    R_WC = slope_frames(-10.0)[:3]
+    G = grasp_matrix(p_CF, R_WC)
+    ratios = {}
+    for w in (1.0, 16.0):
+        problem = ForceDistributionProblem(G=G, W=W, mu=0.6, Q=horizontal_cost(w, R_WC))
+        F = solve_reference(problem).reshape(3, 3)
+        ratios[w] = np.hypot(F[:, 0], F[:, 1]) / F[:, 2]
+    assert ratios[1.0][1] > 0.4 and ratios[1.0].max() > 2.5 * ratios[1.0].min()
+    assert ratios[16.0].max() < 1.3 * ratios[16.0].min()
+    for metric, converges in ((True, True), (False, False)):
+        system = NeuralForceOptimizer(num_feet=3, mu=0.6, Q=problem.Q, gain=CLOSED_LOOP_GAIN,
+                                      metric_rates=metric)
+        simulator = Simulator(system)
+        ApplySimulatorConfig(SimulatorConfig(integration_scheme="explicit_euler",
+                                             max_step_size=1.5e-3), simulator)
+        context = simulator.get_mutable_context()
+        system.W_input.FixValue(context, W)
+        system.G_input.FixValue(context, G.ravel())
+        system.load_input.FixValue(context, np.ones(3))
+        simulator.AdvanceTo(0.5)
+        error = np.abs(system.network_forces(context) - F.ravel()).max()
+        assert (error < 1e-6 * np.linalg.norm(W)) == converges, error
 
 
 def test_a_swing_foot_goes_to_zero_and_touchdown_brings_it_back():

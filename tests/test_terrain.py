@@ -301,14 +301,13 @@ def test_the_trunk_height_follows_the_footholds_and_the_flat_plan_is_level():
     assert all(flat.trunk_P(t)[0][2] == 1.0 for t in (0.0, 3.3, 11.0))
 
 
-@pytest.fixture(scope="module")
-def crawl_up_the_slope():
-    return simulated("crawl_slope")
-
-
-def test_crawl_slope_walks_up_its_three_cycles(crawl_up_the_slope):
+@pytest.mark.parametrize("name", ["crawl_slope", "crawl_slope_down"])
+def test_crawl_slope_walks_up_and_down_its_three_cycles(name):
+    """Down the slope this holds only with the force cost drawn toward the
+    vertical (``horizontal_weight``, unset off level ground): with the
+    paper's Q = I the robot slides from 10.5 s (docs/design.md)."""
     from quad_drake.analysis.metrics import gait_metrics, max_slip
-    scenario, result = crawl_up_the_slope
+    scenario, result = simulated(name)
     assert result.status == "completed"
     walk = gait_metrics(result.logs)
     # At least 90 % of the commanded 1.5 m, each foot slipping less than

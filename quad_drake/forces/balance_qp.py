@@ -13,12 +13,13 @@ e_v = v_d − v̂ about the motion's planned trunk path, R_d level at yaw 0,
 and the push as ``push_knowledge`` gives it (none when unknown). A QP
 distributes it over the stance feet,
 
-    min ‖G F − W‖²_S + α Σ_i ‖f_i‖² / ℓ_i + β ‖F − F_prev‖²
+    min ‖G F − W‖²_S + α Σ_i f_iᵀ Q_i f_i / ℓ_i + β ‖F − F_prev‖²
     s.t. the force optimizer's admissible set (believed μ, friction model,
          bounds), f_i = 0 for a foot out of the load (ℓ_i = 0), and
          f_n,i ≥ ℓ_i ``min_normal_N``,
 
-ℓ_i the stance load weights (the plan and the measured contact, as the
+Q_i the force optimizer's cost weight (the identity on level ground,
+``ForceOptimizerConfig.horizontal_weight`` elsewhere), ℓ_i the stance load weights (the plan and the measured contact, as the
 force optimizer's ``ContactLoad`` gives them), solved by Clarabel through
 Drake's ``MathematicalProgram`` at ``rate`` (rounded to whole plant steps).
 A failed solve keeps the last forces and counts in ``qp_failures``. Stance
@@ -94,8 +95,9 @@ class BalanceQp:
     # of a 1 ms plant, every 1.5 ms step of a 1.5 ms plant).
     rate: float = 500.0
 
-    # make_controller also takes the diagram's force problem and plant step.
-    DIAGRAM_ARGUMENTS = ("force_problem", "plant_step")
+    # make_controller also takes the diagram's force problem, its cost
+    # weight and the plant step.
+    DIAGRAM_ARGUMENTS = ("force_problem", "force_cost", "plant_step")
     # The leg damping gain the rule caps at the control step, with its stiffness.
     DAMPING = {"kd_swing": ("task", ("kp_swing",))}
 
@@ -117,9 +119,9 @@ class BalanceQp:
         return max(1, round(1.0 / (self.rate * plant_step))) * plant_step
 
     def make_controller(self, nominal: NominalModel, kinematic_error, torque_sensing="contact",
-                        force_problem=None, plant_step=1e-3):
+                        force_problem=None, plant_step=1e-3, force_cost=None):
         return BalanceQpController(nominal, nominal.believed_lengths(kinematic_error), self,
-                                   force_problem or {"mu": 0.6}, plant_step)
+                                   force_problem or {"mu": 0.6}, plant_step, force_cost)
 
 
 def composite_inertia(nominal: NominalModel, theta) -> np.ndarray:
@@ -176,7 +178,7 @@ class BalanceQpController(WitnessFreeLeafSystem):
     """
 
     def __init__(self, nominal: NominalModel, theta, gains: BalanceQp, force_problem: dict,
-                 plant_step):
+                 plant_step, force_cost=None):
         super().__init__()
         gains = scaled(gains, Similarity.of(nominal.description, plant_step)).validate()
         self._gains = gains
@@ -191,6 +193,9 @@ class BalanceQpController(WitnessFreeLeafSystem):
         self._com = NominalCom(nominal)
         self._inertia_B = composite_inertia(nominal, self._theta)
         self._S = np.diag([gains.force_weight] * 3 + [gains.moment_weight] * 3)
+        # The force regularizer's weight: the force optimizer's Q
+        # (``ForceOptimizerConfig.cost_weight``), the identity if None.
+        self._force_cost = np.eye(NUM_JOINTS) if force_cost is None else np.asarray(force_cost)
         self._period = gains.period(plant_step)
         self._solve_times = []
         self._build_program(force_problem)
@@ -278,8 +283,10 @@ class BalanceQpController(WitnessFreeLeafSystem):
         F_prev = state[:NUM_JOINTS]
         W, G = self.desired_wrench(context)
         load = self.GetInputPort("load").Eval(context)
+        # α Σ f_iᵀ Q_i f_i / ℓ_i (Q block diagonal).
         weights = np.repeat(g.alpha / np.maximum(load, 1e-3), 3)
-        Q = 2.0 * (G.T @ self._S @ G + np.diag(weights) + g.beta * np.eye(NUM_JOINTS))
+        Q = 2.0 * (G.T @ self._S @ G + weights[:, None] * self._force_cost
+                   + g.beta * np.eye(NUM_JOINTS))
         b = -2.0 * (G.T @ self._S @ W + g.beta * F_prev)
         self._cost.evaluator().UpdateCoefficients(Q, b)
         out = np.repeat(load <= 0.0, 3)

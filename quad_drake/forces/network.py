@@ -19,7 +19,16 @@ Departures from the printed (22), and why:
    when P does, as when a foot joins or leaves the problem.
    ``precondition=False`` runs the printed form (compared in
    ``quad-drake bench force``).
-2. The paper writes −2QF − b, the
+2. With ``metric_rates`` (a scenario's ``horizontal_weight`` > 1) the
+   force rates are taken in the metric Q⁻¹ of a block-diagonal Q:
+   Ḟ = Λ Q⁻¹ (−2 (Q F + b) − ∇Φ(F) μ + Gᵀ λ) and P = (G Q⁻¹ Gᵀ)⁻¹, each
+   row a of Φ scaled by |a| / (a Q⁻¹ aᵀ)^½. The fixed point is the same;
+   the force entries keep the stiffness 2Λ of Q = I, the equality's modes
+   their rate Λ and each row its loop gain, so that the integrators that
+   step the paper's network step this one (the unscaled gradient of an
+   anisotropic Q makes explicit Euler at 1.5 ms diverge). Pyramid friction
+   only. Without it, any Q runs (22) as printed.
+3. The paper writes −2QF − b, the
 gradient of its Lagrangian (19), whose cost is FᵀQF + bᵀF rather than (15)'s
 ½FᵀQF + bᵀF. We use −2(QF + b), twice the gradient of (15), so that the fixed
 point is (15)'s optimum for every b (with multipliers μ/2, λ/2); for the
@@ -56,6 +65,10 @@ from quad_drake.statics import grasp_matrix
 # L-stable Radau integrator of solve_rnn makes the stiffness free.
 DEFAULT_GAIN = 5000.0
 CLOSED_LOOP_GAIN = 500.0
+# ForceOptimizerConfig.horizontal_weight off level ground: on
+# `crawl_slope_down` 1 slides from 10.5 s, 4 and 16 walk it (slip 1.4 and
+# 0.7 mm); 16 also halves `crawl_slope`'s slip (docs/results.md).
+TERRAIN_HORIZONTAL_WEIGHT = 16.0
 
 
 @dataclass
@@ -92,9 +105,24 @@ class ForceOptimizerConfig:
     torque_limits: bool = True
     # The fraction of each effort limit left to the motion feedback.
     torque_reserve: float = 0.2
+    # The cost's weight on each foot force's horizontal (world) part
+    # relative to its vertical part (``horizontal_cost``). 1 is the paper's
+    # Q = I, whose optimum shares a slope's downhill pull about equally
+    # among the feet, however lightly loaded (a light foot of the crawl
+    # walking down 10° then sits on its pyramid); w > 1 draws every force
+    # toward the vertical, so that each foot resists the pull in proportion
+    # to its normal force. Unset: 1 where the believed ground is level
+    # (the paper's problem, unchanged) or with friction: cone,
+    # TERRAIN_HORIZONTAL_WEIGHT elsewhere. Above 1 with the pyramid only.
+    horizontal_weight: float | None = None
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
+        w = self.horizontal_weight
+        if w is not None and not (np.isfinite(w) and w >= 1.0):
+            raise ValueError(f"horizontal_weight: must be a finite number >= 1, got {w}")
+        if w is not None and w > 1.0 and self.friction != "pyramid":
+            raise ValueError("horizontal_weight: above 1 only with friction: pyramid")
         for name in ("gain", "mu", "touchdown_ramp"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0):
@@ -119,6 +147,18 @@ class ForceOptimizerConfig:
             mu=self.mu, friction=self.friction, facets=self.friction_facets,
             f_min=np.tile(PAPER_F_MIN, num_feet) if bounds else None,
             f_max=np.tile(PAPER_F_MAX, num_feet) if bounds else None)
+
+    def cost_weight(self, R_WC=None, num_feet=4) -> np.ndarray | None:
+        """The network's Q for feet in the believed contact frames ``R_WC``
+        (k × 3 × 3; None: level ground, the world's), None for the paper's
+        identity."""
+        w = self.horizontal_weight
+        if w is None:
+            w = 1.0 if R_WC is None or self.friction != "pyramid" else TERRAIN_HORIZONTAL_WEIGHT
+        if w == 1.0:
+            return None
+        return horizontal_cost(w, np.tile(np.eye(3), (num_feet, 1, 1))
+                               if R_WC is None else R_WC)
 
     def torque_rows(self, nominal) -> TorqueLimits | None:
         """The torque-limit rows of the belief ``nominal`` that can bind
@@ -170,6 +210,19 @@ def equality_metric_reference(G, rtol=1e-9) -> np.ndarray:
     identity on its complement."""
     D = equality_preconditioner(G, rtol)
     return D @ D
+
+
+def horizontal_cost(horizontal_weight, R_WC) -> np.ndarray:
+    """Q (3k × 3k, k = len(R_WC)): block diagonal, each foot's block
+    R_iᵀ diag(1, 1, 1/w) R_i, so that ½ Fᵀ Q F = ½ Σ (|φ_i,h|² + φ_i,z²/w)
+    with φ_i = R_i f_i the foot's force in the world and w the
+    ``horizontal_weight``: w > 1 draws each force toward the vertical."""
+    R_WC = np.asarray(R_WC, dtype=float)
+    D = np.diag([1.0, 1.0, 1.0 / float(horizontal_weight)])
+    Q = np.zeros((3 * len(R_WC), 3 * len(R_WC)))
+    for i, R in enumerate(R_WC):
+        Q[3 * i:3 * i + 3, 3 * i:3 * i + 3] = R.T @ D @ R
+    return Q
 
 
 def equality_metric(G, rtol=1e-9) -> np.ndarray:
@@ -229,7 +282,8 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
 
     def __init__(self, num_feet=4, mu=0.6, Q=None, b=None, f_min=None,
                  f_max=None, friction="pyramid", gain=DEFAULT_GAIN,
-                 num_wrench_rows=6, precondition=True, torque_limits=None, facets=4):
+                 num_wrench_rows=6, precondition=True, torque_limits=None, facets=4,
+                 metric_rates=False):
         super().__init__()
         n, r = 3 * num_feet, num_wrench_rows
         self._torque_limits = torque_limits
@@ -246,6 +300,23 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
             raise ValueError(f"gain: must be a finite number > 0, got {gain}")
         self._Q, self._b = template.Q, template.b
         self._constraints = template.constraints()
+        # Q⁻¹ and its Cholesky factor, the rates' metric (module docstring,
+        # 2.); None for the printed rates.
+        self._H = self._H_root = None
+        # Φ's linear rows as the network integrates them: in the metric,
+        # each scaled to keep its printed stiffness (``_metric_rows``).
+        self._A, self._c = self._constraints.A, self._constraints.c
+        if metric_rates:
+            blocks = np.kron(np.eye(num_feet), np.ones((3, 3)))
+            if np.any(self._Q[blocks == 0] != 0):
+                raise ValueError("metric_rates: Q must be block diagonal, one 3 × 3 block "
+                                 "per foot")
+            if friction != "pyramid":
+                raise ValueError("metric_rates: only with friction: pyramid")
+            self._H = np.linalg.inv(self._Q)
+            self._H = 0.5 * (self._H + self._H.T)
+            self._H_root = np.linalg.cholesky(self._H)
+            self._A, self._c = self._metric_rows(self._A, self._c)
         self._gain = float(gain)
         self._precondition = bool(precondition)
         self._n, self._m, self._r = n, self._constraints.num_rows, r
@@ -303,10 +374,13 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
             | (problem_inputs if torque_limits is not None else set()))
 
     @classmethod
-    def from_config(cls, config: ForceOptimizerConfig, num_feet=4, torque_limits=None):
+    def from_config(cls, config: ForceOptimizerConfig, num_feet=4, torque_limits=None,
+                    R_WC=None):
         """The closed-loop network of a scenario (``torque_limits``:
-        ``config.torque_rows`` of its belief)."""
-        return cls(num_feet=num_feet, gain=config.gain,
+        ``config.torque_rows`` of its belief; ``R_WC``: the feet's believed
+        contact frames, None for the world's)."""
+        Q = config.cost_weight(R_WC, num_feet)
+        return cls(num_feet=num_feet, gain=config.gain, Q=Q, metric_rates=Q is not None,
                    precondition=config.precondition, torque_limits=torque_limits,
                    **config.problem_fields(num_feet))
 
@@ -374,6 +448,17 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
             f *= scale[:, None]
         return f.ravel()
 
+    def _metric_rows(self, A, c):
+        """The rows A F ≤ c, each scaled by |a| / |a|_H: the same set, and in
+        the metric H = Q⁻¹ each row's multiplier sees the loop gain
+        Λ a H aᵀ = Λ |a|² of the printed network (unscaled, a row along
+        the normal would be up to w times stiffer, and explicit Euler at
+        1.5 ms oscillates on an active friction row)."""
+        norm = np.einsum("ij,ij->i", A, A)
+        metric = np.einsum("ij,ij->i", A @ self._H, A)
+        scale = np.sqrt(np.divide(norm, metric, out=np.ones_like(norm), where=metric > 0))
+        return A * scale[:, None], c * scale
+
     def _contact_structure(self, active):
         """The parts of ActiveProblem fixed by which feet are in stance: the
         stance masks, M without its G blocks, and the offset without W.
@@ -391,12 +476,16 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
             # hold the linear part of μ + Φ(F); the λ rows −P G F (the G
             # blocks are filled per G in _calc_active_problem).
             M = np.zeros((n + m + r, n + m + r))
-            M[:n, :n] = -2.0 * (columns[:, None] * self._Q + np.diag(1.0 - columns))
-            M[:n, n + k:n + m] = -columns[:, None] * constraints.A.T * rows[k:]
-            M[n + k:n + m, :n] = constraints.A
+            A_T, b = self._A.T, self._b
+            if self._H is None:
+                M[:n, :n] = -2.0 * (columns[:, None] * self._Q + np.diag(1.0 - columns))
+            else:
+                M[:n, :n] = -2.0 * np.eye(n)
+                A_T, b = self._H @ A_T, self._H @ b
+            M[:n, n + k:n + m] = -columns[:, None] * A_T * rows[k:]
+            M[n + k:n + m, :n] = self._A
             M[n:n + m, n:n + m] = np.eye(m)
-            offset = np.concatenate([-2.0 * columns * self._b, np.zeros(k),
-                                     -constraints.c, np.zeros(r)])
+            offset = np.concatenate([-2.0 * columns * b, np.zeros(k), -self._c, np.zeros(r)])
             self._structures[key] = (columns, rows, M, offset)
         return self._structures[key]
 
@@ -406,18 +495,23 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
         load = self.load_input.Eval(context).clip(0.0, 1.0)
         columns, rows, M, offset = self._contact_structure((load > 0).astype(float))
         G = self.G_input.Eval(context).reshape(r, n) * columns
-        P = equality_metric(G) if self._precondition else np.eye(r)
+        H = self._H
+        P = (np.eye(r) if not self._precondition else equality_metric(G) if H is None
+             else equality_metric(G @ self._H_root))
         M = M.copy()
         rate = columns
-        A, c = self._constraints.A, self._constraints.c
+        A, c = self._A, self._c
         m_tau = self._num_torque_rows
         if m_tau:
             # The torque rows of this sample in their places (see _contact_structure).
             A_tau, c_tau, _ = self._torque_limits.rows(
                 self.leg_statics_input.Eval(context), np.arange(n // 3))
+            if H is not None:
+                A_tau, c_tau = self._metric_rows(A_tau, c_tau)
             A, c = A.copy(), c.copy()
             A[-m_tau:], c[-m_tau:] = A_tau, c_tau
-            M[:n, n + m - m_tau:n + m] = -columns[:, None] * A_tau.T * rows[m - m_tau:]
+            A_tau_T = A_tau.T if H is None else H @ A_tau.T
+            M[:n, n + m - m_tau:n + m] = -columns[:, None] * A_tau_T * rows[m - m_tau:]
             M[n + m - m_tau:n + m, :n] = A_tau
             offset = offset.copy()
             offset[n + m - m_tau:n + m] = -c_tau
@@ -425,14 +519,17 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
             # Weighted cost ½ Fᵀ S^-½ Q S^-½ F (Σ |f_i|²/ℓ_i for Q = I), its
             # gradient flow's rate scaled by S = diag(ℓ): the stiffness stays
             # that of Q (S^½ Q S^-½ is similar to Q).
+            # (In the metric Q⁻¹ the first block stays −2 I: Q is block
+            # diagonal, so S commutes with it.)
             rate = columns * np.repeat(load, 3)
             root = np.sqrt(np.where(rate > 0, rate, 1.0))
-            M[:n, :n] = -2.0 * (columns[:, None] * (root[:, None] * self._Q / root[None, :])
-                                + np.diag(1.0 - columns))
+            if H is None:
+                M[:n, :n] = -2.0 * (columns[:, None] * (root[:, None] * self._Q / root[None, :])
+                                    + np.diag(1.0 - columns))
             M[:n, n:n + m] *= rate[:, None] / np.where(columns > 0, columns, 1.0)[:, None]
             offset = offset.copy()
-            offset[:n] = -2.0 * rate * self._b
-        M[:n, n + m:] = rate[:, None] * G.T
+            offset[:n] = -2.0 * rate * (self._b if H is None else H @ self._b)
+        M[:n, n + m:] = rate[:, None] * (G.T if H is None else H @ G.T)
         M[n + m:, :n] = -P @ G
         abstract_value.set_value(ActiveProblem(
             P=P, columns=columns, rows=rows, rate=rate, M=M, offset=offset, A=A, c=c))
@@ -595,12 +692,13 @@ def reference_forces(config: ForceOptimizerConfig, W, p_CF, load, torque_limits=
                       else torque_limits.rows(leg_statics[i], feet))
         # The torque rows' count depends on which feet, not only how many.
         key = k if torque_limits is None else tuple(feet)
+        Q = config.cost_weight(None if R_WC is None else R_WC[feet], k)
         if key not in solvers:
             solvers[key] = ReferenceSolver(ForceDistributionProblem(
-                G=G, W=W_i, extra_rows=extra_rows, **config.problem_fields(k)))
+                G=G, W=W_i, extra_rows=extra_rows, Q=Q, **config.problem_fields(k)))
         try:
-            F = solvers[key].solve(G, W_i, weighted_cost(np.eye(3 * k), l_i[feet]),
-                                   extra_rows)
+            F = solvers[key].solve(G, W_i, weighted_cost(np.eye(3 * k) if Q is None else Q,
+                                                         l_i[feet]), extra_rows)
         except NotResistibleError:
             continue
         F_qp[i].reshape(4, 3)[feet] = F.reshape(-1, 3)

@@ -49,7 +49,8 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
     connect_inputs(builder, wrench, signals)
     torque_limits = config.torque_rows(nominal)
     network = builder.AddNamedSystem(
-        "force_optimizer", NeuralForceOptimizer.from_config(config, torque_limits=torque_limits))
+        "force_optimizer", NeuralForceOptimizer.from_config(
+            config, torque_limits=torque_limits, R_WC=nominal.contact_frames()))
     resistible = builder.AddNamedSystem(
         "resistible_wrench", ResistibleWrench(**config.problem_fields(),
                                               torque_limits=torque_limits))

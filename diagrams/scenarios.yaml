@@ -222,6 +222,12 @@ a1_crawl: &a1_crawl
 # `a1_stand_push` on `slope_stand`'s 15° slope.
 a1_slope_stand:
   <<: *a1_stand_push
+  # The A1's law with its link lengths θ̂ kept within ±15 % of θ̂(0): left
+  # unbounded, (41) drifts under the slope's steady tangential load and the
+  # stance goes unstable at 11 s (docs/results.md).
+  controller: !FuzzyAdaptive
+    <<: *a1_stance_law
+    theta_bound: 0.15
   terrain: !Slope
     angle_deg: 15.0
     heading_deg: 0.0

@@ -289,6 +289,38 @@ def test_omega_J_adds_the_descent_of_the_force_projection_error_to_theta_hat(see
         "ljk,lj->lk", F_B, e_J)).ravel(), rtol=1e-9, atol=1e-12)
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_theta_bound_stops_each_length_at_its_box_and_nothing_else(seed):
+    controller, context, u = fixed_controller(seed)
+    theta0 = 1.1 * TRUE_THETA.ravel()
+    bound = 0.05
+    bounded = FuzzyAdaptiveController(stance_joint_positions(), theta0,
+                                      dataclasses.replace(GAINS, theta_bound=bound))
+    other = bounded.CreateDefaultContext()
+    for name, value in u.items():
+        getattr(bounded, f"{name}_input").FixValue(other, value)
+    x = context.get_continuous_state_vector().CopyToVector()
+    free = controller.EvalTimeDerivatives(context).CopyToVector()
+    rate = free[-12:]
+    # Each length on the box edge its free rate leaves by, or the other.
+    x_edge = x.copy()
+    x_edge[-12:] = theta0 * np.where(np.arange(12) % 2 == 0, 1 + np.sign(rate) * bound,
+                                     1 - np.sign(rate) * bound)
+    context.SetContinuousState(x_edge)
+    other.SetContinuousState(x_edge)
+    free = controller.EvalTimeDerivatives(context).CopyToVector()
+    projected = bounded.EvalTimeDerivatives(other).CopyToVector()
+    np.testing.assert_array_equal(projected[:-12], free[:-12])
+    theta_hat, rate = x_edge[-12:], free[-12:]
+    leaving = (((theta_hat >= theta0 * (1 + bound)) & (rate > 0))
+               | ((theta_hat <= theta0 * (1 - bound)) & (rate < 0)))
+    assert leaving.sum() >= 3
+    assert np.all(projected[-12:][leaving] == 0.0)
+    np.testing.assert_array_equal(projected[-12:][~leaving], rate[~leaving])
+    with pytest.raises(ValueError, match="theta_bound"):
+        dataclasses.replace(GAINS, theta_bound=1.5).validate()
+
+
 def test_without_a_torque_sensor_the_law_is_the_one_with_K_f_zero():
     controller, context, u = fixed_controller(12)
     blind = FuzzyAdaptiveController(stance_joint_positions(), 1.1 * TRUE_THETA, GAINS,

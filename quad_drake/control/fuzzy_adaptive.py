@@ -134,6 +134,14 @@ class FuzzyAdaptive:
     # (F_iᵀ B_i)ᵀ e_J,i / (1 N² + ‖F_iᵀ B_i‖²) (module docstring); 0 (unset)
     # is the paper's law (41).
     omega_J: float | None = None
+    # Not in the paper: θ̂ kept within ±theta_bound (a fraction) of θ̂(0),
+    # each length's rate zeroed where it would leave that box (parameter
+    # projection, the standard guard of an adaptive law against drift).
+    # The truth must lie inside: θ̂(0) = (1 + kinematic_error) θ. Unset:
+    # unbounded, as printed. On a slope (41) drifts under the steady
+    # tangential load: `a1_slope_stand`'s shank estimate gains 5 cm in 9 s
+    # and the loop goes unstable at 11 s (docs/results.md).
+    theta_bound: float | None = None
     # The fuzzy approximator's membership functions.
     fuzzy: FuzzyConfig = field(default_factory=FuzzyConfig)
 
@@ -158,6 +166,8 @@ class FuzzyAdaptive:
             raise ValueError("K_force_integral: must be >= 0")
         if not 0 <= self.omega_J < np.inf:
             raise ValueError("omega_J: must be a finite number >= 0")
+        if self.theta_bound is not None and not 0 < self.theta_bound < 1:
+            raise ValueError(f"theta_bound: must lie in (0, 1), got {self.theta_bound}")
         try:
             self.fuzzy.validate()
         except ValueError as e:
@@ -288,6 +298,10 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         state0 = np.concatenate([np.zeros(2 * self._num_theta + NUM_JOINTS),
                                  theta_hat0.ravel()])
         self._theta_start = 2 * self._num_theta + NUM_JOINTS
+        # The projection's box of θ̂ (m, 12 each), None if unbounded.
+        self._theta_box = None if gains.theta_bound is None else (
+            theta_hat0.ravel() * (1.0 - gains.theta_bound),
+            theta_hat0.ravel() * (1.0 + gains.theta_bound))
         self.DeclareContinuousState(BasicVector(state0))
 
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
@@ -419,4 +433,9 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
             scale = g.omega_J / (1.0 + np.einsum("ljk,ljk->l", m.F_B, m.F_B))
             rates[self._theta_start:] -= (scale[:, None] * np.einsum(
                 "ljk,lj->lk", m.F_B, e_J)).ravel()
+        if self._theta_box is not None:
+            theta_hat, theta_rate = x[self._theta_start:], rates[self._theta_start:]
+            low, high = self._theta_box
+            theta_rate[((theta_hat >= high) & (theta_rate > 0))
+                       | ((theta_hat <= low) & (theta_rate < 0))] = 0.0
         derivatives.get_mutable_vector().SetFromVector(rates)

@@ -11,8 +11,9 @@ from quad_drake.forces.distribution import (
     PAPER_F_MAX, PAPER_F_MIN, ForceDistributionProblem, paper_problem, solve_reference)
 from quad_drake.statics import grasp_matrix
 from quad_drake.forces.network import (
-    CLOSED_LOOP_GAIN, TERRAIN_HORIZONTAL_WEIGHT, ForceOptimizerConfig, NeuralForceOptimizer,
-    horizontal_cost, network_simulator)
+    CLOSED_LOOP_GAIN, METRIC_GAIN_SCALE, TERRAIN_HORIZONTAL_WEIGHT, ForceOptimizerConfig,
+    NeuralForceOptimizer, horizontal_cost, network_simulator, weighted_cost)
+from quad_drake.terrain import Slope, contact_frames
 
 FEET = np.array([[0.8, 0.6, -1.0], [0.7, -0.65, -0.95],
                  [-0.75, 0.7, -1.05], [-0.8, -0.6, -1.0]])
@@ -40,6 +41,22 @@ def expected_derivatives(x, G, W, mu, Q, b, f_min, f_max, gain, precondition):
     return gain * np.concatenate([F_dot, mult_dot, lam_dot])
 
 
+def derivatives_at_a_random_state(system, rng, R_WC=None):
+    """(context, x, G, W, the state derivatives) of ``system`` at a random
+    state, the stance's feet and wrench perturbed, every foot loaded."""
+    context = system.CreateDefaultContext()
+    G = grasp_matrix(FEET + rng.normal(0, 0.05, FEET.shape), R_WC)
+    W = W_STAND + rng.normal(0, 5, 6)
+    system.W_input.FixValue(context, W)
+    system.G_input.FixValue(context, G.ravel())
+    system.load_input.FixValue(context, np.ones(4))
+    x = rng.normal(0, 30, system.num_continuous_states())
+    context.SetContinuousState(x)
+    derivatives = system.AllocateTimeDerivatives()
+    system.CalcTimeDerivatives(context, derivatives)
+    return context, x, G, W, derivatives.get_vector().CopyToVector()
+
+
 @pytest.mark.parametrize("precondition", [True, False])
 @pytest.mark.parametrize("seed", range(4))
 def test_time_derivatives_are_eq_22(precondition, seed):
@@ -50,18 +67,9 @@ def test_time_derivatives_are_eq_22(precondition, seed):
     f_min, f_max = np.tile(PAPER_F_MIN, 4), np.tile(PAPER_F_MAX, 4)
     system = NeuralForceOptimizer(mu=0.6, Q=Q, b=b, f_min=f_min, f_max=f_max,
                                   gain=700.0, precondition=precondition)
-    context = system.CreateDefaultContext()
-    G = grasp_matrix(FEET + rng.normal(0, 0.05, FEET.shape))
-    W = W_STAND + rng.normal(0, 5, 6)
-    system.W_input.FixValue(context, W)
-    system.G_input.FixValue(context, G.ravel())
-    system.load_input.FixValue(context, np.ones(4))
-    x = rng.normal(0, 30, system.num_continuous_states())
-    context.SetContinuousState(x)
-    derivatives = system.AllocateTimeDerivatives()
-    system.CalcTimeDerivatives(context, derivatives)
+    context, x, G, W, derivatives = derivatives_at_a_random_state(system, rng)
     np.testing.assert_allclose(
-        derivatives.get_vector().CopyToVector(),
+        derivatives,
         expected_derivatives(x, G, W, 0.6, Q, b, f_min, f_max, 700.0, precondition),
         rtol=1e-10, atol=1e-8)
     # The output is the state's F clipped per foot into the admissible set,
@@ -129,16 +137,7 @@ def test_metric_rates_are_eq_22_in_the_metric_of_q_inverse(seed):
     assert 0.5 * F @ Q @ F == pytest.approx(
         0.5 * (np.sum(world[:, :2] ** 2) + np.sum(world[:, 2] ** 2) / w), rel=1e-12)
     system = NeuralForceOptimizer(mu=0.6, Q=Q, gain=700.0, metric_rates=True)
-    context = system.CreateDefaultContext()
-    G = grasp_matrix(FEET + rng.normal(0, 0.05, FEET.shape), R_WC)
-    W = W_STAND + rng.normal(0, 5, 6)
-    system.W_input.FixValue(context, W)
-    system.G_input.FixValue(context, G.ravel())
-    system.load_input.FixValue(context, np.ones(4))
-    x = rng.normal(0, 30, system.num_continuous_states())
-    context.SetContinuousState(x)
-    derivatives = system.AllocateTimeDerivatives()
-    system.CalcTimeDerivatives(context, derivatives)
+    _, x, G, W, derivatives = derivatives_at_a_random_state(system, rng, R_WC)
     H = np.linalg.inv(Q)
     mu_p = 0.6 / np.sqrt(2)
     S_i = np.array([[1, 0, -mu_p], [-1, 0, -mu_p], [0, 1, -mu_p], [0, -1, -mu_p]])
@@ -147,11 +146,11 @@ def test_metric_rates_are_eq_22_in_the_metric_of_q_inverse(seed):
     A *= np.sqrt(np.sum(A * A, axis=1) / np.sum((A @ H) * A, axis=1))[:, None]
     np.testing.assert_allclose(np.sum((A @ H) * A, axis=1), 1 + mu_p**2, rtol=1e-12)
     F, mult, lam = x[:12], x[12:28], x[28:]
-    expected = 700.0 * np.concatenate([
+    expected = 700.0 * METRIC_GAIN_SCALE * np.concatenate([
         H @ (-2 * Q @ F - A.T @ mult + G.T @ lam),
         np.maximum(0.0, mult + A @ F) - mult,
         np.linalg.inv(G @ H @ G.T) @ (W - G @ F)])
-    np.testing.assert_allclose(derivatives.get_vector().CopyToVector(), expected,
+    np.testing.assert_allclose(derivatives, expected,
                                rtol=1e-9, atol=1e-7)
     with pytest.raises(ValueError, match="block diagonal"):
         NeuralForceOptimizer(Q=np.eye(12) + 0.1 * np.eye(12, k=3) + 0.1 * np.eye(12, k=-3),
@@ -171,6 +170,20 @@ def test_metric_rates_refuse_what_they_do_not_cover():
     assert ForceOptimizerConfig(friction="cone").cost_weight(slope_frames(12.0)) is None
     np.testing.assert_array_equal(ForceOptimizerConfig().cost_weight(slope_frames(12.0)),
                                   horizontal_cost(TERRAIN_HORIZONTAL_WEIGHT, slope_frames(12.0)))
+
+
+def euler_network_forces(system, W, G, load, duration=3.0):
+    """The network's F after ``duration`` s of explicit Euler at the
+    closed loop's 1.5 ms, its inputs fixed."""
+    simulator = Simulator(system)
+    ApplySimulatorConfig(SimulatorConfig(integration_scheme="explicit_euler",
+                                         max_step_size=1.5e-3), simulator)
+    context = simulator.get_mutable_context()
+    system.W_input.FixValue(context, W)
+    system.G_input.FixValue(context, G.ravel())
+    system.load_input.FixValue(context, load)
+    simulator.AdvanceTo(duration)
+    return system.network_forces(context)
 
 
 def test_horizontal_weight_shares_a_slopes_pull_by_the_normal_forces():
@@ -195,16 +208,32 @@ def test_horizontal_weight_shares_a_slopes_pull_by_the_normal_forces():
     for metric, converges in ((True, True), (False, False)):
         system = NeuralForceOptimizer(num_feet=3, mu=0.6, Q=problem.Q, gain=CLOSED_LOOP_GAIN,
                                       metric_rates=metric)
-        simulator = Simulator(system)
-        ApplySimulatorConfig(SimulatorConfig(integration_scheme="explicit_euler",
-                                             max_step_size=1.5e-3), simulator)
-        context = simulator.get_mutable_context()
-        system.W_input.FixValue(context, W)
-        system.G_input.FixValue(context, G.ravel())
-        system.load_input.FixValue(context, np.ones(3))
-        simulator.AdvanceTo(0.5)
-        error = np.abs(system.network_forces(context) - F.ravel()).max()
+        error = np.abs(euler_network_forces(system, W, G, np.ones(3), 0.5) - F.ravel()).max()
         assert (error < 1e-6 * np.linalg.norm(W)) == converges, error
+
+
+def test_the_metric_network_converges_with_a_light_foot_beside_feet_at_their_bounds():
+    """Joint PD falling on a 24° slope at a 45° heading (the slope sweep),
+    the paper's bounds: one foot at load weight 0.04, two at their 30 N
+    tangential bounds. At the full closed-loop gain explicit Euler diverges
+    (hence METRIC_GAIN_SCALE); the metric network converges to the QP."""
+    p_CF = np.array([[0.7408, 0.6176, -0.3322], [0.7380, -0.6161, -0.7051],
+                     [-0.7581, 0.6028, -0.7733], [-0.7399, -0.6028, -1.1320]])
+    W = np.array([14.989, 0.0, 293.608, 0.0, 2.555, 0.001])
+    load = np.array([1.0, 0.04, 1.0, 1.0])
+    slope = Slope(angle_deg=24.0, heading_deg=45.0)
+    R_WC = contact_frames(slope, np.zeros((4, 2)))
+    G = grasp_matrix(p_CF, R_WC)
+    Q = horizontal_cost(16.0, R_WC)
+    fields = dict(mu=0.6, f_min=np.tile(PAPER_F_MIN, 4), f_max=np.tile(PAPER_F_MAX, 4))
+    F = solve_reference(ForceDistributionProblem(G=G, W=W, Q=weighted_cost(Q, load), **fields))
+    F_net = euler_network_forces(NeuralForceOptimizer(
+        Q=Q, metric_rates=True, gain=CLOSED_LOOP_GAIN, **fields), W, G, load)
+    # (The light foot's mode is slow: its rate is scaled by its load.)
+    np.testing.assert_allclose(F_net, F, rtol=0, atol=1e-3 * np.linalg.norm(W))
+    F_full = euler_network_forces(NeuralForceOptimizer(
+        Q=Q, metric_rates=True, gain=CLOSED_LOOP_GAIN / METRIC_GAIN_SCALE, **fields), W, G, load)
+    assert not np.abs(F_full).max() < 1e3
 
 
 def test_a_swing_foot_goes_to_zero_and_touchdown_brings_it_back():

@@ -139,8 +139,8 @@ class FuzzyAdaptive:
     # projection, the standard guard of an adaptive law against drift).
     # The truth must lie inside: θ̂(0) = (1 + kinematic_error) θ. Unset:
     # unbounded, as printed. On a slope (41) drifts under the steady
-    # tangential load: `a1_slope_stand`'s shank estimate gains 5 cm in 9 s
-    # and the loop goes unstable at 11 s (docs/results.md).
+    # tangential load: in `a1_slope_stand` a shank's estimate moves 4 cm in
+    # 9.5 s and the loop goes unstable at 11 s (docs/results.md).
     theta_bound: float | None = None
     # The fuzzy approximator's membership functions.
     fuzzy: FuzzyConfig = field(default_factory=FuzzyConfig)

@@ -26,8 +26,11 @@ Departures from the printed (22), and why:
    the force entries keep the stiffness 2Λ of Q = I, the equality's modes
    their rate Λ and each row its loop gain, so that the integrators that
    step the paper's network step this one (the unscaled gradient of an
-   anisotropic Q makes explicit Euler at 1.5 ms diverge). Pyramid friction
-   only. Without it, any Q runs (22) as printed.
+   anisotropic Q makes explicit Euler at 1.5 ms diverge). Even so a foot
+   of small load weight beside feet at their bounds can make Euler at
+   1.5 ms diverge at the closed-loop Λ; the metric network runs at
+   METRIC_GAIN_SCALE Λ. Pyramid friction only. Without it, any Q runs (22)
+   as printed.
 3. The paper writes −2QF − b, the
 gradient of its Lagrangian (19), whose cost is FᵀQF + bᵀF rather than (15)'s
 ½FᵀQF + bᵀF. We use −2(QF + b), twice the gradient of (15), so that the fixed
@@ -65,6 +68,12 @@ from quad_drake.statics import grasp_matrix
 # L-stable Radau integrator of solve_rnn makes the stiffness free.
 DEFAULT_GAIN = 5000.0
 CLOSED_LOOP_GAIN = 500.0
+# The metric network's gain as a fraction of the one asked for: at the full
+# gain a foot of load weight 0.04 beside three loaded ones at their bounds
+# (joint PD falling on a 24° slope) makes explicit Euler at 1.5 ms diverge,
+# at half it converges (a test). The price is slower force tracking
+# (docs/design.md); at three quarters `crawl_slope` loses a foot at 16.5 s.
+METRIC_GAIN_SCALE = 0.5
 # ForceOptimizerConfig.horizontal_weight off level ground: on
 # `crawl_slope_down` 1 slides from 10.5 s, 4 and 16 walk it (slip 1.4 and
 # 0.7 mm); 16 also halves `crawl_slope`'s slip (docs/results.md).
@@ -316,8 +325,9 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
             self._H = np.linalg.inv(self._Q)
             self._H = 0.5 * (self._H + self._H.T)
             self._H_root = np.linalg.cholesky(self._H)
+            self._HQ = self._H @ self._Q
             self._A, self._c = self._metric_rows(self._A, self._c)
-        self._gain = float(gain)
+        self._gain = float(gain) * (METRIC_GAIN_SCALE if metric_rates else 1.0)
         self._precondition = bool(precondition)
         self._n, self._m, self._r = n, self._constraints.num_rows, r
         # The torque rows are the last m_τ of Φ.
@@ -480,7 +490,7 @@ class NeuralForceOptimizer(WitnessFreeLeafSystem):
             if self._H is None:
                 M[:n, :n] = -2.0 * (columns[:, None] * self._Q + np.diag(1.0 - columns))
             else:
-                M[:n, :n] = -2.0 * np.eye(n)
+                M[:n, :n] = -2.0 * (columns[:, None] * self._HQ + np.diag(1.0 - columns))
                 A_T, b = self._H @ A_T, self._H @ b
             M[:n, n + k:n + m] = -columns[:, None] * A_T * rows[k:]
             M[n + k:n + m, :n] = self._A

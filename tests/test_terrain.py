@@ -187,9 +187,11 @@ def simulated(name):
     return scenario, simulate(scenario)
 
 
-@pytest.fixture(scope="module")
-def slope_stand():
-    return simulated("slope_stand")
+@pytest.fixture(scope="module", params=["slope_stand", "a1_slope_stand"])
+def slope_stand(request):
+    """The paper robot's and the A1's stance on the 15° slope (the A1's θ̂
+    bounded: unbounded, it goes unstable at 11 s)."""
+    return simulated(request.param)
 
 
 def test_slope_stand_stands_ten_seconds_on_its_feet(slope_stand):

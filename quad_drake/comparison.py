@@ -140,6 +140,18 @@ def compare(scenario, scenario_name, out_dir, baselines_file=DEFAULT_BASELINES_F
     return report
 
 
+def _metric_cell(key, value) -> str:
+    """One cell of the metrics table: lengths in mm, angles to 0.001°,
+    torques to 0.1 N·m, the rest to two decimals."""
+    if key.endswith("_m"):
+        return f"{value * 1e3:.3f} mm"
+    if key.endswith("_deg"):
+        return f"{value:.3f}"
+    if key.endswith("_Nm"):
+        return f"{value:.1f}"
+    return f"{value:.2f}"
+
+
 def format_comparison(report, statuses=None) -> str:
     """A markdown table of a comparison report."""
     header = "| controller | " + " | ".join(METRICS) + " |"
@@ -152,11 +164,7 @@ def format_comparison(report, statuses=None) -> str:
              "|" + "---|" * (len(METRICS) + 1)]
     for name, row in report["controllers"].items():
         status = "" if not statuses or statuses[name] == "completed" else f" ({statuses[name]})"
-        cells = [f"{row['foot_rms_m'] * 1e3:.3f} mm", f"{row['foot_rms_measured_m'] * 1e3:.3f} mm",
-                 f"{row['force_rms_N']:.2f}",
-                 f"{row['max_tilt_deg']:.3f}", f"{row['max_slip_m'] * 1e3:.3f} mm",
-                 f"{row['peak_torque_Nm']:.1f}", f"{row['infeasible_time_s']:.2f}",
-                 f"{row['real_time_factor']:.2f}"]
+        cells = [_metric_cell(key, row[key]) for key in METRICS]
         lines.append(f"| {name}{status} | " + " | ".join(cells) + " |")
     lines += ["", "Columns: " + "; ".join(f"`{k}`: {v}" for k, v in METRICS.items()) + "."]
     lines += ["", "| controller | " + " | ".join(ESTIMATE_METRICS) + " |",

@@ -34,6 +34,11 @@ def test_compare_writes_every_controller_with_exactly_the_metric_keys(tmp_path, 
     assert rows["computed_torque_true"]["foot_rms_m"] < rows["computed_torque"]["foot_rms_m"]
     for name in ("comparison.md", "comparison_tracking.png", "comparison_forces.png"):
         assert (out_dir / name).stat().st_size > 0
+    # Every table row has a cell under each header, the metrics' in their order.
+    table = [line for line in (out_dir / "comparison.md").read_text().splitlines()
+             if line.startswith("|")]
+    assert table[0] == "| controller | " + " | ".join(METRICS) + " |"
+    assert all(line.count("|") == table[0].count("|") for line in table[2:len(rows) + 2])
     assert "computed_torque_true" in capsys.readouterr().out
 
 

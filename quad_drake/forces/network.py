@@ -75,8 +75,9 @@ CLOSED_LOOP_GAIN = 500.0
 # (docs/design.md); at three quarters `crawl_slope` loses a foot at 16.5 s.
 METRIC_GAIN_SCALE = 0.5
 # ForceOptimizerConfig.horizontal_weight off level ground: on
-# `crawl_slope_down` 1 slides from 10.5 s, 4 and 16 walk it (slip 1.4 and
-# 0.7 mm); 16 also halves `crawl_slope`'s slip (docs/results.md).
+# `crawl_slope_down` 1 slides from 10.5 s, 16 walks it (slip 1.4 mm; 4 and
+# 16 both walked it at the metric network's full gain); 16 also halves
+# `crawl_slope`'s slip (docs/results.md).
 TERRAIN_HORIZONTAL_WEIGHT = 16.0
 
 

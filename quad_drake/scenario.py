@@ -144,7 +144,8 @@ class Scenario:
     # rounded the same way.
     recording_rate: float = 32.0
     # The run stops early ("fell") when the trunk frame's origin drops
-    # below this (m); unset: half the robot's stance height.
+    # below this height over the true terrain under it (m); unset: half
+    # the robot's stance height.
     fall_height: float | None = None
     # The run stops early ("infeasible", naming the cause) when the desired
     # wrench stays unresistible by the stance feet longer than this (s);

@@ -51,17 +51,19 @@ class RunMonitor:
     of a fall or a divergence does not depend on the machine's speed; no
     Python call per plant step): percent done and real-time factor, at most
     a few times a second; a NaN or ±inf in a continuous state or a logged
-    signal (``diverged``); the trunk's fall (``fell_at``); SIGINT or
-    SIGTERM (``signalled``)."""
+    signal (``diverged``); the trunk's fall (``fell_at``: its origin below
+    ``fall_height`` over the true ``terrain`` under it); SIGINT or SIGTERM
+    (``signalled``)."""
 
     def __init__(self, built, name, duration, stream, fall_height, check_period,
-                 infeasible_after=math.inf):
+                 infeasible_after=math.inf, terrain=None):
         self._built = built
         self._station = built.station
         self._name = name
         self._duration = duration
         self._stream = stream
         self._fall_height = fall_height
+        self._terrain = terrain
         self.check_period = check_period
         self._start = time.perf_counter()
         self._next_print = self._start
@@ -133,7 +135,7 @@ class RunMonitor:
         station = self._station
         p_WB = station.GetOutputPort("p_WB").Eval(
             station.GetMyContextFromRoot(root_context))
-        if p_WB[2] < self._fall_height:
+        if trunk_fell(p_WB, self._terrain, self._fall_height):
             self.fell_at = t
             return True
         if self._infeasible_after < math.inf and self._check_feasible(root_context, t):
@@ -149,6 +151,13 @@ class RunMonitor:
                     f"real-time factor {rtf:5.2f}")
                 self._stream.flush()
         return False
+
+
+def trunk_fell(p_WB, terrain, fall_height) -> bool:
+    """Whether the trunk frame's origin p_WB (m) is below ``fall_height``
+    (m) over the true ``terrain`` under it (None: the plane z = 0)."""
+    ground = 0.0 if terrain is None else terrain.height_at(p_WB[:2])
+    return p_WB[2] - ground < fall_height
 
 
 def advance_checked(simulator, monitor: RunMonitor, duration):
@@ -279,7 +288,8 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
                         progress_stream, scenario.fall_height_m(),
                         check_period=scenario.period_of(scenario.log_rate),
                         infeasible_after=(math.inf if scenario.infeasible_after is None
-                                          else scenario.infeasible_after))
+                                          else scenario.infeasible_after),
+                        terrain=scenario.terrain)
     status = "completed"
     wall_start = time.perf_counter()
     # Ctrl-C (also for a run started in the background, where the shell
@@ -295,8 +305,8 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
         if monitor.stop_status is not None:
             status = monitor.stop_status
         elif monitor.fell_at is not None:
-            status = (f"stopped: trunk fell below {scenario.fall_height_m()} m "
-                      f"at t = {monitor.fell_at:.3f} s")
+            status = (f"stopped: trunk fell below {scenario.fall_height_m()} m over the "
+                      f"ground at t = {monitor.fell_at:.3f} s")
         elif monitor.diverged is not None:
             message, t = monitor.diverged
             status = f"diverged: {message} at t = {t:.4f} s"

@@ -1,6 +1,8 @@
 """The crawl: its plan (schedule, CoM margin, swing and load profiles), the
 load weights, the load-bounded force problem, and one cycle in closed loop."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
@@ -266,3 +268,93 @@ def test_the_push_observer_does_not_read_a_swinging_leg_as_a_push(one_cycle):
     three = (logs["contact_planned"].sum(axis=1) == 3) & (logs["t"] > 1.0)
     rms = np.sqrt(np.mean(logs["w_ext_error"][three] ** 2, axis=0))
     assert np.all(rms[:3] <= 3.0) and np.all(rms[3:] <= 6.0), rms
+
+
+def _searched_motion(name, recentre_time=None):
+    """(plan, CrawlMotion, simulator, context) of ``name``'s crawl, its
+    contact input fixed to every foot down."""
+    from quad_drake.motion.crawl import CrawlMotion
+    scenario = named_scenario(name)
+    motion = scenario.motion if recentre_time is None else dataclasses.replace(
+        scenario.motion, search_recentre_time=recentre_time)
+    plan = CrawlPlan(motion, scenario.belief())
+    system = CrawlMotion(plan, 0.005)
+    simulator = Simulator(system)
+    context = simulator.get_mutable_context()
+    system.contact_input.FixValue(context, np.ones(NUM_LEGS))
+    return plan, system, simulator, context
+
+
+@pytest.mark.parametrize("name, recentred", [("crawl_steps", True), ("crawl", False)])
+def test_a_late_touchdown_is_searched_for_and_the_trunk_keeps_its_height(name, recentred):
+    """A foot measured up 0.1 s past its planned touchdown: its target
+    moves down at search_speed and stays there once the foot is down; off
+    the plane z = 0 the mean held offset m is taken out of every foot's
+    target over τ = 0.3 s (m = δ/4 (1 − e^(−t/τ)) with the other three at
+    0),
+    on it the offset is held as is (the flat crawl as it was)."""
+    plan, system, simulator, context = _searched_motion(name)
+    step = plan.steps[4]
+    down = np.ones(NUM_LEGS)
+    simulator.AdvanceTo(step.touchdown)
+    down[step.leg] = 0.0
+    system.contact_input.FixValue(context, down)
+    simulator.AdvanceTo(step.touchdown + 0.1)
+    depth = context.get_discrete_state(0).value()[step.leg]
+    assert depth == pytest.approx(0.1 * plan.config.search_speed, rel=0.06)
+    system.contact_input.FixValue(context, np.ones(NUM_LEGS))
+    held = step.touchdown + 0.1 + 0.15
+    # The other three stay planned down meanwhile.
+    assert all(other.lift_off > held or other.touchdown < step.touchdown
+               for other in plan.steps if other is not step)
+    simulator.AdvanceTo(held)
+    assert context.get_discrete_state(0).value()[step.leg] == depth
+    x = system.x_des_output.Eval(context)[:12].reshape(NUM_LEGS, 3)
+    planned = plan.sample(held).x.reshape(NUM_LEGS, 3)
+    tau = plan.recentre_time
+    common = depth / NUM_LEGS * (1 - np.exp(-0.15 / tau)) if recentred else 0.0
+    assert tau == (pytest.approx(0.3) if recentred else np.inf)
+    others = [leg for leg in range(NUM_LEGS) if leg != step.leg]
+    # Euler steps of 5 ms against the exponential: within 3 % of m.
+    assert x[others, 2] - planned[others, 2] == pytest.approx(
+        np.full(3, common), abs=0.03 * depth / NUM_LEGS)
+    assert x[step.leg, 2] - planned[step.leg, 2] == pytest.approx(
+        common - depth, abs=0.03 * depth / NUM_LEGS)
+
+
+def test_the_plan_rolls_a_stance_foot_as_its_shank_turns():
+    """Off the plane z = 0 a stance foot's planned centre moves by
+    r (Δφ × n), Δφ the rotation vector of its foot body (R_x(q1) R_y(q2 +
+    q3) on the level trunk) since touchdown, from the joint angles of the
+    believed lengths; on it the centre stays on its foothold."""
+    from pydrake.math import RotationMatrix
+    from pydrake.common.eigen_geometry import AngleAxis
+    scenario = named_scenario("crawl_slope")
+    plan = CrawlPlan(scenario.motion, scenario.belief())
+    r = scenario.belief().foot_radius
+    step, after = plan.steps[4], plan.steps[8]
+    assert after.leg == step.leg
+    n = np.asarray(scenario.believed_ground().normal_at(step.p_to[:2]))
+
+    def foot_rotation(t):
+        p_B = plan.trunk_P(t)[0]
+        feet = plan.feet_P(t)[0]
+        q = plan._leg_joint_angles((feet - p_B - plan._p_BH)[None],
+                                   scenario.belief().stance_joint_positions()[None])[0]
+        q1, q2, q3 = q[3 * step.leg:3 * step.leg + 3]
+        return (RotationMatrix.MakeXRotation(q1) @ RotationMatrix.MakeYRotation(q2 + q3))
+
+    start = foot_rotation(step.touchdown)
+    for t in np.linspace(step.touchdown, after.lift_off, 5)[1:]:
+        turn = AngleAxis((foot_rotation(t) @ start.inverse()).matrix())
+        expected = step.p_to + r * np.cross(turn.angle() * turn.axis(), n)
+        rolled = plan.feet_P(t)[0][step.leg]
+        assert np.linalg.norm(rolled - step.p_to) > 1e-3  # millimetres of rolling
+        # To 5 % of the rolling (measured 3 %): the plan's joint angles
+        # are those of the centres not rolled, and the angle is
+        # integrated on the grid.
+        assert np.linalg.norm(rolled - expected) < 0.05 * np.linalg.norm(rolled - step.p_to)
+    flat = CrawlPlan(named_scenario("crawl").motion, named_scenario("crawl").belief())
+    first = flat.steps[4]
+    for t in np.linspace(first.touchdown, flat.steps[8].lift_off, 5):
+        assert np.array_equal(flat.feet_P(t)[0][first.leg], first.p_to)

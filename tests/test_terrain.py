@@ -319,6 +319,29 @@ def test_crawl_slope_walks_up_and_down_its_three_cycles(name):
     assert np.degrees(np.abs(result.logs["rpy_WB"][:, :2]).max()) < 3.0
 
 
+@pytest.mark.parametrize("name", ["crawl_steps", "a1_crawl_steps"])
+def test_crawl_steps_climbs_every_tread_and_keeps_to_its_path(name):
+    """Up three steps, every foot ends on the top tread (the true feet),
+    without a fall or a slip of 1 cm, the trunk within 1 % of the distance
+    of its planned path. It holds only with the plan's two corrections off the plane z = 0
+    (``Crawl.foot_rolling``, ``search_recentre_time``): with the feet's
+    centres held still the trunk runs 6 cm (2 %) ahead of its path, a foot lands
+    on a riser's edge and the paper robot stops at 25 s; with the search's
+    offsets held, the trunk rises 1.4 cm above it (docs/results.md)."""
+    from quad_drake.analysis.metrics import max_slip
+    scenario, result = simulated(name)
+    assert result.status == "completed"
+    terrain, logs = scenario.terrain, result.logs
+    feet = logs["p_WF"][-1].reshape(4, 3)
+    assert [terrain.tread_at(p[0]) for p in feet] == [terrain.count] * 4
+    assert np.all(feet[:, 2] == pytest.approx(terrain.count * terrain.rise
+                                              + scenario.belief().foot_radius, abs=1e-3))
+    assert max_slip(logs) < 0.01
+    # Measured: 0.7 % (2.0 cm) behind on the paper robot, 0.9 % on the A1.
+    distance = _plan(name)[1].distance
+    assert np.abs(logs["p_WB"] - logs["p_WB_des"]).max() < 0.01 * distance
+
+
 @pytest.mark.parametrize("fields, heading, expected", [
     # The pyramid along a tangent: tan α = μ/√2; the cone as the project
     # writes it (radius μ/√2) at any heading; 8 facets: tan α = μ cos 22.5°.
@@ -362,3 +385,15 @@ def test_the_slope_limit_command_prints_each_polyhedrons_limit(capsys):
     table = capsys.readouterr().out
     assert "| 90 | pyramid (4 facets) | 22.99 | 22.75 |" in table
     assert table.count("\n| 90 |") == 3
+
+
+def test_a_fall_is_measured_over_the_ground_under_the_trunk():
+    """Down a 10° slope the trunk is 0.5 m lower after 2.8 m: still standing
+    there, fallen only when low over the ground beneath it."""
+    from quad_drake.simulation import trunk_fell
+    slope = Slope(10.0, 180.0)
+    ground = slope.height_at([2.8, 0.0])
+    assert ground == pytest.approx(-2.8 * math.tan(math.radians(10.0)))
+    assert not trunk_fell(np.array([2.8, 0.0, ground + 0.9]), slope, 0.5)
+    assert trunk_fell(np.array([2.8, 0.0, ground + 0.4]), slope, 0.5)
+    assert trunk_fell(np.array([2.8, 0.0, 0.4]), None, 0.5)

@@ -64,6 +64,9 @@ MARGIN_BUFFER = 0.005
 # trunk wider (33 cm at 100, 1), a heavier lateral one makes it surge.
 LAG_WEIGHT = 10.0
 LATERAL_WEIGHT = 10.0
+# The touchdown search's recentring time constant off the plane z = 0 on
+# the paper robot (s; ``Crawl.search_recentre_time``).
+RECENTRE_TIME = 0.3
 
 
 @dataclass
@@ -111,6 +114,21 @@ class Crawl:
     # On steps, a foothold's least distance from a step edge beyond the foot
     # radius (m); 0.05.
     edge_margin: float | None = None
+    # The trunk keeps its planned height over the feet the search found:
+    # the mean offset of the stance feet that hold one is taken out of every
+    # foot's target with this time constant (s; .inf: never). Held as they
+    # are, a late touchdown's offset lifts the trunk for good, and a lifted
+    # trunk makes the next touchdown late (measured: 1.4 cm up three steps).
+    search_recentre_time: float | None = None
+    # A stance foot's sphere rolls on the ground as its shank turns: its
+    # centre moves by r ∫ ω × n dt (ω the foot's angular velocity, n the
+    # ground's normal). True: the plan moves each stance foot's centre so,
+    # and the trunk keeps to its path; false: the plan holds the centres
+    # still, and the trunk runs ahead of its path by the rolling (≈ 3 % of
+    # the distance for the paper robot, 6 cm up three steps).
+    foot_rolling: bool | None = None
+    # Unset, both corrections are on off the plane z = 0 (recentring over
+    # 0.3 s) and off on it, where the crawl's results stay as they were.
 
     def validate(self):
         """Raises ValueError naming the first unusable field (unset fields
@@ -120,6 +138,9 @@ class Crawl:
             value = getattr(self, name)
             if value is not None and not (np.isfinite(value) and value > 0):
                 raise ValueError(f"{name}: must be a finite number > 0, got {value}")
+        if self.search_recentre_time is not None and not self.search_recentre_time > 0:
+            raise ValueError(f"search_recentre_time: must be > 0 (.inf: never), got "
+                             f"{self.search_recentre_time}")
         if not 0.75 < self.duty_factor < 1.0:
             raise ValueError(f"duty_factor: must lie in (0.75, 1) so that four-leg "
                              f"phases exist, got {self.duty_factor}")
@@ -215,8 +236,18 @@ class CrawlPlan:
         self.steps = self._schedule(T)
         self.end_time = self.steps[-1].touchdown + T / 2
         self._com = NominalCom(nominal)
+        self._rolling = None
         self._trunk_z = self._plan_height()
         self._trunk = self._plan_trunk()
+        on_terrain = self._terrain is not None
+        if on_terrain if config.foot_rolling is None else config.foot_rolling:
+            self._rolling = self._plan_rolling()
+        # The touchdown search's recentring time constant (s; inf: never).
+        self.recentre_time = (config.search_recentre_time
+                              if config.search_recentre_time is not None
+                              else RECENTRE_TIME * Similarity.of(
+                                  nominal.description).factor((0, 0, 1))
+                              if on_terrain else np.inf)
 
     # -- the schedule --------------------------------------------------------
 
@@ -455,6 +486,43 @@ class CrawlPlan:
                 "lengthen the cycle (step_length / forward_speed)")
         return result.GetSolution(p)
 
+    def _plan_rolling(self):
+        """Each foot's rolled centre displacement r ∫ ω × n dt accumulated
+        over its planned stances (held through its swings), on the grid:
+        ω of the foot body (R_x(q1) R_y(q2 + q3) on a level trunk) from the
+        believed lengths' joint angles along the plan, n the believed
+        ground's normal at the foothold (a first-order hold, (4, 3) per
+        time)."""
+        times = self._grid()
+        feet = np.array([self.feet_P(t)[0] for t in times])
+        contact = np.array([self.footholds_at(t)[1] for t in times])
+        p_B = np.array([self.trunk_P(t)[0] for t in times])
+        q = self._leg_joint_angles(feet - p_B[:, None, :] - self._p_BH[None],
+                                   np.tile(self._nominal.stance_joint_positions(),
+                                           (len(times), 1))).reshape(-1, NUM_LEGS, 3)
+        roll, pitch = q[:, :, 0], q[:, :, 1] + q[:, :, 2]
+        q1 = 0.5 * (roll[1:] + roll[:-1])
+        turn = (np.diff(roll, axis=0)[..., None] * [1.0, 0.0, 0.0]
+                + np.diff(pitch, axis=0)[..., None]
+                * np.stack([np.zeros_like(q1), np.cos(q1), np.sin(q1)], axis=-1))
+        normal = np.array([[self._normal(f) for f in row] for row in feet[:-1]])
+        steps = self._foot_radius * np.cross(turn, normal) * (
+            contact[1:] * contact[:-1])[..., None]
+        total = np.concatenate([np.zeros((1, NUM_LEGS, 3)), np.cumsum(steps, axis=0)])
+        return PiecewisePolynomial.FirstOrderHold(times, total.reshape(len(times), -1).T)
+
+    def _normal(self, p):
+        return (np.array([0.0, 0.0, 1.0]) if self._terrain is None
+                else np.asarray(self._terrain.normal_at(p[:2]), float))
+
+    def _rolled(self, t):
+        """(C(t) (4, 3), Ċ(t)) of the rolling table, held at its ends."""
+        traj = self._rolling
+        t = float(np.clip(t, traj.start_time(), traj.end_time()))
+        rate = (traj.EvalDerivative(t, 1)[:, 0].reshape(NUM_LEGS, 3)
+                if traj.start_time() < t < traj.end_time() else np.zeros((NUM_LEGS, 3)))
+        return traj.value(t)[:, 0].reshape(NUM_LEGS, 3), rate
+
     # -- evaluation ----------------------------------------------------------
 
     def trunk_P(self, t):
@@ -480,12 +548,26 @@ class CrawlPlan:
         contact (4) at t."""
         feet, contact = self.footholds_at(t)
         v, a = np.zeros((NUM_LEGS, 3)), np.zeros((NUM_LEGS, 3))
+        if self._rolling is not None:
+            # A stance foot's centre has rolled since its touchdown; a
+            # swing starts from where it rolled to.
+            rolled, rate = self._rolled(t)
+            since = np.full(NUM_LEGS, -np.inf)
+            for step in self.steps:
+                if step.touchdown <= t:
+                    since[step.leg] = step.touchdown
+            base = np.array([self._rolled(s)[0][leg] for leg, s in enumerate(since)])
+            feet += (rolled - base) * contact[:, None]
+            v += rate * contact[:, None]
         for step, tau, duration in self.swings_at(t):
             h = np.array([0.0, 0.0, step.rise])
             s, ds, dds = _quintic(tau)
             b, db, ddb = _bump(tau)
-            delta = step.p_to - step.p_from
-            feet[step.leg] = step.p_from + s * delta + b * h
+            p_from = step.p_from
+            if self._rolling is not None:
+                p_from = p_from + (rolled[step.leg] - base[step.leg])
+            delta = step.p_to - p_from
+            feet[step.leg] = p_from + s * delta + b * h
             v[step.leg] = (ds * delta + db * h) / duration
             a[step.leg] = (dds * delta + ddb * h) / duration**2
         return feet, v, a, contact
@@ -540,13 +622,16 @@ class CrawlMotion(MotionSource):
     ground: its target moves down at ``search_speed`` up to
     ``search_depth`` below the foothold, and stays where the foot touched;
     the next swing starts from there and fades the offset out. The offset
-    resets at each planned touchdown.
+    resets at each planned touchdown. The mean offset m of the stance feet
+    found down is taken out of every foot's target over the plan's
+    ``recentre_time`` (ṁ = (mean − m) / τ), so that the trunk keeps its
+    planned height over them.
 
     Input port:
       contact (4): 1 for a foot measured on the ground.
     Discrete state: [δ (4): each foot's search offset below its foothold
-    (m); searching (4): 1 while it is moving down], updated every
-    ``period`` s.
+    (m); searching (4): 1 while it is moving down; m (m); ṁ (m/s)],
+    updated every ``period`` s.
     """
 
     def __init__(self, plan: CrawlPlan, period):
@@ -556,7 +641,7 @@ class CrawlMotion(MotionSource):
 
     def _declare_feedback(self):
         self.contact_input = self.DeclareVectorInputPort("contact", NUM_LEGS)
-        self._search = self.DeclareDiscreteState(2 * NUM_LEGS)
+        self._search = self.DeclareDiscreteState(2 * NUM_LEGS + 2)
         self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
         return {self.discrete_state_ticket(self._search)}
 
@@ -577,13 +662,20 @@ class CrawlMotion(MotionSource):
             if not down[leg] and depth[leg] < c.search_depth:
                 depth[leg] = min(c.search_depth, depth[leg] + c.search_speed * self._period)
                 searching[leg] = 1.0
+        common, rate = state[2 * NUM_LEGS:]
+        held = planned & down & (searching < 0.5)
+        if np.isfinite(self.plan.recentre_time):
+            rate = ((float(np.mean(depth[held])) if held.any() else 0.0) - common) \
+                / self.plan.recentre_time
+            common += rate * self._period
         discrete_state.get_mutable_vector(self._search).SetFromVector(
-            np.concatenate([depth, searching]))
+            np.concatenate([depth, searching, [common, rate]]))
 
     def _x_des(self, context):
         sample = self.sample(context)
         state = context.get_discrete_state(self._search).value()
-        depth, searching = state[:NUM_LEGS], state[NUM_LEGS:]
+        depth, searching = state[:NUM_LEGS], state[NUM_LEGS:2 * NUM_LEGS]
+        common, common_rate = state[2 * NUM_LEGS:]
         x, xdot, xddot = sample.x.copy(), sample.xdot.copy(), sample.xddot.copy()
         z = 3 * np.arange(NUM_LEGS) + 2
         t = context.get_time()
@@ -594,7 +686,7 @@ class CrawlMotion(MotionSource):
             s, ds, dds = _quintic(tau)
             fade[step.leg], rate[step.leg] = 1 - s, -ds / duration
             curvature[step.leg] = -dds / duration**2
-        x[z] -= depth * fade
-        xdot[z] -= depth * rate + searching * self.plan.config.search_speed
+        x[z] -= depth * fade - common
+        xdot[z] -= depth * rate + searching * self.plan.config.search_speed - common_rate
         xddot[z] -= depth * curvature
         return x, xdot, xddot

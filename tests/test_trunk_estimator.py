@@ -17,6 +17,7 @@ H = 1e-3
 FEET_H = stance_feet_H(0.4, 0.03)
 # Each foot centre a foot radius above flat ground (m).
 GROUND = np.full(4, 0.03)
+NO_ROLLING = np.zeros((4, 3))
 
 
 def run_kernel(steps, gyro, accel, r_B, rdot_B=np.zeros((4, 3)), stance=np.ones(4),
@@ -24,7 +25,8 @@ def run_kernel(steps, gyro, accel, r_B, rdot_B=np.zeros((4, 3)), stance=np.ones(
     params = config.parameters()
     state = initial_state(r_B, GROUND, params, G) if state is None else state
     for _ in range(steps):
-        state = estimate_step(state, H, gyro, accel, r_B, rdot_B, stance, GROUND, G, params)
+        state = estimate_step(state, H, gyro, accel, r_B, rdot_B, stance, GROUND, G, params,
+                              NO_ROLLING)
     return state
 
 
@@ -66,7 +68,7 @@ def test_the_velocity_follows_the_legs_of_a_trunk_moving_over_still_feet():
         a = 1.0 if k < 200 else 0.0
         state = estimate_step(state, H, np.zeros(3), np.array([a, 0.0, G]),
                               r_B0 - [x, 0.0, 0.0], np.tile([-v, 0.0, 0.0], (4, 1)),
-                              np.ones(4), GROUND, G, params)
+                              np.ones(4), GROUND, G, params, NO_ROLLING)
         x, v = x + v * H + 0.5 * a * H * H, v + a * H
     np.testing.assert_allclose(state[_X + 3:_X + 6], [v, 0.0, 0.0], atol=2e-3)
     np.testing.assert_allclose(state[_X:_X + 3], [x, 0.0, 1.0], atol=2e-3)
@@ -119,5 +121,27 @@ def test_a_vibrating_trunk_s_attitude_is_not_biased_toward_level():
     for k in range(60000):
         shake = 6.0 * np.sin(2 * np.pi * 40.0 * k * H) * np.array([0.0, 1.0, 0.0])
         state = estimate_step(state, H, np.zeros(3), R_WB.T @ [0.0, 0.0, G] + shake,
-                              P_BH + FEET_H, np.zeros((4, 3)), np.ones(4), GROUND, G, params)
+                              P_BH + FEET_H, np.zeros((4, 3)), np.ones(4), GROUND, G, params,
+                              NO_ROLLING)
     assert rpy_of_quaternion(state[:4])[0] == pytest.approx(roll, abs=np.radians(0.1))
+
+
+def test_a_rolling_foot_moves_its_centre_not_the_trunk():
+    """A trunk at rest over feet whose centres roll forward at 0.02 m/s
+    (their sphere turning under a shank): told the rolling velocity, the
+    estimate stays at rest; held still, the feet read as the trunk moving
+    back at their speed."""
+    params = TrunkEstimator().parameters()
+    r_B0 = P_BH + FEET_H
+    roll = np.tile([0.02, 0.0, 0.0], (4, 1))
+    held, rolled = (initial_state(r_B0, GROUND, params, G) for _ in range(2))
+    for k in range(2000):
+        r_B = r_B0 + roll * k * H
+        rolled = estimate_step(rolled, H, np.zeros(3), np.array([0.0, 0.0, G]), r_B, roll,
+                               np.ones(4), GROUND, G, params, roll)
+        held = estimate_step(held, H, np.zeros(3), np.array([0.0, 0.0, G]), r_B, roll,
+                             np.ones(4), GROUND, G, params, NO_ROLLING)
+    # Over 2 s: within 0.1 mm and 1 µm/s of rest, against 4 cm and 0.02 m/s.
+    assert np.abs(rolled[13:15]).max() < 1e-4 and np.abs(rolled[16:19]).max() < 1e-6
+    assert held[13] == pytest.approx(-0.04, rel=0.1)
+    assert held[16] == pytest.approx(-0.02, rel=0.05)

@@ -29,7 +29,14 @@ plant):
   but its velocity and height are inflated by ``swing_inflation`` and its
   position becomes a random walk of ``foot_swing_std``. The horizontal
   position is observable only relative to the feet: it drifts as the feet
-  are re-placed (reported per metre walked). With diagonal noise the 28
+  are re-placed (reported per metre walked). A foot's sphere rolls on the
+  ground as its shank turns (``foot_rolling``): its centre then moves at
+  v_WF = ω_WF × r n (ω_WF the foot's angular velocity, from the gyro and the
+  joint rates: the ab/ad rate about x, the pitch and knee rates about the
+  rotated y; n the believed ground's normal), which the prediction adds to
+  each foot on the ground and its velocity measurement to v_WB; held still,
+  the rolling reads as the trunk moving back (≈ 3 % of the distance walked
+  by the paper robot). With diagonal noise the 28
   measurements are applied one at a time (the same estimate as the batch
   update, without a 28 × 28 inverse).
 
@@ -78,6 +85,10 @@ class TrunkEstimator:
     foot_height_std: float = 0.005
     # Factor on the velocity and height variances of a foot flagged up.
     swing_inflation: float = 1.0e4
+    # Whether a foot on the ground rolls (module docstring); unset: off
+    # the plane z = 0, where the crawl's plan rolls its feet too
+    # (``Crawl.foot_rolling``), and not on it (the estimates as they were).
+    foot_rolling: bool | None = None
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
@@ -139,13 +150,15 @@ def _scalar_update(x, P, i, j, ci, cj, y, variance):
 
 
 @numba.njit(cache=True)
-def estimate_step(state, h, gyro, accel, r_B, rdot_B, stance, ground, gravity, params):
+def estimate_step(state, h, gyro, accel, r_B, rdot_B, stance, ground, gravity, params,
+                  v_roll):
     """The estimator's state after one step of ``h`` s (module docstring):
     the gyro (rad/s) and accelerometer (m/s²) in the trunk frame, the feet
     r_B = p_BH + x_foot (4, 3, m) and their rates (4, 3, m/s) in the trunk
     frame, the contact flags (4), each foot centre's height on the ground
     below it (4, m; the foot radius on flat ground) and g;
-    ``TrunkEstimator.parameters()``. Compiled."""
+    ``TrunkEstimator.parameters()``; each foot's rolling velocity in the
+    world (4, 3, m/s; zero without rolling). Compiled."""
     kp, ki, gate, accel_std, stance_std, swing_std = params[:6]
     position_std, velocity_std, height_std, inflation, filter_s = params[6:11]
     out = state.copy()
@@ -213,11 +226,15 @@ def estimate_step(state, h, gyro, accel, r_B, rdot_B, stance, ground, gravity, p
         walk = stance_std if stance[foot] > 0.5 else swing_std
         for k in range(3):
             P[6 + 3 * foot + k, 6 + 3 * foot + k] += walk ** 2 * h
+            if stance[foot] > 0.5:
+                x[6 + 3 * foot + k] += h * v_roll[foot, k]
 
     # The feet's measurements, one at a time.
     for foot in range(4):
         r_W = _rotate(R, r_B[foot])
         v_W = -_rotate(R, _cross(omega, r_B[foot]) + rdot_B[foot])
+        if stance[foot] > 0.5:
+            v_W += v_roll[foot]
         scale = 1.0 if stance[foot] > 0.5 else inflation
         for k in range(3):
             _scalar_update(x, P, 6 + 3 * foot + k, k, 1.0, -1.0, r_W[k], position_std ** 2)
@@ -271,6 +288,8 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
       x_foot (m), xdot_foot (m/s): the feet in the hip frames (12 each), as
         the belief's foot sensing gives them.
       contact (4): the belief's contact flags.
+      q (rad), v (rad/s): the joint encoders (12 each), read only where the
+        feet roll.
     Output ports (the estimate after the last plant step):
       p_WB_est (m): the trunk frame origin in the world (3).
       v_WB_est (m/s): its velocity in the world (3).
@@ -292,11 +311,16 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
         self._flat_ground = np.full(NUM_LEGS, self._foot_radius)
         self._p_BH = nominal.p_BH()
         self._gravity = float(nominal.gravity)
+        self._rolling = (self._terrain is not None if config.foot_rolling is None
+                         else bool(config.foot_rolling))
+        self._no_rolling = np.zeros((NUM_LEGS, 3))
         self.omega_B_input = self.DeclareVectorInputPort("omega_B", 3)
         self.accel_B_input = self.DeclareVectorInputPort("accel_B", 3)
         self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
         self.xdot_foot_input = self.DeclareVectorInputPort("xdot_foot", NUM_JOINTS)
         self.contact_input = self.DeclareVectorInputPort("contact", NUM_LEGS)
+        self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
+        self.v_input = self.DeclareVectorInputPort("v", NUM_JOINTS)
         self._state_index = self.DeclareDiscreteState(STATE_SIZE)
         self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
         self.DeclareInitializationDiscreteUpdateEvent(self._initialize)
@@ -335,12 +359,25 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
             return self._flat_ground
         return foot_centre_heights(self._terrain, p_WF[:, :2], self._foot_radius)
 
+    def _rolling_velocities(self, context, state, p_WF):
+        """Each foot's v_WF = ω_WF × r n (4, 3, m/s; module docstring)."""
+        if not self._rolling:
+            return self._no_rolling
+        q = self.q_input.Eval(context).reshape(NUM_LEGS, 3)
+        qdot = self.v_input.Eval(context).reshape(NUM_LEGS, 3)
+        omega_B = self.omega_B_input.Eval(context) - state[_BIAS:_BIAS + 3]
+        omega_leg = (qdot[:, :1] * [1.0, 0.0, 0.0] + (qdot[:, 1:2] + qdot[:, 2:3])
+                     * np.column_stack([np.zeros(NUM_LEGS), np.cos(q[:, 0]), np.sin(q[:, 0])]))
+        omega_W = (omega_B + omega_leg) @ trunk_rotation(state[_Q:_Q + 4]).T
+        normals = np.array([self._terrain.normal_at(p[:2]) for p in p_WF])
+        return self._foot_radius * np.cross(omega_W, normals)
+
     def _update(self, context, discrete_state):
         r_B, rdot_B = self._feet_B(context)
         state = context.get_discrete_state(self._state_index).value()
+        p_WF = state[_X + 6:_X + 18].reshape(NUM_LEGS, 3)
         discrete_state.set_value(estimate_step(
             state, self._period,
             self.omega_B_input.Eval(context), self.accel_B_input.Eval(context),
-            r_B, rdot_B, self.contact_input.Eval(context),
-            self._ground(state[_X + 6:_X + 18].reshape(NUM_LEGS, 3)),
-            self._gravity, self._params))
+            r_B, rdot_B, self.contact_input.Eval(context), self._ground(p_WF),
+            self._gravity, self._params, self._rolling_velocities(context, state, p_WF)))

@@ -242,7 +242,6 @@ class CrawlPlan:
         on_terrain = self._terrain is not None
         if on_terrain if config.foot_rolling is None else config.foot_rolling:
             self._rolling = self._plan_rolling()
-            self.steps = self._rolled_steps()
         # The touchdown search's recentring time constant (s; inf: never).
         self.recentre_time = (config.search_recentre_time
                               if config.search_recentre_time is not None
@@ -512,19 +511,6 @@ class CrawlPlan:
         total = np.concatenate([np.zeros((1, NUM_LEGS, 3)), np.cumsum(steps, axis=0)])
         return PiecewisePolynomial.FirstOrderHold(times, total.reshape(len(times), -1).T)
 
-    def _rolled_steps(self):
-        """The steps with each swing from where its foot rolled to, its
-        rise planned from there."""
-        steps, since = [], {}
-        for step in self.steps:
-            start = since.get(step.leg, self.config.start_time)
-            p_from = step.p_from + (self._rolled(step.lift_off)[0][step.leg]
-                                    - self._rolled(start)[0][step.leg])
-            rise = step.rise if self._terrain is None else self._on_ground(p_from, step.p_to)[1]
-            steps.append(Step(step.leg, step.lift_off, step.touchdown, p_from, step.p_to, rise))
-            since[step.leg] = step.touchdown
-        return steps
-
     def _normal(self, p):
         return (np.array([0.0, 0.0, 1.0]) if self._terrain is None
                 else np.asarray(self._terrain.normal_at(p[:2]), float))
@@ -563,8 +549,8 @@ class CrawlPlan:
         feet, contact = self.footholds_at(t)
         v, a = np.zeros((NUM_LEGS, 3)), np.zeros((NUM_LEGS, 3))
         if self._rolling is not None:
-            # A stance foot's centre has rolled since its touchdown (its
-            # next swing starts there: ``_rolled_steps``).
+            # A stance foot's centre has rolled since its touchdown; a
+            # swing starts from where it rolled to.
             rolled, rate = self._rolled(t)
             since = np.full(NUM_LEGS, -np.inf)
             for step in self.steps:
@@ -577,8 +563,11 @@ class CrawlPlan:
             h = np.array([0.0, 0.0, step.rise])
             s, ds, dds = _quintic(tau)
             b, db, ddb = _bump(tau)
-            delta = step.p_to - step.p_from
-            feet[step.leg] = step.p_from + s * delta + b * h
+            p_from = step.p_from
+            if self._rolling is not None:
+                p_from = p_from + (rolled[step.leg] - base[step.leg])
+            delta = step.p_to - p_from
+            feet[step.leg] = p_from + s * delta + b * h
             v[step.leg] = (ds * delta + db * h) / duration
             a[step.leg] = (dds * delta + ddb * h) / duration**2
         return feet, v, a, contact

@@ -274,6 +274,8 @@ def test_the_crawls_footholds_lie_on_the_believed_surface_off_the_edges(name):
 
 @pytest.mark.parametrize("name", ["crawl_slope", "crawl_steps", "a1_crawl_steps"])
 def test_a_swing_stays_above_the_ground_as_a_swing_over_flat_ground_does(name):
+    """From where its foot rolled to (its rise planned from there), every
+    swing clears the ground by b(τ) step_height all along."""
     from quad_drake.motion.crawl import _bump
     scenario, plan = _plan(name)
     terrain, r = scenario.believed_ground(), scenario.belief().foot_radius
@@ -287,6 +289,23 @@ def test_a_swing_stays_above_the_ground_as_a_swing_over_flat_ground_does(name):
             reach = (-r, 0.0, r) if isinstance(terrain, Steps) else (0.0,)
             rest = max(foot_centre_heights(terrain, [p[:2] + [dx, 0.0]], r)[0] for dx in reach)
             assert p[2] - rest >= _bump(tau)[0] * h - 1e-9
+
+
+@pytest.mark.parametrize("name", ["crawl_steps", "a1_crawl_steps"])
+def test_a_foot_rolls_toward_no_edge_past_its_clearance(name):
+    """A foothold behind a riser is placed back by the roll of its stance:
+    where the foot lifts (rolled), it is still the foot radius plus the
+    edge margin from every edge, to 0.2 mm (the roll of the second plan
+    against the first's)."""
+    scenario, plan = _plan(name)
+    clearance = scenario.belief().foot_radius + plan.config.edge_margin
+    edges = scenario.believed_ground().edges()
+    # Every swing but the first of each leg starts rolled by millimetres.
+    rolls = [np.linalg.norm(step.p_from - plan.footholds_at(step.lift_off - 1e-6)[0][step.leg])
+             for step in plan.steps]
+    assert sum(roll > 1e-3 for roll in rolls) >= len(rolls) - 4
+    for step in plan.steps:
+        assert min(abs(step.p_from[0] - e) for e in edges) >= clearance - 2e-4
 
 
 def test_the_trunk_height_follows_the_footholds_and_the_flat_plan_is_level():

@@ -233,15 +233,19 @@ class CrawlPlan:
         # Foot centres of the stance in the plan frame: the trunk at the origin
         # at the stance height.
         self._stance_P = self._p_BH + nominal.stance_feet_H() + [0.0, 0.0, self._height]
-        self.steps = self._schedule(T)
-        self.end_time = self.steps[-1].touchdown + T / 2
         self._com = NominalCom(nominal)
-        self._rolling = None
-        self._trunk_z = self._plan_height()
-        self._trunk = self._plan_trunk()
+        self._plan(T)
         on_terrain = self._terrain is not None
         if on_terrain if config.foot_rolling is None else config.foot_rolling:
+            # Each foot rolls forward over its stance: a foothold behind a
+            # step edge is placed back by its roll (from a first plan) so
+            # that it keeps its clearance until it lifts, and each swing
+            # starts where its foot rolled to.
             self._rolling = self._plan_rolling()
+            if getattr(self._terrain, "edges", None) is not None:
+                self._plan(T, self._stance_rolls())
+                self._rolling = self._plan_rolling()
+            self.steps = self._rolled_steps()
         # The touchdown search's recentring time constant (s; inf: never).
         self.recentre_time = (config.search_recentre_time
                               if config.search_recentre_time is not None
@@ -268,7 +272,39 @@ class CrawlPlan:
         short = 2 * c.load_ramp
         return (4 * c.duty_factor - 3) * T / 2 - short, short, (1 - c.duty_factor) * T
 
-    def _schedule(self, T):
+    def _plan(self, T, rolls=None):
+        """The steps, the trunk's height and path (``rolls``: each step's
+        roll over the stance after it, ``_stance_rolls``)."""
+        self._rolling = None
+        self.steps = self._schedule(T, rolls)
+        self.end_time = self.steps[-1].touchdown + T / 2
+        self._trunk_z = self._plan_height()
+        self._trunk = self._plan_trunk()
+
+    def _stance_rolls(self):
+        """Each step's roll (4, 3 per step, m) over the stance after its
+        touchdown, to the leg's next lift-off (or the plan's end)."""
+        rolls = []
+        for j, step in enumerate(self.steps):
+            after = next((s.lift_off for s in self.steps[j + 1:] if s.leg == step.leg),
+                         self.end_time)
+            rolls.append(self._rolled(after)[0][step.leg] - self._rolled(step.touchdown)[0][step.leg])
+        return rolls
+
+    def _rolled_steps(self):
+        """The steps with each swing from where its foot rolled to, its
+        rise planned from there."""
+        steps, since = [], {}
+        for step in self.steps:
+            start = since.get(step.leg, self.config.start_time)
+            p_from = step.p_from + (self._rolled(step.lift_off)[0][step.leg]
+                                    - self._rolled(start)[0][step.leg])
+            rise = step.rise if self._terrain is None else self._on_ground(p_from, step.p_to)[1]
+            steps.append(Step(step.leg, step.lift_off, step.touchdown, p_from, step.p_to, rise))
+            since[step.leg] = step.touchdown
+        return steps
+
+    def _schedule(self, T, rolls=None):
         c = self.config
         long, short, swing = self.phases()
         # Lift-off of each slot of a cycle after the cycle's start.
@@ -292,7 +328,8 @@ class CrawlPlan:
             p_to = self._stance_P[leg] + [ahead, 0.0, 0.0]
             rise = c.step_height
             if self._terrain is not None:
-                p_to, rise = self._on_ground(feet[leg], p_to)
+                p_to, rise = self._on_ground(
+                    feet[leg], p_to, 0.0 if rolls is None else rolls[len(steps)][0])
             steps.append(Step(leg, lift_off, lift_off + swing, feet[leg].copy(), p_to, rise))
             feet[leg] = p_to
         return steps
@@ -302,17 +339,19 @@ class CrawlPlan:
         above ``p_xy``."""
         return float(foot_centre_heights(self._terrain, [p_xy], self._foot_radius)[0])
 
-    def _on_ground(self, p_from, p_to):
+    def _on_ground(self, p_from, p_to, roll=0.0):
         """(the foothold ``p_to`` moved off the step edges and onto the
-        believed surface, the swing's rise from ``p_from``)."""
+        believed surface, the swing's rise from ``p_from``); ``roll`` (m)
+        the foot's roll along x over its coming stance, kept too."""
         c = self.config
         p_to = p_to.copy()
         edges = getattr(self._terrain, "edges", lambda: ())()
         clearance = self._foot_radius + c.edge_margin
+        behind, ahead = clearance + max(roll, 0.0), clearance + max(-roll, 0.0)
         for edge in edges:
-            if abs(p_to[0] - edge) < clearance:
+            if edge - behind < p_to[0] < edge + ahead:
                 # The nearer tread; ahead on a tie.
-                p_to[0] = edge - clearance if p_to[0] < edge else edge + clearance
+                p_to[0] = edge - behind if p_to[0] < edge else edge + ahead
         p_to[2] = self._ground(p_to[:2])
         # The rise that keeps the foot at least as high above the ground,
         # all along the swing, as a swing over flat ground is (b(τ)
@@ -549,8 +588,8 @@ class CrawlPlan:
         feet, contact = self.footholds_at(t)
         v, a = np.zeros((NUM_LEGS, 3)), np.zeros((NUM_LEGS, 3))
         if self._rolling is not None:
-            # A stance foot's centre has rolled since its touchdown; a
-            # swing starts from where it rolled to.
+            # A stance foot's centre has rolled since its touchdown (its
+            # next swing starts there: ``_rolled_steps``).
             rolled, rate = self._rolled(t)
             since = np.full(NUM_LEGS, -np.inf)
             for step in self.steps:
@@ -563,11 +602,8 @@ class CrawlPlan:
             h = np.array([0.0, 0.0, step.rise])
             s, ds, dds = _quintic(tau)
             b, db, ddb = _bump(tau)
-            p_from = step.p_from
-            if self._rolling is not None:
-                p_from = p_from + (rolled[step.leg] - base[step.leg])
-            delta = step.p_to - p_from
-            feet[step.leg] = p_from + s * delta + b * h
+            delta = step.p_to - step.p_from
+            feet[step.leg] = step.p_from + s * delta + b * h
             v[step.leg] = (ds * delta + db * h) / duration
             a[step.leg] = (dds * delta + ddb * h) / duration**2
         return feet, v, a, contact

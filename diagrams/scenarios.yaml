@@ -328,13 +328,18 @@ crawl: &crawl
 
 # `crawl` up a 10° slope rising toward +x: footholds on the slope, the
 # trunk level, its height following the footholds, the force problem in
-# the slope's contact frame.
+# the slope's contact frame. A 10 cm stability margin: at 8 cm the light
+# third foot of a three-leg phase (10 % of the weight) leaves the ground
+# for a few samples as the trunk rocks, up or down the slope
+# (docs/results.md).
 crawl_slope: &crawl_slope
   <<: *crawl
   terrain: !Slope
     angle_deg: 10.0
     heading_deg: 0.0
   infeasible_after: 0.5
+  motion: !Crawl
+    stability_margin: 0.10
 
 # `crawl_slope` walking down it (the slope rising toward −x).
 crawl_slope_down:
@@ -345,7 +350,8 @@ crawl_slope_down:
 
 # `crawl` up three steps of 0.1 m rise and 0.6 m run, the first riser
 # 0.9 m ahead of the trunk's start (its front feet at 0.78 m), for six
-# cycles (3 m): every foot ends on the top tread.
+# cycles (3 m): every foot ends on the top tread. `crawl_slope`'s 10 cm
+# margin (at 8 cm: 0.37 s of support lost instead of 0.16).
 crawl_steps:
   <<: *crawl
   duration: 39.0
@@ -356,7 +362,7 @@ crawl_steps:
     start_x: 0.9
   infeasible_after: 0.5
   motion: !Crawl
-    stability_margin: 0.08
+    stability_margin: 0.10
     cycles: 6
 
 # `crawl` with the paper's printed law (no integral force feedback).

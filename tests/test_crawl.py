@@ -288,11 +288,12 @@ def _searched_motion(name, recentre_time=None):
 @pytest.mark.parametrize("name, recentred", [("crawl_steps", True), ("crawl", False)])
 def test_a_late_touchdown_is_searched_for_and_the_trunk_keeps_its_height(name, recentred):
     """A foot measured up 0.1 s past its planned touchdown: its target
-    moves down at search_speed and stays there once the foot is down; off
-    the plane z = 0 the mean held offset m is taken out of every foot's
-    target over τ = 0.3 s (m = δ/4 (1 − e^(−t/τ)) with the other three at
-    0),
-    on it the offset is held as is (the flat crawl as it was)."""
+    moves down at search_speed and stays there once the foot is down. On
+    the plane z = 0 the offset is held as is (the flat crawl as it was);
+    off it the offsets' weighted mean m is taken out of the feet found down
+    over τ = 0.3 s: 0.15 s later the other three targets are raised by a
+    part of δ/3 (the trunk lowered back toward its path) and the found foot
+    keeps most of its offset relative to them."""
     plan, system, simulator, context = _searched_motion(name)
     step = plan.steps[4]
     down = np.ones(NUM_LEGS)
@@ -310,16 +311,16 @@ def test_a_late_touchdown_is_searched_for_and_the_trunk_keeps_its_height(name, r
     simulator.AdvanceTo(held)
     assert context.get_discrete_state(0).value()[step.leg] == depth
     x = system.x_des_output.Eval(context)[:12].reshape(NUM_LEGS, 3)
-    planned = plan.sample(held).x.reshape(NUM_LEGS, 3)
-    tau = plan.recentre_time
-    common = depth / NUM_LEGS * (1 - np.exp(-0.15 / tau)) if recentred else 0.0
-    assert tau == (pytest.approx(0.3) if recentred else np.inf)
+    offset = x[:, 2] - plan.sample(held).x.reshape(NUM_LEGS, 3)[:, 2]
     others = [leg for leg in range(NUM_LEGS) if leg != step.leg]
-    # Euler steps of 5 ms against the exponential: within 3 % of m.
-    assert x[others, 2] - planned[others, 2] == pytest.approx(
-        np.full(3, common), abs=0.03 * depth / NUM_LEGS)
-    assert x[step.leg, 2] - planned[step.leg, 2] == pytest.approx(
-        common - depth, abs=0.03 * depth / NUM_LEGS)
+    if not recentred:
+        assert plan.recentre_time == np.inf
+        assert offset[others] == pytest.approx(np.zeros(3), abs=1e-12)
+        assert offset[step.leg] == pytest.approx(-depth, abs=1e-12)
+        return
+    assert plan.recentre_time == pytest.approx(0.3)
+    assert np.all((0.05 * depth / 3 < offset[others]) & (offset[others] < depth / 3))
+    assert -depth < offset[step.leg] < -0.5 * depth
 
 
 def test_the_plan_rolls_a_stance_foot_as_its_shank_turns():

@@ -12,6 +12,7 @@ from quad_drake.forces.distribution import (
 from quad_drake.forces.optimizer import contact_frame_rotation
 from quad_drake.forces.torque_limits import LegStatics, TorqueLimits
 from quad_drake.forces.wrench import DesiredWrench
+from quad_drake.robot.similarity import Similarity
 from quad_drake.scenario import ScenarioError
 from quad_drake.simulation import simulate
 from quad_drake.statics import grasp_matrix
@@ -335,6 +336,10 @@ def test_crawl_slope_walks_up_and_down_its_three_cycles(name):
     # 1 cm per stance, the trunk level within 3°.
     assert walk["distance_m"] >= 0.9 * 1.5
     assert max_slip(result.logs) < 0.01
+    # The CoM inside the feet down along gravity, every foot of the plan's
+    # support down (measured: 77 mm up, 92 mm down; at an 8 cm stability
+    # margin a light foot left the ground for 2–4 samples).
+    assert walk["min_stability_margin_m"] > 0
     assert np.degrees(np.abs(result.logs["rpy_WB"][:, :2]).max()) < 3.0
 
 
@@ -357,9 +362,12 @@ def test_crawl_steps_climbs_every_tread_and_keeps_to_its_path(name):
     assert np.all(feet[:, 2] == pytest.approx(terrain.count * terrain.rise
                                               + scenario.belief().foot_radius, abs=1e-3))
     assert max_slip(logs) < 0.01
-    # Measured: 0.7 % (2.0 cm) behind on the paper robot, 0.9 % on the A1.
+    # Measured: 0.7 % (2.0 cm) behind on the paper robot, 0.9 % on the A1;
+    # in height 2.4 mm and 0.5 mm (1.4 cm with the search's offsets held).
     distance = _plan(name)[1].distance
     assert np.abs(logs["p_WB"] - logs["p_WB_des"]).max() < 0.01 * distance
+    ell = Similarity.of(scenario.description()).length
+    assert np.abs(logs["p_WB"][:, 2] - logs["p_WB_des"][:, 2]).max() < 0.005 * ell
     # The trunk estimate with the rolling feet: 1.1 mm off over 3 m (9.6 cm
     # with their centres held still).
     assert np.abs(logs["p_WB_est"] - logs["p_WB"]).max() < 0.002 * distance

@@ -658,16 +658,19 @@ class CrawlMotion(MotionSource):
     ground: its target moves down at ``search_speed`` up to
     ``search_depth`` below the foothold, and stays where the foot touched;
     the next swing starts from there and fades the offset out. The offset
-    resets at each planned touchdown. The mean offset m of the stance feet
-    found down is taken out of every foot's target over the plan's
-    ``recentre_time`` (ṁ = (mean − m) / τ), so that the trunk keeps its
-    planned height over them.
+    resets at each planned touchdown. With the plan's ``recentre_time`` τ
+    finite, the offsets' common part is taken out of the feet that hold
+    them: each foot's weight w (1 while it is planned and found down, 0
+    otherwise) is followed at rate 1/τ, and m, with ṁ = (Σ δ w / Σ w − m)/τ
+    (δ the offsets), is added back to each foot's target as m w, so that
+    the trunk keeps its planned height over the feet found and a swing's
+    end keeps its foothold.
 
     Input port:
       contact (4): 1 for a foot measured on the ground.
     Discrete state: [δ (4): each foot's search offset below its foothold
-    (m); searching (4): 1 while it is moving down; m (m); ṁ (m/s)],
-    updated every ``period`` s.
+    (m); searching (4): 1 while it is moving down; w (4); ẇ (4, 1/s); m
+    (m); ṁ (m/s)], updated every ``period`` s.
     """
 
     def __init__(self, plan: CrawlPlan, period):
@@ -677,7 +680,7 @@ class CrawlMotion(MotionSource):
 
     def _declare_feedback(self):
         self.contact_input = self.DeclareVectorInputPort("contact", NUM_LEGS)
-        self._search = self.DeclareDiscreteState(2 * NUM_LEGS + 2)
+        self._search = self.DeclareDiscreteState(4 * NUM_LEGS + 2)
         self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
         return {self.discrete_state_ticket(self._search)}
 
@@ -698,20 +701,28 @@ class CrawlMotion(MotionSource):
             if not down[leg] and depth[leg] < c.search_depth:
                 depth[leg] = min(c.search_depth, depth[leg] + c.search_speed * self._period)
                 searching[leg] = 1.0
-        common, rate = state[2 * NUM_LEGS:]
-        held = planned & down & (searching < 0.5)
-        if np.isfinite(self.plan.recentre_time):
-            rate = ((float(np.mean(depth[held])) if held.any() else 0.0) - common) \
-                / self.plan.recentre_time
+        weight, weight_rate = state[2 * NUM_LEGS:3 * NUM_LEGS].copy(), np.zeros(NUM_LEGS)
+        common, rate = state[4 * NUM_LEGS:]
+        tau = self.plan.recentre_time
+        if np.isfinite(tau):
+            # Explicit Euler of both first-order lags, at most the whole
+            # gap per update.
+            gain = min(1.0, self._period / tau) / self._period
+            held = planned & down & (searching < 0.5)
+            weight_rate = (held - weight) * gain
+            weight += weight_rate * self._period
+            total = weight.sum()
+            rate = ((depth @ weight / total if total > 1e-9 else 0.0) - common) * gain
             common += rate * self._period
         discrete_state.get_mutable_vector(self._search).SetFromVector(
-            np.concatenate([depth, searching, [common, rate]]))
+            np.concatenate([depth, searching, weight, weight_rate, [common, rate]]))
 
     def _x_des(self, context):
         sample = self.sample(context)
         state = context.get_discrete_state(self._search).value()
         depth, searching = state[:NUM_LEGS], state[NUM_LEGS:2 * NUM_LEGS]
-        common, common_rate = state[2 * NUM_LEGS:]
+        weight, weight_rate = state[2 * NUM_LEGS:3 * NUM_LEGS], state[3 * NUM_LEGS:4 * NUM_LEGS]
+        common, common_rate = state[4 * NUM_LEGS:]
         x, xdot, xddot = sample.x.copy(), sample.xdot.copy(), sample.xddot.copy()
         z = 3 * np.arange(NUM_LEGS) + 2
         t = context.get_time()
@@ -722,7 +733,8 @@ class CrawlMotion(MotionSource):
             s, ds, dds = _quintic(tau)
             fade[step.leg], rate[step.leg] = 1 - s, -ds / duration
             curvature[step.leg] = -dds / duration**2
-        x[z] -= depth * fade - common
-        xdot[z] -= depth * rate + searching * self.plan.config.search_speed - common_rate
+        x[z] -= depth * fade - common * weight
+        xdot[z] -= (depth * rate + searching * self.plan.config.search_speed
+                    - common_rate * weight - common * weight_rate)
         xddot[z] -= depth * curvature
         return x, xdot, xddot

@@ -113,10 +113,8 @@ def test_wilson_interval_against_known_values():
     assert wilson_interval(0, 5) == pytest.approx((0.0, 0.4345), abs=1e-4)
 
 
-@pytest.mark.parametrize("name", ["push", "kinematic_error", "mass_error", "friction",
-                                  "noise", "scaling", "crawl_push", "crawl_margin",
-                                  "push_recovery", "push_recovery_estimated",
-                                  "push_recovery_crawl"])
+@pytest.mark.parametrize("name", sorted(
+    path.stem for path in (SCENARIO_FILE.parent / "sweeps").glob("*.yaml")))
 def test_every_shipped_sweep_resolves_into_valid_runs(name):
     path = SCENARIO_FILE.parent / "sweeps" / f"{name}.yaml"
     spec = load_sweep(path, SCENARIO_FILE)

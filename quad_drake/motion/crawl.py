@@ -115,10 +115,11 @@ class Crawl:
     # radius (m); 0.05.
     edge_margin: float | None = None
     # The trunk keeps its planned height over the feet the search found:
-    # the mean offset of the stance feet that hold one is taken out of every
-    # foot's target with this time constant (s; .inf: never). Held as they
-    # are, a late touchdown's offset lifts the trunk for good, and a lifted
-    # trunk makes the next touchdown late (measured: 1.4 cm up three steps).
+    # the common part of their offsets is taken out of the feet found down
+    # with this time constant (s; .inf: never; ``CrawlMotion``). Held as
+    # they are, a late touchdown's offset lifts the trunk for good, and a
+    # lifted trunk makes the next touchdown late (measured: 1.4 cm up three
+    # steps).
     search_recentre_time: float | None = None
     # A stance foot's sphere rolls on the ground as its shank turns: its
     # centre moves by r ∫ ω × n dt (ω the foot's angular velocity, n the
@@ -282,13 +283,14 @@ class CrawlPlan:
         self._trunk = self._plan_trunk()
 
     def _stance_rolls(self):
-        """Each step's roll (4, 3 per step, m) over the stance after its
+        """Each step's roll (m, 3 per step) over the stance after its
         touchdown, to the leg's next lift-off (or the plan's end)."""
         rolls = []
         for j, step in enumerate(self.steps):
             after = next((s.lift_off for s in self.steps[j + 1:] if s.leg == step.leg),
                          self.end_time)
-            rolls.append(self._rolled(after)[0][step.leg] - self._rolled(step.touchdown)[0][step.leg])
+            rolls.append(self._rolled(after)[0][step.leg]
+                         - self._rolled(step.touchdown)[0][step.leg])
         return rolls
 
     def _rolled_steps(self):

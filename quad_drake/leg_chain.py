@@ -59,3 +59,14 @@ def leg_kinematics(q, offsets):
         _cross(axis_2, points[2] - points[1], column)
         J[leg, :, 2] = column
     return x, J
+
+
+def foot_turn(q1, roll, pitch) -> np.ndarray:
+    """A foot body's turn in its hip frame (…, 3) for ab/ad angles ``q1``
+    (rad): ``roll`` about x (the ab/ad joint) plus ``pitch`` (the pitch and
+    knee joints' together) about R_x(q1) e_y, the axis both turn about —
+    joint rates in, the foot's angular velocity relative to the trunk out
+    (rad/s); small angle increments in, its rotation vector out (rad)."""
+    q1 = np.asarray(q1, dtype=float)
+    return (np.asarray(roll)[..., None] * [1.0, 0.0, 0.0] + np.asarray(pitch)[..., None]
+            * np.stack([np.zeros_like(q1), np.cos(q1), np.sin(q1)], axis=-1))

@@ -51,6 +51,7 @@ import numpy as np
 
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 from quad_drake.framework import WitnessFreeLeafSystem
+from quad_drake.leg_chain import foot_turn
 from quad_drake.terrain import foot_centre_heights, is_level_plane
 from quad_drake.plant.leg_kinematics import trunk_rotation
 
@@ -366,8 +367,7 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
         q = self.q_input.Eval(context).reshape(NUM_LEGS, 3)
         qdot = self.v_input.Eval(context).reshape(NUM_LEGS, 3)
         omega_B = self.omega_B_input.Eval(context) - state[_BIAS:_BIAS + 3]
-        omega_leg = (qdot[:, :1] * [1.0, 0.0, 0.0] + (qdot[:, 1:2] + qdot[:, 2:3])
-                     * np.column_stack([np.zeros(NUM_LEGS), np.cos(q[:, 0]), np.sin(q[:, 0])]))
+        omega_leg = foot_turn(q[:, 0], qdot[:, 0], qdot[:, 1] + qdot[:, 2])
         omega_W = (omega_B + omega_leg) @ trunk_rotation(state[_Q:_Q + 4]).T
         normals = np.array([self._terrain.normal_at(p[:2]) for p in p_WF])
         return self._foot_radius * np.cross(omega_W, normals)

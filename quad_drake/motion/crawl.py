@@ -47,6 +47,7 @@ from quad_drake.control.kinematics import foot_jacobian, foot_position
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import LEG_NAMES, LEG_SIDES, NUM_LEGS
 from quad_drake.forces.wrench import NominalCom
+from quad_drake.leg_chain import foot_turn
 from quad_drake.motion.base import MotionSample, MotionSource
 from quad_drake.robot.similarity import Similarity, scaled
 from quad_drake.terrain import foot_centre_heights, is_level_plane
@@ -247,6 +248,11 @@ class CrawlPlan:
                 self._plan(T, self._stance_rolls())
                 self._rolling = self._plan_rolling()
             self.steps = self._rolled_steps()
+            # Where each stance's roll starts: the plan's start, each step's
+            # touchdown.
+            self._start_rolls = self._rolled(-np.inf)[0]
+            self._touchdown_rolls = [self._rolled(step.touchdown)[0][step.leg]
+                                     for step in self.steps]
         # The touchdown search's recentring time constant (s; inf: never).
         self.recentre_time = (config.search_recentre_time
                               if config.search_recentre_time is not None
@@ -542,10 +548,8 @@ class CrawlPlan:
                                    np.tile(self._nominal.stance_joint_positions(),
                                            (len(times), 1))).reshape(-1, NUM_LEGS, 3)
         roll, pitch = q[:, :, 0], q[:, :, 1] + q[:, :, 2]
-        q1 = 0.5 * (roll[1:] + roll[:-1])
-        turn = (np.diff(roll, axis=0)[..., None] * [1.0, 0.0, 0.0]
-                + np.diff(pitch, axis=0)[..., None]
-                * np.stack([np.zeros_like(q1), np.cos(q1), np.sin(q1)], axis=-1))
+        turn = foot_turn(0.5 * (roll[1:] + roll[:-1]), np.diff(roll, axis=0),
+                         np.diff(pitch, axis=0))
         normal = np.array([[self._normal(f) for f in row] for row in feet[:-1]])
         steps = self._foot_radius * np.cross(turn, normal) * (
             contact[1:] * contact[:-1])[..., None]
@@ -593,11 +597,10 @@ class CrawlPlan:
             # A stance foot's centre has rolled since its touchdown (its
             # next swing starts there: ``_rolled_steps``).
             rolled, rate = self._rolled(t)
-            since = np.full(NUM_LEGS, -np.inf)
-            for step in self.steps:
+            base = self._start_rolls.copy()
+            for step, roll in zip(self.steps, self._touchdown_rolls):
                 if step.touchdown <= t:
-                    since[step.leg] = step.touchdown
-            base = np.array([self._rolled(s)[0][leg] for leg, s in enumerate(since)])
+                    base[step.leg] = roll
             feet += (rolled - base) * contact[:, None]
             v += rate * contact[:, None]
         for step, tau, duration in self.swings_at(t):

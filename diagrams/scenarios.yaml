@@ -80,6 +80,14 @@ slope_stand: &slope_stand
     heading_deg: 0.0
   infeasible_after: 0.5
 
+# `slope_stand` with the trunk parallel to the slope: the stance is the flat
+# one in the slope's frame, and every rotation of gravity, the push and the
+# feet's forces into the trunk frame takes the IMU's roll and pitch estimate.
+slope_stand_parallel:
+  <<: *slope_stand
+  trunk_attitude: terrain
+  attitude_source: imu
+
 # `slope_stand` believed flat: the contact frames and the friction pyramid
 # about the world's z while the ground's normal leans 15°. The desired wrench
 # unresistible for 0.5 s stops a run (`infeasible`, naming why).
@@ -220,7 +228,7 @@ a1_crawl: &a1_crawl
     paper_bounds: false
 
 # `a1_stand_push` on `slope_stand`'s 15° slope.
-a1_slope_stand:
+a1_slope_stand: &a1_slope_stand
   <<: *a1_stand_push
   # The A1's law with its link lengths θ̂ kept within ±15 % of θ̂(0): left
   # unbounded, (41) drifts under the slope's steady tangential load and the
@@ -232,6 +240,12 @@ a1_slope_stand:
     angle_deg: 15.0
     heading_deg: 0.0
   infeasible_after: 0.5
+
+# `a1_slope_stand` with the trunk parallel to the slope (`slope_stand_parallel`).
+a1_slope_stand_parallel:
+  <<: *a1_slope_stand
+  trunk_attitude: terrain
+  attitude_source: imu
 
 # `a1_crawl` up a 10° slope, and up three steps of 4 cm (13 % of its
 # standing height) and 0.25 m run, the first riser 0.26 m ahead of the

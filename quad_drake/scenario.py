@@ -29,6 +29,7 @@ from quad_drake.forces.network import ForceOptimizerConfig
 from quad_drake.forces.optimizer import check_initial_wrench, initial_wrench_problem
 from quad_drake.forces.push_observer import PushObserverConfig
 from quad_drake.forces.wrench import PUSH_KNOWLEDGE
+from quad_drake.motion.crawl import Crawl, check_level_trunk
 from quad_drake.motion.registry import MotionConfig
 from quad_drake.motion.stance import Stance
 from quad_drake.plant.disturbance import DisturbanceConfig, Sinusoid
@@ -134,6 +135,17 @@ class Scenario:
     # The ground the controller plans on and takes its feet's contact
     # frames from (belief); unset: the true terrain.
     believed_terrain: TerrainConfig | None = None
+    # The trunk's attitude the stance is designed for: "level" (the
+    # paper's), or "terrain": parallel to the ground under the stance (on a
+    # slope; level on flat ground and stairs). The plant starts so on the
+    # true terrain, the belief plans so on the believed one.
+    trunk_attitude: str = "level"
+    # Where the belief takes the trunk's attitude from wherever it turns
+    # world-frame quantities (gravity, the push, the contact frames, the
+    # measured forces) into the trunk frame: "design" (the trunk taken at
+    # its designed attitude; level: the paper's premise), or "imu" (the
+    # trunk estimator's roll and pitch; quad_drake.trunk_attitude).
+    attitude_source: str = "design"
     # An unknown load on the trunk (truth only: the belief's mass is
     # nominal_model's): a point mass (kg) at p_BP in the trunk frame (m).
     payload: Payload = field(default_factory=Payload)
@@ -183,7 +195,11 @@ class Scenario:
             resolved = self.nominal_model.resolve(self.description())
         except ValueError as e:
             raise ScenarioError(f"nominal_model.{e}") from None
-        return resolved.on_terrain(self.believed_ground())
+        try:
+            return resolved.on_terrain(self.believed_ground()).with_trunk(
+                self.trunk_attitude, self.attitude_source)
+        except ValueError as e:
+            raise ScenarioError(str(e)) from None
 
     def believed_ground(self):
         """``believed_terrain``, or the true terrain where it is unset."""
@@ -241,7 +257,7 @@ class Scenario:
             except ValueError as e:
                 raise ScenarioError(f"{name}.{e}") from e
         try:
-            self.description().stance_joint_positions(self.terrain)
+            self.description().stance_joint_positions(self.terrain, self.trunk_attitude)
         except ValueError as e:
             raise ScenarioError(str(e)) from None
         self._check_start_on_flat()
@@ -272,7 +288,12 @@ class Scenario:
         if self.push_knowledge not in PUSH_KNOWLEDGE:
             raise ScenarioError(f"push_knowledge: expected one of "
                                 f"{', '.join(PUSH_KNOWLEDGE)}, got {self.push_knowledge!r}")
-        self.belief()
+        belief = self.belief()
+        if isinstance(self.motion, Crawl):
+            try:
+                check_level_trunk(belief)
+            except ValueError as e:
+                raise ScenarioError(f"motion: {e}") from None
         for name in ("controller", "motion", "disturbance", "sensor_noise",
                      "force_optimizer", "push_observer", "trunk_estimator", "payload"):
             try:

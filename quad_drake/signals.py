@@ -33,6 +33,8 @@ SIGNALS = (
     Signal("p_WB", 3, "m", "trunk frame origin in the world (the paper robot's trunk CoM) (truth)",
            "station.p_WB"),
     Signal("rpy_WB", 3, "rad", "trunk roll, pitch, yaw (truth)", "station.rpy_WB"),
+    Signal("rpy_DB", 3, "rad", "the trunk's roll, pitch, yaw from its designed attitude D on "
+           "the true terrain (trunk_attitude; rpy_WB for a level design) (truth)", None),
     Signal("v_WB", 3, "m/s", "trunk frame origin's velocity in the world (truth)",
            "station.v_WB"),
     Signal("p_WB_est", 3, "m", "the belief's trunk position (trunk_estimator: the legs' "

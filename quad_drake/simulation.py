@@ -38,6 +38,8 @@ from quad_drake.scenario import Scenario, scenario_to_yaml
 from quad_drake.signals import SIGNALS_BY_KEY
 from quad_drake.statics import support_margin
 from quad_drake.station import build_diagram
+from quad_drake.terrain import designed_attitude
+from quad_drake.trunk_attitude import rpy_of_rotation
 from quad_drake.visualization import start_meshcat
 
 
@@ -255,7 +257,19 @@ def collect_log(built, context, scenario: Scenario, diverged=False) -> dict:
     logs["friction_ratio_measured"] = friction_ratios(logs, F_meas_W, scenario.terrain)
     logs["w_ext_error"] = logs["w_ext"] - true_push_wrench(logs, belief)
     logs["stability_margin"] = stability_margins(logs)
+    logs["rpy_DB"] = attitude_from_design(logs["rpy_WB"], designed_attitude(
+        scenario.terrain, scenario.trunk_attitude))
     return logs
+
+
+def attitude_from_design(rpy_WB, R_WD) -> np.ndarray:
+    """Roll, pitch, yaw (n × 3, rad) of R_DB = R_WDᵀ R_WB for each sample of
+    ``rpy_WB`` (n × 3): the trunk from its designed attitude ``R_WD``
+    (a copy where that is the identity)."""
+    if np.array_equal(R_WD, np.eye(3)):
+        return rpy_WB.copy()
+    return np.array([rpy_of_rotation(R_WD.T @ RollPitchYaw(rpy).ToRotationMatrix().matrix())
+                     for rpy in rpy_WB]).reshape(-1, 3)
 
 
 @dataclass

@@ -75,7 +75,8 @@ def build_station(scenario: Scenario, meshcat=None) -> QuadrupedStation:
     # The plant: the scenario's robot on its terrain (truth).
     handles = add_quadruped(builder, scenario.plant_config, scenario.weld_trunk,
                             scenario.ground_friction, robot=scenario.robot,
-                            payload=scenario.payload, terrain=scenario.terrain)
+                            payload=scenario.payload, terrain=scenario.terrain,
+                            trunk_attitude=scenario.trunk_attitude)
     plant = handles.plant
     # Leg-major canonical torques in; the model's actuator order and joint
     # signs into the plant (a gain only where they differ).
@@ -191,11 +192,11 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
         nominal.believed_lengths(scenario.kinematic_error))
     signals["F_des"] = optimizer.GetOutputPort("F_des")
     # Off flat ground the network's forces are in the believed contact
-    # frames; the controllers get them in the world frame, the log gets the
-    # measured ones in the contact frames.
-    world_F_des, logged = add_contact_frames(builder, nominal, signals["F_des"],
-                                             signals["F_meas"])
-    signals.update(world_F_des)
+    # frames; the controllers get them (and F_meas) in the trunk frame, by
+    # the belief's attitude (the world's with a level trunk), the log gets
+    # the measured ones in the contact frames.
+    controller_forces, logged = add_contact_frames(builder, nominal, signals)
+    signals.update(controller_forces)
     signals["load"] = builder.GetSubsystemByName("stance_load").GetOutputPort("load")
     signals["w_ext_C"] = builder.GetSubsystemByName("desired_wrench").GetOutputPort("w_ext_C")
     if scenario.trunk_state_source == "truth":

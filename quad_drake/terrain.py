@@ -182,6 +182,15 @@ def contact_frames(terrain, p_xy) -> np.ndarray | None:
     return np.stack([contact_frame(terrain, p) for p in np.asarray(p_xy, dtype=float)])
 
 
+def stance_trunk_position(terrain, stance_height, R_WB) -> np.ndarray:
+    """p_WB (m) of the stance's trunk frame: ``stance_height`` above the
+    ground at the world origin along the trunk's z (``R_WB``'s third
+    column: the vertical for a level trunk, the normal for one parallel to
+    a plane)."""
+    return np.array([0.0, 0.0, terrain.height_at(np.zeros(2))]) + stance_height * np.asarray(
+        R_WB, dtype=float)[:, 2]
+
+
 def foot_centre_heights(terrain, p_xy, foot_radius) -> np.ndarray:
     """The height (m) of a sphere foot's centre resting on ``terrain``
     above each horizontal point ``p_xy`` (k × 2): the surface's height plus
@@ -190,6 +199,22 @@ def foot_centre_heights(terrain, p_xy, foot_radius) -> np.ndarray:
     radii = np.broadcast_to(np.asarray(foot_radius, dtype=float), (len(p_xy),))
     return np.array([terrain.height_at(p) + r / terrain.normal_at(p)[2]
                      for p, r in zip(p_xy, radii)])
+
+
+TRUNK_ATTITUDES = ("level", "terrain")
+
+
+def designed_attitude(terrain, trunk_attitude) -> np.ndarray:
+    """R_WB (3 × 3) of the stance designed as ``trunk_attitude`` ("level",
+    or "terrain": parallel to the ground under the stance) on ``terrain``:
+    the identity where it is level or the ground flat, else the terrain's
+    contact frame at the world origin."""
+    if trunk_attitude not in TRUNK_ATTITUDES:
+        raise ValueError(f"trunk_attitude: expected one of {', '.join(TRUNK_ATTITUDES)}, "
+                         f"got {trunk_attitude!r}")
+    if trunk_attitude == "level" or terrain.is_flat:
+        return np.eye(3)
+    return contact_frame(terrain, np.zeros(2))
 
 
 def stance_footholds_xy(p_BH, hip_link_lengths, sides) -> np.ndarray:
@@ -202,14 +227,22 @@ def stance_footholds_xy(p_BH, hip_link_lengths, sides) -> np.ndarray:
 
 
 def stance_heights(terrain, p_BH, hip_link_lengths, sides, foot_radius,
-                   stance_height) -> np.ndarray:
+                   stance_height, trunk_attitude="level") -> np.ndarray:
     """Each leg's (4) trunk height over its own foot, as
     ``conventions.stance_joint_positions`` takes it: the level trunk frame's
     origin at ``stance_height`` (m) above the world origin's ground, each
     foot below its hip's lateral offset (hips ``p_BH`` (4, 3), lateral
     offsets ``hip_link_lengths`` (4) toward ``sides`` (4)), resting on
     ``terrain``: ``stance_height`` less the foot's rise above flat ground
-    (exactly ``stance_height`` where the ground under it is at z = 0)."""
+    (exactly ``stance_height`` where the ground under it is at z = 0).
+
+    With ``trunk_attitude`` "terrain" on ground that is not flat (a plane:
+    every such terrain here is one) the trunk is parallel to the plane, its
+    origin ``stance_height`` along the normal above the ground at the world
+    origin: in the trunk frame the plane is flat ground, so every leg's
+    height is ``stance_height``."""
+    if trunk_attitude == "terrain" and not terrain.is_flat:
+        return np.full(len(p_BH), float(stance_height))
     radius = np.broadcast_to(np.asarray(foot_radius, dtype=float), (len(p_BH),))
     p_xy = stance_footholds_xy(p_BH, hip_link_lengths, sides)
     ground = terrain.height_at(np.zeros(2))

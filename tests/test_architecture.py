@@ -9,7 +9,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "quad_drake"
 # Lowest first; a module may import its own layer and the ones before it.
 LAYERS = (
     ("conventions", "files", "framework", "leg_chain", "numerics", "statics", "terrain",
-     "wiring"),
+     "trunk_attitude", "wiring"),
     ("robot",),
     ("plant",),
     ("estimation",),

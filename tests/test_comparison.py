@@ -53,7 +53,8 @@ def test_metrics_on_a_hand_made_log():
             "tau_applied": np.full((n, 12), -7.0), "feasible": np.ones(n),
             "contact": np.ones((n, 4)), "v_slip": np.zeros((n, 4)),
             "p_WB": np.zeros((n, 3)), "v_WB": np.zeros((n, 3)), "f_ext": np.zeros((n, 3))}
-    logs |= {"p_WB_est": logs["p_WB"], "v_WB_est": logs["v_WB"], "rpy_WB_est": logs["rpy_WB"]}
+    logs |= {"p_WB_est": logs["p_WB"], "v_WB_est": logs["v_WB"], "rpy_WB_est": logs["rpy_WB"],
+             "rpy_DB": logs["rpy_WB"]}
     # The trunk 3 cm below its plan for one sample after 0.5 s, 5 cm before.
     logs["p_WB_des"] = np.zeros((n, 3))
     logs["p_WB"] = logs["p_WB"].copy()

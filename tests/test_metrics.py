@@ -22,6 +22,7 @@ def walk_log(n=1001, dt=0.01):
         "t": t, "x_foot": np.zeros((n, 12)), "x_foot_true": np.zeros((n, 12)),
         "x_des": np.zeros((n, 12)), "F_meas": np.tile([0.0, 0.0, 70.0], (n, 4)),
         "F_des": np.tile([0.0, 0.0, 70.0], (n, 4)), "rpy_WB": np.zeros((n, 3)),
+        "rpy_DB": np.zeros((n, 3)),
         "tau_applied": np.zeros((n, 12)), "feasible": np.ones(n),
         "contact": planned.copy(), "contact_meas": planned.copy(),
         "contact_planned": planned, "load_planned": load, "v_slip": np.zeros((n, 4)),

@@ -188,10 +188,12 @@ def simulated(name):
     return scenario, simulate(scenario)
 
 
-@pytest.fixture(scope="module", params=["slope_stand", "a1_slope_stand"])
+@pytest.fixture(scope="module", params=["slope_stand", "a1_slope_stand", "slope_stand_parallel",
+                                        "a1_slope_stand_parallel"])
 def slope_stand(request):
     """The paper robot's and the A1's stance on the 15° slope (the A1's θ̂
-    bounded: unbounded, it goes unstable at 11 s)."""
+    bounded: unbounded, it goes unstable at 11 s), the trunk level and
+    parallel to the slope."""
     return simulated(request.param)
 
 
@@ -205,9 +207,11 @@ def test_slope_stand_stands_ten_seconds_on_its_feet(slope_stand):
     slip = np.sum(logs["v_slip"][down] * np.diff(logs["t"], append=logs["t"][-1])[down, None],
                   axis=0)
     assert np.all(slip < 0.01)
-    # The trunk held level as designed (±3°), the CoM inside the support
-    # polygon along gravity.
-    assert np.degrees(np.abs(logs["rpy_WB"][:, :2]).max()) < 3.0
+    # The trunk held as designed (±3°: level, or parallel to the slope),
+    # the CoM inside the support polygon along gravity.
+    pitch = -15.0 if scenario.trunk_attitude == "terrain" else 0.0
+    assert np.degrees(np.abs(logs["rpy_WB"][:, :2] - np.radians([0.0, pitch]))).max() < 3.0
+    assert np.degrees(np.abs(logs["rpy_DB"][:, :2]).max()) < 3.0
     assert np.nanmin(logs["stability_margin"][down]) > 0.0
 
 

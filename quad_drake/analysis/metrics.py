@@ -17,7 +17,7 @@ METRICS = {
                            "controller believes it tracks (m)",
     "force_rms_N": "RMS |F − F_d| per foot after 2 s (N); in a walk, over the feet in "
                    "planned and measured stance only",
-    "max_tilt_deg": "largest trunk roll or pitch (deg)",
+    "max_tilt_deg": "largest trunk roll or pitch from its designed attitude (deg; rpy_DB)",
     "max_height_error_m": "largest |z − z_des| of the true trunk frame origin from the "
                           "motion's planned height after 0.5 s (m)",
     "max_slip_m": "largest slip of a foot's contact point within one stance: Drake's slip "
@@ -130,7 +130,7 @@ def run_metrics(logs, real_time_factor, effort_limits=None) -> dict:
         "foot_rms_m": foot_rms(logs["x_foot_true"][late], logs["x_des"][late]),
         "foot_rms_measured_m": foot_rms(logs["x_foot"][late], logs["x_des"][late]),
         "force_rms_N": float(np.sqrt(np.mean(np.sum(force ** 2, axis=2)[force_counted]))),
-        "max_tilt_deg": float(np.degrees(np.abs(logs["rpy_WB"][:, :2]).max())),
+        "max_tilt_deg": float(np.degrees(np.abs(logs["rpy_DB"][:, :2]).max())),
         "max_height_error_m": float(np.abs(
             logs["p_WB"][:, 2] - logs["p_WB_des"][:, 2])[
                 logs["t"] >= min(0.5, logs["t"][-1])].max()),

@@ -27,7 +27,9 @@ from pydrake.multibody.tree import (
 from pydrake.systems.framework import ValueProducer
 
 from quad_drake.framework import WitnessFreeLeafSystem
+from quad_drake.trunk_attitude import BeliefAttitude
 from quad_drake.conventions import LEG_NAMES, LEG_SIDES, NUM_JOINTS, NUM_LEGS
+from quad_drake.control.kinematics import leg_gravity_torque
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.robot.similarity import Similarity, scaled
 from quad_drake.wiring import declare_constant_output
@@ -100,7 +102,9 @@ def believed_legs(nominal: NominalModel, theta):
 class ComputedTorqueController(WitnessFreeLeafSystem):
     """The ports of ``FuzzyAdaptiveController``'s core, τ from a model.
 
-    Input ports: q, v, x_foot, xdot_foot, F_des (12 each), x_des (36).
+    Input ports: q, v, x_foot, xdot_foot, F_des (12 each), x_des (36);
+    rpy_WB_est (3) with ``attitude_source`` imu, for gravity in the hip
+    frames (``BeliefAttitude``).
     Output ports: tau (N·m, 12); theta_hat (m, 12), the model's link lengths.
     """
 
@@ -118,6 +122,10 @@ class ComputedTorqueController(WitnessFreeLeafSystem):
         self.xdot_foot_input = self.DeclareVectorInputPort("xdot_foot", NUM_JOINTS)
         self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
         self.x_des_input = self.DeclareVectorInputPort("x_des", 3 * NUM_JOINTS)
+        self._attitude = BeliefAttitude(self, nominal)
+        self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
+        self._weights, self._off_axis = nominal.gravity_weights()
+        self._g_W = np.array([0.0, 0.0, -nominal.gravity])
         self._model_context = self.DeclareCacheEntry(
             "model_context",
             ValueProducer(allocate=Value(model_context).Clone,
@@ -157,4 +165,11 @@ class ComputedTorqueController(WitnessFreeLeafSystem):
         forces = MultibodyForces(plant)
         plant.CalcForceElementsContribution(model_context, forces)
         tau = plant.CalcInverseDynamics(model_context, vdot, forces)
+        if not self._attitude.level:
+            # The model's gravity is the level trunk's; τ_g is linear in g,
+            # so the tilt's part is the gravity torque of g_B − g_W.
+            g_delta = self._attitude.gravity_B(context, self._g_W) - self._g_W
+            tau = tau - leg_gravity_torque(
+                self.q_input.Eval(context).reshape(NUM_LEGS, 3), self._theta, self._weights,
+                g_delta, off_axis=self._off_axis).ravel()
         output.SetFromVector(tau - load)

@@ -20,7 +20,10 @@ import numpy as np
 from quad_drake.conventions import GRAVITY, NUM_LEGS, stance_feet_H, stance_joint_positions
 from quad_drake.robot.config import Robot
 from quad_drake.robot.description import RobotDescription, described
-from quad_drake.terrain import Flat, contact_frames, stance_footholds_xy, stance_heights
+from quad_drake.terrain import (
+    Flat, contact_frames, designed_attitude, stance_footholds_xy, stance_heights,
+    stance_trunk_position)
+from quad_drake.trunk_attitude import ATTITUDE_SOURCES
 
 # What a shipped robot's datasheet says beyond its model file: the paper
 # robot's trunk is a uniform box (its URDF's inertia is that box's, printed
@@ -262,6 +265,38 @@ class NominalModel:
         object.__setattr__(self, "_terrain", terrain)
         return self
 
+    def with_trunk(self, trunk_attitude="level", attitude_source="design") -> "NominalModel":
+        """This resolved belief with its trunk designed ``trunk_attitude``
+        and its rotations taken from ``attitude_source``
+        (``quad_drake.trunk_attitude``; set by ``Scenario.belief``)."""
+        designed_attitude(self.terrain, trunk_attitude)
+        if attitude_source not in ATTITUDE_SOURCES:
+            raise ValueError(f"attitude_source: expected one of {', '.join(ATTITUDE_SOURCES)}, "
+                             f"got {attitude_source!r}")
+        object.__setattr__(self, "_trunk_attitude", trunk_attitude)
+        object.__setattr__(self, "_attitude_source", attitude_source)
+        return self
+
+    @property
+    def trunk_attitude(self) -> str:
+        """The stance's designed trunk attitude: "level" or "terrain"."""
+        return getattr(self, "_trunk_attitude", "level")
+
+    @property
+    def attitude_source(self) -> str:
+        """Where the belief's systems take R_WB from: "design" or "imu"."""
+        return getattr(self, "_attitude_source", "design")
+
+    def R_WB_design(self) -> np.ndarray:
+        """The stance's trunk attitude R_WB (3 × 3) on the believed terrain
+        (``trunk_attitude.designed_attitude``)."""
+        return designed_attitude(self.terrain, self.trunk_attitude)
+
+    def stance_p_WB(self) -> np.ndarray:
+        """The stance's trunk frame origin p_WB (m) on the believed terrain
+        (``terrain.stance_trunk_position``)."""
+        return stance_trunk_position(self.terrain, self.stance_height, self.R_WB_design())
+
     def contact_frames(self) -> np.ndarray | None:
         """R_WC (4 × 3 × 3) = [o t n] of each foot's believed contact frame
         at its stance foothold on the believed terrain
@@ -274,7 +309,7 @@ class NominalModel:
         """The trunk's height over each foot (4) in the stance on the
         believed terrain (``terrain.stance_heights``)."""
         return stance_heights(self.terrain, self.p_BH(), theta[:, 0], self.description.sides,
-                              self.foot_radius, self.stance_height)
+                              self.foot_radius, self.stance_height, self.trunk_attitude)
 
     def _lengths(self, link_lengths):
         return self.theta() if link_lengths is None else np.broadcast_to(

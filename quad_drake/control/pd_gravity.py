@@ -4,6 +4,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from quad_drake.trunk_attitude import BeliefAttitude
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.kinematics import foot_jacobian, inverse_kinematics, joint_statics
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
@@ -53,13 +54,15 @@ class JointPdGravityController(WitnessFreeLeafSystem):
     the stance, the believed stance posture). The feed-forward holds the
     legs' own weight (``leg_gravity_torque``) and makes each foot push so
     that the ground returns F_des on it, both from the ``NominalModel``;
-    nothing is read from the plant. The hip frames are taken as level (no
-    trunk orientation is measured).
+    nothing is read from the plant. Gravity reaches the hip frames by the
+    belief's trunk attitude (``quad_drake.trunk_attitude``).
 
     Input ports:
       q (rad), v (rad/s): measured joint positions and velocities (12).
       F_des (N): desired ground reaction force on each foot, leg-major
         [f_o, f_t, f_n] (12).
+      rpy_WB_est (rad, ``attitude_source`` imu only): the trunk estimate,
+        for gravity in the hip frames (``BeliefAttitude``).
       x_des: [x_d; ẋ_d; ẍ_d] (36), the desired feet in the hip frames.
     Output ports:
       tau (N·m): joint torques in actuator order (12).
@@ -79,6 +82,7 @@ class JointPdGravityController(WitnessFreeLeafSystem):
         self.v_input = self.DeclareVectorInputPort("v", NUM_JOINTS)
         self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
         self.x_des_input = self.DeclareVectorInputPort("x_des", 3 * NUM_JOINTS)
+        self._attitude = BeliefAttitude(self, nominal)
         self.tau_output = self.DeclareVectorOutputPort(
             "tau", NUM_JOINTS, self._calc_tau,
             prerequisites_of_calc={self.all_input_ports_ticket()})
@@ -97,7 +101,8 @@ class JointPdGravityController(WitnessFreeLeafSystem):
         v = self.v_input.Eval(context)
         q_d, qdot_d = self.joint_targets(self.x_des_input.Eval(context))
         feed_forward = joint_statics(
-            q.reshape(NUM_LEGS, 3), self._theta, self._weights, self._g_H,
+            q.reshape(NUM_LEGS, 3), self._theta, self._weights,
+            self._attitude.gravity_B(context, self._g_H),
             -self.F_des_input.Eval(context).reshape(NUM_LEGS, 3), off_axis=self._off_axis)
         output.SetFromVector(
             self._gains.kp * (q_d - q) + self._gains.kd * (qdot_d - v)

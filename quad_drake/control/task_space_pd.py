@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from quad_drake.trunk_attitude import BeliefAttitude
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.kinematics import joint_statics
 from quad_drake.control.nominal_model import NominalModel
@@ -54,6 +55,8 @@ class TaskSpacePdController(WitnessFreeLeafSystem):
       q (rad): measured joint positions (12).
       x_foot (m), xdot_foot (m/s): measured feet in the hip frames (12).
       F_des (N): desired ground reaction force on each foot (12).
+      rpy_WB_est (rad, ``attitude_source`` imu only): the trunk estimate,
+        for gravity in the hip frames (``BeliefAttitude``).
       x_des: [x_d; ẋ_d; ẍ_d] (36).
     Output ports:
       tau (N·m): joint torques (12).
@@ -72,6 +75,7 @@ class TaskSpacePdController(WitnessFreeLeafSystem):
         self.xdot_foot_input = self.DeclareVectorInputPort("xdot_foot", NUM_JOINTS)
         self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
         self.x_des_input = self.DeclareVectorInputPort("x_des", 3 * NUM_JOINTS)
+        self._attitude = BeliefAttitude(self, nominal)
         self.tau_output = self.DeclareVectorOutputPort(
             "tau", NUM_JOINTS, self._calc_tau,
             prerequisites_of_calc={self.all_input_ports_ticket()})
@@ -86,5 +90,6 @@ class TaskSpacePdController(WitnessFreeLeafSystem):
                       + g.kd * (xdot_d - self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3))
                       - self.F_des_input.Eval(context).reshape(NUM_LEGS, 3))
         output.SetFromVector(joint_statics(
-            q, self._theta, self._weights, self._g_H, foot_force,
+            q, self._theta, self._weights,
+            self._attitude.gravity_B(context, self._g_H), foot_force,
             off_axis=self._off_axis).ravel())

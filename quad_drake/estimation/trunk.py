@@ -40,7 +40,8 @@ plant):
   measurements are applied one at a time (the same estimate as the batch
   update, without a 28 × 28 inverse).
 
-The estimate starts level at the world origin's vertical (the trunk's
+The estimate starts at the belief's designed stance (level over the world
+origin, or parallel to a slope: ``NominalModel.R_WB_design``, the trunk's
 start), its height from the feet at initialization.
 """
 
@@ -48,6 +49,7 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
+from pydrake.math import RotationMatrix
 
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 from quad_drake.framework import WitnessFreeLeafSystem
@@ -251,16 +253,23 @@ def estimate_step(state, h, gyro, accel, r_B, rdot_B, stance, ground, gravity, p
     return out
 
 
-def initial_state(r_B, ground, params, gravity) -> np.ndarray:
-    """Level, yaw 0, over the world origin, at the height the feet ``r_B``
-    (4, 3, m, trunk frame) give with their centres at the heights ``ground``
-    (4, m: the believed terrain's, a foot radius on flat ground), at rest
-    (the accelerometer's filter at ``gravity``, m/s²)."""
+def initial_state(r_B, ground, params, gravity, R_WB=None, p_xy=(0.0, 0.0)) -> np.ndarray:
+    """At the attitude ``R_WB`` (None: level, yaw 0) over the horizontal
+    point ``p_xy`` (m), at the height the feet ``r_B`` (4, 3, m, trunk
+    frame) give with their centres at the heights ``ground`` (4, m: the
+    believed terrain's, a foot radius on flat ground), at rest (the
+    accelerometer's filter at ``gravity``, m/s²)."""
     state = np.zeros(STATE_SIZE)
-    state[_Q] = 1.0
-    state[_ACCEL + 2] = gravity
+    if R_WB is None:
+        state[_Q] = 1.0
+        state[_ACCEL + 2] = gravity
+    else:
+        state[_Q:_Q + 4] = RotationMatrix(R_WB).ToQuaternion().wxyz()
+        state[_ACCEL:_ACCEL + 3] = R_WB[2] * gravity
+        r_B = r_B @ R_WB.T
     height = float(np.mean(ground)) - float(np.mean(r_B[:, 2]))
     x = np.zeros(18)
+    x[:2] = p_xy
     x[2] = height
     x[6:] = (r_B + x[:3]).ravel()
     state[_X:_X + 18] = x
@@ -311,6 +320,11 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
         self._terrain = None if is_level_plane(nominal.terrain) else nominal.terrain
         self._flat_ground = np.full(NUM_LEGS, self._foot_radius)
         self._p_BH = nominal.p_BH()
+        # Where it starts: the belief's designed stance (None: level over
+        # the world origin).
+        R_WB0 = nominal.R_WB_design()
+        self._R_WB0 = None if np.array_equal(R_WB0, np.eye(3)) else R_WB0
+        self._p_xy0 = nominal.stance_p_WB()[:2]
         self._gravity = float(nominal.gravity)
         self._rolling = (self._terrain is not None if config.foot_rolling is None
                          else bool(config.foot_rolling))
@@ -350,8 +364,13 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
 
     def _initialize(self, context, discrete_state):
         r_B, _ = self._feet_B(context)
-        discrete_state.set_value(initial_state(r_B, self._ground(r_B), self._params,
-                                               self._gravity))
+        if self._R_WB0 is None:
+            discrete_state.set_value(initial_state(r_B, self._ground(r_B), self._params,
+                                                   self._gravity))
+            return
+        p_WF = r_B @ self._R_WB0.T + np.append(self._p_xy0, 0.0)
+        discrete_state.set_value(initial_state(r_B, self._ground(p_WF), self._params,
+                                               self._gravity, self._R_WB0, self._p_xy0))
 
     def _ground(self, p_WF):
         """Each foot centre's height (4, m) on the believed terrain below

@@ -9,7 +9,8 @@ a desired wrench about the believed whole-robot CoM C,
 
 with the nominal mass m, the composite believed inertia I_W = R̂ I_B R̂ᵀ
 (trunk box, links and their offsets in the stance), e_p = p_d − p̂ and
-e_v = v_d − v̂ about the motion's planned trunk path, R_d level at yaw 0,
+e_v = v_d − v̂ about the motion's planned trunk path, R_d the designed
+attitude at yaw 0 (level, or parallel to the terrain: ``trunk_attitude``),
 and the push as ``push_knowledge`` gives it (none when unknown). A QP
 distributes it over the stance feet,
 
@@ -190,6 +191,9 @@ class BalanceQpController(WitnessFreeLeafSystem):
         self._foot_bottom = np.array([0.0, 0.0, -nominal.foot_radius])
         # The feet's believed contact frames, None on flat ground.
         self._R_WC = nominal.contact_frames()
+        # The attitude it holds the trunk at, None for the level trunk.
+        R_d = nominal.R_WB_design()
+        self._R_d = None if np.array_equal(R_d, np.eye(3)) else R_d
         self._com = NominalCom(nominal)
         self._inertia_B = composite_inertia(nominal, self._theta)
         self._S = np.diag([gains.force_weight] * 3 + [gains.moment_weight] * 3)
@@ -268,8 +272,9 @@ class BalanceQpController(WitnessFreeLeafSystem):
         force = self._mass * (self.GetInputPort("a_WB_des").Eval(context) + g.kp_linear * e_p
                               + g.kd_linear * e_v)
         force[2] += self._mass * self._gravity
-        # R_d = I: level, yaw 0.
-        angular = g.kp_angular * rotation_log(R.T) - g.kd_angular * omega_W
+        # R_d: the designed attitude (level, or parallel to the terrain), yaw 0.
+        R_error = R.T if self._R_d is None else self._R_d @ R.T
+        angular = g.kp_angular * rotation_log(R_error) - g.kd_angular * omega_W
         moment = R @ self._inertia_B @ R.T @ angular
         W = np.concatenate([force - push[:3], moment - push[3:]])
         x_foot = self.GetInputPort("x_foot").Eval(context).reshape(NUM_LEGS, 3)

@@ -8,11 +8,13 @@ from quad_drake.forces.contact_load import ContactLoad
 from quad_drake.forces.distribution import (
     ForceDistributionProblem, infeasibility_reason, is_resistible)
 from quad_drake.forces.feasibility import ResistibleWrench
+from quad_drake.forces.frames import FeetForcesToTrunk
 from quad_drake.forces.network import ForceOptimizerConfig, NeuralForceOptimizer
 from quad_drake.forces.push_observer import PushObserver, PushObserverConfig
 from quad_drake.conventions import NUM_LEGS
 from quad_drake.forces.torque_limits import STATICS_PER_LEG, LegStatics
 from quad_drake.forces.wrench import DesiredWrench
+from quad_drake.trunk_attitude import is_level_belief, rpy_of_rotation
 from quad_drake.wiring import connect_inputs
 
 
@@ -58,6 +60,8 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
     if torque_limits is not None:
         statics = builder.AddNamedSystem("leg_statics", LegStatics(nominal))
         builder.Connect(signals["q"], statics.q_input)
+        if statics.HasInputPort("rpy_WB_est"):
+            builder.Connect(signals["rpy_WB_est"], statics.GetInputPort("rpy_WB_est"))
         hold = builder.AddNamedSystem("sampled_leg_statics", ZeroOrderHold(
             period, statics.statics_output.size()))
         builder.Connect(statics.statics_output, hold.get_input_port())
@@ -90,23 +94,37 @@ def contact_frame_rotation(R_WC) -> np.ndarray:
     return R
 
 
-def add_contact_frames(builder, nominal, F_des, F_meas) -> tuple[dict, dict]:
-    """Where the believed terrain is not flat, adds "F_des_to_world" (the
-    network's contact-frame F_des into the world frame, for the
-    controllers, which apply forces through world-frame Jacobians) and
-    "F_meas_to_contact" (the sensors' world-frame F_meas into the believed
-    contact frames, for the log). Returns ({"F_des": the controllers'
-    source}, {"F_meas": the logger's source}); both empty on flat ground,
-    where the contact frames are the world's."""
+def add_contact_frames(builder, nominal, signals: dict) -> tuple[dict, dict]:
+    """The forces the controllers and the log read, where they are not the
+    world frame's. The controllers apply forces through hip-frame
+    Jacobians: off flat ground with a level trunk "F_des_to_world" turns the
+    network's contact-frame F_des into the world frame (the level trunk's);
+    with a trunk that is not level by design (``trunk_attitude``,
+    ``attitude_source``) "F_des_to_trunk" and "F_meas_to_trunk"
+    (``FeetForcesToTrunk``, their rpy_WB_est from ``signals``) turn F_des
+    and the sensors' world-frame F_meas into the trunk frame. Off flat
+    ground "F_meas_to_contact" turns F_meas into the believed contact
+    frames for the log. Returns ({"F_des", "F_meas": the controllers'
+    sources}, {"F_meas": the logger's}), without the entries that stay the
+    world frame's."""
     R_WC = nominal.contact_frames()
-    if R_WC is None:
-        return {}, {}
-    R = contact_frame_rotation(R_WC)
-    to_world = builder.AddNamedSystem("F_des_to_world", MatrixGain(R))
-    builder.Connect(F_des, to_world.get_input_port())
-    to_contact = builder.AddNamedSystem("F_meas_to_contact", MatrixGain(R.T))
-    builder.Connect(F_meas, to_contact.get_input_port())
-    return {"F_des": to_world.get_output_port()}, {"F_meas": to_contact.get_output_port()}
+    controllers, logged = {}, {}
+    if R_WC is not None:
+        R = contact_frame_rotation(R_WC)
+        to_contact = builder.AddNamedSystem("F_meas_to_contact", MatrixGain(R.T))
+        builder.Connect(signals["F_meas"], to_contact.get_input_port())
+        logged["F_meas"] = to_contact.get_output_port()
+    if not is_level_belief(nominal):
+        for name, frames in (("F_des", R_WC), ("F_meas", None)):
+            to_trunk = builder.AddNamedSystem(f"{name}_to_trunk",
+                                              FeetForcesToTrunk(nominal, frames))
+            connect_inputs(builder, to_trunk, dict(signals, F=signals[name]))
+            controllers[name] = to_trunk.F_B_output
+    elif R_WC is not None:
+        to_world = builder.AddNamedSystem("F_des_to_world", MatrixGain(R))
+        builder.Connect(signals["F_des"], to_world.get_input_port())
+        controllers["F_des"] = to_world.get_output_port()
+    return controllers, logged
 
 
 def connect_leg_statics(builder, controller) -> dict:
@@ -131,6 +149,8 @@ def initial_wrench_problem(config: ForceOptimizerConfig, nominal, push_force_W, 
     wrench.q_input.FixValue(context, nominal.stance_joint_positions())
     wrench.x_foot_input.FixValue(context, nominal.stance_feet_H().ravel())
     wrench.a_WB_input.FixValue(context, np.zeros(3))
+    if wrench.HasInputPort("rpy_WB_est"):
+        wrench.GetInputPort("rpy_WB_est").FixValue(context, rpy_of_rotation(nominal.R_WB_design()))
     if push_knowledge == "measured":
         wrench.f_ext_input.FixValue(context, push_force_W)
     elif push_knowledge == "estimated":

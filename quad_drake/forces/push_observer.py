@@ -17,8 +17,10 @@ first-order low-pass filter of bandwidth K (1/s), without differentiating
 any measurement. Everything it uses is measured or believed:
 
 * the trunk's velocity v_B from leg odometry: a stance foot stands still,
-  so v_B = −(ẋ_i + ω × r_BF,i) for each foot in contact (the trunk taken
-  as level), averaged over them;
+  so v_B = −(ẋ_i + ω × r_BF,i) for each foot in contact, averaged over
+  them; the momentum, computed in the trunk frame, is turned into the world
+  by the belief's attitude R_WB (``quad_drake.trunk_attitude``; none for a
+  trunk level by design), as are the feet's lever arms;
 * the legs' own momentum relative to the trunk, Σ_k m_k J_k(q; θ_b) q̇
   for every link k (its believed CoM on the link's axis, at its fraction
   of the believed length θ_b: the off-axis parts of the CoMs, a few
@@ -50,6 +52,7 @@ from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.kinematics import foot_position, jacobian_basis, kinematic_basis
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 from quad_drake.forces.wrench import NominalCom
+from quad_drake.trunk_attitude import BeliefAttitude
 
 
 @dataclass
@@ -97,6 +100,7 @@ class PushObserver(WitnessFreeLeafSystem):
         measured.
       contact: (4) 1 for a foot in contact.
       omega_B (rad/s): the gyro (3).
+      rpy_WB_est (rad, ``attitude_source`` imu only): the trunk estimate.
     Output port:
       w_ext_C: ŵ = [force (N); moment about C (N·m)] (6).
     """
@@ -127,12 +131,14 @@ class PushObserver(WitnessFreeLeafSystem):
         self.F_meas_input = self.DeclareVectorInputPort("F_meas", NUM_JOINTS)
         self.contact_input = self.DeclareVectorInputPort("contact", NUM_LEGS)
         self.omega_B_input = self.DeclareVectorInputPort("omega_B", 3)
+        self._attitude = BeliefAttitude(self, nominal)
         self.w_ext_output = self.DeclareVectorOutputPort(
             "w_ext_C", 6, self._calc_w_ext,
             prerequisites_of_calc={self.xc_ticket(), self.q_input.ticket(),
                                    self.v_input.ticket(), self.x_foot_input.ticket(),
                                    self.xdot_foot_input.ticket(),
-                                   self.contact_input.ticket(), self.omega_B_input.ticket()})
+                                   self.contact_input.ticket(), self.omega_B_input.ticket()}
+            | self._attitude.tickets)
 
     def momentum(self, context) -> np.ndarray:
         """p̂ = [M v_B + Σ m_k v_k; I ω + Σ m_k r_Ck × v_k] from leg
@@ -159,6 +165,9 @@ class PushObserver(WitnessFreeLeafSystem):
             else:
                 linear = linear + mass * v_k.sum(axis=0)
                 angular = angular + mass * np.cross(r_Ck, v_k).sum(axis=0)
+        if not self._attitude.level:
+            R_WB = self._attitude.R_WB(context)
+            linear, angular = R_WB @ linear, R_WB @ angular
         return np.concatenate([linear, angular])
 
     def _calc_w_ext(self, context, output):
@@ -169,6 +178,8 @@ class PushObserver(WitnessFreeLeafSystem):
         F = self.F_meas_input.Eval(context).reshape(NUM_LEGS, 3)
         p_CF = (self._p_BH + self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
                 + self._foot_bottom - self._com(self.q_input.Eval(context)))
+        if not self._attitude.level:
+            p_CF = (p_CF - self._foot_bottom) @ self._attitude.R_WB(context).T + self._foot_bottom
         known = np.concatenate([F.sum(axis=0) + self._weight,
                                 np.cross(p_CF, F).sum(axis=0)])
         w_ext = self.w_ext_output.Eval(context)

@@ -1,8 +1,9 @@
 """The steepest slope a stance can hold: the force problem's feasibility LP
 on the belief's stance, searched over the slope's angle.
 
-A slope is held when the belief's level stance on it (``NominalModel`` on
-``Slope(angle, heading)``) has admissible foot forces balancing its weight
+A slope is held when the belief's stance on it (``NominalModel`` on
+``Slope(angle, heading)``; level, or parallel to it with ``trunk_attitude``
+"terrain") has admissible foot forces balancing its weight
 and each peak of the push: the friction polyhedron about the slope's normal,
 the per-foot bounds and, where they can bind, the actuators' torque rows at
 the stance. The set of held angles is an interval from 0 (a steeper slope
@@ -18,6 +19,7 @@ from quad_drake.forces.distribution import ForceDistributionProblem, is_resistib
 from quad_drake.forces.optimizer import initial_wrench_problem
 from quad_drake.forces.torque_limits import LegStatics
 from quad_drake.terrain import Slope
+from quad_drake.trunk_attitude import rpy_of_rotation
 
 # The search's resolution (degrees) and its upper end (Slope's limit).
 RESOLUTION_DEG = 0.01
@@ -40,6 +42,9 @@ def holds(config, nominal, slope: Slope, push_forces_W, p_BQ) -> bool:
         context = statics.CreateDefaultContext()
         statics.q_input.FixValue(context, q)
         statics.GetInputPort("theta_hat").FixValue(context, on_slope.theta().ravel())
+        if statics.HasInputPort("rpy_WB_est"):
+            statics.GetInputPort("rpy_WB_est").FixValue(
+                context, rpy_of_rotation(on_slope.R_WB_design()))
         extra = rows.rows(statics.statics_output.Eval(context), np.arange(4))
     for push in np.atleast_2d(push_forces_W):
         problem = initial_wrench_problem(config, on_slope, push, p_BQ)

@@ -24,6 +24,7 @@ import numpy as np
 from quad_drake.conventions import NUM_LEGS
 from quad_drake.control.kinematics import foot_jacobian, leg_gravity_torque
 from quad_drake.framework import WitnessFreeLeafSystem
+from quad_drake.trunk_attitude import BeliefAttitude
 
 # How far the adapted lengths θ̂ may grow past the belief's (a factor) before
 # the screening of rows that cannot bind no longer holds.
@@ -113,14 +114,16 @@ def worst_torques(nominal, f_max_norm) -> np.ndarray:
 class LegStatics(WitnessFreeLeafSystem):
     """Each leg's believed foot Jacobian and gravity torque, the data of the
     torque-limit rows (belief: the nominal masses, the controller's θ̂, the
-    trunk assumed level).
+    belief's trunk attitude R_WB, ``quad_drake.trunk_attitude``).
 
     Input ports:
       q (rad): measured joint positions (12), leg-major.
       theta_hat (m): the controller's link lengths θ̂ (12).
+      rpy_WB_est (rad, ``attitude_source`` imu only): the trunk estimate.
     Output ports:
-      statics: (48) per leg Ĵ(q; θ̂) in the hip frame (3 × 3, row-major, m/rad)
-        and τ_g(q; θ̂) (3, N·m).
+      statics: (48) per leg R_WB Ĵ(q; θ̂), the foot's world-frame Jacobian
+        (3 × 3, row-major, m/rad), and τ_g(q; θ̂) with gravity R_WBᵀ g in
+        the hip frame (3, N·m).
     """
 
     def __init__(self, nominal):
@@ -130,19 +133,27 @@ class LegStatics(WitnessFreeLeafSystem):
         self._g_H = np.array([0.0, 0.0, -nominal.gravity])
         self.q_input = self.DeclareVectorInputPort("q", 3 * NUM_LEGS)
         self.theta_hat_input = self.DeclareVectorInputPort("theta_hat", 3 * NUM_LEGS)
+        self._attitude = BeliefAttitude(self, nominal)
         self.statics_output = self.DeclareVectorOutputPort(
             "statics", STATICS_PER_LEG * NUM_LEGS, self._calc_statics,
-            prerequisites_of_calc={self.q_input.ticket(), self.theta_hat_input.ticket()})
+            prerequisites_of_calc={self.q_input.ticket(), self.theta_hat_input.ticket()}
+            | self._attitude.tickets)
 
-    def statics(self, q, theta_hat) -> np.ndarray:
-        """The output for joint positions ``q`` (12) and lengths ``theta_hat`` (12)."""
+    def statics(self, q, theta_hat, R_WB=None) -> np.ndarray:
+        """The output for joint positions ``q`` (12), lengths ``theta_hat``
+        (12) and the trunk's attitude ``R_WB`` (None: level)."""
         q = np.asarray(q, dtype=float).reshape(NUM_LEGS, 3)
         theta = np.asarray(theta_hat, dtype=float).reshape(NUM_LEGS, 3)
         J = foot_jacobian(q, theta, self._sides)
-        tau_g = leg_gravity_torque(q, theta, self._weights, self._g_H, self._sides,
+        g_H = self._g_H
+        if R_WB is not None:
+            J = np.einsum("ij,ljk->lik", R_WB, J)
+            g_H = R_WB.T @ g_H
+        tau_g = leg_gravity_torque(q, theta, self._weights, g_H, self._sides,
                                    self._off_axis)
         return np.concatenate([J.reshape(NUM_LEGS, 9), tau_g], axis=1).ravel()
 
     def _calc_statics(self, context, output):
-        output.SetFromVector(self.statics(self.q_input.Eval(context),
-                                          self.theta_hat_input.Eval(context)))
+        output.SetFromVector(self.statics(
+            self.q_input.Eval(context), self.theta_hat_input.Eval(context),
+            None if self._attitude.level else self._attitude.R_WB(context)))

@@ -2,8 +2,9 @@
 
 Belief side: computed from measured joint angles and foot positions, the
 measured push, and the ``NominalModel`` (with the believed terrain's contact
-frames); the trunk is taken as level, as the controller measures no
-orientation.
+frames); the trunk frame's lever arms are turned into the world by the
+belief's R_WB (``quad_drake.trunk_attitude``: none where the trunk is level
+by design, the paper's premise).
 """
 
 import numpy as np
@@ -17,6 +18,7 @@ from quad_drake.control.kinematics import POSITION_TABLE
 from quad_drake.conventions import LEG_SIDES, NUM_JOINTS, NUM_LEGS
 from quad_drake.leg_chain import leg_kinematics
 from quad_drake.control.nominal_model import NominalModel
+from quad_drake.trunk_attitude import BeliefAttitude
 
 
 class NominalCom:
@@ -63,6 +65,8 @@ class DesiredWrench(WitnessFreeLeafSystem):
       q (rad): measured joint positions (12).
       x_foot (m): measured foot centres in the hip frames (12).
       a_WB_des (m/s²): the trunk's planned acceleration (3), the motion's.
+      rpy_WB_est (rad, ``attitude_source`` imu only): the trunk estimate's
+        roll and pitch (``BeliefAttitude``).
       f_ext_W (N, measured only): the measured push force at ``p_BQ``.
       w_ext_C (estimated only): the estimated push wrench [force (N);
         moment about C (N·m)].
@@ -71,7 +75,7 @@ class DesiredWrench(WitnessFreeLeafSystem):
       G: the 6 × 12 balance matrix for these feet, row-major (72), of their
         forces in their believed contact frames (``NominalModel.contact_frames``,
         the world's on flat ground): G_i = [R_i; [p_i]× R_i], eqs. (12)–(14).
-      p_CF (m): the feet's contact points relative to C (12).
+      p_CF (m): the feet's contact points relative to C (12), world frame.
       w_ext_C: the push wrench W assumes, [force (N); moment about C (N·m)].
     """
 
@@ -91,6 +95,7 @@ class DesiredWrench(WitnessFreeLeafSystem):
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
         self.x_foot_input = self.DeclareVectorInputPort("x_foot", NUM_JOINTS)
         self.a_WB_input = self.DeclareVectorInputPort("a_WB_des", 3)
+        self._attitude = BeliefAttitude(self, nominal)
         # The CoM changes with q only, not with the (time-varying) push.
         self._com_cache = self.DeclareCacheEntry(
             "p_BC", ValueProducer(allocate=Value(np.zeros(3)).Clone,
@@ -98,7 +103,7 @@ class DesiredWrench(WitnessFreeLeafSystem):
             {self.q_input.ticket()})
         if push_knowledge == "measured":
             self.f_ext_input = self.DeclareVectorInputPort("f_ext_W", 3)
-            push = {self.q_input.ticket(), self.f_ext_input.ticket()}
+            push = {self.q_input.ticket(), self.f_ext_input.ticket()} | self._attitude.tickets
             calc_push = self._calc_measured_push
         elif push_knowledge == "estimated":
             self.w_ext_input = self.DeclareVectorInputPort("w_ext_C", 6)
@@ -107,7 +112,7 @@ class DesiredWrench(WitnessFreeLeafSystem):
         else:
             push = {self.nothing_ticket()}
             calc_push = self._calc_no_push
-        geometry = {self.q_input.ticket(), self.x_foot_input.ticket()}
+        geometry = {self.q_input.ticket(), self.x_foot_input.ticket()} | self._attitude.tickets
         # p_CF (4, 3) and G (6, 12), which the G and p_CF outputs share.
         self._geometry_cache = self.DeclareCacheEntry(
             "feet", ValueProducer(
@@ -137,7 +142,11 @@ class DesiredWrench(WitnessFreeLeafSystem):
     def _calc_geometry(self, context, abstract_value):
         p_BC = self._com_cache.Eval(context)
         x_foot = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
-        p_CF = self._p_BH + x_foot + self._foot_bottom - p_BC
+        if self._attitude.level:
+            p_CF = self._p_BH + x_foot + self._foot_bottom - p_BC
+        else:
+            p_CF = (self._p_BH + x_foot - p_BC) @ self._attitude.R_WB(context).T \
+                + self._foot_bottom
         abstract_value.set_value((p_CF, flat_grasp_matrix(p_CF) if self._R_WC is None
                                   else grasp_matrix(p_CF, self._R_WC)))
 
@@ -145,6 +154,8 @@ class DesiredWrench(WitnessFreeLeafSystem):
         p_BC = self._com_cache.Eval(context)
         f_ext = self.f_ext_input.Eval(context)
         r = self._p_BQ - p_BC
+        if not self._attitude.level:
+            r = self._attitude.R_WB(context) @ r
         abstract_value.set_value(np.concatenate([f_ext, [
             r[1] * f_ext[2] - r[2] * f_ext[1],
             r[2] * f_ext[0] - r[0] * f_ext[2],

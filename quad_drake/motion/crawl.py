@@ -170,7 +170,19 @@ class Crawl:
         return self.step_length / self.forward_speed
 
     def make_motion(self, nominal, period):
+        """The crawl of the belief ``nominal``; ValueError for a trunk not
+        level by design (``trunk_attitude`` "terrain" on a slope): the plan
+        keeps the trunk level, its feet relative to level hips."""
+        check_level_trunk(nominal)
         return CrawlMotion(CrawlPlan(self, nominal), period)
+
+
+def check_level_trunk(nominal):
+    """ValueError unless the belief ``nominal`` designs its trunk level:
+    the crawl's plan places the feet relative to level hips."""
+    if not np.array_equal(nominal.R_WB_design(), np.eye(3)):
+        raise ValueError("the crawl plans a level trunk: trunk_attitude 'terrain' on "
+                         "a slope is for standing (set trunk_attitude: level)")
 
 
 @dataclass(frozen=True)

@@ -53,8 +53,9 @@ class DesiredFeet(MotionSource):
     nominal model (belief): each foot straight below its hip-link end, all
     four planned on the ground with their full load.
 
-    A trunk sway z_B(t) = A sin(2π f t) moves the feet by −z_B relative to
-    the hips and is the trunk's planned acceleration. Ports as
+    A trunk sway z_B(t) = A sin(2π f t) along the trunk's z (the designed
+    attitude's: ``NominalModel.R_WB_design``) moves the feet by −z_B
+    relative to the hips and is the trunk's planned acceleration. Ports as
     ``MotionSource``'s.
     """
 
@@ -62,7 +63,9 @@ class DesiredFeet(MotionSource):
         if sway_amplitude < 0 or not sway_frequency > 0:
             raise ValueError("sway_amplitude must be >= 0 and sway_frequency > 0")
         self._x0 = nominal.stance_feet_H().ravel()
-        self._stance_height = nominal.stance_height
+        # The trunk's stance position and the sway's direction, its z.
+        self._p_WB0 = nominal.stance_p_WB()
+        self._z_W = nominal.R_WB_design()[:, 2]
         self._x0[2::3] += lift
         self._amplitude = sway_amplitude
         self._omega = 2 * np.pi * sway_frequency
@@ -79,6 +82,6 @@ class DesiredFeet(MotionSource):
             xdot=-A * w * np.cos(w * t) * self._z,
             xddot=-z_ddot * self._z,
             contact=np.ones(NUM_LEGS), load=np.ones(NUM_LEGS),
-            a_WB=np.array([0.0, 0.0, z_ddot]),
-            p_WB=np.array([0.0, 0.0, self._stance_height + A * np.sin(w * t)]),
-            v_WB=np.array([0.0, 0.0, A * w * np.cos(w * t)]))
+            a_WB=z_ddot * self._z_W,
+            p_WB=self._p_WB0 + A * np.sin(w * t) * self._z_W,
+            v_WB=A * w * np.cos(w * t) * self._z_W)

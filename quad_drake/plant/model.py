@@ -33,7 +33,7 @@ from pydrake.multibody.plant import (
 from quad_drake.conventions import GRAVITY
 from quad_drake.robot.config import Robot
 from quad_drake.robot.description import RobotDescription, described, package_xml_path
-from quad_drake.terrain import Flat
+from quad_drake.terrain import Flat, designed_attitude, stance_trunk_position
 
 @dataclass
 class Payload:
@@ -123,10 +123,12 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
                   weld_trunk: bool = False,
                   ground_friction: float = GROUND_FRICTION,
                   joint_pd_gains=None, robot: Robot | None = None,
-                  payload: Payload | None = None, terrain=None) -> QuadrupedHandles:
+                  payload: Payload | None = None, terrain=None,
+                  trunk_attitude="level") -> QuadrupedHandles:
     """Adds the quadruped ``robot`` (default the paper's), the ``terrain``
     (``quad_drake.terrain``; default flat) with friction, and its stance on
-    that terrain as the default state.
+    that terrain as the default state, the trunk designed ``trunk_attitude``
+    (``quad_drake.trunk_attitude``: level, or parallel to the terrain).
 
     With ``weld_trunk`` the trunk is welded to the world at the stance pose
     (its frame's origin at the robot's stance height), a rig for single-leg
@@ -158,7 +160,10 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
                          body.body_frame(), RigidTransform(np.asarray(payload.p_BP, float)))
 
     # The floating root shares the trunk's frame (``describe`` checks it).
-    X_WB = RigidTransform([0.0, 0.0, description.stance_height])
+    terrain = terrain or Flat()
+    R_WB = designed_attitude(terrain, trunk_attitude)
+    X_WB = RigidTransform(RotationMatrix(R_WB), stance_trunk_position(
+        terrain, description.stance_height, R_WB))
     root = plant.GetBodyByName(description.floating_body, instance)
     if weld_trunk:
         plant.WeldFrames(plant.world_frame(), root.body_frame(), X_WB)
@@ -175,7 +180,8 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
         plant.SetDefaultFloatingBaseBodyPose(root, X_WB)
 
     joints = [plant.GetJointByName(name, instance) for name in description.joint_names]
-    for joint, q0 in zip(joints, description.to_model(description.stance_joint_positions(terrain))):
+    for joint, q0 in zip(joints, description.to_model(
+            description.stance_joint_positions(terrain, trunk_attitude))):
         joint.set_default_angle(q0)
     actuator_start = {plant.get_joint_actuator(k).name(): plant.get_joint_actuator(k).input_start()
                       for k in plant.GetJointActuatorIndices(instance)}

@@ -135,16 +135,18 @@ class RobotDescription:
         """Whole-robot mass (kg)."""
         return self.trunk_mass + float(self.link_masses.sum())
 
-    def stance_joint_positions(self, terrain=None) -> np.ndarray:
+    def stance_joint_positions(self, terrain=None, trunk_attitude="level") -> np.ndarray:
         """Canonical joint angles (rad, 12) of the stance
         (``conventions.stance_joint_positions``: each foot below its hip's
         lateral offset, a foot radius above flat ground, the level trunk at
         ``stance_height``, the knees bent by ``knee_directions``); on
         ``terrain`` (``quad_drake.terrain``), each foot resting on it, the
-        trunk at ``stance_height`` above the ground at the world origin."""
+        trunk at ``stance_height`` above the ground at the world origin,
+        level or (``trunk_attitude`` "terrain") parallel to it
+        (``terrain.stance_heights``)."""
         height = self.stance_height if terrain is None else stance_heights(
             terrain, self.p_BH, self.theta[:, 0], self.sides, self.foot_radii,
-            self.stance_height)
+            self.stance_height, trunk_attitude)
         try:
             return stance_joint_positions(self.theta, self.foot_radii, height,
                                           self.knee_directions, self.p_BH[:, 2])

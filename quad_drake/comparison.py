@@ -173,8 +173,9 @@ def format_comparison(report, statuses=None) -> str:
         cells = [f"{row['tilt_est_error_rms_deg']:.3f}", f"{row['velocity_est_error_rms_mps']:.4f}",
                  f"{row['position_est_error_max_m'] * 1e3:.1f} mm"]
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
-    lines += ["", "The trunk estimator's errors (every controller's diagram runs it; only "
-              "balance_qp reads it): " + "; ".join(
+    lines += ["", "The trunk estimator's errors (every controller's diagram runs it; "
+              "balance_qp reads its whole state, and with attitude_source imu every "
+              "belief-side rotation its roll and pitch): " + "; ".join(
                   f"`{k}`: {v}" for k, v in ESTIMATE_METRICS.items()) + "."]
     walks = {name: row for name, row in report["controllers"].items()
              if all(key in row for key in GAIT_METRICS)}

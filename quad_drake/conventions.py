@@ -89,3 +89,21 @@ def stance_feet_H(hip_link_length, foot_radius=FOOT_RADIUS,
     return np.column_stack([np.zeros(NUM_LEGS), LEG_SIDES * hip_link_length,
                             np.broadcast_to(-(stance_height + hip_height - foot_radius),
                                             (NUM_LEGS,))])
+
+
+def tilt_rotation(rpy) -> np.ndarray:
+    """R_WB (3 × 3) of roll and pitch (rad) with yaw 0: R_y(pitch) R_x(roll),
+    as Drake's ``RollPitchYaw`` composes them."""
+    roll, pitch = float(rpy[0]), float(rpy[1])
+    cr, sr, cp, sp = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch)
+    return np.array([[cp, sp * sr, sp * cr],
+                     [0.0, cr, -sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def rpy_of_rotation(R) -> np.ndarray:
+    """Roll, pitch, yaw (rad) of R_WB, as Drake's ``RollPitchYaw`` reads them."""
+    R = np.asarray(R, dtype=float)
+    return np.array([np.arctan2(R[2, 1], R[2, 2]),
+                     np.arctan2(-R[2, 0], np.hypot(R[2, 1], R[2, 2])),
+                     np.arctan2(R[1, 0], R[0, 0])])

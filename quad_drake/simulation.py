@@ -39,7 +39,7 @@ from quad_drake.signals import SIGNALS_BY_KEY
 from quad_drake.statics import support_margin
 from quad_drake.station import build_diagram
 from quad_drake.terrain import designed_attitude
-from quad_drake.trunk_attitude import rpy_of_rotation
+from quad_drake.conventions import rpy_of_rotation
 from quad_drake.visualization import start_meshcat
 
 

@@ -18,6 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from quad_drake.conventions import tilt_rotation
+
 # Side (m) of the ground's boxes and their thickness below the surface.
 GROUND_SIZE = 20.0
 GROUND_THICKNESS = 1.0
@@ -207,14 +209,17 @@ TRUNK_ATTITUDES = ("level", "terrain")
 def designed_attitude(terrain, trunk_attitude) -> np.ndarray:
     """R_WB (3 × 3) of the stance designed as ``trunk_attitude`` ("level",
     or "terrain": parallel to the ground under the stance) on ``terrain``:
-    the identity where it is level or the ground flat, else the terrain's
-    contact frame at the world origin."""
+    the identity where it is level or the ground flat, else the rotation of
+    yaw 0 (Drake's roll-pitch-yaw, as the belief's IMU attitude takes it:
+    ``conventions.tilt_rotation``) whose z is the terrain's normal at the
+    world origin."""
     if trunk_attitude not in TRUNK_ATTITUDES:
         raise ValueError(f"trunk_attitude: expected one of {', '.join(TRUNK_ATTITUDES)}, "
                          f"got {trunk_attitude!r}")
     if trunk_attitude == "level" or terrain.is_flat:
         return np.eye(3)
-    return contact_frame(terrain, np.zeros(2))
+    n = terrain.normal_at(np.zeros(2))
+    return tilt_rotation((-math.asin(n[1]), math.atan2(n[0], n[2])))
 
 
 def stance_footholds_xy(p_BH, hip_link_lengths, sides) -> np.ndarray:

@@ -5,10 +5,10 @@ gravity, the push, the feet's contact frames and the sensors' forces are
 world-frame quantities. Two scenario fields say how one reaches the other:
 
 * ``trunk_attitude``: the attitude the stance is designed for, R_WB_design
-  (``terrain.designed_attitude``): ``level`` (the paper's), or ``terrain``: parallel to the ground under the
-  stance, the contact frame [o t n] of the terrain at the world origin (on a
-  slope the trunk's x runs up or across it; on flat ground and on stairs the
-  trunk stays level).
+  (``terrain.designed_attitude``): ``level`` (the paper's), or ``terrain``:
+  parallel to the ground under the stance, its z the normal at the world
+  origin and its yaw 0 (on a slope the trunk's x runs up, down or across
+  it; on flat ground and on stairs the trunk stays level).
 * ``attitude_source``: where a belief-side system takes R_WB from when it
   rotates: ``design`` (the trunk taken at its designed attitude; with a level
   design this is the paper's premise and no rotation is computed at all), or
@@ -21,25 +21,9 @@ declares the ``rpy_WB_est`` input where it is needed and returns R_WB.
 
 import numpy as np
 
+from quad_drake.conventions import tilt_rotation
+
 ATTITUDE_SOURCES = ("design", "imu")
-
-
-def tilt_rotation(rpy) -> np.ndarray:
-    """R_WB (3 × 3) of roll and pitch (rad) with yaw 0: R_y(pitch) R_x(roll),
-    as Drake's ``RollPitchYaw`` composes them."""
-    roll, pitch = float(rpy[0]), float(rpy[1])
-    cr, sr, cp, sp = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch)
-    return np.array([[cp, sp * sr, sp * cr],
-                     [0.0, cr, -sr],
-                     [-sp, cp * sr, cp * cr]])
-
-
-def rpy_of_rotation(R) -> np.ndarray:
-    """Roll, pitch, yaw (rad) of R_WB, as Drake's ``RollPitchYaw`` reads them."""
-    R = np.asarray(R, dtype=float)
-    return np.array([np.arctan2(R[2, 1], R[2, 2]),
-                     np.arctan2(-R[2, 0], np.hypot(R[2, 1], R[2, 2])),
-                     np.arctan2(R[1, 0], R[0, 0])])
 
 
 def is_level_belief(nominal) -> bool:

@@ -11,10 +11,10 @@ from quad_drake.forces.feasibility import ResistibleWrench
 from quad_drake.forces.frames import FeetForcesToTrunk
 from quad_drake.forces.network import ForceOptimizerConfig, NeuralForceOptimizer
 from quad_drake.forces.push_observer import PushObserver, PushObserverConfig
-from quad_drake.conventions import NUM_LEGS
+from quad_drake.conventions import NUM_LEGS, rpy_of_rotation
 from quad_drake.forces.torque_limits import STATICS_PER_LEG, LegStatics
 from quad_drake.forces.wrench import DesiredWrench
-from quad_drake.trunk_attitude import is_level_belief, rpy_of_rotation
+from quad_drake.trunk_attitude import is_level_belief
 from quad_drake.wiring import connect_inputs
 
 

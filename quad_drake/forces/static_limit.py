@@ -19,7 +19,7 @@ from quad_drake.forces.distribution import ForceDistributionProblem, is_resistib
 from quad_drake.forces.optimizer import initial_wrench_problem
 from quad_drake.forces.torque_limits import LegStatics
 from quad_drake.terrain import Slope
-from quad_drake.trunk_attitude import rpy_of_rotation
+from quad_drake.conventions import rpy_of_rotation
 
 # The search's resolution (degrees) and its upper end (Slope's limit).
 RESOLUTION_DEG = 0.01

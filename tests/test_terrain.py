@@ -9,7 +9,7 @@ import pytest
 from conftest import named_scenario
 from quad_drake.forces.distribution import (
     ForceDistributionProblem, friction_pyramid, infeasibility_reason)
-from quad_drake.forces.optimizer import contact_frame_rotation
+from quad_drake.forces.optimizer import contact_frame_rotation, stance_wrench_context
 from quad_drake.forces.torque_limits import LegStatics, TorqueLimits
 from quad_drake.forces.wrench import DesiredWrench
 from quad_drake.robot.similarity import Similarity
@@ -119,11 +119,7 @@ def test_the_grasp_matrix_takes_the_believed_contact_frames():
     R_WC = nominal.contact_frames()
     np.testing.assert_allclose(R_WC[0], contact_frame(Slope(15.0), [0.0, 0.0]))
     wrench = DesiredWrench(nominal, scenario.push().p_BQ)
-    context = wrench.CreateDefaultContext()
-    wrench.q_input.FixValue(context, nominal.stance_joint_positions())
-    wrench.x_foot_input.FixValue(context, nominal.stance_feet_H().ravel())
-    wrench.a_WB_input.FixValue(context, np.zeros(3))
-    wrench.f_ext_input.FixValue(context, np.zeros(3))
+    context = stance_wrench_context(wrench, nominal)
     G = wrench.G_output.Eval(context).reshape(6, 12)
     p_CF = wrench.p_CF_output.Eval(context).reshape(4, 3)
     np.testing.assert_allclose(G, grasp_matrix(p_CF) @ contact_frame_rotation(R_WC),

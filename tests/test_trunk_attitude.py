@@ -12,7 +12,7 @@ from conftest import named_scenario
 from quad_drake.control.pd_gravity import JointPdGravityController
 from quad_drake.control.kinematics import joint_statics
 from quad_drake.forces.frames import FeetForcesToTrunk
-from quad_drake.forces.optimizer import initial_wrench_problem
+from quad_drake.forces.optimizer import initial_wrench_problem, stance_wrench_context
 from quad_drake.forces.wrench import DesiredWrench
 from quad_drake.scenario import ScenarioError
 from quad_drake.station import build_diagram, build_station
@@ -134,12 +134,10 @@ def test_the_parallel_wrench_has_the_true_feet_turned_by_the_trunk():
     belief = scenario.belief()
     R_WB = belief.R_WB_design()
     wrench = DesiredWrench(belief, scenario.push().p_BQ)
-    context = wrench.CreateDefaultContext()
-    wrench.q_input.FixValue(context, belief.stance_joint_positions())
-    wrench.x_foot_input.FixValue(context, belief.stance_feet_H().ravel())
-    wrench.a_WB_input.FixValue(context, np.zeros(3))
-    wrench.f_ext_input.FixValue(context, np.zeros(3))
-    wrench.GetInputPort("rpy_WB_est").FixValue(context, rpy_of_rotation(R_WB))
+    context = stance_wrench_context(wrench, belief)
+    # At the designed attitude, as the estimate reads it.
+    np.testing.assert_allclose(wrench.GetInputPort("rpy_WB_est").Eval(context),
+                               rpy_of_rotation(R_WB), atol=1e-15)
     p_CF = wrench.p_CF_output.Eval(context).reshape(4, 3)
     station = build_station(scenario)
     p_WF = station.GetOutputPort("p_WF").Eval(station.CreateDefaultContext()).reshape(4, 3)

@@ -140,21 +140,29 @@ def connect_leg_statics(builder, controller) -> dict:
     return {"leg_statics": zeros.get_output_port()}
 
 
+def stance_wrench_context(wrench: DesiredWrench, nominal, push_force_W=(0.0, 0.0, 0.0)):
+    """A context of ``wrench`` at the belief ``nominal``'s stance, at rest,
+    with the push ``push_force_W`` (N; a measured push) or none estimated,
+    the trunk at its designed attitude where the wrench reads the estimate."""
+    context = wrench.CreateDefaultContext()
+    wrench.q_input.FixValue(context, nominal.stance_joint_positions())
+    wrench.x_foot_input.FixValue(context, nominal.stance_feet_H().ravel())
+    wrench.a_WB_input.FixValue(context, np.zeros(3))
+    if wrench.HasInputPort("f_ext_W"):
+        wrench.f_ext_input.FixValue(context, push_force_W)
+    elif wrench.HasInputPort("w_ext_C"):
+        wrench.w_ext_input.FixValue(context, np.zeros(6))
+    if wrench.HasInputPort("rpy_WB_est"):
+        wrench.GetInputPort("rpy_WB_est").FixValue(context, rpy_of_rotation(nominal.R_WB_design()))
+    return context
+
+
 def initial_wrench_problem(config: ForceOptimizerConfig, nominal, push_force_W, p_BQ,
                            push_knowledge="measured") -> ForceDistributionProblem:
     """The force distribution problem of the nominal stance with the push
     ``push_force_W`` (N, as the optimizer would know it at the start)."""
     wrench = DesiredWrench(nominal, p_BQ, push_knowledge)
-    context = wrench.CreateDefaultContext()
-    wrench.q_input.FixValue(context, nominal.stance_joint_positions())
-    wrench.x_foot_input.FixValue(context, nominal.stance_feet_H().ravel())
-    wrench.a_WB_input.FixValue(context, np.zeros(3))
-    if wrench.HasInputPort("rpy_WB_est"):
-        wrench.GetInputPort("rpy_WB_est").FixValue(context, rpy_of_rotation(nominal.R_WB_design()))
-    if push_knowledge == "measured":
-        wrench.f_ext_input.FixValue(context, push_force_W)
-    elif push_knowledge == "estimated":
-        wrench.w_ext_input.FixValue(context, np.zeros(6))
+    context = stance_wrench_context(wrench, nominal, push_force_W)
     G = wrench.G_output.Eval(context).reshape(6, -1)
     return ForceDistributionProblem(G=G, W=wrench.W_output.Eval(context),
                                     **config.problem_fields(G.shape[1] // 3))

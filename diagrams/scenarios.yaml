@@ -362,6 +362,24 @@ crawl_slope_down:
     angle_deg: 10.0
     heading_deg: 180.0
 
+# `crawl_slope` with the trunk parallel to the slope (`slope_stand_parallel`):
+# planned in the slope's frame, the CoM kept inside the support triangles
+# along gravity, at a 12 cm margin (at 10 cm the light third foot leaves the
+# ground for 0.04 s: docs/results.md).
+crawl_slope_parallel: &crawl_slope_parallel
+  <<: *crawl_slope
+  trunk_attitude: terrain
+  attitude_source: imu
+  motion: !Crawl
+    stability_margin: 0.12
+
+# `crawl_slope_parallel` walking down the slope.
+crawl_slope_down_parallel:
+  <<: *crawl_slope_parallel
+  terrain: !Slope
+    angle_deg: 10.0
+    heading_deg: 180.0
+
 # `crawl` up three steps of 0.1 m rise and 0.6 m run, the first riser
 # 0.9 m ahead of the trunk's start (its front feet at 0.78 m), for six
 # cycles (3 m): every foot ends on the top tread. `crawl_slope`'s 10 cm

@@ -29,7 +29,6 @@ from quad_drake.forces.network import ForceOptimizerConfig
 from quad_drake.forces.optimizer import check_initial_wrench, initial_wrench_problem
 from quad_drake.forces.push_observer import PushObserverConfig
 from quad_drake.forces.wrench import PUSH_KNOWLEDGE
-from quad_drake.motion.crawl import Crawl, check_level_trunk
 from quad_drake.motion.registry import MotionConfig
 from quad_drake.motion.stance import Stance
 from quad_drake.plant.disturbance import DisturbanceConfig, Sinusoid
@@ -288,12 +287,7 @@ class Scenario:
         if self.push_knowledge not in PUSH_KNOWLEDGE:
             raise ScenarioError(f"push_knowledge: expected one of "
                                 f"{', '.join(PUSH_KNOWLEDGE)}, got {self.push_knowledge!r}")
-        belief = self.belief()
-        if isinstance(self.motion, Crawl):
-            try:
-                check_level_trunk(belief)
-            except ValueError as e:
-                raise ScenarioError(f"motion: {e}") from None
+        self.belief()
         for name in ("controller", "motion", "disturbance", "sensor_noise",
                      "force_optimizer", "push_observer", "trunk_estimator", "payload"):
             try:

@@ -323,11 +323,13 @@ def test_the_trunk_height_follows_the_footholds_and_the_flat_plan_is_level():
     assert all(flat.trunk_P(t)[0][2] == 1.0 for t in (0.0, 3.3, 11.0))
 
 
-@pytest.mark.parametrize("name", ["crawl_slope", "crawl_slope_down"])
+@pytest.mark.parametrize("name", ["crawl_slope", "crawl_slope_down", "crawl_slope_parallel",
+                                  "crawl_slope_down_parallel"])
 def test_crawl_slope_walks_up_and_down_its_three_cycles(name):
     """Down the slope this holds only with the force cost drawn toward the
     vertical (``horizontal_weight``, unset off level ground): with the
-    paper's Q = I the robot slides from 10.5 s (docs/design.md)."""
+    paper's Q = I the robot slides from 10.5 s (docs/design.md). The
+    parallel trunk's walk is planned in the slope's frame."""
     from quad_drake.analysis.metrics import gait_metrics, max_slip
     scenario, result = simulated(name)
     assert result.status == "completed"
@@ -340,7 +342,11 @@ def test_crawl_slope_walks_up_and_down_its_three_cycles(name):
     # support down (measured: 77 mm up, 92 mm down; at an 8 cm stability
     # margin a light foot left the ground for 2–4 samples).
     assert walk["min_stability_margin_m"] > 0
-    assert np.degrees(np.abs(result.logs["rpy_WB"][:, :2]).max()) < 3.0
+    assert np.degrees(np.abs(result.logs["rpy_DB"][:, :2]).max()) < 3.0
+    # The trunk as designed: level, or pitched with the slope.
+    pitch = -math.radians(10.0) * math.cos(math.radians(scenario.terrain.heading_deg))
+    expected = pitch if scenario.trunk_attitude == "terrain" else 0.0
+    assert np.abs(result.logs["rpy_WB"][:, 1] - expected).max() < math.radians(3.0)
 
 
 @pytest.mark.parametrize("name", ["crawl_steps", "a1_crawl_steps"])

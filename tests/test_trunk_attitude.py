@@ -60,11 +60,40 @@ def test_an_unusable_attitude_is_named(text, message):
         named_scenario("slope_stand", text)
 
 
-def test_the_crawl_refuses_a_trunk_parallel_to_a_slope():
-    with pytest.raises(ScenarioError, match="motion: the crawl plans a level trunk"):
-        named_scenario("crawl_slope", "{trunk_attitude: terrain}")
-    # On stairs the parallel trunk is the level one: nothing to refuse.
-    named_scenario("crawl_steps", "{trunk_attitude: terrain}")
+def test_the_parallel_crawl_plans_the_flat_walk_in_the_slopes_frame():
+    # In the slope's frame the plane is flat ground: the feet relative to the
+    # hips are the flat crawl's but for the trunk's shift, which moves the
+    # CoM's projection along the leaning gravity inside the support.
+    parallel = named_scenario("crawl_slope_parallel")
+    plan = parallel.motion.make_motion(parallel.belief(), parallel.plant_step()).plan
+    R_WP = parallel.belief().R_WB_design()
+    start = plan.sample(0.0)
+    np.testing.assert_allclose(start.p_WB, parallel.belief().stance_p_WB(), atol=1e-12)
+    np.testing.assert_allclose(start.x.reshape(4, 3), parallel.belief().stance_feet_H(),
+                               atol=1e-12)
+    # The planned trunk walks up the slope along its own x at its height
+    # over the plane.
+    for t in (0.5 * plan.end_time, plan.end_time):
+        sample = plan.sample(t)
+        p_P, v_P = R_WP.T @ sample.p_WB, R_WP.T @ sample.v_WB
+        assert p_P[2] == pytest.approx(parallel.belief().stance_height, abs=1e-9)
+        assert abs(v_P[2]) < 1e-9
+    assert p_P[:2] == pytest.approx([plan.distance, 0.0], abs=1e-9)
+    # Each swing's support triangle holds the CoM's projection along gravity,
+    # in the world, by the stability margin.
+    from quad_drake.statics import support_margin
+    for step in plan.steps[::3]:
+        t = 0.5 * (step.lift_off + step.touchdown)
+        feet, _, _, contact = plan.feet_P(t)
+        p_WF = feet @ R_WP.T
+        p_B = R_WP @ plan.trunk_P(t)[0]
+        com_B = R_WP @ plan._com(plan._leg_joint_angles(
+            (feet - plan.trunk_P(t)[0] - plan._p_BH)[None],
+            plan._nominal.stance_joint_positions()[None])[0])
+        com_W = p_B + com_B
+        # Down along gravity onto each foot's height: the horizontal position.
+        margin = support_margin(p_WF[contact > 0.5][:, :2], com_W[:2])
+        assert margin > parallel.motion.stability_margin - 0.01, step
 
 
 @pytest.mark.parametrize("robot, terrain", [

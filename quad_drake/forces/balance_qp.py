@@ -27,7 +27,7 @@ A failed solve keeps the last forces and counts in ``qp_failures``. Stance
 legs: τ = −Ĵᵀ R̂ᵀ f + τ̂_g(q, R̂); swing legs: foot-space PD with the gravity
 feed-forward, τ = Ĵᵀ (K_sw (x_t − x) + D_sw (ẋ_t − ẋ)) + τ̂_g, toward the
 plan's foot in the world rather than in the trunk: x_des is relative to a
-trunk on its planned path, so x_t = R̂ᵀ (p_WB_des − p̂ + p_BH + x_des) − p_BH
+trunk on its planned path at R_d, so x_t = R̂ᵀ (p_WB_des − p̂ + R_d (p_BH + x_des)) − p_BH
 and ẋ_t = R̂ᵀ (v_WB_des − v̂) + ẋ_des (a trunk that sits a few millimetres
 high would otherwise set its swing feet down late).
 It reads only measured signals and estimates; it needs no joint-torque
@@ -319,7 +319,11 @@ class BalanceQpController(WitnessFreeLeafSystem):
         stance = self.GetInputPort("load").Eval(context) > 0.0
         # The plan's feet where the plan puts them in the world.
         e_p, e_v = self._trunk_errors(context)
-        x_d = (self._p_BH + x_d + e_p) @ R - self._p_BH
+        p_BF_d = self._p_BH + x_d
+        if self._R_d is not None:
+            # x_des is relative to the trunk at its designed attitude.
+            p_BF_d = p_BF_d @ self._R_d.T
+        x_d = (p_BF_d + e_p) @ R - self._p_BH
         xdot_d = xdot_d + e_v @ R
         F_W = context.get_discrete_state(self._state).value()[:NUM_JOINTS].reshape(NUM_LEGS, 3)
         if self._R_WC is not None:

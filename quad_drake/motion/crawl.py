@@ -1,7 +1,11 @@
 """The statically stable crawl (paper Sec. III: three- and four-leg support).
 
 Belief side: planned once, from the ``NominalModel``, in the plan frame P
-(the world frame with the trunk's starting point below its origin).
+(the world frame with the trunk's starting point below its origin; for a
+trunk parallel to a slope, ``trunk_attitude`` "terrain", the frame turned
+by the trunk's designed attitude, in which the slope is the plane z = 0 and
+gravity leans: the plan is the flat crawl's but for its CoM constraints,
+which take the CoM's projection along gravity).
 
 * Legs swing one at a time in McGhee–Frank's lateral sequence RL → FL → RR
   → FR (towr's walk, OCS2's static walk). The cycle T = step_length /
@@ -170,19 +174,7 @@ class Crawl:
         return self.step_length / self.forward_speed
 
     def make_motion(self, nominal, period):
-        """The crawl of the belief ``nominal``; ValueError for a trunk not
-        level by design (``trunk_attitude`` "terrain" on a slope): the plan
-        keeps the trunk level, its feet relative to level hips."""
-        check_level_trunk(nominal)
         return CrawlMotion(CrawlPlan(self, nominal), period)
-
-
-def check_level_trunk(nominal):
-    """ValueError unless the belief ``nominal`` designs its trunk level:
-    the crawl's plan places the feet relative to level hips."""
-    if not np.array_equal(nominal.R_WB_design(), np.eye(3)):
-        raise ValueError("the crawl plans a level trunk: trunk_attitude 'terrain' on "
-                         "a slope is for standing (set trunk_attitude: level)")
 
 
 @dataclass(frozen=True)
@@ -241,15 +233,26 @@ class CrawlPlan:
         self.distance = config.forward_speed * self.walk_time
         self._p_BH = nominal.p_BH()
         self._height = nominal.stance_height
-        # The believed ground, where it is more than the plane z = 0.
-        self._terrain = None if is_level_plane(nominal.terrain) else nominal.terrain
+        # The plan frame's attitude in the world: the trunk's designed one
+        # (None: level). A trunk parallel to a slope plans in the slope's
+        # frame, where the slope is the plane z = 0 and gravity leans: the
+        # CoM's support constraints take its projection along gravity,
+        # p_xy − p_z g_xy / g_z (``_slant`` = g_xy / g_z in P).
+        R_WP = nominal.R_WB_design()
+        self._R_WP = None if np.array_equal(R_WP, np.eye(3)) else R_WP
+        self._slant = None if self._R_WP is None else (R_WP[2, :2] / R_WP[2, 2])
+        # The believed ground, where it is more than the plane z = 0 (in P).
+        self._terrain = (None if is_level_plane(nominal.terrain) or self._R_WP is not None
+                         else nominal.terrain)
         self._foot_radius = nominal.foot_radius
         # Foot centres of the stance in the plan frame: the trunk at the origin
         # at the stance height.
         self._stance_P = self._p_BH + nominal.stance_feet_H() + [0.0, 0.0, self._height]
         self._com = NominalCom(nominal)
         self._plan(T)
-        on_terrain = self._terrain is not None
+        # Off the world's plane z = 0 (a slope planned in its own frame too)
+        # the feet's rolling and the search's recentring are on by default.
+        on_terrain = not is_level_plane(nominal.terrain)
         if on_terrain if config.foot_rolling is None else config.foot_rolling:
             # Each foot rolls forward over its stance: a foothold behind a
             # step edge is placed back by its roll (from a first plan) so
@@ -442,15 +445,20 @@ class CrawlPlan:
                 f"or step_height")
 
     def _com_offsets(self, times, p_PB):
-        """The nominal CoM's horizontal offset from the trunk origin (n, 2)
-        with the trunk at p_PB (n, 2) and the feet as planned."""
+        """The offset from the trunk origin (n, 2) of the nominal CoM's
+        projection along gravity onto the plane z = 0 of P (its horizontal
+        offset where P is level), with the trunk at p_PB (n, 2) and the feet
+        as planned."""
         feet = np.array([self.feet_P(t)[0] for t in times])
         p_PB3 = np.column_stack([p_PB, [self._z(t)[0] for t in times]])
         x_H = feet - p_PB3[:, None, :] - self._p_BH[None]
         self._check_reach(x_H)
         q0 = np.tile(self._nominal.stance_joint_positions(), (len(times), 1))
         q = self._leg_joint_angles(x_H, q0)
-        return np.array([self._com(q_i)[:2] for q_i in q])
+        if self._slant is None:
+            return np.array([self._com(q_i)[:2] for q_i in q])
+        coms = np.array([self._com(q_i) for q_i in q])
+        return coms[:, :2] - (p_PB3[:, 2] + coms[:, 2])[:, None] * self._slant
 
     def _grid(self):
         t0, t1 = self.config.start_time, self.end_time
@@ -596,7 +604,8 @@ class CrawlPlan:
                 np.append(traj.EvalDerivative(t, 2)[:, 0], zddot))
 
     def com_P(self, t):
-        """The nominal whole-robot CoM's horizontal position in P (m, 2)."""
+        """The nominal whole-robot CoM's projection along gravity onto the
+        plane z = 0 of P (m, 2): its horizontal position where P is level."""
         p, _, _ = self.trunk_P(t)
         return p[:2] + self._com_offsets([t], p[None, :2])[0]
 
@@ -646,11 +655,13 @@ class CrawlPlan:
     def sample(self, t) -> MotionSample:
         p_B, v_B, a_B = self.trunk_P(t)
         feet, v, a, contact = self.feet_P(t)
-        # Feet relative to the hips, which move with the (level) trunk.
-        return MotionSample(
-            x=(feet - p_B - self._p_BH).ravel(), xdot=(v - v_B).ravel(),
-            xddot=(a - a_B).ravel(), contact=contact, load=self.load(t), a_WB=a_B,
-            p_WB=p_B, v_WB=v_B)
+        # Feet relative to the hips, which move with the trunk, level in P.
+        x, xdot, xddot = (feet - p_B - self._p_BH).ravel(), (v - v_B).ravel(), (a - a_B).ravel()
+        if self._R_WP is not None:
+            # The trunk's path in the world (P's origin is the world's).
+            p_B, v_B, a_B = self._R_WP @ p_B, self._R_WP @ v_B, self._R_WP @ a_B
+        return MotionSample(x=x, xdot=xdot, xddot=xddot, contact=contact, load=self.load(t),
+                            a_WB=a_B, p_WB=p_B, v_WB=v_B)
 
 
 def _inward_edges(triangle):

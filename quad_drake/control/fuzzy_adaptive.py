@@ -1,7 +1,8 @@
 """The paper's fuzzy-approximation adaptive hybrid motion/force controller (Sec. IV).
 
-Conventions: F is the ground reaction force *on* each foot (N, world ≈ hip
-frame, the trunk being level); the paper's F_g is the force on the ground,
+Conventions: F is the ground reaction force *on* each foot (N, in the hip
+frames: the world's for a trunk level by design, else turned by the
+belief's attitude, ``forces.frames.FeetForcesToTrunk``); the paper's F_g is the force on the ground,
 −F. The leg dynamics read M ṡ + C s = u − Ξ + Jᵀ F with s = q̇ − q̇_r and
 Ξ = M q̈_r + C q̇_r − τ_g (+ the trunk's coupling), the paper's (26).
 

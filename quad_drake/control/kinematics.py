@@ -119,8 +119,9 @@ def leg_gravity_torque(q, theta, weights, g_H=(0.0, 0.0, -GRAVITY), sides=LEG_SI
     Σ_k m_k p_Ck = A(q) (θ ∘ ω) + the off-axis offsets' chain, both linear
     in the masses, so one Jacobian of the mass-weighted lengths (and one of
     the off-axis chain, ``quad_drake.leg_chain``) gives the whole leg's
-    gravity torque. ``g_H`` is the gravity vector in the hip frame (the
-    trunk is assumed level). Joint statics read u = -τ_g - Jᵀ F for a foot
+    gravity torque. ``g_H`` is the gravity vector in the hip frame (its
+    default the level trunk's; ``trunk_attitude.BeliefAttitude.gravity_B``
+    turns it by the belief's attitude). Joint statics read u = -τ_g - Jᵀ F for a foot
     force F (on the foot, N).
     """
     weighted = np.asarray(theta, dtype=float) * np.asarray(weights, dtype=float)

@@ -9,15 +9,16 @@ import pytest
 from pydrake.math import RollPitchYaw
 
 from conftest import named_scenario
-from quad_drake.control.pd_gravity import JointPdGravityController
+from quad_drake.control.computed_torque import ComputedTorqueController
 from quad_drake.control.kinematics import joint_statics
+from quad_drake.control.pd_gravity import JointPdGravityController
+from quad_drake.conventions import rpy_of_rotation, tilt_rotation
 from quad_drake.forces.frames import FeetForcesToTrunk
 from quad_drake.forces.optimizer import initial_wrench_problem, stance_wrench_context
 from quad_drake.forces.wrench import DesiredWrench
 from quad_drake.scenario import ScenarioError
 from quad_drake.station import build_diagram, build_station
 from quad_drake.terrain import Flat, Slope, Steps, contact_frame, designed_attitude
-from quad_drake.conventions import rpy_of_rotation, tilt_rotation
 
 PARALLEL = "{trunk_attitude: terrain, attitude_source: imu, terrain: %s}"
 
@@ -196,13 +197,40 @@ def test_gravity_reaches_the_hip_frames_through_the_estimate():
     q_d, _ = controller.joint_targets(np.concatenate([x_d, np.zeros(24)]))
     weights, off_axis = belief.gravity_weights()
     g_B = tilt_rotation(rpy).T @ np.array([0.0, 0.0, -belief.gravity])
-    feed_forward = joint_statics(q.reshape(4, 3), controller._theta, weights, g_B,
+    feed_forward = joint_statics(q.reshape(4, 3), theta, weights, g_B,
                                  np.zeros((4, 3)), off_axis=off_axis).ravel()
     gains = controller._gains
     np.testing.assert_allclose(controller.tau_output.Eval(context),
                                gains.kp * (q_d - q) + feed_forward, atol=1e-9)
     # The level trunk's gravity differs: the test would see a lost rotation.
-    level = joint_statics(q.reshape(4, 3), controller._theta, weights,
+    level = joint_statics(q.reshape(4, 3), theta, weights,
                           np.array([0.0, 0.0, -belief.gravity]), np.zeros((4, 3)),
                           off_axis=off_axis).ravel()
     assert np.abs(level - feed_forward).max() > 0.1
+
+
+def test_computed_torque_takes_gravity_as_its_model_would_under_the_tilt():
+    # The model's gravity is the level trunk's; the correction must give
+    # the inverse dynamics of a model whose gravity is R_WBᵀ g.
+    parallel = named_scenario("slope_stand_parallel").belief()
+    level = named_scenario("paper").belief()
+    theta = parallel.theta()
+    rpy = np.array([0.1, -math.radians(15.0), 0.0])
+    tilted = ComputedTorqueController(parallel, theta)
+    reference = ComputedTorqueController(level, theta)
+    reference._plant.mutable_gravity_field().set_gravity_vector(
+        tilt_rotation(rpy).T @ [0.0, 0.0, -level.gravity])
+    rng = np.random.default_rng(3)
+    inputs = {"q": level.stance_joint_positions() + 0.1 * rng.standard_normal(12),
+              "v": rng.standard_normal(12), "F_des": 20.0 * rng.standard_normal(12),
+              "x_foot": level.stance_feet_H().ravel(), "xdot_foot": np.zeros(12),
+              "x_des": np.concatenate([level.stance_feet_H().ravel(), np.zeros(24)])}
+    taus = []
+    for system in (tilted, reference):
+        context = system.CreateDefaultContext()
+        for name, value in inputs.items():
+            system.GetInputPort(name).FixValue(context, value)
+        if system.HasInputPort("rpy_WB_est"):
+            system.GetInputPort("rpy_WB_est").FixValue(context, rpy)
+        taus.append(system.tau_output.Eval(context))
+    np.testing.assert_allclose(taus[0], taus[1], atol=1e-9)

@@ -17,6 +17,7 @@ from quad_drake.forces.frames import FeetForcesToTrunk
 from quad_drake.forces.optimizer import initial_wrench_problem, stance_wrench_context
 from quad_drake.forces.wrench import DesiredWrench
 from quad_drake.scenario import ScenarioError
+from quad_drake.simulation import simulate
 from quad_drake.station import build_diagram, build_station
 from quad_drake.terrain import Flat, Slope, Steps, contact_frame, designed_attitude
 
@@ -234,3 +235,17 @@ def test_computed_torque_takes_gravity_as_its_model_would_under_the_tilt():
             system.GetInputPort("rpy_WB_est").FixValue(context, rpy)
         taus.append(system.tau_output.Eval(context))
     np.testing.assert_allclose(taus[0], taus[1], atol=1e-9)
+
+
+def test_the_push_observer_estimates_the_push_under_the_parallel_trunk():
+    # Its lever arms and momentum turned into the world: the estimate is as
+    # good as on the level trunk (5.3 N and 2.3 N·m RMS, the 1 Hz push's lag
+    # through the observer's 12 1/s bandwidth), with no bias of the weight.
+    result = simulate(named_scenario("slope_stand_parallel",
+                                     "{duration: 3.0, push_knowledge: estimated}"))
+    assert result.status == "completed"
+    late = result.logs["t"] > 1.0
+    error = result.logs["w_ext_error"][late]
+    rms = np.sqrt(np.mean(error ** 2, axis=0))
+    assert rms[0] < 7.0 and np.all(rms[1:3] < 0.5)
+    assert rms[4] < 3.0 and rms[3] < 0.5 and rms[5] < 0.5

@@ -181,6 +181,12 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
                              scenario.contact_detection, plant_step, scenario.torque_sensing,
                              scenario.sensor_noise.force_std, nominal, scenario.trunk_estimator)
 
+    if scenario.trunk_state_source == "truth":
+        # The oracle row: the true trunk state in place of the estimate,
+        # wherever the belief reads it.
+        signals.update({estimate: station.GetOutputPort(truth)
+                        for estimate, truth in TRUE_TRUNK_STATE.items()})
+
     # The desired foot motion, from the belief.
     motion = add_motion(builder, scenario.motion, nominal, signals, plant_step)
     signals.update(motion_signals(motion))
@@ -199,10 +205,6 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
     signals.update(controller_forces)
     signals["load"] = builder.GetSubsystemByName("stance_load").GetOutputPort("load")
     signals["w_ext_C"] = builder.GetSubsystemByName("desired_wrench").GetOutputPort("w_ext_C")
-    if scenario.trunk_state_source == "truth":
-        # The oracle row: the true trunk state in place of the estimate.
-        signals.update({estimate: station.GetOutputPort(truth)
-                        for estimate, truth in TRUE_TRUNK_STATE.items()})
 
     # The controller the scenario's config selects, driving the plant.
     controller = add_controller(builder, scenario.controller, nominal,

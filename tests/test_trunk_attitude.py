@@ -249,3 +249,11 @@ def test_the_push_observer_estimates_the_push_under_the_parallel_trunk():
     rms = np.sqrt(np.mean(error ** 2, axis=0))
     assert rms[0] < 7.0 and np.all(rms[1:3] < 0.5)
     assert rms[4] < 3.0 and rms[3] < 0.5 and rms[5] < 0.5
+
+
+def test_the_oracle_row_gives_every_reader_of_the_estimate_the_truth():
+    built = build_diagram(named_scenario("slope_stand_parallel", "{trunk_state_source: truth}"))
+    for (sink, i), (source, j) in built.diagram.connection_map().items():
+        if sink.get_input_port(i).get_name() == "rpy_WB_est":
+            assert (source.get_name(), source.get_output_port(j).get_name()) == (
+                "station", "rpy_WB"), sink.get_name()

@@ -1,6 +1,7 @@
 """The ``quad-drake`` command."""
 
 import argparse
+import os
 import sys
 from importlib.resources import files
 from pathlib import Path
@@ -169,7 +170,8 @@ def _slope_limit(args):
     from quad_drake.forces.static_limit import slope_limit_table
 
     scenario = load_scenario(args.scenario_file, args.scenario_name, args.scenario_text)
-    print(f"The steepest slope the belief's level stance of {args.scenario_name} holds "
+    stance = "level" if scenario.trunk_attitude == "level" else "parallel to the slope"
+    print(f"The steepest slope the belief's stance of {args.scenario_name} ({stance}) holds "
           f"(degrees; the force problem's feasibility LP):\n")
     print("| heading (deg) | polyhedron | no push | with the push's peaks |")
     print("|---|---|---|---|")
@@ -281,6 +283,12 @@ def main(argv=None):
     except UsageError as e:
         print(f"quad-drake: error: {e}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # The reader closed the pipe (`quad-drake signals | head`): stop
+        # quietly, as a Unix tool does, with SIGPIPE's status; the rest of
+        # the output goes nowhere.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
 
 
 if __name__ == "__main__":

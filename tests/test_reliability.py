@@ -184,6 +184,17 @@ def test_a_signalled_run_keeps_its_log_and_exits_with_the_signals_code(signum, c
     assert not [p for p in (tmp_path / "paper").iterdir() if p.name.startswith(".")]
 
 
+def test_a_closed_pipe_ends_a_command_quietly():
+    # `quad-drake signals | head`: the reader has gone before the table is out.
+    read, write = os.pipe()
+    os.close(read)
+    process = subprocess.run(QUAD_DRAKE + ["signals"], stdout=write, stderr=subprocess.PIPE,
+                             text=True, timeout=120)
+    os.close(write)
+    assert process.returncode == 141
+    assert process.stderr == ""
+
+
 NOISY = "{duration: 0.3, sensor_noise: {q_std: 1.0e-3, v_std: 0.05, force_std: 2.0}}"
 
 

@@ -29,8 +29,7 @@ ATTITUDE_SOURCES = ("design", "imu")
 def is_level_belief(nominal) -> bool:
     """Whether the belief ``nominal`` takes its trunk as level by design
     (the paper's premise): then no system rotates anything."""
-    return nominal.attitude_source == "design" and np.array_equal(
-        nominal.R_WB_design(), np.eye(3))
+    return nominal.attitude_source == "design" and nominal.designed_tilt() is None
 
 
 class BeliefAttitude:

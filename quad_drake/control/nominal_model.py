@@ -292,6 +292,12 @@ class NominalModel:
         (``trunk_attitude.designed_attitude``)."""
         return designed_attitude(self.terrain, self.trunk_attitude)
 
+    def designed_tilt(self) -> np.ndarray | None:
+        """``R_WB_design()``, or None where it is the identity (a level
+        trunk: nothing to rotate)."""
+        R = self.R_WB_design()
+        return None if np.array_equal(R, np.eye(3)) else R
+
     def stance_p_WB(self) -> np.ndarray:
         """The stance's trunk frame origin p_WB (m) on the believed terrain
         (``terrain.stance_trunk_position``)."""

@@ -322,8 +322,7 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
         self._p_BH = nominal.p_BH()
         # Where it starts: the belief's designed stance (None: level over
         # the world origin).
-        R_WB0 = nominal.R_WB_design()
-        self._R_WB0 = None if np.array_equal(R_WB0, np.eye(3)) else R_WB0
+        self._R_WB0 = nominal.designed_tilt()
         self._p_xy0 = nominal.stance_p_WB()[:2]
         self._gravity = float(nominal.gravity)
         self._rolling = (self._terrain is not None if config.foot_rolling is None
@@ -364,11 +363,7 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
 
     def _initialize(self, context, discrete_state):
         r_B, _ = self._feet_B(context)
-        if self._R_WB0 is None:
-            discrete_state.set_value(initial_state(r_B, self._ground(r_B), self._params,
-                                                   self._gravity))
-            return
-        p_WF = r_B @ self._R_WB0.T + np.append(self._p_xy0, 0.0)
+        p_WF = (r_B if self._R_WB0 is None else r_B @ self._R_WB0.T) + np.append(self._p_xy0, 0.0)
         discrete_state.set_value(initial_state(r_B, self._ground(p_WF), self._params,
                                                self._gravity, self._R_WB0, self._p_xy0))
 

@@ -47,7 +47,7 @@ from quad_drake.control.kinematics import joint_statics
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 from quad_drake.forces.distribution import InequalityConstraints, add_admissible_set
-from quad_drake.forces.wrench import NominalCom
+from quad_drake.forces.wrench import NominalCom, contact_points_C
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.robot.similarity import Similarity, scaled
 from quad_drake.statics import flat_grasp_matrix, grasp_matrix
@@ -192,8 +192,7 @@ class BalanceQpController(WitnessFreeLeafSystem):
         # The feet's believed contact frames, None on flat ground.
         self._R_WC = nominal.contact_frames()
         # The attitude it holds the trunk at, None for the level trunk.
-        R_d = nominal.R_WB_design()
-        self._R_d = None if np.array_equal(R_d, np.eye(3)) else R_d
+        self._R_d = nominal.designed_tilt()
         self._com = NominalCom(nominal)
         self._inertia_B = composite_inertia(nominal, self._theta)
         self._S = np.diag([gains.force_weight] * 3 + [gains.moment_weight] * 3)
@@ -278,7 +277,7 @@ class BalanceQpController(WitnessFreeLeafSystem):
         moment = R @ self._inertia_B @ R.T @ angular
         W = np.concatenate([force - push[:3], moment - push[3:]])
         x_foot = self.GetInputPort("x_foot").Eval(context).reshape(NUM_LEGS, 3)
-        p_CF = (self._p_BH + x_foot - p_BC) @ R.T + self._foot_bottom
+        p_CF = contact_points_C(self._p_BH, x_foot, p_BC, self._foot_bottom, R)
         return W, (flat_grasp_matrix(p_CF) if self._R_WC is None
                    else grasp_matrix(p_CF, self._R_WC))
 

@@ -51,7 +51,7 @@ from pydrake.systems.framework import BasicVector
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.kinematics import foot_position, jacobian_basis, kinematic_basis
 from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
-from quad_drake.forces.wrench import NominalCom
+from quad_drake.forces.wrench import NominalCom, contact_points_C
 from quad_drake.trunk_attitude import BeliefAttitude
 
 
@@ -176,10 +176,10 @@ class PushObserver(WitnessFreeLeafSystem):
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         F = self.F_meas_input.Eval(context).reshape(NUM_LEGS, 3)
-        p_CF = (self._p_BH + self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
-                + self._foot_bottom - self._com(self.q_input.Eval(context)))
-        if not self._attitude.level:
-            p_CF = (p_CF - self._foot_bottom) @ self._attitude.R_WB(context).T + self._foot_bottom
+        p_CF = contact_points_C(
+            self._p_BH, self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3),
+            self._com(self.q_input.Eval(context)), self._foot_bottom,
+            None if self._attitude.level else self._attitude.R_WB(context))
         known = np.concatenate([F.sum(axis=0) + self._weight,
                                 np.cross(p_CF, F).sum(axis=0)])
         w_ext = self.w_ext_output.Eval(context)

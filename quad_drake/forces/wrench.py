@@ -49,6 +49,17 @@ class NominalCom:
         return (self._fixed_moment + legs) / self._total_mass
 
 
+def contact_points_C(p_BH, x_foot, p_BC, foot_bottom, R_WB=None) -> np.ndarray:
+    """p_CF (4, 3, m): each foot's contact point relative to the CoM C in
+    the world, from the hips ``p_BH``, the feet in the hip frames
+    ``x_foot`` and C ``p_BC`` (trunk frame), turned by the trunk's attitude
+    ``R_WB`` (None: level), the contact ``foot_bottom`` below each foot
+    centre in the world."""
+    if R_WB is None:
+        return p_BH + x_foot + foot_bottom - p_BC
+    return (p_BH + x_foot - p_BC) @ R_WB.T + foot_bottom
+
+
 PUSH_KNOWLEDGE = ("measured", "estimated", "unknown")
 
 
@@ -142,11 +153,8 @@ class DesiredWrench(WitnessFreeLeafSystem):
     def _calc_geometry(self, context, abstract_value):
         p_BC = self._com_cache.Eval(context)
         x_foot = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
-        if self._attitude.level:
-            p_CF = self._p_BH + x_foot + self._foot_bottom - p_BC
-        else:
-            p_CF = (self._p_BH + x_foot - p_BC) @ self._attitude.R_WB(context).T \
-                + self._foot_bottom
+        p_CF = contact_points_C(self._p_BH, x_foot, p_BC, self._foot_bottom,
+                                None if self._attitude.level else self._attitude.R_WB(context))
         abstract_value.set_value((p_CF, flat_grasp_matrix(p_CF) if self._R_WC is None
                                   else grasp_matrix(p_CF, self._R_WC)))
 

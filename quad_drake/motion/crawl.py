@@ -238,9 +238,8 @@ class CrawlPlan:
         # frame, where the slope is the plane z = 0 and gravity leans: the
         # CoM's support constraints take its projection along gravity,
         # p_xy − p_z g_xy / g_z (``_slant`` = g_xy / g_z in P).
-        R_WP = nominal.R_WB_design()
-        self._R_WP = None if np.array_equal(R_WP, np.eye(3)) else R_WP
-        self._slant = None if self._R_WP is None else (R_WP[2, :2] / R_WP[2, 2])
+        self._R_WP = R_WP = nominal.designed_tilt()
+        self._slant = None if R_WP is None else (R_WP[2, :2] / R_WP[2, 2])
         # The believed ground, where it is more than the plane z = 0 (in P).
         self._terrain = (None if is_level_plane(nominal.terrain) or self._R_WP is not None
                          else nominal.terrain)
@@ -454,10 +453,9 @@ class CrawlPlan:
         x_H = feet - p_PB3[:, None, :] - self._p_BH[None]
         self._check_reach(x_H)
         q0 = np.tile(self._nominal.stance_joint_positions(), (len(times), 1))
-        q = self._leg_joint_angles(x_H, q0)
+        coms = np.array([self._com(q_i) for q_i in self._leg_joint_angles(x_H, q0)])
         if self._slant is None:
-            return np.array([self._com(q_i)[:2] for q_i in q])
-        coms = np.array([self._com(q_i) for q_i in q])
+            return coms[:, :2]
         return coms[:, :2] - (p_PB3[:, 2] + coms[:, 2])[:, None] * self._slant
 
     def _grid(self):

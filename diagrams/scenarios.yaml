@@ -517,3 +517,46 @@ tune_go1_crawl:
   robot: {model: go1}
   motion: !Crawl
     step_length: 0.085
+
+# Dynamic gaits on the convex MPC (quad_drake.forces.convex_mpc): the A1
+# trotting at 0.5 m/s for 10 s (period 0.36 s, duty 0.5, 6 cm swings,
+# Raibert footholds from the trunk estimate: quad_drake.motion.gait),
+# Cheetah-Software's leg controller: task-space PD on the swing feet
+# (3000 N/m, 40 N·s/m: the standing gains, 41565 N/m, press an early
+# touchdown into the ground past the A1's 33.5 N·m), the MPC's forces alone
+# on the stance feet with 5 N·s/m of damping. The MPC's weights are
+# Cheetah's with roll, pitch and the planar velocity weighted ten and five
+# times more (docs/results.md). The belief keeps `a1_stand_push`'s 10 %
+# link errors; no push.
+a1_trot: &a1_trot
+  <<: *a1_stand_push
+  controller: &trot_leg_controller !TaskSpacePd
+    kp: 3000.0
+    kd: 40.0
+    kp_stance: 0.0
+    kd_stance: 5.0
+  disturbance:
+    amplitude: 0.0
+  motion: &a1_trot_gait !Gait
+    pattern: trot
+    velocity: [0.5, 0.0, 0.0]
+  force_optimizer: &a1_mpc !ConvexMpc
+    state_weights: [2.5, 2.5, 10.0, 2.0, 2.0, 50.0, 0.0, 0.0, 0.3, 1.0, 1.0, 0.1]
+
+# `a1_trot` at 1.0 m/s.
+a1_trot_fast:
+  <<: *a1_trot
+  motion: !Gait
+    <<: *a1_trot_gait
+    velocity: [1.0, 0.0, 0.0]
+
+# `a1_trot` with the paper's law (`a1_stand_push`'s hybrid law, integral
+# force feedback) tracking the MPC's forces in place of the leg controller.
+a1_trot_paper_law:
+  <<: *a1_trot
+  controller: *a1_stance_law
+
+# `a1_trot` on the Go1-class robot (every gait and MPC field scaled to it).
+go1_trot:
+  <<: *a1_trot
+  robot: {model: go1}

@@ -26,9 +26,12 @@ from quad_drake.estimation.contact import ContactDetection
 from quad_drake.estimation.feet import FOOT_SENSING
 from quad_drake.estimation.trunk import TrunkEstimator
 from quad_drake.forces.network import ForceOptimizerConfig
-from quad_drake.forces.optimizer import check_initial_wrench, initial_wrench_problem
+from quad_drake.forces.optimizer import (
+    ForceProblemConfig, check_initial_wrench, initial_wrench_problem)
 from quad_drake.forces.push_observer import PushObserverConfig
 from quad_drake.forces.wrench import PUSH_KNOWLEDGE
+from quad_drake.forces.balance_qp import BalanceQp
+from quad_drake.motion.gait import Gait
 from quad_drake.motion.registry import MotionConfig
 from quad_drake.motion.stance import Stance
 from quad_drake.plant.disturbance import DisturbanceConfig, Sinusoid
@@ -117,8 +120,10 @@ class Scenario:
     push_knowledge: str = "measured"
     # The momentum observer of push_knowledge: estimated.
     push_observer: PushObserverConfig = field(default_factory=PushObserverConfig)
-    # The foot-force distribution QP and its neural network (eq. (22)).
-    force_optimizer: ForceOptimizerConfig = field(default_factory=ForceOptimizerConfig)
+    # The force problem, chosen by its tag: the foot-force distribution QP
+    # and its neural network (eq. (22); an untagged map), or !ConvexMpc
+    # (the field's MPC for dynamic gaits, quad_drake.forces.convex_mpc).
+    force_optimizer: ForceProblemConfig = field(default_factory=ForceOptimizerConfig)
     # Kinematic uncertainty, relative per link: 3 entries (L1, L2, L3 of
     # every leg) or 12 (per leg and link, leg-major). The adaptive controller
     # starts from θ̂(0) = (1 + kinematic_error) · nominal link lengths, and
@@ -288,6 +293,11 @@ class Scenario:
             raise ScenarioError(f"push_knowledge: expected one of "
                                 f"{', '.join(PUSH_KNOWLEDGE)}, got {self.push_knowledge!r}")
         self.belief()
+        if isinstance(self.motion, Gait) and isinstance(self.controller, BalanceQp):
+            raise ScenarioError("controller: the balance QP reads x_des relative to the "
+                                "planned trunk; a !Gait's x_des is relative to the estimated "
+                                "one (quad_drake.motion.gait): choose a controller that "
+                                "tracks F_des")
         for name in ("controller", "motion", "disturbance", "sensor_noise",
                      "force_optimizer", "push_observer", "trunk_estimator", "payload"):
             try:

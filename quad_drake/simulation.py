@@ -372,6 +372,21 @@ def controller_diagnostics(result: SimulationResult) -> dict:
             "qp_failures": int(failures)}
 
 
+def force_problem_diagnostics(result: SimulationResult) -> dict:
+    """The convex MPC's solves for summary.json: their count, wall times
+    (s: median, 99th percentile, largest) and failures; {} for the network."""
+    mpc = result.built.diagram.GetSubsystemByName("force_optimizer")
+    if not hasattr(mpc, "solve_times"):
+        return {}
+    times = mpc.solve_times()
+    failures = mpc.GetOutputPort("mpc_failures").Eval(
+        mpc.GetMyContextFromRoot(result.context))[0]
+    stats = ({"mpc_solve_time_median_s": float(np.median(times)),
+              "mpc_solve_time_p99_s": float(np.percentile(times, 99)),
+              "mpc_solve_time_max_s": float(np.max(times))} if len(times) else {})
+    return {"mpc_solves": int(len(times)), **stats, "mpc_failures": int(failures)}
+
+
 def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
                  recording=True, progress=True, figures=True) -> dict:
     """Simulates ``scenario`` and writes its outputs to ``out_dir``.
@@ -413,6 +428,7 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
                     run_metrics(result.logs, real_time_factor or math.nan,
                                 scenario.description().effort_limits).items()},
         "controller": controller_diagnostics(result),
+        "force_problem": force_problem_diagnostics(result),
     }
     write_atomically(out_dir / "summary.json", json.dumps(summary, indent=2) + "\n")
     return summary

@@ -62,6 +62,17 @@ GAIT_METRICS = {
     "position_drift_per_m": "the trunk estimate's horizontal error at the end over the "
                             "distance walked (m/m)",
 }
+# Velocity tracking, in summary.json when the motion plans a trunk
+# velocity (a gait's command), over the samples after 2 s (``settled``),
+# in the heading frame (the true trunk's yaw).
+VELOCITY_METRICS = {
+    "speed_forward_mps": "mean forward speed of the true trunk after 2 s (m/s)",
+    "speed_command_mps": "mean forward speed the motion planned over the same samples (m/s)",
+    "velocity_rms_mps": "RMS of the planar velocity error |v_xy − v_xy,des| after 2 s, "
+                        "heading frame (m/s)",
+    "lateral_drift_fraction": "the true trunk's sideways travel over its forward travel, "
+                              "first to last sample, in the start's heading frame",
+}
 # Push recovery, in summary.json when the push is a pulse that ends within
 # the run (an !Impulse).
 RECOVERY_METRICS = {
@@ -75,7 +86,7 @@ RECOVERY_METRICS = {
 }
 # Every metric's name, in summary.json's order.
 METRIC_NAMES = (tuple(METRICS) + tuple(ESTIMATE_METRICS) + tuple(GAIT_METRICS)
-                + tuple(RECOVERY_METRICS))
+                + tuple(VELOCITY_METRICS) + tuple(RECOVERY_METRICS))
 # The time after a push's end at which recovery is judged (s).
 RECOVERY_S = 2.0
 # A foot off the ground for less than this stays in its stance for the
@@ -146,6 +157,8 @@ def run_metrics(logs, real_time_factor, effort_limits=None) -> dict:
     metrics |= estimate_metrics(logs)
     if is_walk(logs):
         metrics |= gait_metrics(logs)
+    if "v_WB_des" in logs and np.abs(logs["v_WB_des"]).max() > 0:
+        metrics |= velocity_metrics(logs)
     pushed = np.flatnonzero(np.linalg.norm(logs["f_ext"], axis=1) > 0)
     if len(pushed) and pushed[-1] < len(logs["t"]) - 1:
         metrics |= recovery_metrics(logs, pushed)
@@ -184,6 +197,28 @@ def recovery_metrics(logs, pushed) -> dict:
         "push_start_s": float(start), "push_support_legs": legs,
         "recovery_error_m": float(np.linalg.norm(offset[i] - offset[before])),
         "unrecovered_feet": float(np.sum(planned_support(logs)[i] & (logs["contact"][i] < 0.5))),
+    }
+
+
+def velocity_metrics(logs) -> dict:
+    """``VELOCITY_METRICS`` of a run's logs."""
+    late = settled(logs)
+    yaw = logs["rpy_WB"][:, 2]
+    c, s = np.cos(yaw), np.sin(yaw)
+
+    def heading(v):
+        return np.column_stack([c * v[:, 0] + s * v[:, 1], -s * v[:, 0] + c * v[:, 1]])
+
+    v, v_des = heading(logs["v_WB"]), heading(logs["v_WB_des"])
+    travel = logs["p_WB"][-1, :2] - logs["p_WB"][0, :2]
+    c0, s0 = np.cos(yaw[0]), np.sin(yaw[0])
+    forward, sideways = c0 * travel[0] + s0 * travel[1], -s0 * travel[0] + c0 * travel[1]
+    return {
+        "speed_forward_mps": float(v[late, 0].mean()),
+        "speed_command_mps": float(v_des[late, 0].mean()),
+        "velocity_rms_mps": float(np.sqrt(np.mean(np.sum((v - v_des)[late] ** 2, axis=1)))),
+        "lateral_drift_fraction": (float(abs(sideways) / abs(forward)) if abs(forward) > 0
+                                   else float("nan")),
     }
 
 
@@ -303,5 +338,7 @@ def markdown_table() -> str:
     lines += [f"| `{key}` | {meaning} |" for key, meaning in METRICS.items()]
     lines += [f"| `{key}` | {meaning} |" for key, meaning in ESTIMATE_METRICS.items()]
     lines += [f"| `{key}` (walks) | {meaning} |" for key, meaning in GAIT_METRICS.items()]
+    lines += [f"| `{key}` (a planned velocity) | {meaning} |"
+              for key, meaning in VELOCITY_METRICS.items()]
     lines += [f"| `{key}` (a pulse) | {meaning} |" for key, meaning in RECOVERY_METRICS.items()]
     return "\n".join(lines)

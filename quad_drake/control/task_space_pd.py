@@ -20,7 +20,12 @@ from quad_drake.wiring import declare_constant_output
 class TaskSpacePd:
     """The task-space PD baseline (``controller: !TaskSpacePd {...}``), the
     same gains on every foot axis. An unset gain is the paper robot's
-    scaled by dynamic similarity (``quad_drake.robot.similarity``)."""
+    scaled by dynamic similarity (``quad_drake.robot.similarity``).
+
+    With ``kp_stance`` or ``kd_stance`` set, the feet in stance (load
+    weight > 0) take those gains and the swing feet ``kp``, ``kd``:
+    Cheetah-Software's leg controller under its MPC, whose stance legs apply
+    the MPC's forces with little or no position feedback."""
 
     # The paper robot's values and units (kg, m, s exponents).
     SCALED = {"kp": (20000.0, (1, 0, -2)), "kd": (200.0, (1, 0, -1))}
@@ -32,10 +37,14 @@ class TaskSpacePd:
     kp: float | None = None
     # Damping (N·s/m); unset 200.
     kd: float | None = None
+    # The stance feet's stiffness (N/m) and damping (N·s/m), as given (not
+    # scaled); unset: kp, kd for every foot.
+    kp_stance: float | None = None
+    kd_stance: float | None = None
 
     def validate(self):
         """Raises ValueError naming the first unusable field."""
-        for name in ("kp", "kd"):
+        for name in ("kp", "kd", "kp_stance", "kd_stance"):
             value = getattr(self, name)
             if value is not None and not 0 <= value < np.inf:
                 raise ValueError(f"{name}: must be a finite number >= 0, got {value}")
@@ -58,6 +67,7 @@ class TaskSpacePdController(WitnessFreeLeafSystem):
       rpy_WB_est (rad, ``attitude_source`` imu only): the trunk estimate,
         for gravity in the hip frames (``BeliefAttitude``).
       x_des: [x_d; ẋ_d; ẍ_d] (36).
+      load (4; with stance gains): the stance load weights, > 0 in stance.
     Output ports:
       tau (N·m): joint torques (12).
       theta_hat (m): the believed link lengths (12); constant.
@@ -76,6 +86,12 @@ class TaskSpacePdController(WitnessFreeLeafSystem):
         self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
         self.x_des_input = self.DeclareVectorInputPort("x_des", 3 * NUM_JOINTS)
         self._attitude = BeliefAttitude(self, nominal)
+        g = self._gains
+        self._stance_gains = None
+        if g.kp_stance is not None or g.kd_stance is not None:
+            self._stance_gains = (g.kp if g.kp_stance is None else g.kp_stance,
+                                  g.kd if g.kd_stance is None else g.kd_stance)
+            self.DeclareVectorInputPort("load", NUM_LEGS)
         self.tau_output = self.DeclareVectorOutputPort(
             "tau", NUM_JOINTS, self._calc_tau,
             prerequisites_of_calc={self.all_input_ports_ticket()})
@@ -86,8 +102,13 @@ class TaskSpacePdController(WitnessFreeLeafSystem):
         g = self._gains
         q = self.q_input.Eval(context).reshape(NUM_LEGS, 3)
         x_d, xdot_d, _ = self.x_des_input.Eval(context).reshape(3, NUM_LEGS, 3)
-        foot_force = (g.kp * (x_d - self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3))
-                      + g.kd * (xdot_d - self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3))
+        kp, kd = g.kp, g.kd
+        if self._stance_gains is not None:
+            stance = (self.GetInputPort("load").Eval(context) > 0.0)[:, None]
+            kp = np.where(stance, self._stance_gains[0], g.kp)
+            kd = np.where(stance, self._stance_gains[1], g.kd)
+        foot_force = (kp * (x_d - self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3))
+                      + kd * (xdot_d - self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3))
                       - self.F_des_input.Eval(context).reshape(NUM_LEGS, 3))
         output.SetFromVector(joint_statics(
             q, self._theta, self._weights,

@@ -23,6 +23,10 @@ class ContactLoad(WitnessFreeLeafSystem):
     foot that loses contact is unloaded within ``ramp_time``: no step in
     F_d either way.
 
+    With ``ramp_time`` None the measured contact is not read: ℓ is the
+    planned load (the convex MPC's choice, as Cheetah-Software's: a foot
+    planned down is pushed down, and finds the ground, however late).
+
     Input ports:
       contact (4): 1 for a foot measured on the ground.
       load_planned (4): the planned load weights in [0, 1].
@@ -33,9 +37,9 @@ class ContactLoad(WitnessFreeLeafSystem):
 
     def __init__(self, period, ramp_time):
         super().__init__()
-        if not (period > 0 and ramp_time > 0):
+        if not (period > 0 and (ramp_time is None or ramp_time > 0)):
             raise ValueError("period and ramp_time must be > 0")
-        self._increment = period / ramp_time
+        self._increment = None if ramp_time is None else period / ramp_time
         self.contact_input = self.DeclareVectorInputPort("contact", NUM_LEGS)
         self.load_planned_input = self.DeclareVectorInputPort("load_planned", NUM_LEGS)
         self._state = self.DeclareDiscreteState(BasicVector(np.ones(2 * NUM_LEGS)))
@@ -46,6 +50,11 @@ class ContactLoad(WitnessFreeLeafSystem):
             prerequisites_of_calc={self.discrete_state_ticket(self._state)})
 
     def _update(self, context, discrete_state):
+        if self._increment is None:
+            planned = np.clip(self.load_planned_input.Eval(context), 0.0, 1.0)
+            discrete_state.get_mutable_vector(self._state).SetFromVector(
+                np.concatenate([planned, planned]))
+            return
         discrete_state.get_mutable_vector(self._state).SetFromVector(next_loads(
             context.get_discrete_state(self._state).value(),
             self.contact_input.Eval(context), self.load_planned_input.Eval(context),

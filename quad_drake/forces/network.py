@@ -150,6 +150,10 @@ class ForceOptimizerConfig:
                              "friction: pyramid")
         return self
 
+    def load_ramp(self) -> float:
+        """``ContactLoad``'s ramp time (s): ``touchdown_ramp``."""
+        return self.touchdown_ramp
+
     def problem_fields(self, num_feet=4) -> dict:
         """Keyword arguments of ForceDistributionProblem for this config."""
         bounds = self.paper_bounds

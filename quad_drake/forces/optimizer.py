@@ -1,10 +1,13 @@
 """The force optimizer as a diagram sees it: the desired wrench, its sampled
 problem, and the neural network (22) tracking the problem's optimum."""
 
+import typing
+
 import numpy as np
 from pydrake.systems.primitives import ConstantVectorSource, MatrixGain, ZeroOrderHold
 
 from quad_drake.forces.contact_load import ContactLoad
+from quad_drake.forces.convex_mpc import ConvexMpc, ConvexMpcController
 from quad_drake.forces.distribution import (
     ForceDistributionProblem, infeasibility_reason, is_resistible)
 from quad_drake.forces.feasibility import ResistibleWrench
@@ -17,8 +20,17 @@ from quad_drake.forces.wrench import DesiredWrench
 from quad_drake.trunk_attitude import is_level_belief
 from quad_drake.wiring import connect_inputs
 
+# The force problems a scenario can choose, by its config's tag; the first is
+# the default (an untagged map keeps the scenario's own type). Each offers
+# problem_fields(), cost_weight(), torque_rows(), load_ramp() and
+# sample_period to the diagram and its readers.
+ForceProblemConfig = typing.Union[
+    ForceOptimizerConfig,
+    ConvexMpc,
+]
 
-def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
+
+def add_force_optimizer(builder, config: ForceProblemConfig, nominal, p_BQ,
                         signals: dict, plant_step, push_knowledge="measured",
                         observer: PushObserverConfig = PushObserverConfig(),
                         theta_belief=None):
@@ -40,7 +52,13 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
     limits can bind (``ForceOptimizerConfig.torque_rows``) "leg_statics"
     (``LegStatics``; its input theta_hat left for the controller's) and its
     hold "sampled_leg_statics" feed the torque rows of the network and of
-    "resistible_wrench"."""
+    "resistible_wrench".
+
+    With a ``ConvexMpc`` config "force_optimizer" is the MPC
+    (``ConvexMpcController``) in place of the network, reading the trunk
+    estimate, the motion's plan and the same load weights, push wrench and
+    leg statics; the wrench, its holds and "resistible_wrench" stay for the
+    log and the run's checks."""
     if push_knowledge == "estimated":
         push = builder.AddNamedSystem("push_observer",
                                       PushObserver(nominal, observer, theta_belief))
@@ -50,9 +68,14 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
         "desired_wrench", DesiredWrench(nominal, p_BQ, push_knowledge))
     connect_inputs(builder, wrench, signals)
     torque_limits = config.torque_rows(nominal)
-    network = builder.AddNamedSystem(
-        "force_optimizer", NeuralForceOptimizer.from_config(
-            config, torque_limits=torque_limits, R_WC=nominal.contact_frames()))
+    mpc = isinstance(config, ConvexMpc)
+    if mpc:
+        network = builder.AddNamedSystem("force_optimizer", ConvexMpcController(
+            config, nominal, plant_step, theta_belief, with_gait=("gait" in signals)))
+    else:
+        network = builder.AddNamedSystem(
+            "force_optimizer", NeuralForceOptimizer.from_config(
+                config, torque_limits=torque_limits, R_WC=nominal.contact_frames()))
     resistible = builder.AddNamedSystem(
         "resistible_wrench", ResistibleWrench(**config.problem_fields(),
                                               torque_limits=torque_limits))
@@ -65,15 +88,15 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
         hold = builder.AddNamedSystem("sampled_leg_statics", ZeroOrderHold(
             period, statics.statics_output.size()))
         builder.Connect(statics.statics_output, hold.get_input_port())
-        builder.Connect(hold.get_output_port(), network.leg_statics_input)
+        builder.Connect(hold.get_output_port(), network.GetInputPort("leg_statics"))
         builder.Connect(hold.get_output_port(), resistible.leg_statics_input)
-    load = builder.AddNamedSystem("stance_load", ContactLoad(period, config.touchdown_ramp))
+    load = builder.AddNamedSystem("stance_load", ContactLoad(period, config.load_ramp()))
     connect_inputs(builder, load, signals)
     builder.Connect(load.load_output, resistible.load_input)
-    builder.Connect(load.load_output, network.load_input)
+    builder.Connect(load.load_output, network.GetInputPort("load"))
     for name, source, sinks in (
             ("W", wrench.W_output, [resistible.W_input]),
-            ("G", wrench.G_output, [resistible.G_input, network.G_input]),
+            ("G", wrench.G_output, [resistible.G_input] + ([] if mpc else [network.G_input])),
             ("p_CF", wrench.p_CF_output, []),
             ("w_ext_C", wrench.w_ext_output, [])):
         hold = builder.AddNamedSystem(f"sampled_{name}", ZeroOrderHold(
@@ -81,7 +104,15 @@ def add_force_optimizer(builder, config: ForceOptimizerConfig, nominal, p_BQ,
         builder.Connect(source, hold.get_input_port())
         for sink in sinks:
             builder.Connect(hold.get_output_port(), sink)
-    builder.Connect(resistible.W_output, network.W_input)
+    if mpc:
+        connected = {"leg_statics", "load"}
+        connect_inputs(builder, network, {
+            name: port for name, port in dict(
+                signals, w_ext_C=builder.GetSubsystemByName("sampled_w_ext_C")
+                .get_output_port()).items()
+            if name not in connected}, skip=connected)
+    else:
+        builder.Connect(resistible.W_output, network.W_input)
     return network
 
 

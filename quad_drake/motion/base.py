@@ -15,8 +15,10 @@ MOTION_PORTS = ("x_des", "contact_planned", "load_planned", "a_WB_des", "p_WB_de
 
 
 def motion_signals(motion) -> dict:
-    """{name: OutputPort} of ``MOTION_PORTS`` of a motion system."""
-    return {name: motion.GetOutputPort(name) for name in MOTION_PORTS}
+    """{name: OutputPort} of every output of a motion system:
+    ``MOTION_PORTS`` and a motion's own (a gait's ``gait``, ``footholds``)."""
+    return {motion.get_output_port(i).get_name(): motion.get_output_port(i)
+            for i in range(motion.num_output_ports())}
 
 
 @dataclass

@@ -9,6 +9,7 @@ module and one line below.
 import typing
 
 from quad_drake.motion.crawl import Crawl
+from quad_drake.motion.gait import Gait
 from quad_drake.motion.stance import Stance, Sway
 from quad_drake.wiring import connect_inputs
 
@@ -17,6 +18,7 @@ MotionConfig = typing.Union[
     Stance,
     Sway,
     Crawl,
+    Gait,
 ]
 
 

@@ -403,9 +403,8 @@ class ConvexMpcController(WitnessFreeLeafSystem):
         c = self.config
         t = context.get_time()
         q = self.GetInputPort("q").Eval(context)
-        R = RollPitchYaw(self.GetInputPort("rpy_WB_est").Eval(context)).ToRotationMatrix() \
-            .matrix()
         rpy = self.GetInputPort("rpy_WB_est").Eval(context)
+        R = RollPitchYaw(rpy).ToRotationMatrix().matrix()
         p_hat = self.GetInputPort("p_WB_est").Eval(context)
         p_BC = self._com(q)
         p_WC = p_hat + R @ p_BC

@@ -414,7 +414,6 @@ class GaitMotion(MotionSource):
 
     def _x_des(self, context):
         t = context.get_time()
-        sample = self.sample(context)
         state = context.get_discrete_state(self._state).value()
         lift, target = state[:12].reshape(4, 3), state[12:24].reshape(4, 3)
         swinging = state[24:] > 0.5

@@ -526,10 +526,14 @@ tune_go1_crawl:
 # touchdown into the ground past the A1's 33.5 N·m), the MPC's forces alone
 # on the stance feet with 5 N·s/m of damping. The MPC's weights are
 # Cheetah's with roll, pitch and the planar velocity weighted ten and five
-# times more (docs/results.md). The belief keeps `a1_stand_push`'s 10 %
-# link errors; no push.
+# times more (docs/results.md). The trunk estimator lets the stance feet
+# roll (``foot_rolling``): a trotting A1's 2 cm feet roll enough that
+# without it the estimate is 7 % slow and the trunk runs 9 % fast. The
+# belief keeps `a1_stand_push`'s 10 % link errors; no push.
 a1_trot: &a1_trot
   <<: *a1_stand_push
+  trunk_estimator:
+    foot_rolling: true
   controller: &trot_leg_controller !TaskSpacePd
     kp: 3000.0
     kd: 40.0
@@ -560,3 +564,53 @@ a1_trot_paper_law:
 go1_trot:
   <<: *a1_trot
   robot: {model: go1}
+
+# `a1_trot` turning: 0.5 m/s and 0.5 rad/s (a circle of 1 m radius).
+a1_trot_turn:
+  <<: *a1_trot
+  motion: !Gait
+    <<: *a1_trot_gait
+    velocity: [0.5, 0.0, 0.5]
+
+# `a1_trot`'s gait as a pace (the legs of a side together) at 0.5 m/s.
+a1_pace:
+  <<: *a1_trot
+  motion: !Gait
+    <<: *a1_trot_gait
+    pattern: pace
+
+# `a1_trot`'s gait as a bound (the front pair, then the rear pair; duty
+# 0.4) at 0.5 m/s.
+a1_bound:
+  <<: *a1_trot
+  motion: !Gait
+    <<: *a1_trot_gait
+    pattern: bound
+
+# `a1_trot` carrying an unknown 6 kg (48 % of the A1's 12.5 kg) at the
+# trunk's origin: truth only, the MPC plans with the belief's mass.
+a1_trot_payload:
+  <<: *a1_trot
+  payload:
+    mass: 6.0
+    p_BP: [0.0, 0.0, 0.0]
+
+# `a1_trot` pushed sideways while trotting: 5 N·s over 0.1 s at 4 s,
+# unknown to the MPC (push_knowledge: unknown).
+a1_trot_push:
+  <<: *a1_trot
+  disturbance: !Impulse
+    impulse_Ns: 5.0
+    pulse_s: 0.1
+    start_time: 4.0
+    heading_deg: 90.0
+  push_knowledge: unknown
+
+# `a1_trot` up a 10° slope rising toward +x: footholds on the believed
+# slope, the trunk level, its planned height following the ground, the MPC's
+# forces in the slope's contact frames.
+a1_trot_slope:
+  <<: *a1_trot
+  terrain: !Slope
+    angle_deg: 10.0
+    heading_deg: 0.0

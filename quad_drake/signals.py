@@ -106,6 +106,8 @@ SIGNALS = (
            "trunk's start below its origin)", "motion.p_WB_des"),
     Signal("v_WB_des", 3, "m/s", "the motion's planned trunk velocity (a gait's: its velocity "
            "command within its acceleration bound)", "motion.v_WB_des"),
+    Signal("yaw_WB_des", 2, "rad, rad/s", "the motion's planned trunk yaw and yaw rate (a "
+           "gait's turn; zero otherwise)", "motion.yaw_WB_des"),
     Signal("theta_hat", 12, "m", "the controller's link lengths θ̂, leg-major (L1, L2, L3)",
            "controller.theta_hat"),
     Signal("tau_contact", 12, "N·m", "joint-torque-sensor reading Jᵀ F_meas",

@@ -211,7 +211,7 @@ def friction_ratios(logs, F_meas_W, terrain) -> np.ndarray:
     normal force; NaN elsewhere."""
     F = F_meas_W.reshape(-1, 4, 3)
     n = np.array([[terrain.normal_at(p[:2]) for p in feet]
-                  for feet in logs["p_WF"].reshape(-1, 4, 3)])
+                  for feet in logs["p_WF"].reshape(-1, 4, 3)]).reshape(F.shape)
     f_n = np.einsum("ijk,ijk->ij", F, n)
     tangent = np.linalg.norm(F - f_n[..., None] * n, axis=2)
     counted = (logs["contact"] > 0.5) & (logs["load_planned"] >= 1.0) & (f_n > 0)

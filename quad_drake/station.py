@@ -34,7 +34,7 @@ from quad_drake.plant.model import add_quadruped
 from quad_drake.plant.sensors import MEASUREMENTS, TRUTH, GroundTruth, QuadrupedSensors
 from quad_drake.scenario import Scenario
 from quad_drake.signals import add_logger
-from quad_drake.visualization import add_visualization
+from quad_drake.visualization import add_plan_visualization, add_visualization
 
 # The station's exported outputs that a controller may read: the measured
 # signals and the measured push (read only with push_knowledge: measured).
@@ -197,6 +197,11 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
         signals, plant_step, scenario.push_knowledge, scenario.push_observer,
         nominal.believed_lengths(scenario.kinematic_error))
     signals["F_des"] = optimizer.GetOutputPort("F_des")
+    if optimizer.HasOutputPort("p_WC_predicted"):
+        signals["p_WC_predicted"] = optimizer.GetOutputPort("p_WC_predicted")
+    if meshcat is not None:
+        add_plan_visualization(builder, meshcat, scenario.period_of(scenario.recording_rate),
+                               signals, 1.5 * nominal.foot_radius)
     # Off flat ground the network's forces are in the believed contact
     # frames; the controllers get them (and F_meas) in the trunk frame, by
     # the belief's attitude (the world's with a level trunk), the log gets

@@ -58,6 +58,57 @@ class PushArrowVisualizer(WitnessFreeLeafSystem):
         return EventStatus.Succeeded()
 
 
+class PlanVisualizer(WitnessFreeLeafSystem):
+    """Draws what the belief plans: a dynamic gait's footholds (yellow
+    spheres) and, with the convex MPC, the CoM path its last solve predicts
+    (small blue spheres); recorded with the Meshcat's recording.
+
+    Input ports:
+      footholds (m, 12): the gait's targets in the world.
+      p_WC_predicted (m, 3N; optional): the MPC's predicted CoM path.
+    """
+
+    def __init__(self, meshcat, publish_period, radius, horizon=0, path="/plan"):
+        super().__init__()
+        self._meshcat = meshcat
+        self._path = path
+        self._horizon = horizon
+        self.DeclareVectorInputPort("footholds", 12)
+        for leg in range(4):
+            meshcat.SetObject(f"{path}/foothold_{leg}", Sphere(radius), Rgba(0.95, 0.8, 0.1, 0.8))
+        if horizon:
+            self.DeclareVectorInputPort("p_WC_predicted", 3 * horizon)
+            for k in range(horizon):
+                meshcat.SetObject(f"{path}/mpc_{k}", Sphere(0.4 * radius),
+                                  Rgba(0.2, 0.4, 0.95, 0.8))
+        self.DeclarePeriodicPublishEvent(publish_period, 0.0, self._publish)
+
+    def _publish(self, context):
+        t = context.get_time()
+        footholds = self.GetInputPort("footholds").Eval(context).reshape(4, 3)
+        for leg, p in enumerate(footholds):
+            self._meshcat.SetTransform(f"{self._path}/foothold_{leg}", RigidTransform(p), t)
+        if self._horizon:
+            points = self.GetInputPort("p_WC_predicted").Eval(context).reshape(-1, 3)
+            for k, p in enumerate(points):
+                self._meshcat.SetTransform(f"{self._path}/mpc_{k}", RigidTransform(p), t)
+        return EventStatus.Succeeded()
+
+
+def add_plan_visualization(builder, meshcat, publish_period, signals: dict, radius):
+    """A ``PlanVisualizer`` of the motion's footholds (and the MPC's path,
+    where ``signals`` has it), where the motion has footholds."""
+    if "footholds" not in signals:
+        return None
+    predicted = signals.get("p_WC_predicted")
+    plan = builder.AddNamedSystem("plan_visualizer", PlanVisualizer(
+        meshcat, publish_period, radius, 0 if predicted is None else predicted.size() // 3))
+    builder.Connect(signals["footholds"], plan.GetInputPort("footholds"))
+    if predicted is not None:
+        builder.Connect(predicted, plan.GetInputPort("p_WC_predicted"))
+    return plan
+
+
 def add_visualization(builder, handles, disturbance, meshcat, publish_period):
     """Robot geometry, contact-force arrows and the push arrow."""
     MeshcatVisualizer.AddToBuilder(

@@ -10,7 +10,10 @@ whose motion plans a swing:
 * gait_stability_margin.png: the static stability margin (signed distance
   of the true CoM projection inside the measured support polygon) vs time;
 * gait_progress.png: forward position and speed of the trunk, measured
-  (truth) and planned.
+  (truth) and planned;
+* gait_velocity.png (a planned velocity, a dynamic gait's command): the
+  true trunk's forward and lateral velocity in its heading frame and its
+  yaw rate against the plan's.
 """
 
 import numpy as np
@@ -114,12 +117,36 @@ def progress(log, path):
     return save_figure(fig, path)
 
 
+def velocity(log, path):
+    t = log["t"]
+    yaw = log["rpy_WB"][:, 2]
+    c, s = np.cos(yaw), np.sin(yaw)
+    fig, axes = plt.subplots(3, 1, figsize=(11, 6.5), sharex=True)
+    for row, (label, sign) in enumerate((("forward", 0), ("lateral", 1))):
+        for key, style, name in (("v_WB", "-", "truth"), ("v_WB_des", "--", "planned")):
+            v = log[key]
+            axes[row].plot(t, c * v[:, 0] + s * v[:, 1] if sign == 0
+                           else -s * v[:, 0] + c * v[:, 1], style, lw=1, label=name)
+        axes[row].set_ylabel(f"{label} (m/s)")
+        axes[row].legend(fontsize=8, loc="upper right")
+    axes[2].plot(t, np.gradient(np.unwrap(yaw), t), "-", lw=1, label="truth")
+    axes[2].plot(t, log["yaw_WB_des"][:, 1], "--", label="planned")
+    axes[2].set_ylabel("yaw rate (rad/s)")
+    axes[2].set_xlabel("time (s)")
+    axes[2].legend(fontsize=8, loc="upper right")
+    fig.suptitle("Trunk velocity in its heading frame against the command")
+    return save_figure(fig, path)
+
+
 def write_gait_figures(log, out_dir) -> list:
     """The figures of this module into ``out_dir`` (none for a log without a
     planned swing); returns their paths."""
     if not is_walk(log):
         return []
-    return [gait_diagram(log, out_dir / "gait_diagram.png"),
-            support_polygons(log, out_dir / "gait_support_polygons.png"),
-            stability_margin(log, out_dir / "gait_stability_margin.png"),
-            progress(log, out_dir / "gait_progress.png")]
+    paths = [gait_diagram(log, out_dir / "gait_diagram.png"),
+             support_polygons(log, out_dir / "gait_support_polygons.png"),
+             stability_margin(log, out_dir / "gait_stability_margin.png"),
+             progress(log, out_dir / "gait_progress.png")]
+    if "yaw_WB_des" in log and np.abs(log["v_WB_des"]).max() > 0:
+        paths.append(velocity(log, out_dir / "gait_velocity.png"))
+    return paths

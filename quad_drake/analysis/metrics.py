@@ -72,6 +72,10 @@ VELOCITY_METRICS = {
                         "heading frame (m/s)",
     "lateral_drift_fraction": "the true trunk's sideways travel over its forward travel, "
                               "first to last sample, in the start's heading frame",
+    "yaw_rate_mean_radps": "mean yaw rate of the true trunk after 2 s (rad/s)",
+    "yaw_rate_command_radps": "mean planned yaw rate over the same samples (rad/s)",
+    "yaw_rate_rms_radps": "RMS of the yaw rate's error from the plan's after 2 s (rad/s; "
+                          "the true yaw's rate by central differences of the samples)",
 }
 # Push recovery, in summary.json when the push is a pulse that ends within
 # the run (an !Impulse).
@@ -213,7 +217,12 @@ def velocity_metrics(logs) -> dict:
     travel = logs["p_WB"][-1, :2] - logs["p_WB"][0, :2]
     c0, s0 = np.cos(yaw[0]), np.sin(yaw[0])
     forward, sideways = c0 * travel[0] + s0 * travel[1], -s0 * travel[0] + c0 * travel[1]
+    yaw_rate = np.gradient(np.unwrap(yaw), logs["t"])
+    yaw_rate_des = logs["yaw_WB_des"][:, 1] if "yaw_WB_des" in logs else np.zeros_like(yaw)
     return {
+        "yaw_rate_mean_radps": float(yaw_rate[late].mean()),
+        "yaw_rate_command_radps": float(yaw_rate_des[late].mean()),
+        "yaw_rate_rms_radps": float(np.sqrt(np.mean((yaw_rate - yaw_rate_des)[late] ** 2))),
         "speed_forward_mps": float(v[late, 0].mean()),
         "speed_command_mps": float(v_des[late, 0].mean()),
         "velocity_rms_mps": float(np.sqrt(np.mean(np.sum((v - v_des)[late] ** 2, axis=1)))),

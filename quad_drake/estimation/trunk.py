@@ -383,7 +383,8 @@ class TrunkStateEstimator(WitnessFreeLeafSystem):
         omega_B = self.omega_B_input.Eval(context) - state[_BIAS:_BIAS + 3]
         omega_leg = foot_turn(q[:, 0], qdot[:, 0], qdot[:, 1] + qdot[:, 2])
         omega_W = (omega_B + omega_leg) @ trunk_rotation(state[_Q:_Q + 4]).T
-        normals = np.array([self._terrain.normal_at(p[:2]) for p in p_WF])
+        normals = (np.tile([0.0, 0.0, 1.0], (NUM_LEGS, 1)) if self._terrain is None
+                   else np.array([self._terrain.normal_at(p[:2]) for p in p_WF]))
         return self._foot_radius * np.cross(omega_W, normals)
 
     def _update(self, context, discrete_state):

@@ -33,8 +33,10 @@ cold (the horizon's shift moves every row; the solve times are measured,
 docs/results.md). Contact: at step 0 a foot counts where its load weight (the plan and
 the measured contact, ``ContactLoad``) is > 0, so a late touchdown gets no
 force before it lands; at later steps the gait's planned schedule. The
-reference starts at the estimate moved toward the planned trunk by at most
-``max_position_error`` per axis and follows the plan (the motion's
+reference starts at the planned trunk less a held offset, which grows so
+that the start is never more than ``max_position_error`` per axis from the
+estimate (Cheetah's clamp of its desired position: a lag beyond it is
+forgotten, not chased faster than the command), and follows the plan (the motion's
 ``gait`` port; without a gait the planned path extrapolated at its
 velocity); roll and pitch the designed attitude's.
 
@@ -239,6 +241,17 @@ def condensed(A_d, B_d, c_d, horizon):
     return A_qp, B_qp, c_qp
 
 
+def heading_forces(F_W, yaw, R_WC=None) -> np.ndarray:
+    """The world-frame forces F_W (4 × 3) as the controllers apply them:
+    R_WCᵀ R_z(ψ)ᵀ f. The controllers take F_des in the believed contact
+    frames of a trunk at its designed attitude, whose yaw is 0 (the
+    belief's attitude has no yaw: ``trunk_attitude``); a turning trunk's
+    legs push in its heading frame, so the MPC turns its world forces by
+    the estimated yaw ψ. At ψ = 0 these are the contact frames' forces."""
+    F_H = np.asarray(F_W) @ yaw_rotation(yaw)
+    return F_H if R_WC is None else np.einsum("lji,lj->li", R_WC, F_H)
+
+
 @dataclass
 class MpcProblem:
     """One horizon's data: the current state, the reference, the feet's
@@ -293,7 +306,7 @@ class MpcSolver:
         LB = self._L[:, None] * B_a
         H = 2.0 * (B_a.T @ LB + c.force_weight * np.eye(B_a.shape[1]))
         f = 2.0 * LB.T @ error
-        A_in, upper, lower = self._constraints(problem.contact, leg_statics)
+        A_in, upper, lower = self._constraints(problem.contact, leg_statics, problem.yaw)
         start = time.perf_counter()
         x, _, exitflag, _ = daqp.solve(H, f, A_in, upper, lower)
         self.last_solve_time = time.perf_counter() - start
@@ -303,9 +316,19 @@ class MpcSolver:
         U[active] = np.asarray(x).reshape(-1, 3)
         return U.reshape(N, NUM_LEGS, 3)
 
-    def _constraints(self, contact, leg_statics):
+    def predict(self, problem: MpcProblem, U) -> np.ndarray:
+        """x_1 … x_N (N × 13) the model predicts under the forces U (N × 4 × 3)."""
+        c = self.config
+        A, B, drift = continuous_dynamics(problem.yaw, problem.r_CF, self._mass,
+                                          self._inertia_B, problem.w_ext)
+        A_qp, B_qp, c_qp = condensed(*discretized(A, B, drift, c.dt), c.horizon)
+        return (A_qp @ problem.x0 + B_qp @ np.ravel(U) + c_qp).reshape(c.horizon, STATE_SIZE)
+
+    def _constraints(self, contact, leg_statics, yaw):
         """(A, upper, lower) of every active (step, foot): its friction
-        rows (≤ 0), its normal force in [0, f_max], its torque rows."""
+        rows (≤ 0), its normal force in [0, f_max], its torque rows (of
+        the force as the legs apply it, ``heading_forces``)."""
+        R_H = yaw_rotation(yaw)
         feet_of_steps = [np.flatnonzero(row) for row in contact]
         n = 3 * sum(len(feet) for feet in feet_of_steps)
         rows, upper, lower = [], [], []
@@ -320,14 +343,14 @@ class MpcSolver:
                 lower += [-np.inf] * len(self._friction[foot]) + [0.0]
                 column += 3
             if self._torque_limits is not None and leg_statics is not None and len(feet):
-                # The rows' forces are in the contact frames: A_C R_WCᵀ f.
+                # The rows' forces are the legs': A_C R_WCᵀ R_Hᵀ f.
                 A_C, c_C, _ = self._torque_limits.rows(leg_statics, feet)
                 if len(c_C):
                     block = np.zeros((len(c_C), n))
                     start = column - 3 * len(feet)
                     for i, foot in enumerate(feet):
                         block[:, start + 3 * i:start + 3 * i + 3] = \
-                            A_C[:, 3 * i:3 * i + 3] @ self._R_WC[foot].T
+                            A_C[:, 3 * i:3 * i + 3] @ self._R_WC[foot].T @ R_H.T
                     rows.append(block)
                     upper += list(c_C)
                     lower += [-np.inf] * len(c_C)
@@ -348,11 +371,15 @@ class ConvexMpcController(WitnessFreeLeafSystem):
       gait, footholds (with a ``Gait`` motion): its plan and its feet's targets.
     Output ports:
       F_des (N, 12): the first step's forces [f_o, f_t, f_n] per foot in its
-        believed contact frame (the world's on flat ground) as last solved;
-        0 for a foot whose load weight is 0 now (lifted since the solve).
+        believed contact frame (the world's on flat ground) turned by the
+        estimated yaw (``heading_forces``), as last solved; 0 for a foot
+        whose load weight is 0 now (lifted since the solve).
       mpc_failures (1): the solves that failed so far (the last forces of
         the feet still in contact are kept).
-    Discrete state: [F_des (12); failures (1)], updated every replan.
+      p_WC_predicted (m, 3N): the CoM the last solve predicts at each step
+        of its horizon (for the recording).
+    Discrete state: [F_des (12); failures (1); the reference's forgotten lag
+    (m, 2); the predicted CoM path (3N)], updated every replan.
     """
 
     def __init__(self, config: ConvexMpc, nominal, plant_step, theta, with_gait=False):
@@ -380,7 +407,8 @@ class ConvexMpcController(WitnessFreeLeafSystem):
         if with_gait:
             self.DeclareAbstractInputPort("gait", Value[object]())
             self.DeclareVectorInputPort("footholds", 3 * NUM_LEGS)
-        self._state = self.DeclareDiscreteState(NUM_JOINTS + 1)
+        self._path = slice(NUM_JOINTS + 3, NUM_JOINTS + 3 + 3 * config.horizon)
+        self._state = self.DeclareDiscreteState(self._path.stop)
         self.DeclarePeriodicDiscreteUpdateEvent(self.period, 0.0, self._update)
         self.DeclareInitializationDiscreteUpdateEvent(self._update)
         self.F_des_output = self.DeclareVectorOutputPort(
@@ -390,7 +418,11 @@ class ConvexMpcController(WitnessFreeLeafSystem):
             prerequisites_of_calc={self.xd_ticket(), self.GetInputPort("load").ticket()})
         self.DeclareVectorOutputPort(
             "mpc_failures", 1, lambda context, output: output.SetFromVector(
-                context.get_discrete_state(self._state).value()[NUM_JOINTS:]),
+                context.get_discrete_state(self._state).value()[NUM_JOINTS:NUM_JOINTS + 1]),
+            prerequisites_of_calc={self.xd_ticket()})
+        self.DeclareVectorOutputPort(
+            "p_WC_predicted", 3 * config.horizon, lambda context, output: output.SetFromVector(
+                context.get_discrete_state(self._state).value()[self._path]),
             prerequisites_of_calc={self.xd_ticket()})
 
     def solve_times(self) -> np.ndarray:
@@ -398,8 +430,9 @@ class ConvexMpcController(WitnessFreeLeafSystem):
         foot down): a diagnostic of the process, not of the simulated state."""
         return np.array(self._solve_times)
 
-    def problem(self, context) -> MpcProblem:
-        """The horizon's data at ``context`` (module docstring)."""
+    def problem(self, context, lag=np.zeros(2)) -> tuple[MpcProblem, np.ndarray]:
+        """The horizon's data at ``context`` (module docstring) with the
+        reference's forgotten lag ``lag`` (m, 2), and the lag updated."""
         c = self.config
         t = context.get_time()
         q = self.GetInputPort("q").Eval(context)
@@ -436,36 +469,37 @@ class ConvexMpcController(WitnessFreeLeafSystem):
             yaw_rate = np.zeros(c.horizon)
         # The reference starts near the estimate; the CoM's offset from the
         # trunk origin held.
-        shift = np.clip(p_des - p_hat, -c.max_position_error, c.max_position_error) \
-            - (p_des - p_hat)
-        shift[2] = 0.0
-        p_ref = p_ref + shift + (p_WC - p_hat)
+        ahead = p_des[:2] - lag - p_hat[:2]
+        lag = lag + ahead - np.clip(ahead, -c.max_position_error, c.max_position_error)
+        p_ref = p_ref - np.append(lag, 0.0) + (p_WC - p_hat)
         x_ref = np.zeros((c.horizon, STATE_SIZE))
         x_ref[:, 0:2] = self._rpy_d[:2]
-        x_ref[:, 2] = yaw_ref
+        # The estimate's yaw wraps at ±π, the plan's does not.
+        x_ref[:, 2] = rpy[2] + np.angle(np.exp(1j * (yaw_ref - rpy[2])))
         x_ref[:, 3:6] = p_ref
         x_ref[:, 8] = yaw_rate
         x_ref[:, 9:12] = v_ref
         x_ref[:, 12] = self._gravity
         x0 = np.concatenate([rpy, p_WC, omega_W, v_WC, [self._gravity]])
         return MpcProblem(x0=x0, x_ref=x_ref, contact=contact, r_CF=r_CF,
-                          yaw=float(rpy[2]), w_ext=self.GetInputPort("w_ext_C").Eval(context))
+                          yaw=float(rpy[2]), w_ext=self.GetInputPort("w_ext_C").Eval(context)), lag
 
     def _update(self, context, discrete_state):
         state = context.get_discrete_state(self._state).value()
-        problem = self.problem(context)
+        problem, lag = self.problem(context, state[NUM_JOINTS + 1:NUM_JOINTS + 3])
         statics = (self.GetInputPort("leg_statics").Eval(context)
                    if self.HasInputPort("leg_statics") else None)
         U = self._solver.solve(problem, statics)
+        path = state[self._path]
         self._solve_times.append(self._solver.last_solve_time)
         if U is None:
             F_C = state[:NUM_JOINTS].reshape(NUM_LEGS, 3).copy()
             F_C[~problem.contact[0]] = 0.0
-            failures = state[-1] + 1.0
+            failures = state[NUM_JOINTS] + 1.0
             F = F_C.ravel()
         else:
-            F_W = U[0]
-            failures = state[-1]
-            F = (F_W if self._R_WC is None
-                 else np.einsum("lji,lj->li", self._R_WC, F_W)).ravel()
-        discrete_state.get_mutable_vector(self._state).SetFromVector(np.append(F, failures))
+            failures = state[NUM_JOINTS]
+            path = self._solver.predict(problem, U)[:, 3:6].ravel()
+            F = heading_forces(U[0], problem.yaw, self._R_WC).ravel()
+        discrete_state.get_mutable_vector(self._state).SetFromVector(
+            np.concatenate([F, [failures], lag, path]))

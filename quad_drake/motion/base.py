@@ -1,6 +1,6 @@
 """What every desired motion outputs, and the LeafSystem that outputs it."""
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.common.value import Value
@@ -11,7 +11,7 @@ from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 
 # The output ports of every motion, which a diagram hands on by name.
 MOTION_PORTS = ("x_des", "contact_planned", "load_planned", "a_WB_des", "p_WB_des",
-                "v_WB_des")
+                "v_WB_des", "yaw_WB_des")
 
 
 def motion_signals(motion) -> dict:
@@ -42,6 +42,8 @@ class MotionSample:
     p_WB: np.ndarray
     # Its velocity (m/s, 3).
     v_WB: np.ndarray
+    # Its planned yaw (rad) and yaw rate (rad/s) (2); zero but for a turn.
+    yaw_WB: np.ndarray = field(default_factory=lambda: np.zeros(2))
 
 
 class MotionSource(WitnessFreeLeafSystem):
@@ -54,6 +56,7 @@ class MotionSource(WitnessFreeLeafSystem):
       a_WB_des (m/s², 3): the trunk's planned acceleration.
       p_WB_des (m, 3): the trunk's planned position.
       v_WB_des (m/s, 3): the trunk's planned velocity.
+      yaw_WB_des (2): the trunk's planned yaw (rad) and yaw rate (rad/s).
 
     A motion that does not change with time (``time_varying`` false) is
     evaluated once, not at every step. A motion with feedback declares its
@@ -77,7 +80,8 @@ class MotionSource(WitnessFreeLeafSystem):
                                   ("load_planned", NUM_LEGS, "load"),
                                   ("a_WB_des", 3, "a_WB"),
                                   ("p_WB_des", 3, "p_WB"),
-                                  ("v_WB_des", 3, "v_WB")):
+                                  ("v_WB_des", 3, "v_WB"),
+                                  ("yaw_WB_des", 2, "yaw_WB")):
             self.DeclareVectorOutputPort(
                 name, size, lambda context, output, field=field: output.SetFromVector(
                     getattr(self._sample.Eval(context), field)),

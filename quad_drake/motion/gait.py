@@ -259,10 +259,12 @@ class GaitPlan:
     schedule and the trunk's path (the MPC reads both over its horizon
     through the motion's ``gait`` port)."""
 
-    def __init__(self, timing: GaitTiming, command: VelocityCommand, p_WB0):
+    def __init__(self, timing: GaitTiming, command: VelocityCommand, p_WB0, terrain):
         self.timing = timing
         self.command = command
         self._p_WB0 = np.asarray(p_WB0, dtype=float)
+        self._terrain = terrain
+        self._ground0 = terrain.height_at(self._p_WB0[:2])
 
     def contact(self, t) -> np.ndarray:
         return self.timing.contact(t)
@@ -270,10 +272,15 @@ class GaitPlan:
     def trunk(self, t):
         """(p_WB (m, 3), yaw (rad), v_WB (m/s, 3), yaw rate (rad/s),
         a_WB (m/s², 3)) of the planned trunk at t (s); its height the
-        stance's."""
+        stance's over the believed ground under it (its rate along the
+        ground's local gradient)."""
         p, v, a = self.command.planned(t)
-        return (self._p_WB0 + [p[0], p[1], 0.0], p[2], np.array([v[0], v[1], 0.0]), v[2],
-                np.array([a[0], a[1], 0.0]))
+        xy = self._p_WB0[:2] + p[:2]
+        n = self._terrain.normal_at(xy)
+        slope = -n[:2] / n[2]
+        z = self._p_WB0[2] + self._terrain.height_at(xy) - self._ground0
+        return (np.array([xy[0], xy[1], z]), p[2], np.array([v[0], v[1], slope @ v[:2]]), v[2],
+                np.array([a[0], a[1], slope @ a[:2]]))
 
 
 def _smoothstep(s):
@@ -333,7 +340,7 @@ class GaitMotion(MotionSource):
         self.timing = gait.timing()
         self._period = float(period)
         self._command = VelocityCommand(gait, self._period)
-        self.plan = GaitPlan(self.timing, self._command, nominal.stance_p_WB())
+        self.plan = GaitPlan(self.timing, self._command, nominal.stance_p_WB(), nominal.terrain)
         self._R_d = nominal.R_WB_design()
         self._p_BH = nominal.p_BH()
         self._p_WB0 = nominal.stance_p_WB()
@@ -371,11 +378,11 @@ class GaitMotion(MotionSource):
         return self._terrain.height_at(p_xy) + self._radius / n[2]
 
     def evaluate(self, t) -> MotionSample:
-        p_WB, _, v_WB, _, a_WB = self.plan.trunk(t)
+        p_WB, yaw, v_WB, yaw_rate, a_WB = self.plan.trunk(t)
         contact = self.timing.contact(t)
         zero = np.zeros(3 * NUM_LEGS)
         return MotionSample(x=zero, xdot=zero, xddot=zero, contact=contact, load=contact,
-                            a_WB=a_WB, p_WB=p_WB, v_WB=v_WB)
+                            a_WB=a_WB, p_WB=p_WB, v_WB=v_WB, yaw_WB=np.array([yaw, yaw_rate]))
 
     def _update(self, context, discrete_state):
         t = context.get_time()

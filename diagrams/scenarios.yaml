@@ -572,20 +572,26 @@ a1_trot_turn:
     <<: *a1_trot_gait
     velocity: [0.5, 0.0, 0.5]
 
-# `a1_trot`'s gait as a pace (the legs of a side together) at 0.5 m/s.
+# `a1_trot`'s gait as a pace (the legs of a side together) at 0.5 m/s, at
+# a period of 0.22 s: a side's feet hold the trunk's roll only briefly (at
+# the trot's 0.36 s the roll grew to 25° and the A1 fell at 0.99 s; at
+# 0.24 s it paced with 10° of roll; docs/results.md).
 a1_pace:
   <<: *a1_trot
   motion: !Gait
     <<: *a1_trot_gait
     pattern: pace
+    period: 0.22
 
 # `a1_trot`'s gait as a bound (the front pair, then the rear pair; duty
-# 0.4) at 0.5 m/s.
+# 0.4, two short flights per cycle) at 0.5 m/s, at a period of 0.2 s (at
+# 0.36 s the A1 fell at 1.1 s; docs/results.md).
 a1_bound:
   <<: *a1_trot
   motion: !Gait
     <<: *a1_trot_gait
     pattern: bound
+    period: 0.2
 
 # `a1_trot` carrying an unknown 6 kg (48 % of the A1's 12.5 kg) at the
 # trunk's origin: truth only, the MPC plans with the belief's mass.
@@ -607,10 +613,15 @@ a1_trot_push:
   push_knowledge: unknown
 
 # `a1_trot` up a 10° slope rising toward +x: footholds on the believed
-# slope, the trunk level, its planned height following the ground, the MPC's
-# forces in the slope's contact frames.
+# slope, the trunk parallel to it (the MPC's roll and pitch reference the
+# designed attitude's; every rotation into the trunk frame by the IMU's
+# estimate), its planned height following the ground, the MPC's forces in
+# the slope's contact frames. With the trunk level it trots at 0.29 m/s,
+# pitching 9.6° (docs/results.md).
 a1_trot_slope:
   <<: *a1_trot
   terrain: !Slope
     angle_deg: 10.0
     heading_deg: 0.0
+  trunk_attitude: terrain
+  attitude_source: imu

@@ -235,3 +235,58 @@ def test_the_gait_exports_its_footholds_on_the_ground(a1_trot_run):
     # Every foothold near its hip's stance point at the trunk's position.
     p_WB = result.logs["p_WB_est"][-1]
     assert np.all(np.abs(footholds[:, 0] - p_WB[0]) < 0.4)
+
+
+def test_the_mpc_forces_turn_with_the_heading():
+    """The legs apply F_des in the heading frame: a world force along y is
+    the trunk's −x at yaw −90°, its +x at +90°; at yaw 0 the world's."""
+    from quad_drake.forces.convex_mpc import heading_forces
+    F_W = np.tile([0.0, 10.0, 60.0], (4, 1))
+    np.testing.assert_allclose(heading_forces(F_W, 0.0), F_W, atol=1e-15)
+    np.testing.assert_allclose(heading_forces(F_W, np.pi / 2)[0], [10.0, 0.0, 60.0], atol=1e-12)
+    np.testing.assert_allclose(heading_forces(F_W, -np.pi / 2)[0], [-10.0, 0.0, 60.0],
+                               atol=1e-12)
+
+
+@pytest.mark.parametrize("name, text", [
+    ("a1_trot_push", "{duration: 3.0, disturbance: {start_time: 2.0}}"),
+    ("a1_trot_slope", "{duration: 2.5}"),
+])
+def test_pushed_and_sloped_trots_complete(name, text):
+    """The push (5 N·s sideways, unknown) and the 10° slope: no fall, no
+    stance slip of a centimetre."""
+    scenario = named_scenario(name, text)
+    result = simulate(scenario)
+    assert result.status == "completed"
+    metrics = run_metrics(result.logs, 1.0, scenario.description().effort_limits)
+    assert metrics["max_slip_m"] < 0.01
+
+
+def test_a1_trot_turns_at_its_yaw_rate():
+    """0.5 m/s and 0.5 rad/s: after 2 s the mean yaw rate within 10 % and
+    the forward speed within 10 % of the command (4 s of a 10 s scenario)."""
+    scenario = named_scenario("a1_trot_turn", "{duration: 4.0}")
+    result = simulate(scenario)
+    assert result.status == "completed"
+    metrics = run_metrics(result.logs, 1.0, scenario.description().effort_limits)
+    assert metrics["yaw_rate_command_radps"] == pytest.approx(0.5, rel=1e-9)
+    assert metrics["yaw_rate_mean_radps"] == pytest.approx(0.5, rel=0.1)
+    assert metrics["speed_forward_mps"] == pytest.approx(0.5, rel=0.1)
+
+
+def test_the_recording_shows_the_footholds_and_the_mpc_path(tmp_path):
+    from quad_drake.simulation import run_scenario
+    summary = run_scenario(named_scenario("a1_trot", "{duration: 0.6}"), tmp_path,
+                           progress=False, figures=True)
+    assert summary["status"] == "completed"
+    import base64
+    import re
+    html = (tmp_path / "recording.html").read_text()
+    # The scene travels as base64 data URIs (as test_outputs reads it).
+    scene = b"".join(base64.b64decode(blob) for blob in
+                     re.findall(r'base64,([A-Za-z0-9+/=]+)"', html))
+    for path in (b"/plan/foothold_0", b"/plan/foothold_3", b"/plan/mpc_0", b"/plan/mpc_9"):
+        assert path in scene
+    assert (tmp_path / "figures" / "gait_velocity.png").stat().st_size > 0
+    assert summary["force_problem"]["mpc_failures"] == 0
+    assert summary["force_problem"]["mpc_solve_time_median_s"] > 0

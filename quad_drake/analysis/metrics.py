@@ -68,6 +68,8 @@ GAIT_METRICS = {
 VELOCITY_METRICS = {
     "speed_forward_mps": "mean forward speed of the true trunk after 2 s (m/s)",
     "speed_command_mps": "mean forward speed the motion planned over the same samples (m/s)",
+    "speed_error_fraction": "|speed_forward_mps − speed_command_mps| / speed_command_mps "
+                            "(NaN for a command without forward speed)",
     "velocity_rms_mps": "RMS of the planar velocity error |v_xy − v_xy,des| after 2 s, "
                         "heading frame (m/s)",
     "lateral_drift_fraction": "the true trunk's sideways travel over its forward travel, "
@@ -225,6 +227,8 @@ def velocity_metrics(logs) -> dict:
         "yaw_rate_rms_radps": float(np.sqrt(np.mean((yaw_rate - yaw_rate_des)[late] ** 2))),
         "speed_forward_mps": float(v[late, 0].mean()),
         "speed_command_mps": float(v_des[late, 0].mean()),
+        "speed_error_fraction": (float(abs(v[late, 0].mean() / v_des[late, 0].mean() - 1.0))
+                                 if abs(v_des[late, 0].mean()) > 1e-9 else float("nan")),
         "velocity_rms_mps": float(np.sqrt(np.mean(np.sum((v - v_des)[late] ** 2, axis=1)))),
         "lateral_drift_fraction": (float(abs(sideways) / abs(forward)) if abs(forward) > 0
                                    else float("nan")),

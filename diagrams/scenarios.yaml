@@ -178,7 +178,7 @@ a1_stand_push: &a1_stand_push
 # sensor (the A1 has none). The law without its force integral: the tuned
 # k_I winds up against forces the wrong belief cannot get and the robot
 # falls at 2.9 s (docs/results.md).
-a1_realistic:
+a1_realistic: &a1_realistic
   <<: *a1_stand_push
   controller: !FuzzyAdaptive
     <<: *a1_stance_law
@@ -625,3 +625,17 @@ a1_trot_slope:
     heading_deg: 0.0
   trunk_attitude: terrain
   attitude_source: imu
+
+# `a1_trot` under `a1_realistic`'s belief: Unitree's older file, per-leg
+# link errors, sensor noise, the feet from the encoders, no joint-torque
+# sensor, the push estimated (none is applied).
+a1_trot_realistic:
+  <<: *a1_realistic
+  duration: 10.0
+  controller: *trot_leg_controller
+  motion: *a1_trot_gait
+  force_optimizer: *a1_mpc
+  trunk_estimator:
+    foot_rolling: true
+  disturbance:
+    amplitude: 0.0

@@ -77,7 +77,8 @@ SIGNALS = (
            "fully loaded by the plan and carries at least a tenth of those feet's mean normal "
            "force; NaN elsewhere", None),
     Signal("F_qp", 12, "N", "the reference QP solved for the network's W, p_CF and stance at "
-           "each sample, in F_des's frames; NaN where it has no solution", None),
+           "each sample, in F_des's frames; NaN where it has no solution, and throughout "
+           "with the convex MPC", None),
     Signal("W", 6, "N, N·m", "wrench the network balances, about the nominal CoM: the desired "
            "one as sampled, or where no admissible force supplies it the closest one that can",
            "resistible_wrench.W"),

@@ -31,6 +31,7 @@ from quad_drake.analysis.metrics import run_metrics
 from quad_drake.control.kinematics import foot_jacobian
 from quad_drake.conventions import LEG_SIDES
 from quad_drake.files import atomic_path, write_atomically
+from quad_drake.forces.convex_mpc import ConvexMpc
 from quad_drake.forces.network import reference_forces
 from quad_drake.forces.optimizer import contact_frame_rotation
 from quad_drake.forces.wrench import NominalCom
@@ -251,9 +252,12 @@ def collect_log(built, context, scenario: Scenario, diverged=False) -> dict:
         R_WC).T
     logs["e_J"] = force_projection_error(
         logs["q"], logs["theta_hat"], F_meas_W, logs["tau_contact"])
-    logs["F_qp"] = reference_forces(
+    # The network's reference; the MPC's forces answer a horizon, not the
+    # sample's wrench (and with two feet down that wrench has no solution).
+    logs["F_qp"] = (np.full_like(logs["F_des"], np.nan)
+                    if isinstance(scenario.force_optimizer, ConvexMpc) else reference_forces(
         scenario.force_optimizer, logs["W"], logs["p_CF"], logs["stance"],
-        scenario.force_optimizer.torque_rows(belief), logs["leg_statics"], R_WC)
+        scenario.force_optimizer.torque_rows(belief), logs["leg_statics"], R_WC))
     logs["friction_ratio_measured"] = friction_ratios(logs, F_meas_W, scenario.terrain)
     logs["w_ext_error"] = logs["w_ext"] - true_push_wrench(logs, belief)
     logs["stability_margin"] = stability_margins(logs)

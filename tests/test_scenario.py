@@ -9,6 +9,7 @@ from quad_drake.control.pd_gravity import PdGravity
 from quad_drake.controllers import ControllerConfig
 from quad_drake.motion.registry import MotionConfig
 from quad_drake.motion.stance import Stance, Sway
+from quad_drake.plant.disturbance import Impulse
 from quad_drake.scenario import (
     Scenario, ScenarioError, load_scenario, scenario_names, scenario_to_yaml)
 from quad_drake.simulation import simulate
@@ -20,7 +21,10 @@ def test_every_named_scenario_loads_and_has_the_required_fields():
     for name in names:
         s = named_scenario(name)
         assert s.duration > 0 and s.random_seed >= 0
-        assert s.disturbance.amplitude >= 0 and s.disturbance.frequency > 0
+        if isinstance(s.disturbance, Impulse):
+            assert s.disturbance.impulse_Ns >= 0 and s.disturbance.pulse_s > 0
+        else:
+            assert s.disturbance.amplitude >= 0 and s.disturbance.frequency > 0
     assert named_scenario("stand").disturbance.amplitude == 0.0
     push = named_scenario("stand_push").disturbance
     assert (push.amplitude, push.frequency) == (15.0, 1.0)

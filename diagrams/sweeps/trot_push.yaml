@@ -3,8 +3,9 @@
 # 2 to 8 N·s (Δv = impulse / 12.45 kg: 0.16 to 0.64 m/s), in a random
 # direction at a random phase of one gait cycle (3.0 to 3.36 s), unknown to
 # the controller; 6 s. A run succeeds when it completes (no fall), no
-# stance foot slips more than 2 cm and the planar velocity's RMS error
-# after 2 s (the push included) stays under 0.15 m/s.
+# stance foot slips more than 2 cm, the trunk tilts at most 15° (the
+# unpushed trot tilts 4.6°) and the planar velocity's RMS error after 2 s
+# (the push included) stays under 0.15 m/s.
 base:
   scenario_name: a1_trot
   scenario_text: >-
@@ -22,3 +23,4 @@ success:
   require_contact: false
   max_slip_m: 0.02
   velocity_rms_mps: 0.15
+  max_tilt_deg: 15.0

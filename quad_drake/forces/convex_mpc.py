@@ -408,9 +408,16 @@ class ConvexMpcController(WitnessFreeLeafSystem):
             self.DeclareAbstractInputPort("gait", Value[object]())
             self.DeclareVectorInputPort("footholds", 3 * NUM_LEGS)
         self._path = slice(NUM_JOINTS + 3, NUM_JOINTS + 3 + 3 * config.horizon)
-        self._state = self.DeclareDiscreteState(self._path.stop)
+        # Until the first solve (at t = 0, once the estimators have
+        # initialized: an initialization event would read them before they
+        # do) each foot carries a quarter of the belief's weight.
+        initial = np.zeros(self._path.stop)
+        initial[:NUM_JOINTS] = heading_forces(np.tile(
+            [0.0, 0.0, nominal.total_mass() * nominal.gravity / NUM_LEGS], (NUM_LEGS, 1)),
+            0.0, self._R_WC).ravel()
+        initial[self._path] = np.tile(nominal.stance_p_WB(), config.horizon)
+        self._state = self.DeclareDiscreteState(initial)
         self.DeclarePeriodicDiscreteUpdateEvent(self.period, 0.0, self._update)
-        self.DeclareInitializationDiscreteUpdateEvent(self._update)
         self.F_des_output = self.DeclareVectorOutputPort(
             "F_des", NUM_JOINTS, lambda context, output: output.SetFromVector(
                 context.get_discrete_state(self._state).value()[:NUM_JOINTS]

@@ -525,8 +525,8 @@ tune_go1_crawl:
 # (3000 N/m, 40 N·s/m: the standing gains, 41565 N/m, press an early
 # touchdown into the ground past the A1's 33.5 N·m), the MPC's forces alone
 # on the stance feet with 5 N·s/m of damping. The MPC's weights are
-# Cheetah's with roll, pitch and the planar velocity weighted ten and five
-# times more (docs/results.md). The trunk estimator lets the stance feet
+# Cheetah's with roll × 10, pitch × 40 and the planar velocity × 5
+# (docs/results.md). The trunk estimator lets the stance feet
 # roll (``foot_rolling``): a trotting A1's 2 cm feet roll enough that
 # without it the estimate is 7 % slow and the trunk runs 9 % fast. The
 # belief keeps `a1_stand_push`'s 10 % link errors; no push.
@@ -545,7 +545,7 @@ a1_trot: &a1_trot
     pattern: trot
     velocity: [0.5, 0.0, 0.0]
   force_optimizer: &a1_mpc !ConvexMpc
-    state_weights: [2.5, 2.5, 10.0, 2.0, 2.0, 50.0, 0.0, 0.0, 0.3, 1.0, 1.0, 0.1]
+    state_weights: [2.5, 10.0, 10.0, 2.0, 2.0, 50.0, 0.0, 0.0, 0.3, 1.0, 1.0, 0.1]
 
 # `a1_trot` at 1.0 m/s.
 a1_trot_fast:

@@ -554,11 +554,26 @@ a1_trot_fast:
     <<: *a1_trot_gait
     velocity: [1.0, 0.0, 0.0]
 
-# `a1_trot` with the paper's law (`a1_stand_push`'s hybrid law, integral
-# force feedback) tracking the MPC's forces in place of the leg controller.
+# `a1_trot` with the paper's law tracking the MPC's forces in place of the
+# leg controller: the hybrid law (`a1_stand_push`'s force integral and
+# fuzzy spans), its stance feet force-controlled (K_x_stance, Lambda_stance:
+# a weak task-space loop where the MPC sets the force), its swing feet at
+# the leg controller's stiffness (K_x Λ = 3000 N/m), the fuzzy adaptation
+# slow (Γ = 1) and the link lengths' adaptation (41) off (Ω = 0): with it
+# on the A1 fell at 1.2 s; with the standing gains, before the gait
+# started (docs/results.md). Twelve runs by hand, not the documented search.
 a1_trot_paper_law:
   <<: *a1_trot
-  controller: *a1_stance_law
+  controller: !FuzzyAdaptive
+    <<: *a1_stance_law
+    gamma1: 1.0
+    gamma2: 1.0
+    omega: 0.0
+    K_f: 1.0
+    K_x: 40.0
+    Lambda: 75.0
+    K_x_stance: 1.0
+    Lambda_stance: 5.0
 
 # `a1_trot` on the Go1-class robot (every gait and MPC field scaled to it).
 go1_trot:

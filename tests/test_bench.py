@@ -66,6 +66,11 @@ def test_bench_speed_quick_compares_with_the_plant_alone_and_the_floor(tmp_path)
     jit = saved["jit"]
     assert 0 < jit["first_call_with_cache_s"] < jit["first_call_without_cache_s"]
     assert "zero-work" in format_speed_report(report)
+    # The A1's crawl and trot timed beside it.
+    for name in ("a1_crawl", "a1_trot"):
+        walk = saved["walks"][name]
+        assert walk["status"] == "completed" and walk["us_per_step"] > 0
+        assert f"| {name} |" in format_speed_report(report)
     rules = {row["nu"]: row for row in saved["fuzzy_rules"]}
     assert [rules[nu]["rules_decomposed"] for nu in (3, 5, 7)] == [18, 50, 98]
     assert [rules[nu]["rules_full"] for nu in (3, 5, 7)] == [27, 125, 343]

@@ -215,13 +215,18 @@ def test_bad_gains_and_lengths_are_value_errors():
         FuzzyAdaptiveController(stance_joint_positions(), -TRUE_THETA)
 
 
+# Λ and K_x are per leg (a stance foot may take its own): each case's
+# scalar draw times these, so that the legs differ.
+LEG_FACTORS = np.array([1.0, 0.5, 2.0, 1.5])
+
+
 def _sliding_arguments(rng):
     """Random arguments of ``kernels.sliding_terms``."""
     B = rng.normal(size=(2, 4, 3, 3, 3))
     B[0] += np.eye(3)[None, :, :, None]  # well-conditioned Ĵ
     return (B, rng.uniform(0.3, 1.2, (4, 3)), rng.normal(0, 0.3, 36),
             rng.normal(0, 10, (2, 4, 3)), rng.normal(size=(4, 3)), rng.normal(0, 30, (4, 3, 3)),
-            rng.uniform(0, 0.1), rng.uniform(10, 200),
+            rng.uniform(0, 0.1), rng.uniform(10, 200) * LEG_FACTORS,
             rng.normal(0, 5, (2, 12, 3)), rng.uniform(1, 30, 2),
             rng.dirichlet(np.ones(3), 12))
 
@@ -233,13 +238,13 @@ def _kernel_cases(rng):
     sliding = _sliding_arguments(rng)
     torque = sliding + (rng.normal(size=(2, 12, 9)), rng.normal(size=(4, 3)),
                         rng.normal(0, 50, (4, 3)), rng.normal(0, 5, (4, 3)),
-                        rng.uniform(1, 200), rng.uniform(0, 20))
+                        rng.uniform(1, 200) * LEG_FACTORS, rng.uniform(0, 20))
     return [
         ("sliding_terms", sliding),
         ("measured_terms", (rng.normal(0, 0.5, 12), rng.normal(0, 2, 12),
                             rng.normal(0, 0.3, 12), rng.normal(0, 1, 12),
                             rng.normal(0, 50, 12), np.array([1.0, -1.0, 1.0, -1.0]),
-                            rng.uniform(10, 200), rng.normal(0, 1, (12, 5)),
+                            rng.uniform(10, 200) * LEG_FACTORS, rng.normal(0, 1, (12, 5)),
                             rng.uniform(0.1, 1), 1e-6, JACOBIAN_TABLE)),
         ("torque_terms", torque),
         ("torque", torque),
@@ -338,3 +343,34 @@ def test_without_a_torque_sensor_the_law_is_the_one_with_K_f_zero():
         outputs.append((system.tau_output.Eval(c), system.EvalTimeDerivatives(c).CopyToVector()))
     np.testing.assert_allclose(outputs[0][0], outputs[1][0], rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(outputs[0][1], outputs[1][1], rtol=1e-12, atol=1e-9)
+
+
+@pytest.mark.parametrize("seed", [3, 13])
+def test_stance_gains_act_on_the_feet_in_the_force_problem_only(seed):
+    """With K_x_stance and Lambda_stance, each foot of load > 0 (here FL,
+    FR, RL) takes them: its torque and sliding variable are those of a
+    controller with those gains everywhere, the swing foot's (RR) those of
+    the controller without them."""
+    controller, context, inputs = fixed_controller(seed)
+    x = context.get_continuous_state_vector().CopyToVector()
+
+    def run(gains):
+        other = FuzzyAdaptiveController(stance_joint_positions(), 1.1 * TRUE_THETA, gains)
+        other_context = other.CreateDefaultContext()
+        for name, value in inputs.items():
+            getattr(other, f"{name}_input").FixValue(other_context, value)
+        other_context.SetContinuousState(x)
+        return other.tau_output.Eval(other_context), other.compute_terms(other_context).s
+
+    stance = dataclasses.replace(GAINS, K_x=20.0, Lambda=8.0)
+    mixed = dataclasses.replace(GAINS, K_x_stance=20.0, Lambda_stance=8.0)
+    tau_mixed, s_mixed = run(mixed)
+    tau_stance, s_stance = run(stance)
+    tau_swing, s_swing = run(GAINS)
+    np.testing.assert_allclose(tau_mixed[:9], tau_stance[:9], rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(tau_mixed[9:], tau_swing[9:], rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(s_mixed[:9], s_stance[:9], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(s_mixed[9:], s_swing[9:], rtol=1e-12, atol=1e-12)
+    assert not np.allclose(tau_stance[:9], tau_swing[:9])
+    with pytest.raises(ValueError, match="K_x_stance"):
+        dataclasses.replace(GAINS, K_x_stance=0.3).validate()

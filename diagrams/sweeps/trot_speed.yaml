@@ -1,7 +1,7 @@
 # The top trotting speed: `a1_trot` commanded from 0.25 to 2 m/s, 10 s
 # each, the MPC's leg controller and the paper's law tracking the same MPC
-# (with the A1's standing gains and its crawl-tuned law: no gains were
-# tuned for a trot). A run succeeds when it completes (no fall) with its
+# (with the A1's standing gains, its crawl-tuned law, and `a1_trot_paper_law`'s
+# gains, chosen by hand at 0.5 m/s). A run succeeds when it completes (no fall) with its
 # mean forward speed after 2 s within 10 % of the command, no stance foot
 # slipping more than 1 cm and the trunk tilting at most 10°.
 base:
@@ -28,6 +28,18 @@ controllers:
     K_force_integral: 0.0
     omega_J: 0.0
     fuzzy: {q_span: 0.5, qdot_span: 4.47213595499958, qddot_span: 100.0}
+  paper_law_trot: !FuzzyAdaptive
+    gamma1: 1.0
+    gamma2: 1.0
+    omega: 0.0
+    K_f: 1.0
+    K_x: 40.0
+    Lambda: 75.0
+    K_force_integral: 178.88543819998318
+    omega_J: 0.0
+    K_x_stance: 1.0
+    Lambda_stance: 5.0
+    fuzzy: {qdot_span: 4.47213595499958, qddot_span: 100.0}
 grid:
   motion.velocity: [[0.25, 0.0, 0.0], [0.5, 0.0, 0.0], [0.75, 0.0, 0.0], [1.0, 0.0, 0.0],
                     [1.25, 0.0, 0.0], [1.5, 0.0, 0.0], [1.75, 0.0, 0.0], [2.0, 0.0, 0.0]]

@@ -54,9 +54,13 @@ PAPER_1MS = ("{plant_config: {time_step: 1.0e-3}, simulator_config: {max_step_si
              "force_optimizer: {sample_period: 5.0e-3}, log_rate: 200.0}")
 
 
-def _timed_run(scenario_file, text, duration, progress, label) -> dict:
-    """One ``paper`` run with ``text`` applied, no recording."""
-    scenario = load_scenario(scenario_file, "paper", text)
+# The walks timed beside `paper`: the A1's crawl and its trot on the MPC.
+WALKS = ("a1_crawl", "a1_trot")
+
+
+def _timed_run(scenario_file, text, duration, progress, label, name="paper") -> dict:
+    """One run of scenario ``name`` with ``text`` applied, no recording."""
+    scenario = load_scenario(scenario_file, name, text)
     scenario.duration = duration
     # As the zero-work trunk sinks, the feet's wrench problem loses all
     # meaning and the force network's state grows without bound (to
@@ -66,7 +70,9 @@ def _timed_run(scenario_file, text, duration, progress, label) -> dict:
         result = simulate(scenario)
     run = {"status": result.status, "simulated_time": result.simulated_time,
            "wall_time": result.wall_time,
-           "real_time_factor": result.simulated_time / result.wall_time}
+           "real_time_factor": result.simulated_time / result.wall_time,
+           "us_per_step": 1e6 * result.wall_time * scenario.plant_step()
+           / result.simulated_time}
     progress.write(f"  {label}: {run['real_time_factor']:.2f} × real time\n")
     return run
 
@@ -112,10 +118,14 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
                                             / alone["wall_per_simulated_s"])
     wall_per_s = {label: run["wall_time"] / run["simulated_time"]
                   for label, run in runs.items()}
+    walks = {name: _timed_run(scenario_file, "{}", duration, progress, name, name)
+             for name in WALKS}
     progress.write("  fuzzy rule bases ...\n")
     report = {
         "date": time.strftime("%Y-%m-%d"), "quick": quick, "duration": duration,
         "runs": runs,
+        # Each walk's real-time factor and wall time per plant step.
+        "walks": walks,
         "callback_costs": callback_costs(scenario_file, 0.2 if quick else 1.0),
         "fuzzy_rules": fuzzy_rule_costs(repeats=3 if quick else 7,
                                         number=20 if quick else 200),
@@ -168,6 +178,10 @@ def format_speed_report(report) -> str:
         lines.append(f"| {mark}wall time ratio {what} / plant alone, {label}{mark} (runs "
                      f"{', '.join(f'{ratio:.2f}' for ratio in each)}) | | "
                      f"{mark}{max(each):.2f}{mark} |")
+    lines += ["", "| walk (no recording) | real-time factor | µs per plant step |",
+              "|---|---|---|"]
+    for name, run in report["walks"].items():
+        lines.append(f"| {name} | {run['real_time_factor']:.2f} | {run['us_per_step']:.0f} |")
     lines += ["", "| ν | rules per joint, decomposed 2ν² | full ν³ | decomposed (µs) "
               "| full (µs) | full / decomposed |", "|---|---|---|---|---|---|"]
     for row in report["fuzzy_rules"]:

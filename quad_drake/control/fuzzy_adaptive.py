@@ -143,6 +143,15 @@ class FuzzyAdaptive:
     # tangential load: in `a1_slope_stand` a shank's estimate moves 4 cm in
     # 9.5 s and the loop goes unstable at 11 s (docs/results.md).
     theta_bound: float | None = None
+    # Not in the paper: K_x (N·s/m, > 1/2) and Λ (1/s) of a foot in the
+    # force problem (load weight > 0), as given (not scaled); unset: K_x and
+    # Λ on every foot. A stance foot whose force the force problem sets is
+    # force-controlled: under the convex MPC, whose forces carry a trunk
+    # feedback of their own, the stance's task-space loop at the swing's
+    # gains (K_x Λ of thousands of N/m) acts on the estimate's millimetres
+    # and fights it (docs/results.md, "Trotting on the convex MPC").
+    K_x_stance: float | None = None
+    Lambda_stance: float | None = None
     # The fuzzy approximator's membership functions.
     fuzzy: FuzzyConfig = field(default_factory=FuzzyConfig)
 
@@ -167,6 +176,10 @@ class FuzzyAdaptive:
             raise ValueError("K_force_integral: must be >= 0")
         if not 0 <= self.omega_J < np.inf:
             raise ValueError("omega_J: must be a finite number >= 0")
+        if self.K_x_stance is not None and not self.K_x_stance > 0.5:
+            raise ValueError("K_x_stance: must exceed 1/2 (Sec. IV)")
+        if self.Lambda_stance is not None and not self.Lambda_stance > 0:
+            raise ValueError("Lambda_stance: must be > 0")
         if self.theta_bound is not None and not 0 < self.theta_bound < 1:
             raise ValueError(f"theta_bound: must lie in (0, 1), got {self.theta_bound}")
         try:
@@ -201,6 +214,10 @@ class Measured:
     F: np.ndarray         # (12,) measured foot force (N)
     F_B: np.ndarray       # (4, 3, 3) Fᵀ B: Ĵᵀ F = F_B θ̂ and Z(q, s)ᵀ F = sᵀ F_B
     tau_contact: np.ndarray  # (4, 3) Jᵀ F from the torque sensors (N·m)
+    # Λ (1/s) and K_x (N·s/m) of each leg (4): the stance gains on a foot
+    # in the force problem where they are set.
+    Lambda: np.ndarray = None
+    K_x: np.ndarray = None
     # With the force integral: the stance columns (12,) and N of the stance
     # feet (3k × 3k) of η̇ = k_I N (F_d − F).
     stance: np.ndarray = None
@@ -304,6 +321,9 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
             theta_hat0.ravel() * (1.0 - gains.theta_bound),
             theta_hat0.ravel() * (1.0 + gains.theta_bound))
         self.DeclareContinuousState(BasicVector(state0))
+        # Every leg's Λ and K_x, where no stance gains are set.
+        self._Lambda = np.full(NUM_LEGS, float(gains.Lambda))
+        self._K_x = np.full(NUM_LEGS, float(gains.K_x))
 
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
         self.v_input = self.DeclareVectorInputPort("v", NUM_JOINTS)
@@ -366,7 +386,7 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
             x[:2 * n].reshape(2, NUM_JOINTS, -1),
             x[2 * n:self._theta_start].reshape(NUM_LEGS, 3),
             self.F_des_input.Eval(context).reshape(NUM_LEGS, 3), m.tau_contact,
-            self._gains.K_x, self._gains.K_f)
+            m.K_x, self._gains.K_f)
 
     def _sliding_arguments(self, context, m: Measured, x):
         """The arguments of ``kernels.sliding_terms`` (Ĵ, s and ξ, what both
@@ -375,7 +395,7 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         q̇_r), where dĴ/dt also moves with θ̂ (θ̂̇ of (41) depends on s, so on
         q̇_r but not on q̈_r)."""
         return (m.B, x[self._theta_start:].reshape(NUM_LEGS, 3), self.x_des_input.Eval(context),
-                m.Lambda_x, m.qdot, m.F_B, self._theta_rate, self._gains.Lambda,
+                m.Lambda_x, m.qdot, m.F_B, self._theta_rate, m.Lambda,
                 self._fuzzy.rate_centres, self._fuzzy.rate_widths, m.q_grades)
 
     def _calc_measured(self, context, abstract_value):
@@ -384,10 +404,16 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         F = self.F_meas_input.Eval(context)
         x_foot = self.x_foot_input.Eval(context)
         fuzzy = self._fuzzy
+        g = self._gains
+        Lambda, K_x = self._Lambda, self._K_x
+        if g.K_x_stance is not None or g.Lambda_stance is not None:
+            feet = self.load_input.Eval(context) > 0
+            Lambda = np.where(feet, g.Lambda if g.Lambda_stance is None else g.Lambda_stance,
+                              g.Lambda)
+            K_x = np.where(feet, g.K_x if g.K_x_stance is None else g.K_x_stance, g.K_x)
         B, q_grades, F_B, Lambda_x = measured_terms(
             q, qdot, x_foot, self.xdot_foot_input.Eval(context), F, LEG_SIDES,
-            self._gains.Lambda, fuzzy.angle_centres, fuzzy.angle_width, _JDOT_STEP,
-            JACOBIAN_TABLE)
+            Lambda, fuzzy.angle_centres, fuzzy.angle_width, _JDOT_STEP, JACOBIAN_TABLE)
         stance = N = None
         if self._gains.K_force_integral > 0:
             feet = self.load_input.Eval(context) > 0
@@ -395,7 +421,7 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
             N = null_space_projector((self._p_BH + x_foot.reshape(NUM_LEGS, 3))[feet])
         abstract_value.set_value(Measured(
             stance=stance, N=N, B=B, q_grades=q_grades, qdot=qdot.reshape(NUM_LEGS, 3),
-            Lambda_x=Lambda_x, F=F, F_B=F_B,
+            Lambda_x=Lambda_x, F=F, F_B=F_B, Lambda=Lambda, K_x=K_x,
             tau_contact=self._no_torque_reading if self.tau_contact_input is None
             else self.tau_contact_input.Eval(context).reshape(NUM_LEGS, 3)))
 

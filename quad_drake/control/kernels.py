@@ -12,7 +12,9 @@ has a ``*_reference``, the numpy statement of the same math, which the
 tests hold it to (1e-12).
 
 Shapes: B (2, 4, 3, 3, 3) = [B; dB/dt] with J = Σ_k θ_k B[..., k];
-θ̂ (4, 3); x_des (36) = [x_d; ẋ_d; ẍ_d]; Λx (2, 4, 3) = Λ [x; ẋ] measured;
+θ̂ (4, 3); x_des (36) = [x_d; ẋ_d; ẍ_d]; Λ and K_x per leg (4,: a
+foot in stance may take its own, ``FuzzyAdaptive.K_x_stance``);
+Λx (2, 4, 3) = Λ [x; ẋ] measured;
 q̇ (4, 3); F_B (4, 3, 3) with Z(q, s)ᵀ F = sᵀ F_B; the rate memberships'
 centres (2, 12, ν) and widths (2,) for [q̈_r; q̇_r]; the normalized grades
 of q (12, ν). Returns Ĵ (4, 3, 3), s (12), θ̂̇ (4, 3), [q̈_r; q̇_r] (2, 12),
@@ -34,7 +36,8 @@ def measured_terms_reference(q, qdot, x_foot, xdot_foot, F, sides, Lambda, q_cen
                        np.tile(sides, 2)).reshape(2, 4, 3, 3, 3)
     B[1] = (B[1] - B[0]) / step
     F_B = (F.reshape(4, 1, 3) @ B[0].reshape(4, 3, 9)).reshape(4, 3, 3)
-    Lambda_x = Lambda * np.concatenate([x_foot, xdot_foot]).reshape(2, 4, 3)
+    Lambda_x = np.asarray(Lambda)[None, :, None] * np.concatenate(
+        [x_foot, xdot_foot]).reshape(2, 4, 3)
     return B, normalized_memberships(q, q_centres, q_width), F_B, Lambda_x
 
 
@@ -48,7 +51,7 @@ def torque_terms_reference(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate,
     S_hat = np.einsum("lij,lj->li", J_hat, s.reshape(4, 3))
     Xi_hat = (Theta * xi).sum(axis=(0, 2))
     e_J = np.einsum("ljk,lk->lj", F_B, theta_hat) - tau_contact
-    task = np.einsum("lji,lj->li", J_hat, K_x * S_hat + F_d + eta)
+    task = np.einsum("lji,lj->li", J_hat, np.asarray(K_x)[:, None] * S_hat + F_d + eta)
     tau = Xi_hat - (task + K_f * e_J).ravel()
     return J_hat, s, theta_dot, rates, xi, S_hat, Xi_hat, e_J, tau
 
@@ -73,7 +76,7 @@ def sliding_terms_reference(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate
                             rate_centres, rate_widths, q_grades):
     """The numpy statement of ``sliding_terms``."""
     x_des = x_des.reshape(3, 4, 3)
-    targets = x_des[1:] + Lambda * x_des[:2] - Lambda_x
+    targets = x_des[1:] + np.asarray(Lambda)[None, :, None] * x_des[:2] - Lambda_x
     J_hat, J_hat_dot = np.einsum("rlijk,lk->rlij", B, theta_hat)
     J_hat_inv = np.linalg.inv(J_hat)
     qdot_r = np.einsum("lij,lj->li", J_hat_inv, targets[0])
@@ -144,8 +147,9 @@ def sliding_terms(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
                     J_dot[i, j] += B[1, leg, i, j, k] * theta_hat[leg, k]
         _inverse3(J, J_inv)
         for i in range(3):
-            t0[i] = x_des[12 + 3 * leg + i] + Lambda * x_des[3 * leg + i] - Lambda_x[0, leg, i]
-            t1[i] = (x_des[24 + 3 * leg + i] + Lambda * x_des[12 + 3 * leg + i]
+            t0[i] = (x_des[12 + 3 * leg + i] + Lambda[leg] * x_des[3 * leg + i]
+                     - Lambda_x[0, leg, i])
+            t1[i] = (x_des[24 + 3 * leg + i] + Lambda[leg] * x_des[12 + 3 * leg + i]
                      - Lambda_x[1, leg, i])
         _mv3(J_inv, t0, qdot_r)
         for i in range(3):
@@ -278,8 +282,8 @@ def measured_terms(q, qdot, x_foot, xdot_foot, F, sides, Lambda, q_centres, q_wi
         _grades(q[joint], q_centres[joint], q_width, q_grades[joint])
     Lambda_x = np.empty((2, 4, 3))
     for e in range(12):
-        Lambda_x[0].flat[e] = Lambda * x_foot[e]
-        Lambda_x[1].flat[e] = Lambda * xdot_foot[e]
+        Lambda_x[0].flat[e] = Lambda[e // 3] * x_foot[e]
+        Lambda_x[1].flat[e] = Lambda[e // 3] * xdot_foot[e]
     return B, q_grades, F_B, Lambda_x
 
 
@@ -308,7 +312,7 @@ def torque_terms(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
                 S_hat[leg, i] += J_hat[leg, i, j] * s[3 * leg + j]
         force = np.empty(3)
         for i in range(3):
-            force[i] = K_x * S_hat[leg, i] + F_d[leg, i] + eta[leg, i]
+            force[i] = K_x[leg] * S_hat[leg, i] + F_d[leg, i] + eta[leg, i]
             projected = 0.0
             for k in range(3):
                 projected += F_B[leg, i, k] * theta_hat[leg, k]

@@ -290,3 +290,17 @@ def test_the_recording_shows_the_footholds_and_the_mpc_path(tmp_path):
     assert (tmp_path / "figures" / "gait_velocity.png").stat().st_size > 0
     assert summary["force_problem"]["mpc_failures"] == 0
     assert summary["force_problem"]["mpc_solve_time_median_s"] > 0
+
+
+def test_the_paper_law_trots_on_the_mpc_forces():
+    """`a1_trot_paper_law` (the hybrid law, its stance feet force-controlled,
+    (41) off) tracking the MPC's forces: the same targets as the leg
+    controller's over 4 s."""
+    scenario = named_scenario("a1_trot_paper_law", "{duration: 4.0}")
+    result = simulate(scenario)
+    assert result.status == "completed"
+    metrics = run_metrics(result.logs, 1.0, scenario.description().effort_limits)
+    assert metrics["speed_forward_mps"] == pytest.approx(0.5, rel=0.1)
+    assert metrics["max_tilt_deg"] < 5.0
+    assert metrics["max_slip_m"] < 0.01
+    assert metrics["torque_over_limit_fraction"] <= 0.001

@@ -182,3 +182,21 @@ report: {{split_by: push_support_legs}}
            "`push_support_legs` = 4" in report
     assert "| 4 | 10/10 (72–100 %) |" in report
     assert "## Survival per `disturbance.heading_deg` (binned)" in report
+
+
+def test_a_run_on_disk_is_reported_under_the_controller_name_the_file_gives_now(tmp_path):
+    from quad_drake.sweep.report import load_records
+
+    path = tmp_path / "named.yaml"
+    path.write_text(SWEEP.replace("controllers: [!FuzzyAdaptive {K_f: 1.0, omega: 0.003}, "
+                                  "!PdGravity {}]",
+                                  "controllers: {law: !FuzzyAdaptive {K_f: 1.0, omega: 0.003}}"))
+    spec = load_sweep(path, SCENARIO_FILE)
+    runs_dir = tmp_path / "out" / "runs"
+    runs_dir.mkdir(parents=True)
+    run = spec.runs[0]
+    write_atomically(runs_dir / f"{run.id}.json", json.dumps(
+        {"id": run.id, "point": run.point, "controller": "an_old_name", "seed": 0,
+         "status": "completed", "metrics": {}, "contact_lost": False, "wall_time": 1.0}))
+    (record,) = load_records(spec, tmp_path / "out")
+    assert record["controller"] == "law"

@@ -53,6 +53,10 @@ def load_records(spec, out_dir) -> list:
         path = runs_dir / f"{run.id}.json"
         if path.exists():
             record = json.loads(path.read_text())
+            # The run's id is its scenario's; its name is the one the sweep
+            # file gives its controller now (a run done under another name,
+            # or in another sweep, counts under this one).
+            record["controller"] = run.controller
             record["survived"] = survived(record, spec.success, spec.require_contact)
             records.append(record)
     return records

@@ -24,8 +24,10 @@ install: $(STAMP)
 demo: $(STAMP)
 	$(BIN)/quad-drake simulate --out out
 
+# One pytest worker per core (pytest-xdist); a module's tests stay in one
+# worker, so that its module fixtures run once.
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto --dist loadscope
 
 bench: $(STAMP)
 	$(BIN)/quad-drake bench --out out/bench

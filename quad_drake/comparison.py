@@ -119,7 +119,8 @@ def compare(scenario, scenario_name, out_dir, baselines_file=DEFAULT_BASELINES_F
         statuses[name] = result.status
         results[name] = run_metrics(result.logs,
                                     result.simulated_time / result.wall_time,
-                                    variant.description().effort_limits)
+                                    variant.description().effort_limits,
+                                    variant.true_mass())
         if result.status in (STATUS_INTERRUPTED, STATUS_TERMINATED):
             # Stopped by a signal: the rows so far are written, no more run.
             break

@@ -192,6 +192,11 @@ class Scenario:
         except ValueError as e:
             raise ScenarioError(str(e)) from None
 
+    def true_mass(self) -> float:
+        """The simulated robot's mass with its payload (kg; truth, for the
+        metrics)."""
+        return float(self.description().total_mass + self.payload.mass)
+
     def belief(self) -> NominalModel:
         """``nominal_model`` resolved against the robot's description,
         standing on the believed terrain."""

@@ -430,7 +430,8 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
         # JSON has no NaN: a metric the log cannot tell is null.
         "metrics": {key: value if math.isfinite(value) else None for key, value in
                     run_metrics(result.logs, real_time_factor or math.nan,
-                                scenario.description().effort_limits).items()},
+                                scenario.description().effort_limits,
+                                scenario.true_mass()).items()},
         "controller": controller_diagnostics(result),
         "force_problem": force_problem_diagnostics(result),
     }

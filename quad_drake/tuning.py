@@ -169,7 +169,7 @@ def _simulated_row(scenario_file, family, config):
     result = simulate(scenario)
     logs = result.logs
     metrics = run_metrics(logs, result.simulated_time / max(result.wall_time, 1e-9),
-                          scenario.description().effort_limits)
+                          scenario.description().effort_limits, scenario.true_mass())
     in_contact = not contact_lost(logs)
     fast_enough = True
     if isinstance(scenario.motion, Crawl):

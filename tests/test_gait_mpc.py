@@ -304,3 +304,19 @@ def test_the_paper_law_trots_on_the_mpc_forces():
     assert metrics["max_tilt_deg"] < 5.0
     assert metrics["max_slip_m"] < 0.01
     assert metrics["torque_over_limit_fraction"] <= 0.001
+
+
+def test_cost_of_transport_is_its_formula():
+    """∫ Σ |τ q̇| dt / (m g d) on a made-up log: 2 s of one joint at
+    τ q̇ = −3 W (braking counts) and another at +1 W, 1 m of travel, 12 kg."""
+    from quad_drake.analysis.metrics import GRAVITY, cost_of_transport
+    t = np.linspace(0.0, 2.0, 201)
+    tau, v = np.zeros((201, 12)), np.zeros((201, 12))
+    tau[:, 1], v[:, 1] = 3.0, -1.0
+    tau[:, 4], v[:, 4] = 0.5, 2.0
+    p = np.zeros((201, 3))
+    p[:, 0] = np.linspace(0.0, 1.0, 201)
+    logs = {"t": t, "tau_applied": tau, "v": v, "p_WB": p}
+    # Each sample stands for the interval to the next: 200 of 0.01 s.
+    assert cost_of_transport(logs, 12.0) == pytest.approx(4.0 * 2.0 / (12.0 * GRAVITY * 1.0))
+    assert np.isnan(cost_of_transport(logs, None))

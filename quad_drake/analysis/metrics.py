@@ -8,6 +8,8 @@ trunk) unless its name says ``measured``. Each is defined once, in
 
 import numpy as np
 
+from quad_drake.conventions import GRAVITY
+
 # The metrics, in summary.json's order, with their meaning.
 METRICS = {
     "foot_rms_m": "RMS over time and feet of the distance |x − x_d| of each true foot "
@@ -78,6 +80,10 @@ VELOCITY_METRICS = {
     "yaw_rate_command_radps": "mean planned yaw rate over the same samples (rad/s)",
     "yaw_rate_rms_radps": "RMS of the yaw rate's error from the plan's after 2 s (rad/s; "
                           "the true yaw's rate by central differences of the samples)",
+    "cost_of_transport_measured": "∫ Σ |τ_i q̇_i| dt / (m g d) over the run: the applied "
+                                  "torques times the measured joint rates, m the true mass "
+                                  "with the payload, d the trunk's horizontal travel (NaN "
+                                  "without the mass or with under 1 cm of travel)",
 }
 # Push recovery, in summary.json when the push is a pulse that ends within
 # the run (an !Impulse).
@@ -126,10 +132,12 @@ def settled(logs, t0=2.0):
     return logs["t"] >= min(t0, logs["t"][-1] / 2)
 
 
-def run_metrics(logs, real_time_factor, effort_limits=None) -> dict:
+def run_metrics(logs, real_time_factor, effort_limits=None, mass=None) -> dict:
     """``METRICS`` of one run's logs (keys of ``quad_drake.signals``) and
     the robot's actuator ``effort_limits`` (N·m, 12, leg-major; the torque
-    limit metrics are NaN without them); NaN for a log too short to tell."""
+    limit metrics are NaN without them) and true ``mass`` (kg, with the
+    payload: ``Scenario.true_mass``; the cost of transport is NaN without
+    it); NaN for a log too short to tell."""
     if len(logs["t"]) < 2:
         return {key: float("nan") for key in METRICS} | {
             "real_time_factor": float(real_time_factor)}
@@ -164,7 +172,7 @@ def run_metrics(logs, real_time_factor, effort_limits=None) -> dict:
     if is_walk(logs):
         metrics |= gait_metrics(logs)
     if "v_WB_des" in logs and np.abs(logs["v_WB_des"]).max() > 0:
-        metrics |= velocity_metrics(logs)
+        metrics |= velocity_metrics(logs, mass)
     pushed = np.flatnonzero(np.linalg.norm(logs["f_ext"], axis=1) > 0)
     if len(pushed) and pushed[-1] < len(logs["t"]) - 1:
         metrics |= recovery_metrics(logs, pushed)
@@ -206,8 +214,21 @@ def recovery_metrics(logs, pushed) -> dict:
     }
 
 
-def velocity_metrics(logs) -> dict:
-    """``VELOCITY_METRICS`` of a run's logs."""
+def cost_of_transport(logs, mass, gravity=GRAVITY) -> float:
+    """``cost_of_transport_measured``: the positive and negative joint work
+    alike (a motor spends energy braking too) over the weight times the
+    distance (``gravity`` m/s², the plant's)."""
+    travel = float(np.linalg.norm(logs["p_WB"][-1, :2] - logs["p_WB"][0, :2]))
+    if mass is None or travel < 0.01:
+        return float("nan")
+    intervals = np.diff(logs["t"], append=logs["t"][-1])
+    work = float(np.sum(np.abs(logs["tau_applied"] * logs["v"]).sum(axis=1) * intervals))
+    return work / (mass * gravity * travel)
+
+
+def velocity_metrics(logs, mass=None) -> dict:
+    """``VELOCITY_METRICS`` of a run's logs (the true ``mass``, kg, for the
+    cost of transport)."""
     late = settled(logs)
     yaw = logs["rpy_WB"][:, 2]
     c, s = np.cos(yaw), np.sin(yaw)
@@ -232,6 +253,7 @@ def velocity_metrics(logs) -> dict:
         "velocity_rms_mps": float(np.sqrt(np.mean(np.sum((v - v_des)[late] ** 2, axis=1)))),
         "lateral_drift_fraction": (float(abs(sideways) / abs(forward)) if abs(forward) > 0
                                    else float("nan")),
+        "cost_of_transport_measured": cost_of_transport(logs, mass),
     }
 
 

@@ -41,7 +41,7 @@ def run_one(run_id, scenario_yaml, point, controller, seed, runs_dir):
         result = simulate(scenario)
         logs = result.logs
         metrics = run_metrics(logs, result.simulated_time / max(result.wall_time, 1e-9),
-                              scenario.description().effort_limits)
+                              scenario.description().effort_limits, scenario.true_mass())
         metrics["contact_lost"] = contact_lost(logs)
         metrics["simulated_time"] = result.simulated_time
         record.update(status=result.status, metrics={

@@ -101,6 +101,12 @@ def tilt_rotation(rpy) -> np.ndarray:
                      [-sp, cp * sr, cp * cr]])
 
 
+def yaw_rotation(yaw) -> np.ndarray:
+    """R_z(yaw) (3 × 3), yaw in rad: a heading frame's rotation."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
 def rpy_of_rotation(R) -> np.ndarray:
     """Roll, pitch, yaw (rad) of R_WB, as Drake's ``RollPitchYaw`` reads them."""
     R = np.asarray(R, dtype=float)

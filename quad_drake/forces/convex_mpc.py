@@ -53,13 +53,14 @@ import numpy as np
 from pydrake.common.value import Value
 from pydrake.math import RollPitchYaw
 
-from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, rpy_of_rotation
+from quad_drake.conventions import NUM_JOINTS, NUM_LEGS, rpy_of_rotation, yaw_rotation
 from quad_drake.forces.balance_qp import composite_inertia
 from quad_drake.forces.distribution import check_facets, friction_pyramid
 from quad_drake.forces.torque_limits import STATICS_PER_LEG, TorqueLimits
 from quad_drake.forces.wrench import NominalCom, contact_points_C
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.robot.similarity import Similarity, scaled
+from quad_drake.statics import skew
 
 # Cheetah-Software's weights (roll, pitch, yaw; x, y, z; ω; v), its
 # MPC_Controller's defaults.
@@ -184,15 +185,6 @@ class ConvexMpc:
                                self.normal_bound(nominal) * np.sqrt(1.0 + 2.0 * mu_p**2))
 
 
-def skew(r) -> np.ndarray:
-    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
-
-
-def yaw_rotation(yaw) -> np.ndarray:
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
 def continuous_dynamics(yaw, r_CF, mass, inertia_B, w_ext=np.zeros(6)):
     """(A (13 × 13), B (13 × 12), c (13)) of the module docstring's model
     at yaw ``yaw`` (rad), the feet's points ``r_CF`` (4 × 3, m, world,
@@ -205,8 +197,9 @@ def continuous_dynamics(yaw, r_CF, mass, inertia_B, w_ext=np.zeros(6)):
     A[3:6, 9:12] = np.eye(3)
     A[11, 12] = -1.0
     B = np.zeros((STATE_SIZE, 3 * NUM_LEGS))
+    r_cross = skew(r_CF)
     for leg in range(NUM_LEGS):
-        B[6:9, 3 * leg:3 * leg + 3] = I_W_inv @ skew(r_CF[leg])
+        B[6:9, 3 * leg:3 * leg + 3] = I_W_inv @ r_cross[leg]
         B[9:12, 3 * leg:3 * leg + 3] = np.eye(3) / mass
     c = np.zeros(STATE_SIZE)
     c[6:9] = I_W_inv @ w_ext[3:]

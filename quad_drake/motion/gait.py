@@ -49,7 +49,7 @@ import numpy as np
 from pydrake.common.value import Value
 from pydrake.math import RollPitchYaw
 
-from quad_drake.conventions import NUM_LEGS
+from quad_drake.conventions import NUM_LEGS, yaw_rotation
 from quad_drake.motion.base import MotionSample, MotionSource
 from quad_drake.robot.similarity import Similarity, scaled
 
@@ -250,8 +250,8 @@ class VelocityCommand:
 
 
 def _planar(yaw) -> np.ndarray:
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, -s], [s, c]])
+    """R_z(yaw)'s horizontal block (2 × 2)."""
+    return yaw_rotation(yaw)[:2, :2]
 
 
 class GaitPlan:

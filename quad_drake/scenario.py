@@ -377,6 +377,11 @@ def _checked(data, schema, path="", current=None) -> dict:
                 raise ScenarioError(f"{name}: expected a tagged map such as "
                                     f"!{members[0].__name__} {{...}}, got {value!r}")
             value = dict(value)
+            # `_replace: true`: the type's defaults and the given fields, not
+            # the current config's values (with_overrides starts it afresh).
+            replace = value.pop("_replace", False)
+            if not isinstance(replace, bool):
+                raise ScenarioError(f"{name}._replace: expected true or false, got {replace!r}")
             # Untagged: the current config's type, or (none set) the
             # union's first, as Drake's writer leaves it untagged.
             tag = value.pop("_tag", None) or (
@@ -388,8 +393,10 @@ def _checked(data, schema, path="", current=None) -> dict:
                     f"{name}: unknown type {tag}; choose one of "
                     f"{', '.join('!' + t.__name__ for t in members)}")
             value = _checked(value, chosen, name,
-                             below if type(below) is chosen else None)
+                             below if type(below) is chosen and not replace else None)
             value["_tag"] = tag
+            if replace:
+                value["_replace"] = True
         elif _schema_fields(expected) is not None:
             value = _checked(value, expected, name, below)
         elif typing.get_origin(expected) is list or (
@@ -419,6 +426,12 @@ def _checked(data, schema, path="", current=None) -> dict:
                 raise ScenarioError(f"{name}: must be finite, got {value}")
         result[key] = value
     return result
+
+
+def type_of_tag(schema, key, tag):
+    """The member of ``schema``'s union field ``key`` named by ``tag`` (!Name)."""
+    members = _union_members(_schema_fields(schema)[key])
+    return next(t for t in members if f"!{t.__name__}" == tag)
 
 
 def _is_instance(value, expected):
@@ -488,6 +501,12 @@ def with_overrides(scenario: Scenario, overrides: dict, where: str,
         checked = _checked(overrides, Scenario, current=scenario)
     except ScenarioError as e:
         raise ScenarioError(f"{where}: {e}") from e
+    # A config given with `_replace: true` starts from its type's defaults.
+    fresh = {key: type_of_tag(Scenario, key, value["_tag"])()
+             for key, value in checked.items()
+             if isinstance(value, dict) and value.pop("_replace", False)}
+    if fresh:
+        scenario = dataclasses.replace(scenario, **fresh)
     scenario = _parse(yaml_dump(checked), where, scenario)
     return scenario.validate() if validate else scenario
 

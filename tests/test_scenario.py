@@ -130,3 +130,24 @@ def test_bad_key_in_a_file_names_the_file_and_key(tmp_path):
         load_scenario(path, "mine")
     with pytest.raises(ScenarioError, match="cannot read"):
         load_scenario(tmp_path / "missing.yaml", "mine")
+
+
+def test_replace_gives_a_config_its_types_defaults_and_the_fields_given():
+    """`_replace: true` starts a tagged config afresh (the rule's gains for a
+    new robot, but this one); without it the scenario's own gains stay."""
+    kept = named_scenario("a1_stand_push", "{controller: !FuzzyAdaptive {K_force_integral: 20.0}}")
+    fresh = named_scenario("a1_stand_push",
+                           "{controller: !FuzzyAdaptive {_replace: true, K_force_integral: 20.0}}")
+    assert kept.controller.K_x == pytest.approx(278.8293176615976)
+    assert fresh.controller == FuzzyAdaptive(K_force_integral=20.0)
+    # Untagged, the scenario's own type afresh; the rest of the scenario kept.
+    untagged = named_scenario("a1_stand_push", "{controller: {_replace: true, K_f: 2.0}}")
+    assert untagged.controller == FuzzyAdaptive(K_f=2.0)
+    assert untagged.disturbance == kept.disturbance
+    # The resolved scenario reloads to the same (Drake's config structs
+    # compare by identity: compared as YAML).
+    from quad_drake.scenario import scenario_from_yaml
+    assert scenario_to_yaml(scenario_from_yaml(scenario_to_yaml(fresh))) == \
+        scenario_to_yaml(fresh)
+    with pytest.raises(ScenarioError, match=r"controller\._replace: expected true or false"):
+        named_scenario("a1_stand_push", "{controller: {_replace: 3}}")

@@ -39,6 +39,7 @@ from quad_drake.plant.model import Payload
 from quad_drake.plant.sensors import SensorNoise
 from quad_drake.robot.config import Robot
 from quad_drake.robot.description import RobotDescription, described
+from quad_drake.robot.similarity import Similarity, filled_in, scaled
 from quad_drake.terrain import Flat, Steps, TerrainConfig
 
 
@@ -196,6 +197,22 @@ class Scenario:
         """The simulated robot's mass with its payload (kg; truth, for the
         metrics)."""
         return float(self.description().total_mass + self.payload.mass)
+
+    def filled_in(self) -> dict:
+        """{dotted path: value} of every field of the controller, the motion
+        and the force problem that the similarity rule filled in for this
+        robot (``quad_drake.robot.similarity``; the controller's with its
+        damping caps at the plant step), for summary.json."""
+        description = self.description()
+        out = {}
+        for name, similarity in (
+                ("controller", Similarity.of(description, self.plant_step())),
+                ("motion", Similarity.of(description)),
+                ("force_optimizer", Similarity.of(description))):
+            config = getattr(self, name)
+            if hasattr(type(config), "SCALED"):
+                out |= filled_in(config, scaled(config, similarity), f"{name}.")
+        return out
 
     def belief(self) -> NominalModel:
         """``nominal_model`` resolved against the robot's description,

@@ -423,6 +423,7 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
     summary = {
         "scenario_name": scenario_name,
         "scenario": scenario_to_yaml(scenario),
+        "filled_in": scenario.filled_in(),
         "simulated_time": result.simulated_time,
         "wall_time": result.wall_time,
         "real_time_factor": real_time_factor,

@@ -289,6 +289,10 @@ def test_the_recording_shows_the_footholds_and_the_mpc_path(tmp_path):
         assert path in scene
     assert (tmp_path / "figures" / "gait_velocity.png").stat().st_size > 0
     assert summary["force_problem"]["mpc_failures"] == 0
+    # The gait's period and the MPC's step as the rule chose them for the A1.
+    assert summary["filled_in"]["motion.period"] == pytest.approx(0.8 * np.sqrt(0.2), rel=0.01)
+    assert summary["filled_in"]["force_optimizer.dt"] == pytest.approx(0.06 * np.sqrt(0.2),
+                                                                       rel=0.01)
     assert summary["force_problem"]["mpc_solve_time_median_s"] > 0
 
 

@@ -151,3 +151,19 @@ def test_replace_gives_a_config_its_types_defaults_and_the_fields_given():
         scenario_to_yaml(fresh)
     with pytest.raises(ScenarioError, match=r"controller\._replace: expected true or false"):
         named_scenario("a1_stand_push", "{controller: {_replace: 3}}")
+
+
+def test_filled_in_names_every_value_the_rule_chose():
+    from quad_drake.motion.crawl import Crawl
+    crawl = named_scenario("a1_crawl")
+    filled = crawl.filled_in()
+    ruled = Crawl().for_robot(crawl.description())
+    for name in ("forward_speed", "step_length", "stability_margin", "load_ramp"):
+        assert filled[f"motion.{name}"] == getattr(ruled, name)
+    # The A1's tuned law sets every gain: none is the rule's.
+    assert not any(key.startswith("controller.") for key in filled)
+    # A stated field is not listed; an unset gain is, nested ones too.
+    stated = named_scenario("a1_crawl", "{motion: !Crawl {forward_speed: 0.05}, "
+                                        "controller: !FuzzyAdaptive {_replace: true}}")
+    assert "motion.forward_speed" not in stated.filled_in()
+    assert {"controller.K_x", "controller.fuzzy.qdot_span"} <= set(stated.filled_in())

@@ -125,3 +125,18 @@ def _carried(config, similarity, stated_too):
         if dataclasses.is_dataclass(value) and hasattr(type(value), "SCALED"):
             changes[field.name] = _carried(value, similarity, stated_too)
     return dataclasses.replace(config, **changes)
+
+
+def filled_in(config, filled, prefix="") -> dict:
+    """{dotted field: value} of every field unset (None) in ``config`` and
+    set in ``filled`` (``scaled(config, ...)``), nested configs included:
+    what the rule chose for a run."""
+    out = {}
+    for field in dataclasses.fields(config):
+        value, chosen = getattr(config, field.name), getattr(filled, field.name)
+        name = f"{prefix}{field.name}"
+        if dataclasses.is_dataclass(value):
+            out |= filled_in(value, chosen, f"{name}.")
+        elif value is None and chosen is not None:
+            out[name] = chosen
+    return out

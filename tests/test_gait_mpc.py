@@ -324,3 +324,19 @@ def test_cost_of_transport_is_its_formula():
     # Each sample stands for the interval to the next: 200 of 0.01 s.
     assert cost_of_transport(logs, 12.0) == pytest.approx(4.0 * 2.0 / (12.0 * GRAVITY * 1.0))
     assert np.isnan(cost_of_transport(logs, None))
+
+
+def test_touchdown_timing_matches_each_planned_touchdown_to_the_nearest_true_one():
+    from quad_drake.analysis.metrics import touchdown_timing
+    t = np.arange(0.0, 1.0, 0.005)
+    planned = np.ones((len(t), 4))
+    true = np.ones((len(t), 4))
+    # FL planned down again at 0.3 s and 0.7 s, truly down 20 ms late and
+    # 10 ms early; the other feet stand.
+    planned[(t >= 0.2) & (t < 0.3), 0] = 0.0
+    planned[(t >= 0.6) & (t < 0.7), 0] = 0.0
+    true[(t >= 0.2) & (t < 0.32), 0] = 0.0
+    true[(t >= 0.6) & (t < 0.69), 0] = 0.0
+    rms, late = touchdown_timing({"t": t, "contact_planned": planned, "contact": true})
+    assert rms == pytest.approx(np.sqrt((0.02 ** 2 + 0.01 ** 2) / 2))
+    assert late == pytest.approx(0.02)

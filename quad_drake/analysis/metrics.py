@@ -63,6 +63,10 @@ GAIT_METRICS = {
     "force_rms_4leg_N": "RMS |F − F_d| of the feet in four-leg support, after 2 s (N)",
     "position_drift_per_m": "the trunk estimate's horizontal error at the end over the "
                             "distance walked (m/m)",
+    "touchdown_timing_rms_s": "RMS over the planned touchdowns of the true touchdown's time "
+                              "less the plan's, each matched to the foot's nearest true "
+                              "touchdown within TOUCHDOWN_WINDOW_S (s; NaN with none)",
+    "touchdown_late_max_s": "the latest true touchdown after its plan's, so matched (s)",
 }
 # Velocity tracking, in summary.json when the motion plans a trunk
 # velocity (a gait's command), over the samples after 2 s (``settled``),
@@ -96,6 +100,8 @@ RECOVERY_METRICS = {
                         "posture the belief's errors offset counts only if the push moved it",
     "unrecovered_feet": "feet of the plan's support not truly down then",
 }
+# A planned touchdown counts a true one this close (s) as its own.
+TOUCHDOWN_WINDOW_S = 0.1
 # Every metric's name, in summary.json's order.
 METRIC_NAMES = (tuple(METRICS) + tuple(ESTIMATE_METRICS) + tuple(GAIT_METRICS)
                 + tuple(VELOCITY_METRICS) + tuple(RECOVERY_METRICS))
@@ -328,6 +334,27 @@ def support_margins(logs) -> np.ndarray:
     return margin
 
 
+def touchdown_timing(logs) -> tuple[float, float]:
+    """(``touchdown_timing_rms_s``, ``touchdown_late_max_s``) of a walk's
+    logs: each planned touchdown (contact_planned rising) after the start
+    against the same foot's nearest true one (contact rising)."""
+    t = logs["t"]
+    errors = []
+    for leg in range(4):
+        planned, true = (np.flatnonzero((x[1:, leg] > 0.5) & (x[:-1, leg] <= 0.5)) + 1
+                         for x in (logs["contact_planned"], logs["contact"]))
+        for i in planned:
+            if not len(true):
+                break
+            j = true[np.argmin(np.abs(t[true] - t[i]))]
+            if abs(t[j] - t[i]) <= TOUCHDOWN_WINDOW_S:
+                errors.append(t[j] - t[i])
+    if not errors:
+        return float("nan"), float("nan")
+    errors = np.array(errors)
+    return float(np.sqrt(np.mean(errors ** 2))), float(errors.max())
+
+
 def gait_metrics(logs) -> dict:
     """``GAIT_METRICS`` of a walk's logs."""
     t = logs["t"]
@@ -357,6 +384,7 @@ def gait_metrics(logs) -> dict:
         "min_stability_margin_m": float(margin.min()) if len(margin) else float("nan"),
         "lost_support_time_s": float(np.sum(intervals[late & lost])),
         "max_touchdown_force_N": touchdown_force,
+        **dict(zip(("touchdown_timing_rms_s", "touchdown_late_max_s"), touchdown_timing(logs))),
         "force_rms_3leg_N": float(np.sqrt(np.mean(error[three][planned[three]])))
         if three.any() else float("nan"),
         "force_rms_4leg_N": float(np.sqrt(np.mean(error[four]))) if four.any()

@@ -89,10 +89,12 @@ def test_mpc_prediction_is_a_rollout_of_its_own_forces():
     contact = np.tile([True, False, False, True], (10, 1))
     problem = _problem(rng, contact)
     config = ConvexMpc(dt=0.03, replan_period=0.01, max_position_error=0.1).validate()
-    U = MpcSolver(config, mass, I_B, f_max=200.0).solve(problem)
+    U, predicted = MpcSolver(config, mass, I_B, f_max=200.0).solve(problem)
     A, B, c = continuous_dynamics(problem.yaw, problem.r_CF, mass, I_B, problem.w_ext)
     A_qp, B_qp, c_qp = condensed(*discretized(A, B, c, config.dt), config.horizon)
-    predicted = (A_qp @ problem.x0 + B_qp @ U.ravel() + c_qp).reshape(config.horizon, 13)
+    np.testing.assert_allclose(
+        predicted, (A_qp @ problem.x0 + B_qp @ U.ravel() + c_qp).reshape(config.horizon, 13),
+        rtol=1e-12, atol=1e-12)
 
     def f(x, u):
         return A @ x + B @ u + c
@@ -148,7 +150,8 @@ def test_every_mpc_solution_keeps_its_constraints(seed):
     config = ConvexMpc(dt=0.03, replan_period=0.01, max_position_error=0.1,
                        mu=0.5).validate()
     R_WC = np.array([np.eye(3)] * 4)
-    U = MpcSolver(config, 12.5, np.diag([0.07, 0.26, 0.28]), R_WC, f_max=80.0).solve(problem)
+    U, _ = MpcSolver(config, 12.5, np.diag([0.07, 0.26, 0.28]), R_WC,
+                     f_max=80.0).solve(problem)
     S = friction_pyramid(config.mu, 1, config.friction_facets)
     for k in range(config.horizon):
         for foot in range(4):

@@ -18,7 +18,7 @@ whose motion plans a swing:
 
 import numpy as np
 
-from quad_drake.analysis.metrics import is_walk
+from quad_drake.analysis.metrics import heading_velocity, is_walk
 from quad_drake.analysis.plotting import LEG_TITLES, plt, save_figure
 from quad_drake.conventions import LEG_NAMES
 from quad_drake.statics import convex_hull
@@ -120,13 +120,10 @@ def progress(log, path):
 def velocity(log, path):
     t = log["t"]
     yaw = log["rpy_WB"][:, 2]
-    c, s = np.cos(yaw), np.sin(yaw)
     fig, axes = plt.subplots(3, 1, figsize=(11, 6.5), sharex=True)
-    for row, (label, sign) in enumerate((("forward", 0), ("lateral", 1))):
+    for row, label in enumerate(("forward", "lateral")):
         for key, style, name in (("v_WB", "-", "truth"), ("v_WB_des", "--", "planned")):
-            v = log[key]
-            axes[row].plot(t, c * v[:, 0] + s * v[:, 1] if sign == 0
-                           else -s * v[:, 0] + c * v[:, 1], style, lw=1, label=name)
+            axes[row].plot(t, heading_velocity(log[key], yaw)[:, row], style, lw=1, label=name)
         axes[row].set_ylabel(f"{label} (m/s)")
         axes[row].legend(fontsize=8, loc="upper right")
     axes[2].plot(t, np.gradient(np.unwrap(yaw), t), "-", lw=1, label="truth")

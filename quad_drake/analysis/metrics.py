@@ -232,17 +232,19 @@ def cost_of_transport(logs, mass, gravity=GRAVITY) -> float:
     return work / (mass * gravity * travel)
 
 
+def heading_velocity(v_W, yaw) -> np.ndarray:
+    """World velocities v_W (n × 3, m/s) as [forward, lateral] (n × 2) in
+    the heading frames of the yaws ``yaw`` (n, rad)."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.column_stack([c * v_W[:, 0] + s * v_W[:, 1], -s * v_W[:, 0] + c * v_W[:, 1]])
+
+
 def velocity_metrics(logs, mass=None) -> dict:
     """``VELOCITY_METRICS`` of a run's logs (the true ``mass``, kg, for the
     cost of transport)."""
     late = settled(logs)
     yaw = logs["rpy_WB"][:, 2]
-    c, s = np.cos(yaw), np.sin(yaw)
-
-    def heading(v):
-        return np.column_stack([c * v[:, 0] + s * v[:, 1], -s * v[:, 0] + c * v[:, 1]])
-
-    v, v_des = heading(logs["v_WB"]), heading(logs["v_WB_des"])
+    v, v_des = heading_velocity(logs["v_WB"], yaw), heading_velocity(logs["v_WB_des"], yaw)
     travel = logs["p_WB"][-1, :2] - logs["p_WB"][0, :2]
     c0, s0 = np.cos(yaw[0]), np.sin(yaw[0])
     forward, sideways = c0 * travel[0] + s0 * travel[1], -s0 * travel[0] + c0 * travel[1]

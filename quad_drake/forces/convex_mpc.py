@@ -30,9 +30,11 @@ Over ``horizon`` steps the condensed QP in the forces U (Cheetah's)
 with L = diag(``state_weights``), α = ``force_weight``, is solved by DAQP
 (a dual active-set solver for small dense QPs) every ``replan_period``,
 cold (the horizon's shift moves every row; the solve times are measured,
-docs/results.md). Contact: at step 0 a foot counts where its load weight (the plan and
-the measured contact, ``ContactLoad``) is > 0, so a late touchdown gets no
-force before it lands; at later steps the gait's planned schedule. The
+docs/results.md). Contact: at step 0 a foot counts where its load weight
+(``ContactLoad``) is > 0: by default the plan's (``contact: planned``,
+Cheetah's: a late foot is pushed down until it lands), or the plan and the
+measured contact (``detected``: a late foot gets no force before it lands);
+at later steps the gait's planned schedule. The
 reference starts at the planned trunk less a held offset, which grows so
 that the start is never more than ``max_position_error`` per axis from the
 estimate (Cheetah's clamp of its desired position: a lag beyond it is
@@ -265,7 +267,8 @@ class MpcProblem:
 class MpcSolver:
     """Builds and solves the condensed QP of a ``ConvexMpc`` (module
     docstring) for the belief's mass and inertia; ``solve`` returns the
-    forces U (N × 4 × 3, world) or None when the solver fails."""
+    forces U (N × 4 × 3, world) and the states x_1 … x_N (N × 13) the model
+    predicts under them, or None when the solver fails."""
 
     def __init__(self, config: ConvexMpc, mass, inertia_B, R_WC=None, f_max=np.inf,
                  torque_limits: TorqueLimits | None = None):
@@ -292,7 +295,8 @@ class MpcSolver:
         active = problem.contact.reshape(-1)
         if not active.any():
             self.last_solve_time = 0.0
-            return np.zeros((N, NUM_LEGS, 3))
+            U = np.zeros((N, NUM_LEGS, 3))
+            return U, (A_qp @ problem.x0 + c_qp).reshape(N, STATE_SIZE)
         columns = np.repeat(active, 3)
         B_a = B_qp[:, columns]
         error = A_qp @ problem.x0 + c_qp - problem.x_ref.ravel()
@@ -307,15 +311,8 @@ class MpcSolver:
             return None
         U = np.zeros((N * NUM_LEGS, 3))
         U[active] = np.asarray(x).reshape(-1, 3)
-        return U.reshape(N, NUM_LEGS, 3)
-
-    def predict(self, problem: MpcProblem, U) -> np.ndarray:
-        """x_1 … x_N (N × 13) the model predicts under the forces U (N × 4 × 3)."""
-        c = self.config
-        A, B, drift = continuous_dynamics(problem.yaw, problem.r_CF, self._mass,
-                                          self._inertia_B, problem.w_ext)
-        A_qp, B_qp, c_qp = condensed(*discretized(A, B, drift, c.dt), c.horizon)
-        return (A_qp @ problem.x0 + B_qp @ np.ravel(U) + c_qp).reshape(c.horizon, STATE_SIZE)
+        return (U.reshape(N, NUM_LEGS, 3),
+                (A_qp @ problem.x0 + B_qp @ U.ravel() + c_qp).reshape(N, STATE_SIZE))
 
     def _constraints(self, contact, leg_statics, yaw):
         """(A, upper, lower) of every active (step, foot): its friction
@@ -379,9 +376,10 @@ class ConvexMpcController(WitnessFreeLeafSystem):
         super().__init__()
         self.config = config = config.for_robot(nominal.description)
         self._R_WC = nominal.contact_frames()
+        torque_limits = config.torque_rows(nominal)
         self._solver = MpcSolver(config, nominal.total_mass(),
                                  composite_inertia(nominal, theta), self._R_WC,
-                                 config.normal_bound(nominal), config.torque_rows(nominal))
+                                 config.normal_bound(nominal), torque_limits)
         self._com = NominalCom(nominal)
         self._p_BH = nominal.p_BH()
         self._foot_bottom = np.array([0.0, 0.0, -nominal.foot_radius])
@@ -395,7 +393,7 @@ class ConvexMpcController(WitnessFreeLeafSystem):
                            ("omega_B_est", 3), ("p_WB_des", 3), ("v_WB_des", 3),
                            ("w_ext_C", 6)):
             self.DeclareVectorInputPort(name, size)
-        if self._solver._torque_limits is not None:
+        if torque_limits is not None:
             self.DeclareVectorInputPort("leg_statics", STATICS_PER_LEG * NUM_LEGS)
         if with_gait:
             self.DeclareAbstractInputPort("gait", Value[object]())
@@ -489,17 +487,18 @@ class ConvexMpcController(WitnessFreeLeafSystem):
         problem, lag = self.problem(context, state[NUM_JOINTS + 1:NUM_JOINTS + 3])
         statics = (self.GetInputPort("leg_statics").Eval(context)
                    if self.HasInputPort("leg_statics") else None)
-        U = self._solver.solve(problem, statics)
+        solution = self._solver.solve(problem, statics)
         path = state[self._path]
         self._solve_times.append(self._solver.last_solve_time)
-        if U is None:
+        if solution is None:
             F_C = state[:NUM_JOINTS].reshape(NUM_LEGS, 3).copy()
             F_C[~problem.contact[0]] = 0.0
             failures = state[NUM_JOINTS] + 1.0
             F = F_C.ravel()
         else:
+            U, predicted = solution
             failures = state[NUM_JOINTS]
-            path = self._solver.predict(problem, U)[:, 3:6].ravel()
+            path = predicted[:, 3:6].ravel()
             F = heading_forces(U[0], problem.yaw, self._R_WC).ravel()
         discrete_state.get_mutable_vector(self._state).SetFromVector(
             np.concatenate([F, [failures], lag, path]))

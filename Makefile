@@ -14,7 +14,7 @@ $(BIN)/python:
 # kernels into their on-disk cache (about 12 s, once), so that no later run
 # pays for it.
 $(STAMP): $(BIN)/python pyproject.toml
-	$(BIN)/pip install --quiet -e ".[test]"
+	$(BIN)/pip install --quiet -e ".[test,bench,robots]"
 	$(BIN)/quad-drake simulate --scenario_name paper --scenario_text "{duration: 0.01}" \
 		--no-figures --no-recording --out $(VENV)/compile-kernels > /dev/null
 	touch $(STAMP)

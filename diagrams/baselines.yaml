@@ -395,3 +395,160 @@ sets:
     task_space_pd: !TaskSpacePd
       kp: 16792.217073738564
       kd: 154.99862200107668
+- family: a1_trot
+  scenario: tune_a1_trot
+  time_step: 0.001
+  controllers:
+    fuzzy_adaptive_hybrid: !FuzzyAdaptive
+      gamma1: 1.0
+      gamma2: 1.0
+      omega: 0.0
+      K_f: 0.5
+      K_x: 20.0
+      Lambda: 75.0
+      K_force_integral: 178.88543819998318
+      omega_J: 0.0
+      K_x_stance: 1.0
+      Lambda_stance: 5.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 4.47213595499958
+        qddot_span: 100.0
+        width: 1.0
+    task_space_pd: !TaskSpacePd
+      kp: 1500.0
+      kd: 20.0
+      kp_stance: 0.0
+      kd_stance: 1.25
+  force_optimizer:
+    horizon: 10
+    dt: 0.026832815729997475
+    replan_period: 0.00894427190999916
+    state_weights: [10.0, 40.0, 20.0, 1.0, 1.0, 25.0, 0.0, 0.0, 0.6, 4.0, 4.0, 0.4]
+    force_weight: 4.0e-05
+    mu: 0.6
+    friction_facets: 4
+    torque_limits: true
+    torque_reserve: 0.2
+    max_position_error: 0.1
+    contact: planned
+    touchdown_ramp: 0.02
+- family: go1_trot
+  scenario: tune_go1_trot
+  time_step: 0.001
+  controllers:
+    fuzzy_adaptive_hybrid: !FuzzyAdaptive
+      gamma1: 0.5
+      gamma2: 0.5
+      omega: 0.0
+      K_f: 0.5
+      K_x: 40.0
+      Lambda: 150.0
+      K_force_integral: 89.44271909999159
+      omega_J: 0.0
+      K_x_stance: 2.0
+      Lambda_stance: 10.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 4.3335139001743945
+        qddot_span: 93.89671361502349
+        width: 1.0
+    task_space_pd: !TaskSpacePd
+      kp: 2522.6892457611434
+      kd: 40.0
+      kp_stance: 0.0
+      kd_stance: 4.204482076268572
+  force_optimizer:
+    horizon: 10
+    dt: 0.027691153822114383
+    replan_period: 0.009230384607371462
+    state_weights: [2.5, 10.0, 20.0, 1.0, 1.0, 25.0, 0.0, 0.0, 0.6, 2.0, 2.0, 0.2]
+    force_weight: 4.0e-05
+    mu: 0.6
+    friction_facets: 4
+    torque_limits: true
+    torque_reserve: 0.2
+    max_position_error: 0.05325
+    contact: planned
+    touchdown_ramp: 0.02
+- family: a1_pace
+  scenario: tune_a1_pace
+  time_step: 0.001
+  controllers:
+    fuzzy_adaptive_hybrid: !FuzzyAdaptive
+      gamma1: 0.25
+      gamma2: 0.25
+      omega: 0.0
+      K_f: 0.25
+      K_x: 10.0
+      Lambda: 18.75
+      K_force_integral: 357.77087639996637
+      omega_J: 0.0
+      K_x_stance: 2.0
+      Lambda_stance: 10.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 4.47213595499958
+        qddot_span: 100.0
+        width: 1.0
+    task_space_pd: !TaskSpacePd
+      kp: 187.5
+      kd: 40.0
+      kp_stance: 0.0
+      kd_stance: 40.0
+  force_optimizer:
+    horizon: 10
+    dt: 0.026832815729997475
+    replan_period: 0.00894427190999916
+    state_weights: [1.25, 5.0, 2.5, 8.0, 8.0, 200.0, 0.0, 0.0, 0.075, 1.0, 1.0, 0.1]
+    force_weight: 4.0e-05
+    mu: 0.6
+    friction_facets: 4
+    torque_limits: true
+    torque_reserve: 0.2
+    max_position_error: 0.1
+    contact: planned
+    touchdown_ramp: 0.02
+- family: a1_bound
+  scenario: tune_a1_bound
+  time_step: 0.001
+  controllers:
+    fuzzy_adaptive_hybrid: !FuzzyAdaptive
+      gamma1: 0.25
+      gamma2: 0.25
+      omega: 0.0
+      K_f: 0.25
+      K_x: 80.0
+      Lambda: 150.0
+      K_force_integral: 357.77087639996637
+      omega_J: 0.0
+      K_x_stance: 2.0
+      Lambda_stance: 10.0
+      fuzzy:
+        num_memberships: 3
+        q_span: 0.5
+        qdot_span: 4.47213595499958
+        qddot_span: 100.0
+        width: 1.0
+    task_space_pd: !TaskSpacePd
+      kp: 750.0
+      kd: 20.0
+      kp_stance: 0.0
+      kd_stance: 80.0
+  force_optimizer:
+    horizon: 10
+    dt: 0.026832815729997475
+    replan_period: 0.00894427190999916
+    state_weights: [0.3125, 1.25, 10.0, 8.0, 8.0, 200.0, 0.0, 0.0, 0.3, 4.0, 4.0,
+      0.4]
+    force_weight: 4.0e-05
+    mu: 0.6
+    friction_facets: 4
+    torque_limits: true
+    torque_reserve: 0.2
+    max_position_error: 0.4
+    contact: planned
+    touchdown_ramp: 0.02

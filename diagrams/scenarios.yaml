@@ -522,11 +522,13 @@ tune_go1_crawl:
 # trotting at 0.5 m/s for 10 s (period 0.36 s, duty 0.5, 6 cm swings,
 # Raibert footholds from the trunk estimate: quad_drake.motion.gait),
 # Cheetah-Software's leg controller: task-space PD on the swing feet
-# (3000 N/m, 40 N·s/m: the standing gains, 41565 N/m, press an early
+# (1500 N/m, 20 N·s/m; the standing gains, 41565 N/m, press an early
 # touchdown into the ground past the A1's 33.5 N·m), the MPC's forces alone
-# on the stance feet with 5 N·s/m of damping. The MPC's weights are
-# Cheetah's with roll × 10, pitch × 40 and the planar velocity × 5
-# (docs/results.md). The trunk estimator lets the stance feet
+# on the stance feet with 1.25 N·s/m of damping. The MPC's weights and the
+# leg controller's gains are `quad-drake tune`'s for the family a1_trot
+# (diagrams/baselines.yaml: the MPC's searched first with the leg
+# controller, then frozen for every tracker; tuned accelerating from 0.25
+# to 1.25 m/s). The trunk estimator lets the stance feet
 # roll (``foot_rolling``): a trotting A1's 2 cm feet roll enough that
 # without it the estimate is 7 % slow and the trunk runs 9 % fast. The
 # belief keeps `a1_stand_push`'s 10 % link errors; no push.
@@ -535,17 +537,17 @@ a1_trot: &a1_trot
   trunk_estimator:
     foot_rolling: true
   controller: &trot_leg_controller !TaskSpacePd
-    kp: 3000.0
-    kd: 40.0
+    kp: 1500.0
+    kd: 20.0
     kp_stance: 0.0
-    kd_stance: 5.0
+    kd_stance: 1.25
   disturbance:
     amplitude: 0.0
   motion: &a1_trot_gait !Gait
     pattern: trot
     velocity: [0.5, 0.0, 0.0]
   force_optimizer: &a1_mpc !ConvexMpc
-    state_weights: [2.5, 10.0, 10.0, 2.0, 2.0, 50.0, 0.0, 0.0, 0.3, 1.0, 1.0, 0.1]
+    state_weights: [10.0, 40.0, 20.0, 1.0, 1.0, 25.0, 0.0, 0.0, 0.6, 4.0, 4.0, 0.4]
 
 # `a1_trot` at 1.0 m/s.
 a1_trot_fast:
@@ -558,10 +560,11 @@ a1_trot_fast:
 # leg controller: the hybrid law (`a1_stand_push`'s force integral and
 # fuzzy spans), its stance feet force-controlled (K_x_stance, Lambda_stance:
 # a weak task-space loop where the MPC sets the force), its swing feet at
-# the leg controller's stiffness (K_x Λ = 3000 N/m), the fuzzy adaptation
-# slow (Γ = 1) and the link lengths' adaptation (41) off (Ω = 0): with it
-# on the A1 fell at 1.2 s; with the standing gains, before the gait
-# started (docs/results.md). Twelve runs by hand, not the documented search.
+# stiffer, the fuzzy adaptation slow and the link lengths' adaptation (41)
+# off (Ω = 0): with it on the A1 fell at 1.2 s; with the standing gains,
+# before the gait started (docs/results.md). The start (twelve runs by
+# hand) and then `quad-drake tune`'s search for the family a1_trot, on its
+# frozen MPC.
 a1_trot_paper_law:
   <<: *a1_trot
   controller: !FuzzyAdaptive
@@ -569,16 +572,25 @@ a1_trot_paper_law:
     gamma1: 1.0
     gamma2: 1.0
     omega: 0.0
-    K_f: 1.0
-    K_x: 40.0
+    K_f: 0.5
+    K_x: 20.0
     Lambda: 75.0
     K_x_stance: 1.0
     Lambda_stance: 5.0
 
-# `a1_trot` on the Go1-class robot (every gait and MPC field scaled to it).
+# `a1_trot` on the Go1-class robot (the gait's fields scaled to it), with
+# its own family's tuned MPC and leg controller (go1_trot).
 go1_trot:
   <<: *a1_trot
   robot: {model: go1}
+  controller: !TaskSpacePd
+    kp: 2522.6892457611434
+    kd: 40.0
+    kp_stance: 0.0
+    kd_stance: 4.204482076268572
+  force_optimizer: !ConvexMpc
+    state_weights: [2.5, 10.0, 20.0, 1.0, 1.0, 25.0, 0.0, 0.0, 0.6, 2.0, 2.0, 0.2]
+    max_position_error: 0.05325
 
 # `a1_trot` turning: 0.5 m/s and 0.5 rad/s (a circle of 1 m radius).
 a1_trot_turn:
@@ -590,23 +602,42 @@ a1_trot_turn:
 # `a1_trot`'s gait as a pace (the legs of a side together) at 0.5 m/s, at
 # a period of 0.22 s: a side's feet hold the trunk's roll only briefly (at
 # the trot's 0.36 s the roll grew to 25° and the A1 fell at 0.99 s; at
-# 0.24 s it paced with 10° of roll; docs/results.md).
+# 0.24 s it paced with 10° of roll; docs/results.md). The MPC and the leg
+# controller of its own family (a1_pace).
 a1_pace:
   <<: *a1_trot
   motion: !Gait
     <<: *a1_trot_gait
     pattern: pace
     period: 0.22
+  controller: !TaskSpacePd
+    kp: 187.5
+    kd: 40.0
+    kp_stance: 0.0
+    kd_stance: 40.0
+  force_optimizer: !ConvexMpc
+    state_weights: [1.25, 5.0, 2.5, 8.0, 8.0, 200.0, 0.0, 0.0, 0.075, 1.0, 1.0, 0.1]
 
 # `a1_trot`'s gait as a bound (the front pair, then the rear pair; duty
 # 0.4, two short flights per cycle) at 0.5 m/s, at a period of 0.2 s (at
-# 0.36 s the A1 fell at 1.1 s; docs/results.md).
+# 0.36 s the A1 fell at 1.1 s; docs/results.md). The MPC and the leg
+# controller of its own family (a1_bound): pitch held loosely, the
+# velocity × 4, a lag up to 0.4 m kept (with the trot's MPC it ran 22 %
+# slow).
 a1_bound:
   <<: *a1_trot
   motion: !Gait
     <<: *a1_trot_gait
     pattern: bound
     period: 0.2
+  controller: !TaskSpacePd
+    kp: 750.0
+    kd: 20.0
+    kp_stance: 0.0
+    kd_stance: 80.0
+  force_optimizer: !ConvexMpc
+    state_weights: [0.3125, 1.25, 10.0, 8.0, 8.0, 200.0, 0.0, 0.0, 0.3, 4.0, 4.0, 0.4]
+    max_position_error: 0.4
 
 # `a1_trot` carrying an unknown 6 kg (48 % of the A1's 12.5 kg) at the
 # trunk's origin: truth only, the MPC plans with the belief's mass.
@@ -654,3 +685,112 @@ a1_trot_realistic:
     foot_rolling: true
   disturbance:
     amplitude: 0.0
+
+# The dynamic gaits' tuning scenarios (`quad-drake tune`'s families a1_trot,
+# go1_trot, a1_pace, a1_bound; quad_drake/tuning.py): each gait at other
+# speeds than its evaluation scenarios', straight (the lateral drift is
+# measured in the start's heading frame), 6.5 s (4.5 s scored after the
+# metrics' 2 s: twelve trot periods). The trots accelerating through the
+# speeds they are used at, 0.25 to 1.25 m/s (a single speed, 0.75 m/s,
+# chose weights that tilted the A1 6.1° at 1.0 m/s); the pace and the
+# bound at 0.4 m/s.
+tune_a1_trot: &tune_a1_trot
+  <<: *a1_trot
+  duration: 6.5
+  motion: !Gait
+    <<: *a1_trot_gait
+    velocity_schedule: [[0.0, 0.25, 0.0, 0.0], [6.5, 1.25, 0.0, 0.0]]
+
+tune_go1_trot:
+  <<: *tune_a1_trot
+  robot: {model: go1}
+
+tune_a1_pace:
+  <<: *tune_a1_trot
+  motion: !Gait
+    <<: *a1_trot_gait
+    pattern: pace
+    period: 0.22
+    velocity: [0.4, 0.0, 0.0]
+
+tune_a1_bound:
+  <<: *tune_a1_trot
+  motion: !Gait
+    <<: *a1_trot_gait
+    pattern: bound
+    period: 0.2
+    velocity: [0.4, 0.0, 0.0]
+
+# The quadrupeds of example-robot-data as their makers published them
+# (`pip install quad_drake[robots]`; robot.model erd_<name>, read from the
+# installed package's own files: docs/design.md, "Robots as published"),
+# each with the defaults' rule's law (`_replace`d: no A1 gain carried) and
+# no per-foot bounds (a robot but the shipped ones: its torque rows). The
+# stance under `a1_stand_push`'s push scaled to the weight (0.4 N/kg, 1 Hz).
+erd_go1_stand_push: &erd_stand_push
+  <<: *a1_stand_push
+  robot: {model: erd_go1}
+  controller: !FuzzyAdaptive {K_force_integral: 20.0}
+  disturbance: {amplitude: 5.2, frequency: 1.0}
+
+erd_go2_stand_push:
+  <<: *erd_stand_push
+  robot: {model: erd_go2}
+  disturbance: {amplitude: 6.4, frequency: 1.0}
+
+erd_b1_stand_push:
+  <<: *erd_stand_push
+  robot: {model: erd_b1}
+  disturbance: {amplitude: 22.3, frequency: 1.0}
+
+erd_laikago_stand_push:
+  <<: *erd_stand_push
+  robot: {model: erd_laikago}
+  disturbance: {amplitude: 10.2, frequency: 1.0}
+
+# The A1's published file has no rotors (its lightest leg inertia 4.1e-3
+# kg·m², the shipped A1's 1.4e-2): at a 1 ms step its ab/ad mode under the
+# rule's gains diverges within 0.05 s; at 0.5 ms it stands
+# (docs/results.md).
+erd_a1_stand_push: &erd_a1_stand_push
+  <<: *erd_stand_push
+  robot: {model: erd_a1}
+  disturbance: {amplitude: 5.5, frequency: 1.0}
+  plant_config:
+    time_step: 5.0e-4
+  simulator_config:
+    integration_scheme: explicit_euler
+    max_step_size: 5.0e-4
+
+# Their crawls: `a1_crawl` with the rule's law and the rule's crawl.
+erd_go1_crawl: &erd_crawl
+  <<: *a1_crawl
+  robot: {model: erd_go1}
+  controller: !FuzzyAdaptive {K_force_integral: 20.0}
+  motion: !Crawl {}
+  force_optimizer:
+    sample_period: 5.0e-3
+
+erd_go2_crawl:
+  <<: *erd_crawl
+  robot: {model: erd_go2}
+
+erd_b1_crawl:
+  <<: *erd_crawl
+  robot: {model: erd_b1}
+
+# At the rule's 2 cm margin the Laikago loses its support for 20 ms (the
+# CoM 4.3 cm outside: docs/results.md); at 3 cm it keeps it.
+erd_laikago_crawl:
+  <<: *erd_crawl
+  robot: {model: erd_laikago}
+  motion: !Crawl {stability_margin: 0.03}
+
+erd_a1_crawl:
+  <<: *erd_crawl
+  robot: {model: erd_a1}
+  plant_config:
+    time_step: 5.0e-4
+  simulator_config:
+    integration_scheme: explicit_euler
+    max_step_size: 5.0e-4

@@ -189,11 +189,12 @@ def _signals(args):
 
 
 def _bench(args):
-    from quad_drake.bench import force, memory, speed
+    from quad_drake.bench import force, memory, mpc, speed
 
     benches = {"speed": (speed.bench_speed, speed.format_speed_report),
                "force": (force.bench_force, force.format_force_report),
-               "memory": (memory.bench_memory, memory.format_memory_report)}
+               "memory": (memory.bench_memory, memory.format_memory_report),
+               "mpc": (mpc.bench_mpc, mpc.format_mpc_report)}
     for name, (run, table) in benches.items():
         if args.what in (name, "all"):
             sys.stderr.write(f"bench {name} ...\n")
@@ -267,7 +268,7 @@ def main(argv=None):
     bench = commands.add_parser(
         "bench", help="benchmarks: tables on the terminal, JSON in --out")
     bench.add_argument("what", nargs="?", default="all",
-                       choices=["all", "speed", "force", "memory"],
+                       choices=["all", "speed", "force", "memory", "mpc"],
                        help="which benchmark (default: all)")
     bench.add_argument("--scenario_file", default=DEFAULT_SCENARIO_FILE)
     bench.add_argument("--out", default="out/bench")

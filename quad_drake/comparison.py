@@ -11,7 +11,9 @@ nominal model's defaults, which are the robot description's values, and no
 length error); ``balance_qp_truth``, the tuned balance QP fed the true
 trunk state instead of its estimate (the estimator's share of its error). Where the family's gains were tuned at another plant step
 the report says so. The scenario's own controller is added when it is none
-of the rows. Writes ``comparison.json`` ({"scenario": ..., "family": ...,
+of the rows. A dynamic gait's family also stores its tuned convex MPC: every
+row but the scenario's own runs on it (the MPC tuned once with the leg
+controller, frozen for every tracker). Writes ``comparison.json`` ({"scenario": ..., "family": ...,
 "tuned_time_step": ..., "controllers": {NAME: metrics}, "statuses": ...}),
 ``comparison.md`` and overlay plots.
 """
@@ -25,7 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
-from quad_drake.analysis.metrics import ESTIMATE_METRICS, GAIT_METRICS, METRICS, run_metrics
+from quad_drake.analysis.metrics import (
+    ESTIMATE_METRICS, GAIT_METRICS, METRICS, VELOCITY_METRICS, run_metrics)
 from quad_drake.analysis.plotting import plt, save_figure
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
 from quad_drake.control.nominal_model import NominalModel
@@ -81,11 +84,14 @@ def belief_overrides(name) -> dict:
     return {}
 
 
-def row_scenario(scenario, name, config):
+def row_scenario(scenario, name, config, force_optimizer=None):
     """The scenario of one comparison row: ``scenario`` with ``config`` as its
-    controller and ``belief_overrides``."""
+    controller (and ``force_optimizer`` as its force problem, if given) and
+    ``belief_overrides``."""
     variant = copy.deepcopy(scenario)
     variant.controller = copy.deepcopy(config)
+    if force_optimizer is not None:
+        variant.force_optimizer = copy.deepcopy(force_optimizer)
     for field, value in belief_overrides(name).items():
         setattr(variant, field, NominalModel(**value) if field == "nominal_model" else value)
     return variant
@@ -111,7 +117,8 @@ def compare(scenario, scenario_name, out_dir, baselines_file=DEFAULT_BASELINES_F
     results, runs, statuses = {}, {}, {}
     controllers, tuned = compared_controllers(scenario, baselines_file)
     for name, config in controllers.items():
-        variant = row_scenario(scenario, name, config)
+        variant = row_scenario(scenario, name, config,
+                               None if name == "scenario" else tuned.force_optimizer)
         progress.write(f"[compare] {name} ...\n")
         result = simulate(variant, scenario_name=f"{scenario_name}/{name}",
                           progress_stream=progress)
@@ -192,4 +199,14 @@ def format_comparison(report, statuses=None) -> str:
             lines.append(f"| {name} | " + " | ".join(cells) + " |")
         lines += ["", "Columns: " + "; ".join(f"`{k}`: {v}" for k, v in GAIT_METRICS.items())
                   + "."]
+    trots = {name: row for name, row in report["controllers"].items()
+             if np.isfinite(row.get("speed_command_mps", np.nan))}
+    if trots:
+        lines += ["", "| controller | " + " | ".join(VELOCITY_METRICS) + " |",
+                  "|" + "---|" * (len(VELOCITY_METRICS) + 1)]
+        for name, row in trots.items():
+            lines.append(f"| {name} | " + " | ".join(
+                f"{row[key]:.3g}" for key in VELOCITY_METRICS) + " |")
+        lines += ["", "Columns: " + "; ".join(
+            f"`{k}`: {v}" for k, v in VELOCITY_METRICS.items()) + "."]
     return "\n".join(lines)

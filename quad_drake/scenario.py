@@ -198,6 +198,15 @@ class Scenario:
         metrics)."""
         return float(self.description().total_mass + self.payload.mass)
 
+    def force_problem(self):
+        """``force_optimizer`` with the fields its robot decides filled in
+        (``for_robot``: the network's bounds, the MPC's scaled times), as
+        every reader of the force problem takes it."""
+        try:
+            return self.force_optimizer.for_robot(self.description())
+        except ValueError as e:
+            raise ScenarioError(f"force_optimizer.{e}") from None
+
     def filled_in(self) -> dict:
         """{dotted path: value} of every field of the controller, the motion
         and the force problem that the similarity rule filled in for this
@@ -207,12 +216,13 @@ class Scenario:
         out = {}
         for name, similarity in (
                 ("controller", Similarity.of(description, self.plant_step())),
-                ("motion", Similarity.of(description)),
-                ("force_optimizer", Similarity.of(description))):
+                ("motion", Similarity.of(description))):
             config = getattr(self, name)
             if hasattr(type(config), "SCALED"):
                 out |= filled_in(config, scaled(config, similarity), f"{name}.")
-        return out
+        # The force problem's own rule (``for_robot``: the MPC's scaled
+        # times, the network's bounds).
+        return out | filled_in(self.force_optimizer, self.force_problem(), "force_optimizer.")
 
     def belief(self) -> NominalModel:
         """``nominal_model`` resolved against the robot's description,
@@ -339,7 +349,7 @@ class Scenario:
             push = self.disturbance.force_W(0.0)
             try:
                 check_initial_wrench(initial_wrench_problem(
-                    self.force_optimizer, self.belief(), push, self.push().p_BQ,
+                    self.force_problem(), self.belief(), push, self.push().p_BQ,
                     self.push_knowledge))
             except ValueError as e:
                 raise ScenarioError(f"nominal_model, disturbance, force_optimizer: {e}") from e

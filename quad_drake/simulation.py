@@ -18,13 +18,14 @@ import signal
 import sys
 import threading
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 from pydrake.common import RandomGenerator
 from pydrake.math import RollPitchYaw
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from threadpoolctl import threadpool_limits
 
 from quad_drake.analysis.figures import write_figures
 from quad_drake.analysis.metrics import run_metrics
@@ -254,10 +255,11 @@ def collect_log(built, context, scenario: Scenario, diverged=False) -> dict:
         logs["q"], logs["theta_hat"], F_meas_W, logs["tau_contact"])
     # The network's reference; the MPC's forces answer a horizon, not the
     # sample's wrench (and with two feet down that wrench has no solution).
+    force_problem = scenario.force_problem()
     logs["F_qp"] = (np.full_like(logs["F_des"], np.nan)
-                    if isinstance(scenario.force_optimizer, ConvexMpc) else reference_forces(
-        scenario.force_optimizer, logs["W"], logs["p_CF"], logs["stance"],
-        scenario.force_optimizer.torque_rows(belief), logs["leg_statics"], R_WC))
+                    if isinstance(force_problem, ConvexMpc) else reference_forces(
+        force_problem, logs["W"], logs["p_CF"], logs["stance"],
+        force_problem.torque_rows(belief), logs["leg_statics"], R_WC))
     logs["friction_ratio_measured"] = friction_ratios(logs, F_meas_W, scenario.terrain)
     logs["w_ext_error"] = logs["w_ext"] - true_push_wrench(logs, belief)
     logs["stability_margin"] = stability_margins(logs)
@@ -289,6 +291,10 @@ class SimulationResult:
     status: str
     simulated_time: float
     wall_time: float
+    # The simulator's event dispatches: {"steps", "discrete_updates",
+    # "publishes", "unrestricted_updates"} (each dispatch serves every
+    # system with an event due then).
+    simulator_counts: dict = field(default_factory=dict)
 
 
 def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
@@ -318,8 +324,12 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
         handlers = (signal.signal(signal.SIGINT, monitor.signalled),
                     signal.signal(signal.SIGTERM, monitor.signalled))
     try:
-        simulator.Initialize()
-        advance_checked(simulator, monitor, scenario.duration)
+        # One BLAS thread: every product of the diagram is small (the MPC's
+        # at most 130 × 120), and OpenBLAS's threads cost more than they
+        # save there (docs/design.md, "Speed").
+        with threadpool_limits(limits=1, user_api="blas"):
+            simulator.Initialize()
+            advance_checked(simulator, monitor, scenario.duration)
         if monitor.stop_status is not None:
             status = monitor.stop_status
         elif monitor.fell_at is not None:
@@ -358,7 +368,11 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
     return SimulationResult(
         built=built, context=context,
         logs=collect_log(built, context, scenario, diverged=monitor.diverged is not None),
-        status=status, simulated_time=context.get_time(), wall_time=wall_time)
+        status=status, simulated_time=context.get_time(), wall_time=wall_time,
+        simulator_counts={"steps": simulator.get_num_steps_taken(),
+                          "discrete_updates": simulator.get_num_discrete_updates(),
+                          "publishes": simulator.get_num_publishes(),
+                          "unrestricted_updates": simulator.get_num_unrestricted_updates()})
 
 
 def controller_diagnostics(result: SimulationResult) -> dict:

@@ -192,8 +192,9 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
     signals.update(motion_signals(motion))
 
     # The force optimizer: desired wrench, sampled problem, network (22).
+    force_problem = scenario.force_problem()
     optimizer = add_force_optimizer(
-        builder, scenario.force_optimizer, nominal, scenario.push().p_BQ,
+        builder, force_problem, nominal, scenario.push().p_BQ,
         signals, plant_step, scenario.push_knowledge, scenario.push_observer,
         nominal.believed_lengths(scenario.kinematic_error))
     signals["F_des"] = optimizer.GetOutputPort("F_des")
@@ -215,8 +216,8 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
     controller = add_controller(builder, scenario.controller, nominal,
                                 scenario.kinematic_error, signals,
                                 torque_sensing=scenario.torque_sensing,
-                                force_problem=scenario.force_optimizer.problem_fields(),
-                                force_cost=scenario.force_optimizer.cost_weight(
+                                force_problem=force_problem.problem_fields(),
+                                force_cost=force_problem.cost_weight(
                                     nominal.contact_frames()),
                                 plant_step=plant_step)
     builder.Connect(controller.GetOutputPort("tau"),

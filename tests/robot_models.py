@@ -4,7 +4,10 @@ joints declared out of order, rotated joint frames, negated axes, a
 massless root and extra welded links. ``unseen_urdf`` writes it, with
 ``edits`` applied to its text to make models that do not fit."""
 
+import importlib.metadata
+
 import numpy as np
+import pytest
 
 LEGS = {"FL": "lf", "FR": "rf", "RL": "lh", "RR": "rh"}
 # Hip positions (m), lateral offset, thigh and calf (m), foot radius (m).
@@ -99,3 +102,20 @@ def unseen_urdf(path, edits=()):
         text = text.replace(old, new, 1)
     path.write_text(text)
     return path
+
+
+# example-robot-data (the `robots` extra), if installed.
+try:
+    ROBOT_DATA = importlib.metadata.version("example-robot-data")
+except importlib.metadata.PackageNotFoundError:
+    ROBOT_DATA = None
+
+
+def published_robot_params():
+    """pytest params of every robot of ``PUBLISHED``, skipped without
+    example-robot-data."""
+    from quad_drake.robot.config import PUBLISHED
+
+    mark = pytest.mark.skipif(ROBOT_DATA is None, reason="example-robot-data is not "
+                              "installed (pip install quad_drake[robots])")
+    return [pytest.param(name, marks=mark) for name in PUBLISHED]

@@ -345,3 +345,21 @@ def test_the_compiled_equality_metric_is_the_svd_reference_to_1e_12(feet):
                                    atol=1e-12 * np.abs(expected).max())
         # Three or more feet: the compiled Cholesky; fewer (rank < 6): the SVD.
         assert (_inverse_if_well_conditioned(G @ G.T, 1e-9) is not None) == (feet >= 3)
+
+
+def test_the_push_observer_s_momentum_kernel_is_its_numpy_statement():
+    # Random states (every leg moving, any stance), per-leg link masses:
+    # the compiled momentum against the statement through A(q) and B(q).
+    from quad_drake.forces.push_observer import (
+        link_offsets, momentum_kernel, momentum_reference)
+
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        args = (rng.normal(size=3), 0.3 * rng.normal(size=(4, 3)), rng.normal(size=(4, 3)),
+                rng.random(4) < 0.7, rng.normal(size=12), rng.normal(size=12),
+                0.3 * rng.normal(size=(4, 3)))
+        lengths, masses = 0.3 * np.abs(rng.normal(size=(3, 4, 3))), np.abs(rng.normal(size=(3, 4)))
+        rest = (np.diag([0.1, 0.3, 0.35]), 12.0, 0.05 * rng.normal(size=3))
+        expected = momentum_reference(*args, lengths, masses, *rest)
+        np.testing.assert_allclose(momentum_kernel(*args, link_offsets(lengths), masses, *rest),
+                                   expected, rtol=0, atol=1e-12 * np.abs(expected).max())

@@ -163,6 +163,25 @@ def test_every_mpc_solution_keeps_its_constraints(seed):
             assert -1e-7 <= f[2] <= 80.0 + 1e-7
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_the_fixed_pattern_qp_has_the_reduced_one_s_solution(seed):
+    # Every foot's variables, a swing foot's normal force bounded to 0 (the
+    # form a solver that updates its data takes): the same optimum.
+    import daqp
+
+    rng = np.random.default_rng(seed)
+    contact = rng.random((10, 4)) < 0.6
+    problem = _problem(rng, contact)
+    config = ConvexMpc(dt=0.03, replan_period=0.01, max_position_error=0.1).validate()
+    solver = MpcSolver(config, 12.5, np.diag([0.07, 0.26, 0.28]), f_max=80.0)
+    U, _ = solver.solve(problem)
+    H, f, A, upper, lower, active = solver.qp(problem, every_foot=True)
+    assert active.all() and H.shape == (120, 120)
+    x, _, exitflag, _ = daqp.solve(H, f, A, upper, lower)
+    assert exitflag >= 1
+    np.testing.assert_allclose(np.reshape(x, U.shape), U, atol=1e-6)
+
+
 def test_force_problem_union_keeps_untagged_maps_and_reads_the_mpc():
     paper = named_scenario("paper", "{force_optimizer: {gain: 400.0}}")
     assert type(paper.force_optimizer) is ForceOptimizerConfig

@@ -28,7 +28,8 @@ def test_non_editable_install_resolves_the_model_through_package_xml(tmp_path):
         from quad_drake.robot.config import SHIPPED, Robot
         from quad_drake.robot.description import describe
         from pydrake.systems.framework import DiagramBuilder
-        from quad_drake.plant.model import add_quadruped, package_xml_path
+        from quad_drake.plant.model import add_quadruped
+        from quad_drake.robot.model_file import package_xml_path
         from quad_drake.scenario import load_scenario
         assert Path(quad_drake.__file__).is_relative_to({str(target)!r}), quad_drake.__file__
         assert Path(package_xml_path()).is_relative_to({str(target)!r})

@@ -18,7 +18,10 @@ from quad_drake.forces.wrench import NominalCom
 from quad_drake.conventions import LEG_NAMES, PAPER_LINK_LENGTHS, P_BH, stance_joint_positions
 from quad_drake.leg_chain import leg_kinematics
 from quad_drake.robot.config import SHIPPED, Robot
-from quad_drake.robot.description import describe, package_xml_path
+from quad_drake.robot.description import describe
+from quad_drake.robot.model_file import configure_packages
+
+from robot_models import published_robot_params
 
 from robot_models import unseen_robot_field, unseen_urdf
 
@@ -35,17 +38,19 @@ def robots(unseen):
 
 
 def drake_plant(description):
-    """The model in a plant of the test's own."""
+    """The model, the file as it is, in a plant of the test's own (no
+    geometry: a published file's meshes do not matter to it)."""
     plant = MultibodyPlant(0.0)
     parser = Parser(plant)
-    parser.package_map().AddPackageXml(package_xml_path())
+    configure_packages(parser.package_map(), description.robot)
     model = description.robot.model
     parser.AddModels(url=model) if "://" in model else parser.AddModels(model)
     plant.Finalize()
     return plant
 
 
-@pytest.fixture(scope="module", params=["paper", "a1", "go1", "unseen"])
+@pytest.fixture(scope="module", params=["paper", "a1", "go1", "unseen",
+                                        *published_robot_params()])
 def case(request, unseen):
     robot = unseen if request.param == "unseen" else Robot(model=request.param)
     description = describe(robot)
@@ -250,13 +255,41 @@ BAD_MODELS = [
     ([('<child link="lh_thigh"/><origin xyz="0 0.1 0" rpy="0 0.3 0"/><axis xyz="0 1 0"/>',
        '<child link="lh_thigh"/><origin xyz="0 0.1 0" rpy="0 0.3 0"/><axis xyz="0 0 1"/>')],
      "robot.legs.RL: lh_hfe (hip pitch) turns about"),
+    # The first knee's limit is lf_kfe's (LEGS' order).
     ([('<transmission name="lf_kfe_tr"><type>transmission_interface/SimpleTransmission'
-       '</type><joint name="lf_kfe"/><actuator name="lf_kfe_drive"/></transmission>', '')],
-     "robot.legs.FL: lf_kfe has no actuator"),
+       '</type><joint name="lf_kfe"/><actuator name="lf_kfe_drive"/></transmission>', ''),
+      ('<limit effort="40" velocity="20" lower="-2.7" upper="-0.5"/>',
+       '<limit velocity="20" lower="-2.7" upper="-0.5"/>')],
+     "robot.legs.FL: lf_kfe has no <transmission> and no <limit effort>"),
     ([('<link name="rh_foot"><collision><origin xyz="0 0 0"/><geometry><sphere radius="0.025"/>',
        '<link name="rh_foot"><collision><origin xyz="0 0 0"/><geometry><box size="0.05 0.05 0.05"/>')],
-     "robot.legs.RR: no sphere collision geometry"),
+     "robot.legs.RR: no sphere collision on rh_shank, rh_shank_cover, rh_foot"),
 ]
+
+
+def test_a_joint_without_a_transmission_is_actuated_within_its_limit_and_a_mesh_foot_is_a_sphere(
+        tmp_path):
+    # A published file's way: no <transmission>, the foot a mesh (STL, which
+    # Drake's point contact cannot read), a placeholder effort limit.
+    no_transmission = ('<transmission name="lf_kfe_tr"><type>transmission_interface/'
+                       'SimpleTransmission</type><joint name="lf_kfe"/><actuator '
+                       'name="lf_kfe_drive"/></transmission>', '')
+    mesh_foot = ('<link name="rh_foot"><collision><origin xyz="0 0 0"/><geometry>'
+                 '<sphere radius="0.025"/>', '<link name="rh_foot"><collision><origin '
+                 'xyz="0 0 0"/><geometry><mesh filename="meshes/foot.stl"/>')
+    path = unseen_urdf(tmp_path / "published.urdf", [no_transmission, mesh_foot])
+    field = unseen_robot_field(path)
+    with pytest.raises(ValueError, match="robot.legs.RR: no sphere collision"):
+        describe(Robot(**field))
+    limits = [40.0] * 12
+    limits[2] = 33.5
+    d = describe(Robot(**field, foot_radius=0.02, effort_limits=limits))
+    assert d.actuator_names[2] == "lf_kfe_motor"
+    assert d.effort_limits[2] == 33.5 and d.effort_limits[5] == 40.0
+    np.testing.assert_allclose(d.foot_radii, [0.025, 0.025, 0.025, 0.02])
+    # The sphere at the foot link's origin: the same foot centre as the file's.
+    unseen_d = describe(Robot(**unseen_robot_field(unseen_urdf(tmp_path / "u.urdf"))))
+    np.testing.assert_allclose(d.theta, unseen_d.theta, atol=1e-12)
 
 
 @pytest.mark.parametrize("edits, message", BAD_MODELS)

@@ -15,7 +15,7 @@ from quad_drake.robot.similarity import PAPER, Similarity, scaled
 from quad_drake.robot.description import described
 from quad_drake.simulation import simulate
 
-from robot_models import unseen_robot_field, unseen_urdf
+from robot_models import published_robot_params, unseen_robot_field, unseen_urdf
 
 
 def stood(scenario):
@@ -156,3 +156,56 @@ def test_an_unseen_urdf_crawls_with_the_defaults_rule(tmp_path):
     scenario.controller = FuzzyAdaptive(K_force_integral=20.0)
     scenario.motion = Crawl()
     walked(scenario.validate())
+
+
+@pytest.mark.parametrize("name", published_robot_params())
+def test_the_published_robots_stand_their_push_from_their_own_files(name):
+    # 2 s of each `erd_<name>_stand_push` (the docs run 10 s): the file as
+    # example-robot-data installs it, the rule's gains, no per-foot bounds.
+    scenario = named_scenario(f"{name}_stand_push", "{duration: 2.0}")
+    assert scenario.robot.model == name and scenario.force_problem().paper_bounds is False
+    logs, metrics = stood(scenario)
+    check_stood(logs, metrics)
+    # Measured over 10 s (docs/results.md): tilt ≤ 0.02°, slip ≤ 0.05 mm.
+    assert metrics["max_tilt_deg"] < 0.2
+    assert metrics["max_slip_m"] < 1e-3
+
+
+@pytest.mark.parametrize("name", [p for p in published_robot_params()
+                                  if p.values[0] == "erd_go2"])
+def test_a_published_robot_with_mesh_feet_crawls_its_first_cycle(name):
+    from quad_drake.analysis.metrics import contact_lost
+
+    scenario = named_scenario(f"{name}_crawl", "{duration: 6.0}")
+    result = simulate(scenario)
+    assert result.status == "completed", result.status
+    metrics = run_metrics(result.logs, 1.0, scenario.description().effort_limits)
+    assert not contact_lost(result.logs)
+    assert metrics["min_stability_margin_m"] > 0.0
+    assert metrics["max_slip_m"] < 0.01
+    crawl = scenario.motion.for_robot(scenario.description())
+    # By 6 s at least one cycle is walked (at 90 % of the planned speed).
+    assert metrics["distance_m"] > 0.9 * crawl.step_length
+
+
+@pytest.mark.parametrize("name", [p for p in published_robot_params()
+                                  if p.values[0] == "erd_go2"])
+def test_a_published_robot_keeps_all_its_collision_geometry_when_asked(name):
+    # Go2's collision meshes are STL, which Drake's point contact cannot
+    # read: `collision: all` converts them (once, into the user's cache).
+    from pydrake.systems.framework import DiagramBuilder
+
+    from quad_drake.plant.model import add_quadruped
+
+    counts = {}
+    for policy in ("feet", "all"):
+        handles = add_quadruped(DiagramBuilder(), robot=Robot(model=name, collision=policy))
+        counts[policy] = handles.plant.num_collision_geometries()
+    # The ground's box and the four foot spheres; with all, the file's seven
+    # meshes off the foot groups too (the trunk's, the thighs', two hips'):
+    # a foot group (calf and foot) is its sphere either way.
+    assert counts["feet"] == 5
+    assert counts["all"] == 12
+    scenario = named_scenario(f"{name}_stand_push", "{duration: 1.0, robot: {collision: all}}")
+    logs, metrics = stood(scenario)
+    check_stood(logs, metrics)

@@ -2,8 +2,7 @@
 # 0.5 m/s pushed by a 0.1 s horizontal pulse at the trunk's rear middle, of
 # 2 to 8 N·s (Δv = impulse / 12.45 kg: 0.16 to 0.64 m/s), in a random
 # direction at a random phase of one gait cycle (3.0 to 3.36 s), unknown to
-# the controller; 6 s; the MPC's leg controller and the paper's law of
-# `a1_trot_paper_law`. A run succeeds when it completes (no fall), no
+# the controller; 6 s; the controllers of trot_speed.yaml. A run succeeds when it completes (no fall), no
 # stance foot slips more than 2 cm, the trunk tilts at most 15° (the
 # unpushed trot tilts 4.6°) and the planar velocity's RMS error after 2 s
 # (the push included) stays under 0.15 m/s.
@@ -12,20 +11,7 @@ base:
   scenario_text: >-
     {duration: 6.0, push_knowledge: unknown,
      disturbance: !Impulse {impulse_Ns: 2.0, pulse_s: 0.1, start_time: 3.0}}
-controllers:
-  mpc_leg_controller: !TaskSpacePd {kp: 3000.0, kd: 40.0, kp_stance: 0.0, kd_stance: 5.0}
-  paper_law_trot: !FuzzyAdaptive
-    gamma1: 1.0
-    gamma2: 1.0
-    omega: 0.0
-    K_f: 1.0
-    K_x: 40.0
-    Lambda: 75.0
-    K_force_integral: 178.88543819998318
-    omega_J: 0.0
-    K_x_stance: 1.0
-    Lambda_stance: 5.0
-    fuzzy: {qdot_span: 4.47213595499958, qddot_span: 100.0}
+controllers: compared
 grid:
   disturbance.impulse_Ns: [2.0, 4.0, 6.0, 8.0]
 random:

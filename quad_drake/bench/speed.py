@@ -14,39 +14,85 @@ import numpy as np
 from quad_drake.bench.timing import median_time, save_report, timed_callbacks
 from quad_drake.bench.yardsticks import design_floor, plant_alone
 from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
-from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController
-from quad_drake.forces.feasibility import ResistibleWrench
-from quad_drake.forces.network import NeuralForceOptimizer
-from quad_drake.forces.wrench import DesiredWrench
-from quad_drake.forces.contact_load import ContactLoad
-from quad_drake.motion.base import MotionSource
-from quad_drake.plant.disturbance import DisturbanceSource
-from quad_drake.plant.sensors import Measurements, TrueKinematics, _PlantKinematics
 from quad_drake.scenario import load_scenario
 from quad_drake.simulation import RunMonitor, simulate
 
 
-def callback_costs(scenario_file, duration=1.0):
-    """Where a plant step of ``paper`` goes: each Python callback's calls and
-    exclusive wall time per step (µs), and the rest (the plant, Drake's
-    framework, and the C++ ↔ Python crossings), from one run with every
-    callback timed (the timing adds a little to each)."""
-    scenario = load_scenario(scenario_file, "paper", "{}")
+def package_systems() -> tuple:
+    """Every LeafSystem class the package defines (its modules imported)."""
+    import importlib
+    import pkgutil
+
+    from pydrake.systems.framework import LeafSystem
+
+    import quad_drake
+
+    for module in pkgutil.walk_packages(quad_drake.__path__, "quad_drake."):
+        importlib.import_module(module.name)
+    found, stack = set(), [LeafSystem]
+    while stack:
+        for cls in stack.pop().__subclasses__():
+            stack.append(cls)
+            if cls.__module__.startswith("quad_drake."):
+                found.add(cls)
+    return tuple(sorted(found, key=lambda cls: (cls.__module__, cls.__name__)))
+
+
+def callback_costs(scenario_file, duration=1.0, name="paper"):
+    """Where a plant step of scenario ``name`` goes, from one run with
+    every callback of every package LeafSystem timed (``package_systems``;
+    the timing adds a little to each): per system class its calls and
+    exclusive wall time per step (µs); the framework's counts (leaf
+    systems, the Python ones, ports, and the simulator's event dispatches
+    per step); the plant alone's cost at the scenario's step
+    (``yardsticks.plant_alone``, measured right after); and the rest: what
+    the timed callbacks, the plant and the run monitor leave (Drake's
+    framework for these systems, ports and events, the C++ ↔ Python
+    crossings, and callbacks declared as lambdas)."""
+    scenario = load_scenario(scenario_file, name, "{}")
     scenario.duration = duration
-    classes = (Measurements, _PlantKinematics, TrueKinematics, DesiredWrench,
-               NeuralForceOptimizer, ResistibleWrench, FuzzyAdaptiveController,
-               DisturbanceSource, MotionSource, ContactLoad, RunMonitor)
-    with timed_callbacks(classes) as totals:
+    with timed_callbacks(package_systems() + (RunMonitor,)) as totals:
         result = simulate(scenario)
-    steps = result.simulated_time / scenario.plant_config.time_step
-    rows = sorted(({"callback": name, "calls_per_step": calls / steps,
-                    "us_per_step": 1e6 * seconds / steps}
-                   for name, (calls, seconds) in totals.items()),
-                  key=lambda row: -row["us_per_step"])
+    step = scenario.plant_config.time_step
+    steps = result.simulated_time / step
+    by_system = {}
+    for label, (calls, seconds) in totals.items():
+        system = label.split(".")[0]
+        row = by_system.setdefault(system, {"system": system, "calls_per_step": 0.0,
+                                            "us_per_step": 0.0, "callbacks": {}})
+        row["calls_per_step"] += calls / steps
+        row["us_per_step"] += 1e6 * seconds / steps
+        row["callbacks"][label.split(".", 1)[1]] = 1e6 * seconds / steps
+    rows = sorted(by_system.values(), key=lambda row: -row["us_per_step"])
     python = sum(row["us_per_step"] for row in rows)
-    return {"callbacks": rows, "python_us_per_step": python,
-            "wall_us_per_step": 1e6 * result.wall_time / steps,
-            "rest_us_per_step": 1e6 * result.wall_time / steps - python}
+    diagram = result.built.diagram
+    leaves = _leaf_systems(diagram)
+    framework = {
+        "leaf_systems": len(leaves),
+        "python_systems": sum(type(s).__module__.startswith("quad_drake") for s in leaves),
+        "input_ports": sum(s.num_input_ports() for s in leaves),
+        "output_ports": sum(s.num_output_ports() for s in leaves),
+        **{f"{key}_per_step": count / steps for key, count in result.simulator_counts.items()
+           if key != "steps"}}
+    plant = plant_alone(scenario_file, duration, step)
+    wall = 1e6 * result.wall_time / steps
+    return {"scenario": name, "time_step": step, "systems": rows,
+            "python_us_per_step": python, "framework": framework,
+            "plant_us_per_step": plant["us_per_step"], "wall_us_per_step": wall,
+            "rest_us_per_step": wall - python - plant["us_per_step"]}
+
+
+def _leaf_systems(diagram):
+    from pydrake.systems.framework import Diagram
+
+    out = []
+    for system in diagram.GetSystems():
+        out += _leaf_systems(system) if isinstance(system, Diagram) else [system]
+    return out
+
+
+# The scenarios whose step budget the bench reports (issue: speed by design).
+BUDGET_SCENARIOS = ("paper", "paper_realistic", "a1_crawl", "a1_trot")
 
 
 # The paper's diagram at a 1 ms plant step.
@@ -126,7 +172,9 @@ def bench_speed(scenario_file, out_dir, quick=False, progress=sys.stderr):
         "runs": runs,
         # Each walk's real-time factor and wall time per plant step.
         "walks": walks,
-        "callback_costs": callback_costs(scenario_file, 0.2 if quick else 1.0),
+        # Each scenario's step budget, system by system (``callback_costs``).
+        "budgets": {name: callback_costs(scenario_file, 0.2 if quick else 1.0, name)
+                    for name in BUDGET_SCENARIOS},
         "fuzzy_rules": fuzzy_rule_costs(repeats=3 if quick else 7,
                                         number=20 if quick else 200),
         # ru_maxrss is in KiB on Linux.
@@ -188,22 +236,33 @@ def format_speed_report(report) -> str:
         lines.append(f"| {row['nu']} | {row['rules_decomposed']} | {row['rules_full']} | "
                      f"{1e6 * row['decomposed_s']:.1f} | {1e6 * row['full_s']:.1f} | "
                      f"{row['ratio_full_to_decomposed']:.2f} |")
-    costs = report["callback_costs"]
-    lines += ["", "| Python callback (paper, timed run) | calls per plant step "
-              "| µs per plant step |", "|---|---|---|"]
-    for row in costs["callbacks"]:
-        if row["us_per_step"] >= 1.0:
-            lines.append(f"| {row['callback']} | {row['calls_per_step']:.2f} "
-                         f"| {row['us_per_step']:.0f} |")
-    lines += [f"| all Python callbacks | | {costs['python_us_per_step']:.0f} |",
-              f"| the rest: plant, Drake's framework, C++ ↔ Python crossings | "
-              f"| {costs['rest_us_per_step']:.0f} |",
-              f"| **wall time per plant step** | | **{costs['wall_us_per_step']:.0f}** |"]
+    for costs in report["budgets"].values():
+        lines += ["", _budget_table(costs)]
     lines += ["", f"Peak memory (resident): {report['peak_memory_MiB']:.0f} MiB",
               f"The first 10 ms of paper in a fresh process, imports and "
               f"compilation included: "
               f"{report['jit']['first_call_without_cache_s']:.2f} s without numba's cache, "
               f"{report['jit']['first_call_with_cache_s']:.2f} s with it"]
+    return "\n".join(lines)
+
+
+def _budget_table(costs) -> str:
+    """One scenario's ``callback_costs`` as a markdown table."""
+    f = costs["framework"]
+    lines = [f"| {costs['scenario']} ({1e3 * costs['time_step']:g} ms step): system (timed run) "
+             f"| calls per step | µs per step |", "|---|---|---|"]
+    for row in costs["systems"]:
+        if row["us_per_step"] >= 1.0:
+            lines.append(f"| {row['system']} | {row['calls_per_step']:.2f} "
+                         f"| {row['us_per_step']:.0f} |")
+    lines += [f"| all Python callbacks | | {costs['python_us_per_step']:.0f} |",
+              f"| the plant alone (measured after) | | {costs['plant_us_per_step']:.0f} |",
+              f"| the rest: Drake's framework ({f['leaf_systems']} leaf systems, "
+              f"{f['python_systems']} of them Python, {f['input_ports']} input and "
+              f"{f['output_ports']} output ports; {f['discrete_updates_per_step']:.2f} "
+              f"discrete-update and {f['publishes_per_step']:.2f} publish dispatches per "
+              f"step), crossings, lambdas | | {costs['rest_us_per_step']:.0f} |",
+              f"| **wall time per plant step** | | **{costs['wall_us_per_step']:.0f}** |"]
     return "\n".join(lines)
 
 

@@ -207,7 +207,7 @@ def design_floor(scenario_file, duration, time_step):
     builder.Connect(state, sensors.plant_state_input)
     builder.Connect(plant.get_contact_results_output_port(), sensors.contact_results_input)
     # `paper`'s network and controller, built for their state sizes only.
-    network = NeuralForceOptimizer.from_config(scenario.force_optimizer)
+    network = NeuralForceOptimizer.from_config(scenario.force_problem())
     optimizer = builder.AddSystem(_Optimizer(network.num_continuous_states()))
     builder.Connect(sensors.get_output_port(), optimizer.measurements_input)
     adaptive = scenario.controller.make_controller(scenario.belief(),

@@ -219,20 +219,22 @@ def discretized(A, B, c, dt):
 
 def condensed(A_d, B_d, c_d, horizon):
     """(A_qp (13N × 13), B_qp (13N × 12N), c_qp (13N)): the states
-    x_1 … x_N = A_qp x_0 + B_qp U + c_qp of x_{k+1} = A_d x_k + B_d u_k + c_d."""
+    x_1 … x_N = A_qp x_0 + B_qp U + c_qp of x_{k+1} = A_d x_k + B_d u_k + c_d
+    (block (k, j) of B_qp is A_d^(k−j) B_d, each power's product formed once)."""
     n, m = B_d.shape
     powers = [np.eye(n)]
     for _ in range(horizon):
         powers.append(A_d @ powers[-1])
     A_qp = np.vstack(powers[1:])
-    B_qp = np.zeros((n * horizon, m * horizon))
+    P_B = np.array([powers[i] @ B_d for i in range(horizon)])
+    k, j = np.indices((horizon, horizon))
+    blocks = np.where((j <= k)[:, :, None, None], P_B[np.maximum(k - j, 0)], 0.0)
+    B_qp = blocks.transpose(0, 2, 1, 3).reshape(n * horizon, m * horizon)
     c_qp = np.zeros(n * horizon)
     drift = np.zeros(n)
     for k in range(horizon):
         drift = A_d @ drift + c_d
         c_qp[n * k:n * k + n] = drift
-        for j in range(k + 1):
-            B_qp[n * k:n * k + n, m * j:m * j + m] = powers[k - j] @ B_d
     return A_qp, B_qp, c_qp
 
 
@@ -286,24 +288,23 @@ class MpcSolver:
         self._torque_limits = torque_limits
         self.last_solve_time = 0.0
 
+    def qp(self, problem: MpcProblem, leg_statics=None, every_foot=False):
+        """The condensed QP min ½ Uᵀ H U + fᵀ U s.t. lower ≤ A U ≤ upper of
+        one horizon as (H, f, A, upper, lower, active): ``active`` (N · 4)
+        marks the (step, foot) whose forces are U's variables, three each.
+        By default the feet in contact only; with ``every_foot`` all of
+        them, a swing foot's normal force bounded to 0 (so its friction
+        rows hold its force at 0): a pattern the same at every replan, for
+        a solver that updates its data (``quad_drake.bench.mpc``)."""
+        return self._qp(problem, self._model(problem), leg_statics, every_foot)
+
     def solve(self, problem: MpcProblem, leg_statics=None):
-        c = self.config
-        N = c.horizon
-        A, B, drift = continuous_dynamics(problem.yaw, problem.r_CF, self._mass,
-                                          self._inertia_B, problem.w_ext)
-        A_qp, B_qp, c_qp = condensed(*discretized(A, B, drift, c.dt), N)
-        active = problem.contact.reshape(-1)
-        if not active.any():
+        N = self.config.horizon
+        A_qp, B_qp, c_qp = model = self._model(problem)
+        if not np.asarray(problem.contact).any():
             self.last_solve_time = 0.0
-            U = np.zeros((N, NUM_LEGS, 3))
-            return U, (A_qp @ problem.x0 + c_qp).reshape(N, STATE_SIZE)
-        columns = np.repeat(active, 3)
-        B_a = B_qp[:, columns]
-        error = A_qp @ problem.x0 + c_qp - problem.x_ref.ravel()
-        LB = self._L[:, None] * B_a
-        H = 2.0 * (B_a.T @ LB + c.force_weight * np.eye(B_a.shape[1]))
-        f = 2.0 * LB.T @ error
-        A_in, upper, lower = self._constraints(problem.contact, leg_statics, problem.yaw)
+            return np.zeros((N, NUM_LEGS, 3)), (A_qp @ problem.x0 + c_qp).reshape(N, STATE_SIZE)
+        H, f, A_in, upper, lower, active = self._qp(problem, model, leg_statics)
         start = time.perf_counter()
         x, _, exitflag, _ = daqp.solve(H, f, A_in, upper, lower)
         self.last_solve_time = time.perf_counter() - start
@@ -314,37 +315,67 @@ class MpcSolver:
         return (U.reshape(N, NUM_LEGS, 3),
                 (A_qp @ problem.x0 + B_qp @ U.ravel() + c_qp).reshape(N, STATE_SIZE))
 
-    def _constraints(self, contact, leg_statics, yaw):
-        """(A, upper, lower) of every active (step, foot): its friction
-        rows (≤ 0), its normal force in [0, f_max], its torque rows (of
-        the force as the legs apply it, ``heading_forces``)."""
+    def _model(self, problem):
+        """The condensed model (A_qp, B_qp, c_qp) of one horizon."""
+        A, B, drift = continuous_dynamics(problem.yaw, problem.r_CF, self._mass,
+                                          self._inertia_B, problem.w_ext)
+        return condensed(*discretized(A, B, drift, self.config.dt), self.config.horizon)
+
+    def _qp(self, problem, model, leg_statics, every_foot=False):
+        A_qp, B_qp, c_qp = model
+        in_contact = np.asarray(problem.contact, dtype=bool)
+        rows = np.ones_like(in_contact) if every_foot else in_contact
+        active = rows.reshape(-1)
+        B_a = B_qp[:, np.repeat(active, 3)]
+        error = A_qp @ problem.x0 + c_qp - problem.x_ref.ravel()
+        LB = self._L[:, None] * B_a
+        H = 2.0 * (B_a.T @ LB + self.config.force_weight * np.eye(B_a.shape[1]))
+        f = 2.0 * LB.T @ error
+        A_in, upper, lower = self._constraints(rows, in_contact, leg_statics, problem.yaw)
+        return H, f, A_in, upper, lower, active
+
+    def _constraints(self, rows, contact, leg_statics, yaw):
+        """(A, upper, lower) of every (step, foot) with ``rows``: its
+        friction rows (≤ 0), its normal force in [0, f_max] (in [0, 0] out
+        of ``contact``), its torque rows (of the force as the legs apply
+        it, ``heading_forces``). A foot's blocks are the same at every step
+        (the torque rows at the current q): formed once per foot."""
         R_H = yaw_rotation(yaw)
-        feet_of_steps = [np.flatnonzero(row) for row in contact]
-        n = 3 * sum(len(feet) for feet in feet_of_steps)
-        rows, upper, lower = [], [], []
-        column = 0
-        for feet in feet_of_steps:
-            for foot in feet:
-                block = np.zeros((len(self._friction[foot]) + 1, n))
-                block[:-1, column:column + 3] = self._friction[foot]
-                block[-1, column:column + 3] = self._normal[foot]
-                rows.append(block)
-                upper += [0.0] * len(self._friction[foot]) + [self._f_max]
-                lower += [-np.inf] * len(self._friction[foot]) + [0.0]
-                column += 3
-            if self._torque_limits is not None and leg_statics is not None and len(feet):
-                # The rows' forces are the legs': A_C R_WCᵀ R_Hᵀ f.
-                A_C, c_C, _ = self._torque_limits.rows(leg_statics, feet)
+        torque = {}
+        if self._torque_limits is not None and leg_statics is not None:
+            # The rows' forces are the legs': A_C R_WCᵀ R_Hᵀ f (a leg's rows
+            # involve its own force alone).
+            for foot in np.flatnonzero(rows.any(axis=0)):
+                A_C, c_C, _ = self._torque_limits.rows(leg_statics, [foot])
                 if len(c_C):
-                    block = np.zeros((len(c_C), n))
-                    start = column - 3 * len(feet)
-                    for i, foot in enumerate(feet):
-                        block[:, start + 3 * i:start + 3 * i + 3] = \
-                            A_C[:, 3 * i:3 * i + 3] @ self._R_WC[foot].T @ R_H.T
-                    rows.append(block)
-                    upper += list(c_C)
-                    lower += [-np.inf] * len(c_C)
-        return np.vstack(rows), np.array(upper), np.array(lower)
+                    torque[foot] = (A_C[:, 0:3] @ self._R_WC[foot].T @ R_H.T, c_C)
+        feet_of_steps = [np.flatnonzero(row) for row in rows]
+        n = 3 * sum(len(feet) for feet in feet_of_steps)
+        per_step = [sum(len(self._friction[f]) + 1 + len(torque.get(f, ((), ()))[1])
+                        for f in feet) for feet in feet_of_steps]
+        A = np.zeros((sum(per_step), n))
+        upper, lower = np.empty(len(A)), np.empty(len(A))
+        row = column = 0
+        for k, feet in enumerate(feet_of_steps):
+            for foot in feet:
+                facets = len(self._friction[foot])
+                A[row:row + facets, column:column + 3] = self._friction[foot]
+                A[row + facets, column:column + 3] = self._normal[foot]
+                upper[row:row + facets] = 0.0
+                upper[row + facets] = self._f_max if contact[k, foot] else 0.0
+                lower[row:row + facets + 1] = -np.inf
+                lower[row + facets] = 0.0
+                row += facets + 1
+                column += 3
+            start = column - 3 * len(feet)
+            for i, foot in enumerate(feet):
+                if foot in torque:
+                    block, c_C = torque[foot]
+                    A[row:row + len(c_C), start + 3 * i:start + 3 * i + 3] = block
+                    upper[row:row + len(c_C)] = c_C
+                    lower[row:row + len(c_C)] = -np.inf
+                    row += len(c_C)
+        return A, upper, lower
 
 
 class ConvexMpcController(WitnessFreeLeafSystem):

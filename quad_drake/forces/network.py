@@ -45,6 +45,7 @@ explicit integrators need h Λ well below 1; see the README for the
 integrator measurements behind the defaults.
 """
 
+import dataclasses
 from dataclasses import dataclass
 
 import numba
@@ -59,6 +60,7 @@ from quad_drake.forces.distribution import (
     ReferenceSolver, check_facets, friction_pyramid)
 from quad_drake.forces.torque_limits import STATICS_PER_LEG, TorqueLimits
 from quad_drake.numerics import cholesky, cholesky_inverse
+from quad_drake.robot.config import SHIPPED
 from quad_drake.statics import grasp_matrix
 
 # Λ_rnn (1/s) of the network as a solver (solve_rnn). (22)'s slowest modes
@@ -102,7 +104,11 @@ class ForceOptimizerConfig:
     # 0 samples it at every plant step.
     sample_period: float = 0.0
     # Apply the paper's per-foot bounds [-30, -30, -100] ≤ f ≤ [30, 30, 100] N.
-    paper_bounds: bool = True
+    # Unset: on for the shipped robots (paper, a1, go1: every gain of theirs
+    # was tuned with them), off for any other, whose actuators' torque rows
+    # bound its forces (the paper's 100 N cannot hold a 56 kg B1;
+    # ``for_robot``).
+    paper_bounds: bool | None = None
     # Precondition the equality G F = W (see NeuralForceOptimizer); false
     # runs the printed eq. (22).
     precondition: bool = True
@@ -154,9 +160,18 @@ class ForceOptimizerConfig:
         """``ContactLoad``'s ramp time (s): ``touchdown_ramp``."""
         return self.touchdown_ramp
 
+    def for_robot(self, description) -> "ForceOptimizerConfig":
+        """This config with ``paper_bounds`` filled in for ``description``'s
+        robot (on for a shipped robot, off for any other), checked."""
+        if self.paper_bounds is not None:
+            return self.validate()
+        shipped = description.robot.model in {robot.model for robot in SHIPPED.values()}
+        return dataclasses.replace(self, paper_bounds=shipped).validate()
+
     def problem_fields(self, num_feet=4) -> dict:
-        """Keyword arguments of ForceDistributionProblem for this config."""
-        bounds = self.paper_bounds
+        """Keyword arguments of ForceDistributionProblem for this config
+        (``for_robot``'s: unset bounds are the paper robot's)."""
+        bounds = self.paper_bounds is not False
         return dict(
             mu=self.mu, friction=self.friction, facets=self.friction_facets,
             f_min=np.tile(PAPER_F_MIN, num_feet) if bounds else None,
@@ -180,7 +195,7 @@ class ForceOptimizerConfig:
         if not self.torque_limits:
             return None
         f_max_norm = (np.linalg.norm(np.maximum(np.abs(PAPER_F_MIN), np.abs(PAPER_F_MAX)))
-                      if self.paper_bounds else np.inf)
+                      if self.paper_bounds is not False else np.inf)
         return TorqueLimits.of(nominal, self.torque_reserve, f_max_norm)
 
 

@@ -45,12 +45,14 @@ by default (at 1 Hz: 11 % gain loss, 28° lag).
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from pydrake.systems.framework import BasicVector
 
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.kinematics import foot_position, jacobian_basis, kinematic_basis
-from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
+from quad_drake.conventions import LEG_SIDES, NUM_JOINTS, NUM_LEGS
+from quad_drake.leg_chain import leg_kinematics
 from quad_drake.forces.wrench import NominalCom, contact_points_C
 from quad_drake.trunk_attitude import BeliefAttitude
 
@@ -90,6 +92,65 @@ def nominal_inertia(nominal) -> np.ndarray:
                          - r[:, :, None] * r[:, None, :])
 
 
+def momentum_reference(omega, x, xdot, stance, q, qdot, p_BH, link_lengths, link_masses,
+                       inertia, mass, p_BC):
+    """The numpy statement of ``momentum_kernel`` (``PushObserver.momentum``
+    in the trunk frame): link k's lengths (3, 4, 3), its mass per leg (3, 4)."""
+    v_B = np.zeros(3)
+    if stance.any():
+        v_B = -(xdot + np.cross(omega, p_BH + x))[stance].mean(axis=0)
+    legs, rates = q.reshape(NUM_LEGS, 3), qdot.reshape(NUM_LEGS, 3)
+    A, B = kinematic_basis(legs), jacobian_basis(legs)
+    linear, angular = mass * v_B, inertia @ omega
+    for masses, lengths in zip(link_masses, link_lengths):
+        v_k = np.einsum("lijk,lk,lj->li", B, lengths, rates)
+        r_Ck = p_BH + np.einsum("lij,lj->li", A, lengths) - p_BC
+        linear = linear + (masses[:, None] * v_k).sum(axis=0)
+        angular = angular + (masses[:, None] * np.cross(r_Ck, v_k)).sum(axis=0)
+    return np.concatenate([linear, angular])
+
+
+def link_offsets(link_lengths, sides=LEG_SIDES) -> np.ndarray:
+    """(3, 4, 4, 3): each link CoM's chain ``leg_chain.leg_kinematics``
+    takes, from its lengths (w, L2, L3) per leg (3, 4, 3): the lateral
+    offset s w at the pitch joint, −L2 and −L3 down."""
+    offsets = np.zeros((3, NUM_LEGS, 4, 3))
+    offsets[:, :, 1, 1] = np.asarray(sides, dtype=float) * link_lengths[:, :, 0]
+    offsets[:, :, 2, 2] = -link_lengths[:, :, 1]
+    offsets[:, :, 3, 2] = -link_lengths[:, :, 2]
+    return offsets
+
+
+@numba.njit(cache=True)
+def momentum_kernel(omega, x, xdot, stance, q, qdot, p_BH, offsets, link_masses, inertia,
+                    mass, p_BC):
+    """p̂ = [M v_B + Σ m_k v_k; I ω + Σ m_k r_Ck × v_k] (6) in the trunk frame
+    (``PushObserver.momentum``) from the gyro ω (3), the feet x, ẋ in the
+    hip frames (4, 3), the stance (4 bool), q, q̇ (12), the hips (4, 3),
+    each link's chain (``link_offsets``), its masses (3, 4), the inertia
+    (3, 3), the mass and the CoM (3); compiled."""
+    v_B = np.zeros(3)
+    count = 0
+    for leg in range(NUM_LEGS):
+        if stance[leg]:
+            r = p_BH[leg] + x[leg]
+            v_B -= xdot[leg] + np.cross(omega, r)
+            count += 1
+    if count > 0:
+        v_B /= count
+    out = np.zeros(6)
+    out[:3] = mass * v_B
+    out[3:] = inertia @ omega
+    for k in range(3):
+        points, J = leg_kinematics(q, offsets[k])
+        for leg in range(NUM_LEGS):
+            v = J[leg] @ qdot[3 * leg:3 * leg + 3]
+            r = p_BH[leg] + points[leg] - p_BC
+            out[:3] += link_masses[k, leg] * v
+            out[3:] += link_masses[k, leg] * np.cross(r, v)
+    return out
+
+
 class PushObserver(WitnessFreeLeafSystem):
     """ŵ, the external wrench about the nominal CoM; see the module docstring.
 
@@ -113,9 +174,11 @@ class PushObserver(WitnessFreeLeafSystem):
         # Link k's CoM is A(q) (θ ∘ s_k): (3 links, 4 legs, 3 lengths).
         scales, _ = nominal.com_scales()
         self._link_lengths = theta[None, :, :] * scales.transpose(1, 0, 2)
+        self._link_offsets = link_offsets(self._link_lengths)
         masses = np.asarray(nominal.link_masses, dtype=float)
-        # Each link's mass, the same for every leg (3) or per leg (3, 4, 1).
-        self._link_masses = masses if masses.size == 3 else nominal.leg_masses().T[:, :, None]
+        # Each link's mass per leg (3, 4).
+        self._link_masses = (np.repeat(masses[:, None], NUM_LEGS, axis=1) if masses.size == 3
+                             else nominal.leg_masses().T.copy())
         self._p_BH = nominal.p_BH()
         self._K = config.validate().bandwidth
         self._com = NominalCom(nominal)
@@ -142,33 +205,19 @@ class PushObserver(WitnessFreeLeafSystem):
 
     def momentum(self, context) -> np.ndarray:
         """p̂ = [M v_B + Σ m_k v_k; I ω + Σ m_k r_Ck × v_k] from leg
-        odometry, the gyro and the legs' motion relative to the trunk."""
-        omega = self.omega_B_input.Eval(context)
-        x = self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3)
-        xdot = self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3)
-        stance = self.contact_input.Eval(context) > 0.5
-        v_B = np.zeros(3)
-        if stance.any():
-            v_B = -(xdot + np.cross(omega, self._p_BH + x))[stance].mean(axis=0)
+        odometry, the gyro and the legs' motion relative to the trunk
+        (``momentum_kernel``), in the world where the trunk is not level."""
         q = self.q_input.Eval(context)
-        legs = q.reshape(NUM_LEGS, 3)
-        qdot = self.v_input.Eval(context).reshape(NUM_LEGS, 3)
-        A, B = kinematic_basis(legs), jacobian_basis(legs)
-        p_BC = self._com(q)
-        linear, angular = self._mass * v_B, self._inertia @ omega
-        for mass, lengths in zip(self._link_masses, self._link_lengths):
-            v_k = np.einsum("lijk,lk,lj->li", B, lengths, qdot)
-            r_Ck = self._p_BH + np.einsum("lij,lj->li", A, lengths) - p_BC
-            if np.ndim(mass):
-                linear = linear + (mass * v_k).sum(axis=0)
-                angular = angular + (mass * np.cross(r_Ck, v_k)).sum(axis=0)
-            else:
-                linear = linear + mass * v_k.sum(axis=0)
-                angular = angular + mass * np.cross(r_Ck, v_k).sum(axis=0)
+        p = momentum_kernel(
+            self.omega_B_input.Eval(context), self.x_foot_input.Eval(context).reshape(NUM_LEGS, 3),
+            self.xdot_foot_input.Eval(context).reshape(NUM_LEGS, 3),
+            self.contact_input.Eval(context) > 0.5, q, self.v_input.Eval(context),
+            self._p_BH, self._link_offsets, self._link_masses, self._inertia, self._mass,
+            self._com(q))
         if not self._attitude.level:
             R_WB = self._attitude.R_WB(context)
-            linear, angular = R_WB @ linear, R_WB @ angular
-        return np.concatenate([linear, angular])
+            p = np.concatenate([R_WB @ p[:3], R_WB @ p[3:]])
+        return p
 
     def _calc_w_ext(self, context, output):
         z = context.get_continuous_state_vector().CopyToVector()

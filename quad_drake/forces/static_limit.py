@@ -102,10 +102,11 @@ def slope_limit_table(scenario, headings_deg) -> list[dict]:
 
     nominal, push = scenario.belief(), peak_push_forces(scenario.disturbance, scenario.duration)
     p_BQ = scenario.push().p_BQ
+    problem = scenario.force_problem()
     rows = []
     for heading in headings_deg:
         for name, fields in POLYHEDRA.items():
-            config = dataclasses.replace(scenario.force_optimizer, **fields)
+            config = dataclasses.replace(problem, **fields)
             rows.append({"heading_deg": float(heading), "polyhedron": name,
                          "no_push_deg": static_slope_limit(config, nominal, heading),
                          "push_deg": static_slope_limit(config, nominal, heading, push, p_BQ)})

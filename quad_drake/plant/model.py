@@ -17,6 +17,7 @@ import numpy as np
 from pydrake.geometry import (
     AddContactMaterial,
     Box,
+    CollisionFilterDeclaration,
     ProximityProperties,
     SceneGraph,
 )
@@ -32,7 +33,8 @@ from pydrake.multibody.plant import (
 
 from quad_drake.conventions import GRAVITY
 from quad_drake.robot.config import Robot
-from quad_drake.robot.description import RobotDescription, described, package_xml_path
+from quad_drake.robot.description import RobotDescription, described
+from quad_drake.robot.model_file import add_robot_model
 from quad_drake.terrain import Flat, designed_attitude, stance_trunk_position
 
 @dataclass
@@ -144,11 +146,14 @@ def add_quadruped(builder, plant_config: MultibodyPlantConfig | None = None,
         contact_model="point")
     plant, scene_graph = AddMultibodyPlant(plant_config, builder)
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -GRAVITY])
-    parser = Parser(plant)
-    parser.package_map().AddPackageXml(package_xml_path())
-    model = description.robot.model
-    (instance,) = (parser.AddModels(url=model) if "://" in model
-                   else parser.AddModels(model))
+    instance = add_robot_model(Parser(plant), description.robot)
+    if description.robot.collision == "all":
+        # The robot against the world only: its own links' meshes overlap
+        # where the file draws them (a thigh in the trunk), which would
+        # press its joints against their limits from the first step.
+        bodies = [plant.get_body(index) for index in plant.GetBodyIndices(instance)]
+        scene_graph.collision_filter_manager().Apply(CollisionFilterDeclaration().ExcludeWithin(
+            plant.CollectRegisteredGeometries(bodies)))
 
     add_terrain(plant, terrain or Flat(), ground_friction)
 

@@ -12,14 +12,19 @@ from dataclasses import dataclass, replace
 from quad_drake.conventions import LEG_NAMES
 
 KNEE_BENDS = ("backward", "outward")
+# robot.collision: which of a model's collision geometry the plant keeps
+# (quad_drake.robot.model_file).
+COLLISION_POLICIES = ("feet", "all")
 
 
 @dataclass
 class Robot:
     """A quadruped of this project's leg class (docs/design.md, "Robots")."""
 
-    # A shipped robot by name (paper, a1, go1), or a model's file path or
-    # package URL (package://quad_drake/... for the shipped files).
+    # A shipped robot by name (paper, a1, go1), a published one (erd_a1,
+    # erd_go1, erd_go2, erd_b1, erd_laikago: example-robot-data's, by name
+    # or by its package URL), or a model's file path or package URL
+    # (package://quad_drake/... for the shipped files).
     model: str = "paper"
     # The body whose frame is the trunk frame B (x forward, z up).
     trunk: str | None = None
@@ -35,12 +40,28 @@ class Robot:
     # stand, the default); outward: the front knees ahead, the rear behind
     # (the paper robot's).
     knees: str | None = None
+    # Packages the model's package:// URLs name: {name: folder}, beside the
+    # shipped models, ROS_PACKAGE_PATH and installed robot data
+    # (example-robot-data).
+    packages: dict[str, str] | None = None
+    # The collision geometry the plant keeps: feet (the default: the spheres
+    # of each foot's links, the only contact the project models) or all (the
+    # rest too, meshes Drake cannot read converted; the feet spheres either
+    # way; quad_drake/robot/model_file.py).
+    collision: str | None = None
+    # A foot sphere's radius (m) for a foot link without a sphere (a
+    # published foot may be a mesh): at the foot link's origin.
+    foot_radius: float | None = None
+    # Actuator effort limits (N·m, 12, leg-major: ab/ad, hip pitch, knee) in
+    # place of the file's (a placeholder, or a joint without one).
+    effort_limits: list[float] | None = None
 
     def resolved(self) -> "Robot":
         """This robot with the shipped entry's (or the defaults') values in
         every unset field but ``stance_height``, which a description
         computes; ValueError naming the first unusable field."""
-        base = SHIPPED.get(self.model)
+        base = SHIPPED.get(self.model) or PUBLISHED.get(self.model) or next(
+            (entry for entry in PUBLISHED.values() if entry.model == self.model), None)
         robot = self if base is None else replace(
             base, **{name: value for name, value in vars(self).items()
                      if value is not None and name != "model"})
@@ -48,6 +69,19 @@ class Robot:
             robot = replace(robot, trunk="trunk")
         if robot.knees is None:
             robot = replace(robot, knees="backward")
+        if robot.collision is None:
+            robot = replace(robot, collision="feet")
+        if robot.collision not in COLLISION_POLICIES:
+            raise ValueError(f"robot.collision: must be one of {', '.join(COLLISION_POLICIES)}, "
+                             f"got {robot.collision!r}")
+        if robot.foot_radius is not None and not 0 < robot.foot_radius < float("inf"):
+            raise ValueError(f"robot.foot_radius: must be a finite number > 0, "
+                             f"got {robot.foot_radius}")
+        if robot.effort_limits is not None and (
+                len(robot.effort_limits) != 12
+                or not all(0 < e < float("inf") for e in robot.effort_limits)):
+            raise ValueError(f"robot.effort_limits: must be 12 finite numbers > 0 (N·m, "
+                             f"leg-major), got {robot.effort_limits}")
         if robot.knees not in KNEE_BENDS:
             raise ValueError(f"robot.knees: must be one of {', '.join(KNEE_BENDS)}, "
                              f"got {robot.knees!r}")
@@ -86,4 +120,24 @@ SHIPPED = {
     # Unitree Go1-class (models/go1/, mujoco_menagerie's numbers).
     "go1": Robot(model="package://quad_drake/go1/go1.urdf", trunk="trunk",
                  legs=_unitree_legs(), stance_height=0.30, knees="backward"),
+}
+
+
+# The quadrupeds of example-robot-data (``pip install quad_drake[robots]``)
+# read from their makers' published files as the package installs them
+# (quad_drake/robot/model_file.py): robot.model "erd_<name>", or the
+# file's package URL alone. Names, trunks and feet are the files'; Go2's
+# feet are meshes, given the sphere of mujoco_menagerie's go2 (0.022 m).
+_ERD = "package://example-robot-data/robots/"
+PUBLISHED = {
+    "erd_a1": Robot(model=_ERD + "a1_description/urdf/a1.urdf", trunk="trunk",
+                    legs=_unitree_legs(), knees="backward"),
+    "erd_go1": Robot(model=_ERD + "go1_description/urdf/go1.urdf", trunk="trunk",
+                     legs=_unitree_legs(), knees="backward"),
+    "erd_go2": Robot(model=_ERD + "go2_description/urdf/go2.urdf", trunk="base",
+                     legs=_unitree_legs(), knees="backward", foot_radius=0.022),
+    "erd_b1": Robot(model=_ERD + "b1_description/urdf/b1.urdf", trunk="trunk",
+                    legs=_unitree_legs(), knees="backward"),
+    "erd_laikago": Robot(model=_ERD + "laikago_description/urdf/laikago.urdf",
+                         trunk="trunk", legs=_unitree_legs(), knees="backward"),
 }

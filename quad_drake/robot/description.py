@@ -29,7 +29,6 @@ w_j = (Σ_{k>j} m_k) p_j + m_j c_j, c_j link j's CoM from its joint, so
 """
 
 from dataclasses import dataclass
-from importlib.resources import files
 
 import numpy as np
 from pydrake.geometry import Sphere
@@ -40,6 +39,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from quad_drake.conventions import KNEE_DIRECTIONS, LEG_NAMES, NUM_LEGS, stance_joint_positions
 from quad_drake.robot.config import Robot
+from quad_drake.robot.model_file import add_robot_model
 from quad_drake.terrain import stance_heights
 
 # Offsets outside θ below this are taken as zero (m): a model file's
@@ -50,11 +50,6 @@ _AXIS_TOLERANCE = 1e-9
 _CANONICAL_AXES = (("x", 0), ("y", 1), ("y", 1))
 _JOINT_ROLES = ("ab/ad", "hip pitch", "knee")
 _KNEE_DIRECTIONS = {"backward": np.ones(NUM_LEGS), "outward": KNEE_DIRECTIONS}
-
-
-def package_xml_path() -> str:
-    """The installed ``package.xml`` of the shipped models (package ``quad_drake``)."""
-    return str(files("quad_drake.models").joinpath("package.xml"))
 
 
 @dataclass(frozen=True)
@@ -206,16 +201,7 @@ def describe(robot: Robot) -> RobotDescription:
     robot = robot.resolved()
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
-    parser = Parser(plant)
-    parser.package_map().AddPackageXml(package_xml_path())
-    try:
-        if "://" in robot.model:
-            parser.AddModels(url=robot.model)
-        else:
-            parser.AddModels(robot.model)
-    except Exception as error:  # Drake raises RuntimeError with its own message.
-        raise ValueError(f"robot.model: cannot read {robot.model!r}: "
-                         f"{str(error).splitlines()[0]}") from None
+    add_robot_model(Parser(plant), robot)
     if not plant.HasBodyNamed(robot.trunk):
         raise ValueError(f"robot.trunk: no body {robot.trunk!r} in {robot.model}")
     plant.Finalize()

@@ -56,12 +56,15 @@ def grasp_matrix(p_RF, R_WC=None) -> np.ndarray:
     return blocks.transpose(1, 0, 2).reshape(6, 3 * k)
 
 
+@numba.njit(cache=True)
 def null_space_projector(p_RF) -> np.ndarray:
     """N = I − G⁺ G (3k × 3k) for feet at ``p_RF`` (k × 3, m, flat ground):
     the foot forces that exert no net wrench (internal squeeze and the
     statically indeterminate redistribution). The reference point does not
-    matter: moving it multiplies G by an invertible matrix."""
-    G = grasp_matrix(p_RF)
+    matter: moving it multiplies G by an invertible matrix. Compiled (the
+    hybrid law's force integral takes it at every sample); G⁺ by the SVD
+    with numpy's default cut-off, 1e-15 of the largest singular value."""
+    G = flat_grasp_matrix(np.ascontiguousarray(p_RF))
     return np.eye(G.shape[1]) - np.linalg.pinv(G) @ G
 
 

@@ -7,7 +7,7 @@ from quad_drake.bench.problems import random_feasible_problems
 from quad_drake.forces.distribution import (
     ForceDistributionProblem, NotResistibleError, friction_pyramid, is_resistible,
     paper_problem, solve_reference)
-from quad_drake.statics import grasp_matrix
+from quad_drake.statics import grasp_matrix, null_space_projector
 from quad_drake.forces.network import solve_rnn
 
 STANCE_FEET = np.array([[0.75, 0.65, -1.0], [0.75, -0.65, -1.0],
@@ -41,6 +41,20 @@ def test_grasp_matrix_against_hand_computed_values():
     G_rot = grasp_matrix([[1.0, 0.0, 0.0]], R)
     np.testing.assert_allclose(G_rot[:3, 0], [0, 1, 0])
     np.testing.assert_allclose(G_rot[3:, 0], np.cross([1.0, 0, 0], [0, 1, 0]))
+
+
+@pytest.mark.parametrize("feet", [[0], [0, 3], [0, 1, 2], [0, 1, 2, 3]])
+def test_the_null_space_projector_keeps_exactly_the_forces_without_net_wrench(feet):
+    """N = I − G⁺G: symmetric, idempotent, G N = 0, and of rank 3k − rank G
+    (one foot: 0; two: the squeeze along their line, 1; three or four
+    feet: 3k − 6)."""
+    p = STANCE_FEET[feet] + [0.03, -0.02, 0.1]
+    N, G = null_space_projector(p), grasp_matrix(p)
+    np.testing.assert_allclose(N, N.T, atol=1e-12)
+    np.testing.assert_allclose(N @ N, N, atol=1e-12)
+    np.testing.assert_allclose(G @ N, 0.0, atol=1e-12)
+    assert round(np.trace(N)) == 3 * len(feet) - np.linalg.matrix_rank(G)
+    assert round(np.trace(N)) == {1: 0, 2: 1, 3: 3, 4: 6}[len(feet)]
 
 
 def kkt_residual(problem, F, active_tol=1e-6):

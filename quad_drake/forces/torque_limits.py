@@ -70,31 +70,32 @@ class TorqueLimits:
         F the feet's forces in the order of ``feet``, each row's foot its
         position in ``feet``; rows in N (divided by the joint's lever arm)."""
         statics = np.asarray(statics, dtype=float).reshape(NUM_LEGS, STATICS_PER_LEG)
-        m = sum(self.num_rows(leg) for leg in feet)
+        feet = np.asarray(feet, dtype=int).reshape(-1)
+        J = statics[feet, :9].reshape(-1, 3, 3)
+        if self.R_WC is not None:
+            # Ĵᵀ f_W = (R_WCᵀ Ĵ)ᵀ f_C: the rows act on the contact-frame force.
+            J = self.R_WC[feet].transpose(0, 2, 1) @ J
+        # Each row divided by |Ĵ_j| (the joint's lever arm): the same set,
+        # its Φ in N like the friction and bound rows', so that the
+        # network's multipliers converge at their rate.
+        arms = np.maximum(np.linalg.norm(J, axis=1), _LEAST_ARM)
+        # (position in feet, joint) of every row pair, in leg then joint order.
+        i, j = np.nonzero(self.joints[feet])
+        columns = J[i, :, j] / arms[i, j, None]
+        tau_g, limits = statics[feet[i], 9 + j], self.limits[feet[i], j]
+        m = 2 * len(i)
         A = np.zeros((m, 3 * len(feet)))
+        rows = np.arange(0, m, 2)
+        block = 3 * i[:, None] + np.arange(3)
+        A[rows[:, None], block] = -columns
+        A[rows[:, None] + 1, block] = columns
+        # Where the leg's own weight alone is past a limit (c < 0: θ̂ far
+        # off), the row asks only that the force not add to it, so that
+        # f = 0 stays admissible and the set is never empty.
         c = np.empty(m)
-        foot = np.empty(m, dtype=int)
-        start = 0
-        for i, leg in enumerate(feet):
-            J = statics[leg, :9].reshape(3, 3)
-            if self.R_WC is not None:
-                # Ĵᵀ f_W = (R_WCᵀ Ĵ)ᵀ f_C: the rows act on the contact-frame force.
-                J = self.R_WC[leg].T @ J
-            tau_g = statics[leg, 9:]
-            for j in np.flatnonzero(self.joints[leg]):
-                # Each row divided by |Ĵ_j| (the joint's lever arm): the same
-                # set, its Φ in N like the friction and bound rows', so that
-                # the network's multipliers converge at their rate.
-                arm = max(np.linalg.norm(J[:, j]), _LEAST_ARM)
-                A[start, 3 * i:3 * i + 3] = -J[:, j] / arm
-                A[start + 1, 3 * i:3 * i + 3] = J[:, j] / arm
-                # Where the leg's own weight alone is past a limit (c < 0:
-                # θ̂ far off), the row asks only that the force not add to
-                # it, so that f = 0 stays admissible and the set is never empty.
-                c[start] = max(self.limits[leg, j] + tau_g[j], 0.0) / arm
-                c[start + 1] = max(self.limits[leg, j] - tau_g[j], 0.0) / arm
-                foot[start:start + 2] = i
-                start += 2
+        c[0::2] = np.maximum(limits + tau_g, 0.0) / arms[i, j]
+        c[1::2] = np.maximum(limits - tau_g, 0.0) / arms[i, j]
+        foot = np.repeat(i, 2)
         return A, c, foot
 
 

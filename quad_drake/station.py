@@ -32,7 +32,7 @@ from quad_drake.motion.registry import add_motion
 from quad_drake.plant.imu import add_accelerometer
 from quad_drake.plant.model import add_quadruped
 from quad_drake.plant.sensors import MEASUREMENTS, TRUTH, GroundTruth, QuadrupedSensors
-from quad_drake.scenario import Scenario
+from quad_drake.scenario import Scenario, ScenarioError
 from quad_drake.signals import add_logger
 from quad_drake.visualization import add_plan_visualization, add_visualization
 
@@ -188,7 +188,12 @@ def build_diagram(scenario: Scenario, meshcat=None) -> QuadrupedDiagram:
                         for estimate, truth in TRUE_TRUNK_STATE.items()})
 
     # The desired foot motion, from the belief.
-    motion = add_motion(builder, scenario.motion, nominal, signals, plant_step)
+    try:
+        motion = add_motion(builder, scenario.motion, nominal, signals, plant_step)
+    except ValueError as e:
+        # A plan made from the fields (a crawl's path, footholds and
+        # reach) that cannot hold: the scenario's error, named by its fields.
+        raise ScenarioError(f"motion: {e}") from None
     signals.update(motion_signals(motion))
 
     # The force optimizer: desired wrench, sampled problem, network (22).

@@ -2,6 +2,8 @@
 load weights, the load-bounded force problem, and one cycle in closed loop."""
 
 import dataclasses
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -131,6 +133,26 @@ def test_an_unreachable_margin_and_bad_fields_are_clear_errors():
         Crawl(load_ramp=0.5).for_robot(NOMINAL.description)
     with pytest.raises(ValueError, match="cycles"):
         Crawl(cycles=0).validate()
+
+
+@pytest.mark.parametrize("crawl, field", [
+    ("{stability_margin: 0.6}", "stability_margin"),
+    ("{step_length: 2.0}", "step_length"),
+])
+def test_a_crawl_that_cannot_be_planned_exits_2_with_one_line(crawl, field, tmp_path):
+    """The plan's own checks (a path keeping the margin, every foot within
+    reach) are the scenario's errors: one line naming the field, exit 2,
+    before anything is simulated."""
+    result = subprocess.run(
+        [sys.executable, "-m", "quad_drake.cli", "simulate", "--scenario_name", "crawl",
+         "--scenario_text", f"{{motion: !Crawl {crawl}}}", "--no-recording", "--no-figures",
+         "--out", str(tmp_path)],
+        capture_output=True, text=True)
+    assert result.returncode == 2
+    assert result.stderr.strip().splitlines() == [result.stderr.strip()]
+    assert result.stderr.startswith("quad-drake: scenario error: motion: crawl:")
+    assert field in result.stderr
+    assert not (tmp_path / "crawl" / "log.npz").exists()
 
 
 def load_after(contact_sequence, planned_sequence, period=0.01, ramp=0.05):

@@ -10,7 +10,7 @@ from conftest import SCENARIO_FILE
 from quad_drake.cli import main
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.files import write_atomically
-from quad_drake.scenario import scenario_from_yaml
+from quad_drake.scenario import ScenarioError, scenario_from_yaml
 from quad_drake.sweep import runner
 from quad_drake.sweep.report import wilson_interval
 from quad_drake.sweep.spec import load_sweep
@@ -200,3 +200,70 @@ def test_a_run_on_disk_is_reported_under_the_controller_name_the_file_gives_now(
          "status": "completed", "metrics": {}, "contact_lost": False, "wall_time": 1.0}))
     (record,) = load_records(spec, tmp_path / "out")
     assert record["controller"] == "law"
+
+
+def test_points_that_do_not_validate_are_left_out_counted_or_an_error(tmp_path):
+    """Random points whose scenario does not validate: an error naming the
+    field, or with ``skip_invalid`` left out and counted; every point
+    refused is an error still (a misspelled path refuses them all)."""
+    text = f"""
+base:
+  scenario_name: paper
+  scenario_file: {SCENARIO_FILE}
+random:
+  samples: 20
+  seed: 1
+  paths: {{duration: {{uniform: [-1.0, 1.0]}}}}
+"""
+    sweep = tmp_path / "durations.yaml"
+    sweep.write_text(text)
+    with pytest.raises(ScenarioError, match="duration: must be a finite number > 0"):
+        load_sweep(sweep, SCENARIO_FILE)
+    sweep.write_text(text.replace("seed: 1", "seed: 1\n  skip_invalid: true"))
+    spec = load_sweep(sweep, SCENARIO_FILE)
+    assert len(spec.runs) + len(spec.refused) == 20
+    assert all(run.point["duration"] > 0 for run in spec.runs)
+    assert all(point["duration"] <= 0 and "duration" in message
+               for point, message in spec.refused)
+    sweep.write_text(text.replace("seed: 1", "seed: 1\n  skip_invalid: true")
+                     .replace("[-1.0, 1.0]", "[-2.0, -1.0]"))
+    with pytest.raises(ScenarioError, match="every point is refused"):
+        load_sweep(sweep, SCENARIO_FILE)
+
+
+def test_a_run_whose_plan_cannot_hold_is_refused_and_counted_apart(tmp_path):
+    """A crawl whose plan fails (here its margin) is refused at build: its
+    row says so, no rate counts it, the report says how many; and the
+    worst value of a metric per swept value is tabled."""
+    from quad_drake.sweep.report import load_records, write_report
+
+    sweep = tmp_path / "margins.yaml"
+    sweep.write_text(f"""
+base:
+  scenario_name: crawl
+  scenario_file: {SCENARIO_FILE}
+  scenario_text: "{{duration: 0.05}}"
+grid:
+  motion.stability_margin: [0.08, 0.6]
+report: {{worst: {{min_stability_margin_m: min}}}}
+""")
+    spec = load_sweep(sweep, SCENARIO_FILE)
+    refused = next(run for run in spec.runs if run.point["motion.stability_margin"] == 0.6)
+    runs_dir = tmp_path / "out" / "runs"
+    runs_dir.mkdir(parents=True)
+    record = runner.run_one(refused.id, refused.scenario_yaml, refused.point,
+                            refused.controller, refused.seed, str(runs_dir))
+    assert record["status"].startswith("refused: motion: crawl: no trunk path keeps the CoM")
+    kept = next(run for run in spec.runs if run.point["motion.stability_margin"] == 0.08)
+    write_atomically(runs_dir / f"{kept.id}.json", json.dumps(
+        {"id": kept.id, "point": kept.point, "controller": kept.controller, "seed": 0,
+         "status": "completed", "wall_time": 1.0,
+         "metrics": {"contact_lost": False, "max_slip_m": 0.001, "max_tilt_deg": 0.1,
+                     "min_stability_margin_m": 0.0765}}))
+    report = write_report(spec, load_records(spec, tmp_path / "out"),
+                          tmp_path / "out").read_text()
+    assert "0 points whose scenario does not validate" in report
+    assert "and 1 runs whose plan cannot hold" in report
+    assert "| FuzzyAdaptive | 1/1 (100 %, 95 % CI 21–100 %) |" in report
+    assert "### The least `min_stability_margin_m` per `motion.stability_margin`" in report
+    assert "| FuzzyAdaptive | 0.0765 | – |" in report

@@ -87,6 +87,13 @@ def _rate(records):
     return f"{k}/{n} ({100 * k / n:.0f} %, 95 % CI {100 * lo:.0f}–{100 * hi:.0f} %)" if n else "–"
 
 
+def _worst(records, key, sense) -> str:
+    """The smallest (``sense`` "min") or largest value of metric ``key``
+    over the records that have it, "–" for none."""
+    values = [r["metrics"][key] for r in records if (r.get("metrics") or {}).get(key) is not None]
+    return f"{(min if sense == 'min' else max)(values):.4g}" if values else "–"
+
+
 def _median(records, key):
     values = [r["metrics"][key] for r in records
               if (r.get("metrics") or {}).get(key) is not None]
@@ -162,12 +169,23 @@ def write_report(spec, records, out_dir) -> Path:
     controllers = list(dict.fromkeys(run.controller for run in spec.runs))
     contact = ("with every foot in contact (a walk: with the CoM inside the measured "
                "support polygon) and " if spec.require_contact else "")
+    on_disk = len(records)
+    refused = [r for r in records if r["status"].startswith("refused")]
+    records = [r for r in records if not r["status"].startswith("refused")]
     lines = [f"# Sweep `{spec.name}`", "",
-             f"{len(records)} of {len(spec.runs)} runs on disk. A run survives if it "
+             f"{on_disk} of {len(spec.runs)} runs on disk. A run survives if it "
              f"completed {contact}"
-             + ", ".join(f"{k} ≤ {v:g}" for k, v in spec.success.items()) + ".", "",
-             "| controller | survived | median foot RMS (mm) | median force RMS (N) |",
-             "|---|---|---|---|"]
+             + ", ".join(f"{k} ≤ {v:g}" for k, v in spec.success.items()) + "."]
+    if spec.refused or refused:
+        lines += ["", f"Refused before simulating, and counted in no rate below: "
+                  f"{len(spec.refused)} points whose scenario does not validate (left out "
+                  f"of the runs) and {len(refused)} runs whose plan cannot hold (a scenario "
+                  f"error at build)."
+                  + "".join(f" The first {kind}: {message}" for kind, message in (
+                      ("point", spec.refused[0][1] if spec.refused else None),
+                      ("run", refused[0]["status"] if refused else None)) if message)]
+    lines += ["", "| controller | survived | median foot RMS (mm) | median force RMS (N) |",
+              "|---|---|---|---|"]
     for c in controllers:
         rows = [r for r in records if r["controller"] == c]
         lines.append(f"| {c} | {_rate(rows)} | {1e3 * _median(rows, 'foot_rms_m'):.3f} "
@@ -201,6 +219,16 @@ def write_report(spec, records, out_dir) -> Path:
                                 and _cell(edges, r["point"][path]) == v])
                          for v in values]
                 lines.append(f"| {c} | " + " | ".join(cells) + " |")
+            for metric, sense in spec.worst.items():
+                lines += ["", f"### The {'least' if sense == 'min' else 'largest'} `{metric}` "
+                          f"per `{path}`" + heading, "",
+                          "| controller | " + " | ".join(values) + " |",
+                          "|---|" + "---|" * len(values)]
+                for c in controllers:
+                    cells = [_worst([r for r in group if r["controller"] == c
+                                     and _cell(edges, r["point"][path]) == v], metric, sense)
+                             for v in values]
+                    lines.append(f"| {c} | " + " | ".join(cells) + " |")
         if edges is not None:
             continue
         lines += ["", f"Values of `{path}` at which every run survived, per controller"

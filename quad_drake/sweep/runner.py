@@ -25,7 +25,7 @@ from tqdm import tqdm
 
 from quad_drake.analysis.metrics import contact_lost, run_metrics
 from quad_drake.files import write_atomically
-from quad_drake.scenario import scenario_from_yaml
+from quad_drake.scenario import ScenarioError, scenario_from_yaml
 from quad_drake.simulation import simulate
 from quad_drake.sweep.spec import SweepSpec
 
@@ -46,6 +46,10 @@ def run_one(run_id, scenario_yaml, point, controller, seed, runs_dir):
         metrics["simulated_time"] = result.simulated_time
         record.update(status=result.status, metrics={
             k: (v if not isinstance(v, float) or v == v else None) for k, v in metrics.items()})
+    except ScenarioError as e:
+        # Its plan cannot hold (a crawl's path or reach): refused before
+        # anything was simulated, as `quad-drake simulate` refuses it.
+        record.update(status=f"refused: {e}", metrics={})
     except Exception as e:  # noqa: BLE001 -- a failed run is a row, not a crash
         record.update(status=f"failed: {type(e).__name__}: {e}", metrics={},
                       traceback=traceback.format_exc(limit=5))

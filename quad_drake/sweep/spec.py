@@ -20,6 +20,9 @@ A sweep file (YAML) holds:
       seed: 0                  #   same draws at each: paired cells)
       paths: {disturbance.amplitude: {uniform: [0.0, 150.0]},
               ground_friction: {choice: [0.3, 0.6]}}
+      skip_invalid: false      #   true: a point whose scenario does not
+                               #   validate is left out (counted in the
+                               #   report) instead of an error
     success:                   # optional: what a surviving run is
       max_slip_m: 0.01         #   metric -> its largest value (any metric of
       max_tilt_deg: 5.0        #   run_metrics, e.g. recovery_error_m)
@@ -27,6 +30,8 @@ A sweep file (YAML) holds:
                                #   support kept); false for push recovery
     report:                    # optional
       split_by: push_support_legs   # a metric whose values split the tables
+      worst: {min_stability_margin_m: min}  # per swept value, each metric's
+                                    #   worst (min or max) over the runs
 
 Each run is the base scenario with the point's values, the controller and
 the seed applied, checked as any scenario is; its id is a hash of its
@@ -50,8 +55,8 @@ from quad_drake.scenario import (
 
 KEYS = ("base", "controllers", "seeds", "grid", "random", "success", "report")
 BASE_KEYS = ("scenario_name", "scenario_file", "scenario_text")
-RANDOM_KEYS = ("samples", "seed", "paths")
-REPORT_KEYS = ("split_by",)
+RANDOM_KEYS = ("samples", "seed", "paths", "skip_invalid")
+REPORT_KEYS = ("split_by", "worst")
 
 
 @dataclass
@@ -82,6 +87,10 @@ class SweepSpec:
     split_by: str | None = None
     # The grid's paths (the rest of ``paths`` are random).
     grid_paths: list = field(default_factory=list)
+    # Metric -> "min" or "max": the report's worst value per swept value.
+    worst: dict = field(default_factory=dict)
+    # (point, error) of each random point left out as not validating.
+    refused: list = field(default_factory=list)
 
 
 def _nested(point: dict) -> dict:
@@ -235,6 +244,18 @@ def load_sweep(filename, default_scenario_file) -> SweepSpec:
     split_by = report.get("split_by")
     if split_by is not None and split_by not in known:
         raise ScenarioError(f"{where}: report.split_by: unknown metric {split_by!r}")
+    worst = report.get("worst") or {}
+    if not isinstance(worst, dict):
+        raise ScenarioError(f"{where}: report.worst: expected a map metric -> min or max")
+    for key, sense in worst.items():
+        if key not in known:
+            raise ScenarioError(f"{where}: report.worst.{key}: unknown metric")
+        if sense not in ("min", "max"):
+            raise ScenarioError(f"{where}: report.worst.{key}: expected min or max, "
+                                f"got {sense!r}")
+    skip_invalid = (data.get("random") or {}).get("skip_invalid", False)
+    if not isinstance(skip_invalid, bool):
+        raise ScenarioError(f"{where}: random.skip_invalid: expected true or false")
     paths, grid_paths, points = _points(data, where)
     controllers = _controllers(data, base, where, DEFAULT_BASELINES_FILE)
     if data.get("controllers") == "compared":
@@ -243,7 +264,7 @@ def load_sweep(filename, default_scenario_file) -> SweepSpec:
         for name in list(controllers):
             if any(path.split(".")[0] in belief_overrides(name) for path in paths):
                 del controllers[name]
-    runs = []
+    runs, refused = [], []
     for point, (name, controller), seed in itertools.product(
             points, controllers.items(), range(seeds)):
         overrides = _nested(point)
@@ -251,10 +272,18 @@ def load_sweep(filename, default_scenario_file) -> SweepSpec:
             overrides.update(copy.deepcopy(controller))
         overrides["random_seed"] = seed
         label = f"{where}: point {point}, controller {name}, seed {seed}"
-        scenario = with_overrides(base, overrides, label)
+        try:
+            scenario = with_overrides(base, overrides, label)
+        except ScenarioError as e:
+            if not skip_invalid:
+                raise
+            refused.append((point, str(e).removeprefix(label + ": ")))
+            continue
         text = scenario_to_yaml(scenario)
         runs.append(Run(id=hashlib.sha256(text.encode()).hexdigest()[:16],
                         scenario_yaml=text, point=point, controller=name, seed=seed))
+    if refused and not runs:
+        raise ScenarioError(f"{where}: every point is refused; the first: {refused[0][1]}")
     return SweepSpec(name=filename.stem, paths=paths, runs=runs, success=success,
                      require_contact=require_contact, split_by=split_by,
-                     grid_paths=grid_paths)
+                     grid_paths=grid_paths, worst=worst, refused=refused)

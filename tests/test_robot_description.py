@@ -23,7 +23,7 @@ from quad_drake.robot.model_file import configure_packages
 
 from robot_models import published_robot_params
 
-from robot_models import unseen_robot_field, unseen_urdf
+from robot_models import unseen_robot_field, unseen_urdf, unseen_urdf_text
 
 SAMPLES = 200  # random joint configurations per robot (each moves every leg)
 
@@ -313,4 +313,39 @@ def test_missing_names_and_fields_are_named(tmp_path, unseen):
     with pytest.raises(ValueError, match="robot.model: cannot read"):
         describe(Robot(model=str(tmp_path / "missing.urdf"), legs=field["legs"]))
     with pytest.raises(ValueError, match="robot.knees: must be one of"):
+        describe(Robot(model="a1", knees="sideways"))
+    # The A1's knees bend one way only: the stance is refused, not flipped.
+    with pytest.raises(ValueError, match=r"robot.knees: forward puts FL_calf_joint at "
+                                         r"\+1.\d+ rad in the stance, outside its limits"):
         describe(Robot(model="a1", knees="forward"))
+
+
+@pytest.mark.parametrize("knees, ahead", [
+    ("backward", [False, False, False, False]), ("outward", [True, True, False, False]),
+    ("inward", [False, False, True, True]), ("forward", [True, True, True, True])])
+def test_each_knee_bend_stands_its_knees_where_it_says(knees, ahead, tmp_path):
+    """The stance of every bend, by Drake's own kinematics (the unseen
+    model with knees free to bend either way): each foot straight below its
+    hip pitch axis, each knee ahead of (or behind) it as ``knees`` names."""
+    path = tmp_path / "either_way.urdf"
+    text = unseen_urdf_text()
+    assert text.count('lower="-2.7" upper="-0.5"') == 4
+    path.write_text(text.replace('lower="-2.7" upper="-0.5"', 'lower="-2.7" upper="2.7"'))
+    description = describe(Robot(**{**unseen_robot_field(path), "knees": knees}))
+    plant = drake_plant(description)
+    context = plant.CreateDefaultContext()
+    q = description.stance_joint_positions()
+    for name, angle in zip(description.joint_names, description.to_model(q)):
+        plant.GetJointByName(name).set_angle(context, angle)
+    trunk = plant.GetBodyByName(description.trunk_body).body_frame()
+    for leg, names, knee_ahead in zip(LEG_NAMES, (description.robot.legs[n] for n in LEG_NAMES),
+                                      ahead):
+        p_hip, p_knee, p_foot = (plant.CalcPointsPositions(context, frame, [0, 0, 0],
+                                                           trunk).ravel()
+                                 for frame in (plant.GetJointByName(names[1]).frame_on_child(),
+                                               plant.GetJointByName(names[2]).frame_on_child(),
+                                               plant.GetFrameByName(names[3])))
+        # The foot below the hip pitch axis, the knee to the side ``knees`` says.
+        assert p_foot[0] == pytest.approx(p_hip[0], abs=1e-9), leg
+        assert p_foot[2] < p_knee[2] < p_hip[2], leg
+        assert (p_knee[0] > p_hip[0]) == knee_ahead, leg

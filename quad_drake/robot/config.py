@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 
 from quad_drake.conventions import LEG_NAMES
 
-KNEE_BENDS = ("backward", "outward")
+KNEE_BENDS = ("backward", "outward", "inward", "forward")
 # robot.collision: which of a model's collision geometry the plant keeps
 # (quad_drake.robot.model_file).
 COLLISION_POLICIES = ("feet", "all")
@@ -38,7 +38,8 @@ class Robot:
     stance_height: float | None = None
     # backward: every knee behind its hip-foot line (as Unitree robots
     # stand, the default); outward: the front knees ahead, the rear behind
-    # (the paper robot's).
+    # (the paper robot's); inward: the front knees behind, the rear ahead
+    # (as ANYmal, HyQ and Solo-12 stand); forward: every knee ahead.
     knees: str | None = None
     # Packages the model's package:// URLs name: {name: folder}, beside the
     # shipped models, ROS_PACKAGE_PATH and installed robot data

@@ -49,7 +49,9 @@ _OFFSET_TOLERANCE = 1e-9
 _AXIS_TOLERANCE = 1e-9
 _CANONICAL_AXES = (("x", 0), ("y", 1), ("y", 1))
 _JOINT_ROLES = ("ab/ad", "hip pitch", "knee")
-_KNEE_DIRECTIONS = {"backward": np.ones(NUM_LEGS), "outward": KNEE_DIRECTIONS}
+# Each leg's bend (FL, FR, RL, RR): +1 the knee behind the hip-foot line.
+_KNEE_DIRECTIONS = {"backward": np.ones(NUM_LEGS), "outward": KNEE_DIRECTIONS,
+                    "inward": -KNEE_DIRECTIONS, "forward": -np.ones(NUM_LEGS)}
 
 
 @dataclass(frozen=True)
@@ -290,6 +292,14 @@ def describe(robot: Robot) -> RobotDescription:
                                           origins[:, 0, 2]).reshape(NUM_LEGS, 3)
     except ValueError as e:
         raise ValueError(f"robot.{e}") from None
+    outside = (q_stance.ravel() < position_lower) | (q_stance.ravel() > position_upper)
+    if outside.any():
+        i = int(np.flatnonzero(outside)[0])
+        raise ValueError(
+            f"robot.knees: {robot.knees} puts {flat_joints[i].name()} at "
+            f"{flat_signs[i] * q_stance.ravel()[i]:+.3f} rad in the stance, outside its limits "
+            f"[{lower[i]:+.3f}, {upper[i]:+.3f}] rad (the model's own sign): choose the bend "
+            f"its knees are built for")
     leg_task_masses, leg_joint_inertias = _leg_inertias(plant, context, B, joints, signs,
                                                         q_stance, feet)
     return RobotDescription(

@@ -56,7 +56,8 @@ class RunMonitor:
     Python call per plant step): percent done and real-time factor, at most
     a few times a second; a NaN or ±inf in a continuous state or a logged
     signal (``diverged``); the trunk's fall (``fell_at``: its origin below
-    ``fall_height`` over the true ``terrain`` under it); SIGINT or SIGTERM
+    ``fall_height`` over the true ``terrain`` under it; ``turned_over_at``:
+    its z axis below the horizontal, at any height); SIGINT or SIGTERM
     (``signalled``)."""
 
     def __init__(self, built, name, duration, stream, fall_height, check_period,
@@ -72,6 +73,7 @@ class RunMonitor:
         self._start = time.perf_counter()
         self._next_print = self._start
         self.fell_at = None
+        self.turned_over_at = None
         # The desired wrench unresistible since (s), and the run's stop for
         # it: (since, at, why).
         self._infeasible_after = infeasible_after
@@ -141,6 +143,14 @@ class RunMonitor:
             station.GetMyContextFromRoot(root_context))
         if trunk_fell(p_WB, self._terrain, self._fall_height):
             self.fell_at = t
+            return True
+        roll, pitch, _ = station.GetOutputPort("rpy_WB").Eval(
+            station.GetMyContextFromRoot(root_context))
+        if math.cos(roll) * math.cos(pitch) < 0.0:
+            # The trunk's z axis below the horizontal: on its back or side,
+            # whatever its height (a stance the model's joints cannot hold
+            # flips it at the start without lowering it).
+            self.turned_over_at = t
             return True
         if self._infeasible_after < math.inf and self._check_feasible(root_context, t):
             return True
@@ -335,6 +345,9 @@ def simulate(scenario: Scenario, meshcat=None, scenario_name="scenario",
         elif monitor.fell_at is not None:
             status = (f"stopped: trunk fell below {scenario.fall_height_m()} m over the "
                       f"ground at t = {monitor.fell_at:.3f} s")
+        elif monitor.turned_over_at is not None:
+            status = (f"stopped: trunk turned over (its z axis below the horizontal) at "
+                      f"t = {monitor.turned_over_at:.3f} s")
         elif monitor.diverged is not None:
             message, t = monitor.diverged
             status = f"diverged: {message} at t = {t:.4f} s"

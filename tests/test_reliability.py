@@ -159,6 +159,20 @@ def test_a_diverging_network_stops_the_run_naming_the_system():
 QUAD_DRAKE = [sys.executable, "-m", "quad_drake.cli"]
 
 
+def test_a_trunk_thrown_onto_its_back_stops_the_run_at_any_height():
+    """3 kN up at the rear flips the paper robot over its front feet while
+    the trunk is still 1 m up or higher: the run stops as turned over (its
+    z axis below the horizontal), not as a completed stand."""
+    result = simulate(named_scenario("stand_push", "{duration: 1.5, disturbance: "
+                                     "{amplitude: 3000.0, direction_W: [0.0, 0.0, 1.0], "
+                                     "frequency: 0.3}}"))
+    assert result.status.startswith("stopped: trunk turned over (its z axis below the "
+                                    "horizontal) at t = 0.4")
+    tilt = np.arccos(np.cos(result.logs["rpy_WB"][:, 0]) * np.cos(result.logs["rpy_WB"][:, 1]))
+    assert np.degrees(tilt[-1]) > 85.0
+    assert result.logs["p_WB"][:, 2].min() > 0.9
+
+
 @pytest.mark.parametrize("signum, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)],
                          ids=["SIGINT", "SIGTERM"])
 def test_a_signalled_run_keeps_its_log_and_exits_with_the_signals_code(signum, code, tmp_path):

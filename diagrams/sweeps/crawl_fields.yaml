@@ -13,7 +13,7 @@ base:
     {duration: 15.0, motion: !Crawl {cycles: 1},
      terrain: !Slope {angle_deg: 0.0, heading_deg: 0.0}}
 random:
-  samples: 140
+  samples: 300
   seed: 0
   skip_invalid: true
   paths:

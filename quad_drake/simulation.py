@@ -42,7 +42,7 @@ from quad_drake.statics import support_margin
 from quad_drake.station import build_diagram
 from quad_drake.terrain import designed_attitude
 from quad_drake.conventions import rpy_of_rotation
-from quad_drake.visualization import start_meshcat
+from quad_drake.visualization import robot_size, start_meshcat, walk_camera
 
 
 STATUS_INTERRUPTED = "stopped: interrupted by the user (SIGINT)"
@@ -443,6 +443,9 @@ def run_scenario(scenario: Scenario, out_dir, scenario_name="scenario",
         write_figures(result.logs, out_dir / "figures", scenario.description())
     if meshcat is not None:
         meshcat.StopRecording()
+        if len(result.logs["t"]):
+            meshcat.SetCameraPose(*walk_camera(result.logs["p_WB"],
+                                               robot_size(scenario.description())))
         meshcat.PublishRecording()
         write_atomically(out_dir / "recording.html", meshcat.StaticHtml())
     real_time_factor = (result.simulated_time / result.wall_time

@@ -14,6 +14,43 @@ def start_meshcat() -> Meshcat:
     return Meshcat(MeshcatParams(host="localhost"))
 
 
+# Meshcat's default perspective camera: 75° of vertical field of view.
+_FIELD_OF_VIEW = np.radians(75.0)
+
+
+def walk_camera(p_WB, robot_size, azimuth_deg=-70.0, elevation_deg=20.0, margin=1.15):
+    """A camera pose that frames a whole run: the camera's position and its
+    target in the world (m), for ``Meshcat.SetCameraPose``.
+
+    ``p_WB`` (N, 3) is the trunk's path (m) and ``robot_size`` (m) the radius
+    of a sphere about the trunk that holds the robot. The target is the
+    path's centre; the camera looks at it from ``azimuth_deg`` about the
+    world's z (from +x; -70°: from the robot's left, a little ahead, for a
+    walk along +x) and ``elevation_deg`` above the horizontal, far enough
+    that a sphere holding the path and the robot fills the field of view
+    up to ``margin``. A recording replays one camera target (Meshcat keeps
+    the last call, and its orbit target is a fixed world point), so the
+    frame holds the whole walk rather than following the trunk.
+    """
+    p_WB = np.atleast_2d(np.asarray(p_WB, dtype=float))
+    if not np.all(np.isfinite(p_WB)) or robot_size <= 0.0:
+        raise ValueError("walk_camera needs a finite path and a positive robot size")
+    low, high = p_WB.min(axis=0), p_WB.max(axis=0)
+    target = 0.5 * (low + high)
+    radius = 0.5 * float(np.linalg.norm(high - low)) + float(robot_size)
+    distance = margin * radius / np.sin(0.5 * _FIELD_OF_VIEW)
+    azimuth, elevation = np.radians(azimuth_deg), np.radians(elevation_deg)
+    direction = np.array([np.cos(azimuth) * np.cos(elevation),
+                          np.sin(azimuth) * np.cos(elevation), np.sin(elevation)])
+    return target + distance * direction, target
+
+
+def robot_size(description) -> float:
+    """The radius (m) of a sphere about the trunk frame that holds the
+    standing robot: the farthest hip and a leg's reach below it."""
+    return float(np.linalg.norm(description.p_BH, axis=1).max() + description.stance_height)
+
+
 class PushArrowVisualizer(WitnessFreeLeafSystem):
     """Draws f_ext as a red arrow whose tip is at the application point.
 

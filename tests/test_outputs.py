@@ -4,7 +4,9 @@ import base64
 import json
 import re
 
+import msgpack
 import numpy as np
+import pytest
 
 from conftest import named_scenario
 from quad_drake.cli import main
@@ -12,6 +14,7 @@ from quad_drake.analysis.metrics import ESTIMATE_METRICS, METRICS
 from quad_drake.control.fuzzy_adaptive import FuzzyAdaptiveController
 from quad_drake.signals import SIGNALS
 from quad_drake.simulation import simulate
+from quad_drake.visualization import robot_size, walk_camera
 
 FIGURES = ["fig2_forces_legs12.png", "fig3_forces_legs34.png",
            "fig4_joint_angles_legs12.png", "fig5_joint_angles_legs34.png",
@@ -69,6 +72,41 @@ def test_simulate_writes_documented_outputs(tmp_path, capsys):
                  b"/drake/contact_forces/point/FL_shank", b"/push/shaft",
                  b"set_animation"):
         assert path in scene, path
+    # The camera frames the run: it looks at the centre of the trunk's path
+    # (in three.js's y-up coordinates: Drake's (x, y, z) is (x, z, -y)).
+    targets = [msgpack.unpackb(base64.b64decode(blob))["value"] for blob in
+               re.findall(r'base64,([A-Za-z0-9+/=]+)"', html)
+               if b"set_target" in base64.b64decode(blob)]
+    p_WB = logs["p_WB"]
+    centre = 0.5 * (p_WB.min(axis=0) + p_WB.max(axis=0))
+    np.testing.assert_allclose(targets[-1], [centre[0], centre[2], -centre[1]], atol=1e-12)
+
+
+def test_the_recordings_camera_holds_the_whole_walk_and_the_robot():
+    # Every point of the trunk's path, and a robot-sized sphere about it,
+    # lies inside the camera's 75° cone around its view line.
+    t = np.linspace(0.0, 10.0, 101)
+    for p_WB, size in ((np.c_[0.5 * t, 0.1 * np.sin(t), 0.3 + 0 * t], 0.35),
+                       (np.c_[0 * t, 0 * t, 0.25 + 0 * t], 0.1),
+                       (np.c_[-0.2 * t, 0.3 * t, 1.0 + 0.01 * t], 1.2)):
+        camera, target = walk_camera(p_WB, size)
+        view = (target - camera) / np.linalg.norm(target - camera)
+        for p in p_WB:
+            for offset in size * np.vstack([np.eye(3), -np.eye(3)]):
+                ray = p + offset - camera
+                angle = np.arccos(ray @ view / np.linalg.norm(ray))
+                assert angle < np.radians(37.5), (p, offset)
+        # And no farther than the margin needs: a standing robot fills it.
+        if np.ptp(p_WB, axis=0).max() == 0.0:
+            np.testing.assert_allclose(np.linalg.norm(camera - target),
+                                       1.15 * size / np.sin(np.radians(37.5)))
+    # The A1 is seen from closer than the paper robot.
+    a1 = named_scenario("a1_stand_push").description()
+    paper = named_scenario("stand_push").description()
+    assert robot_size(a1) < 0.5 * robot_size(paper)
+    for path, size in (([[0.0, 0.0, np.nan]], 0.3), ([[0.0, 0.0, 0.3]], 0.0)):
+        with pytest.raises(ValueError, match="finite path and a positive robot size"):
+            walk_camera(path, size)
 
 
 def test_a_failed_run_keeps_its_log_and_says_why(tmp_path):

@@ -24,7 +24,8 @@ def controller_at_stance(gains=BalanceQp(), load=np.ones(4), p_error=np.zeros(3)
               "x_des": np.concatenate([x_foot, np.zeros(24)]), "load": load,
               "p_WB_des": [0.0, 0.0, 1.0], "v_WB_des": np.zeros(3), "a_WB_des": np.zeros(3),
               "p_WB_est": np.array([0.0, 0.0, 1.0]) - p_error, "v_WB_est": np.zeros(3),
-              "rpy_WB_est": np.zeros(3), "omega_B_est": np.zeros(3), "w_ext_C": np.zeros(6)}
+              "rpy_WB_est": np.zeros(3), "omega_B_est": np.zeros(3), "w_ext_C": np.zeros(6),
+              "w_legs_des": np.zeros(6)}
     for name, value in values.items():
         system.GetInputPort(name).FixValue(context, value)
     return system, context

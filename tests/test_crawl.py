@@ -11,11 +11,13 @@ from pydrake.systems.analysis import Simulator
 
 from conftest import named_scenario
 from quad_drake.analysis.metrics import contact_lost
+from quad_drake.control.computed_torque import believed_legs
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import LEG_NAMES, NUM_LEGS, P_BH, stance_feet_H
 from quad_drake.forces.contact_load import ContactLoad
 from quad_drake.forces.distribution import ForceDistributionProblem, ReferenceSolver
 from quad_drake.forces.network import network_simulator, weighted_cost
+from quad_drake.forces.wrench import NominalCom
 from quad_drake.motion.crawl import LEG_ORDER, Crawl, CrawlPlan
 from quad_drake.simulation import simulate
 from quad_drake.statics import grasp_matrix, support_margin
@@ -69,6 +71,77 @@ def test_the_planned_com_is_inside_every_three_leg_support_by_the_margin(plan):
             others = [leg for leg in range(NUM_LEGS) if leg != step.leg]
             worst = min(worst, support_margin(feet[others, :2], plan.com_P(t)))
     assert worst >= CONFIG.stability_margin
+
+
+def test_the_planned_zmp_is_inside_every_three_leg_support_by_the_margin():
+    # A fast swing (0.51 s; the swinging leg alone moves the ZMP by up to
+    # 9 cm): the ZMP of the legs' planned motion, from Drake's momentum
+    # below, and the trunk's path, on the path's grid within each window.
+    config = Crawl(forward_speed=0.104, step_length=0.397, duty_factor=0.867,
+                   load_ramp=0.131, cycles=1, stability_margin=0.08).for_robot(
+                       NOMINAL.description)
+    plan = CrawlPlan(config, NOMINAL)
+    mass, weight = NOMINAL.total_mass(), NOMINAL.total_mass() * NOMINAL.gravity
+    worst, farthest = np.inf, 0.0
+    for step in plan.steps:
+        for t in np.arange(step.lift_off - config.load_ramp, step.touchdown, 0.02):
+            p, _, a = plan.trunk_P(t)
+            com = np.append(plan.com_P(t), 0.0)  # on the level ground
+            height = plan._height + NominalCom(NOMINAL)(legs_at(plan, t))[2]
+            w = plan.legs_wrench(t)
+            # Newton–Euler about the ZMP on the ground: the ground's moment
+            # there has no horizontal part.
+            force = mass * a + w[:3] + [0.0, 0.0, weight]
+            zmp = com[:2] + (np.array([-w[4], w[3]]) - height * force[:2]) / force[2]
+            feet, _, _, _ = plan.feet_P(t)
+            others = [leg for leg in range(NUM_LEGS) if leg != step.leg]
+            worst = min(worst, support_margin(feet[others, :2], zmp))
+            farthest = max(farthest, np.linalg.norm(zmp - com[:2]))
+    assert farthest > 0.05
+    # The path's grid and its spline, and the ZMP here of the CoM's height
+    # at rest: within the program's 5 mm buffer.
+    assert worst >= config.stability_margin - 0.005
+
+
+def legs_at(plan, t):
+    """The plan's joint angles (12) at t, by the nominal lengths."""
+    p = plan.trunk_P(t)[0]
+    x_H = plan.feet_P(t)[0] - p - plan._p_BH
+    return plan._leg_joint_angles(x_H[None], NOMINAL.stance_joint_positions()[None])[0]
+
+
+def test_the_legs_planned_momentum_rate_is_drakes():
+    # The legs' momentum [P; L about the whole CoM] in Drake's believed
+    # legs (the trunk held: the trunk's own translation adds m a_B to P
+    # and no moment about the CoM), differentiated at times of one swing,
+    # against the plan's point masses and spins (the same fast swing).
+    config = Crawl(forward_speed=0.104, step_length=0.397, duty_factor=0.867,
+                   load_ramp=0.131, cycles=1).for_robot(NOMINAL.description)
+    plan = CrawlPlan(config, NOMINAL)
+    legs = believed_legs(NOMINAL, NOMINAL.theta())
+    context = legs.CreateDefaultContext()
+    com = NominalCom(NOMINAL)
+
+    def momentum(t, dt=1e-4):
+        q = legs_at(plan, t)
+        legs.SetPositions(context, q)
+        legs.SetVelocities(context, (legs_at(plan, t + dt) - legs_at(plan, t - dt)) / (2 * dt))
+        h = legs.CalcSpatialMomentumInWorldAboutPoint(context, com(q))
+        return np.concatenate([h.translational(), h.rotational()])
+
+    step = plan.steps[1]
+    errors, peaks = [], []
+    for t in np.linspace(step.lift_off + 0.05, step.touchdown - 0.05, 9):
+        dt = 0.005
+        rate = (momentum(t + dt) - momentum(t - dt)) / (2 * dt)
+        errors.append(plan.legs_wrench(t) - rate)
+        peaks.append(rate)
+    errors, peaks = np.abs(errors).max(axis=0), np.abs(peaks).max(axis=0)
+    # The pitching moment the swing needs, 45 N·m, to 2 % of it (measured
+    # 0.3 N·m: the 10 ms grid's differences); a leg lumped into one point
+    # mass is 3 N·m off, the links' spin left out 20 N·m.
+    assert peaks[4] > 40.0
+    assert np.all(errors <= 0.02 * peaks.max()), (errors, peaks)
 
 
 def test_the_walk_starts_and_ends_in_the_stance_and_advances_the_distance(plan):

@@ -166,6 +166,8 @@ class BalanceQpController(WitnessFreeLeafSystem):
       x_des: [x_d; ẋ_d; ẍ_d] (36), the swing feet's targets.
       load (4): the stance load weights ℓ (the force optimizer's).
       p_WB_des (m), v_WB_des (m/s), a_WB_des (m/s²): the planned trunk path.
+      w_legs_des: the legs' planned momentum rate beyond the trunk's
+        acceleration [N; N·m] (the motion's), added to W.
       p_WB_est (m), v_WB_est (m/s), rpy_WB_est (rad), omega_B_est (rad/s):
         the estimated trunk state.
       w_ext_C: the push wrench as push_knowledge gives it [N; N·m about C].
@@ -206,7 +208,8 @@ class BalanceQpController(WitnessFreeLeafSystem):
                            ("xdot_foot", NUM_JOINTS), ("x_des", 3 * NUM_JOINTS),
                            ("load", NUM_LEGS), ("p_WB_des", 3), ("v_WB_des", 3),
                            ("a_WB_des", 3), ("p_WB_est", 3), ("v_WB_est", 3),
-                           ("rpy_WB_est", 3), ("omega_B_est", 3), ("w_ext_C", 6)):
+                           ("rpy_WB_est", 3), ("omega_B_est", 3), ("w_ext_C", 6),
+                           ("w_legs_des", 6)):
             self.DeclareVectorInputPort(name, size)
         # [F (12); the failures so far (1)], updated at the QP's rate.
         self._state = self.DeclareDiscreteState(NUM_JOINTS + 1)
@@ -275,7 +278,8 @@ class BalanceQpController(WitnessFreeLeafSystem):
         R_error = R.T if self._R_d is None else self._R_d @ R.T
         angular = g.kp_angular * rotation_log(R_error) - g.kd_angular * omega_W
         moment = R @ self._inertia_B @ R.T @ angular
-        W = np.concatenate([force - push[:3], moment - push[3:]])
+        W = (np.concatenate([force - push[:3], moment - push[3:]])
+             + self.GetInputPort("w_legs_des").Eval(context))
         x_foot = self.GetInputPort("x_foot").Eval(context).reshape(NUM_LEGS, 3)
         p_CF = contact_points_C(self._p_BH, x_foot, p_BC, self._foot_bottom, R)
         return W, (flat_grasp_matrix(p_CF) if self._R_WC is None

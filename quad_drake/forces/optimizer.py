@@ -179,6 +179,7 @@ def stance_wrench_context(wrench: DesiredWrench, nominal, push_force_W=(0.0, 0.0
     wrench.q_input.FixValue(context, nominal.stance_joint_positions())
     wrench.x_foot_input.FixValue(context, nominal.stance_feet_H().ravel())
     wrench.a_WB_input.FixValue(context, np.zeros(3))
+    wrench.w_legs_input.FixValue(context, np.zeros(6))
     if wrench.HasInputPort("f_ext_W"):
         wrench.f_ext_input.FixValue(context, push_force_W)
     elif wrench.HasInputPort("w_ext_C"):

@@ -14,7 +14,7 @@ from pydrake.systems.framework import ValueProducer
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.statics import flat_grasp_matrix, grasp_matrix
 from quad_drake.control.kernels import foot_positions
-from quad_drake.control.kinematics import POSITION_TABLE
+from quad_drake.control.kinematics import POSITION_TABLE, foot_position
 from quad_drake.conventions import LEG_SIDES, NUM_JOINTS, NUM_LEGS
 from quad_drake.leg_chain import leg_kinematics
 from quad_drake.control.nominal_model import NominalModel
@@ -40,6 +40,11 @@ class NominalCom:
                 else nominal.leg_masses().sum(axis=1) @ p_BH)
         self._fixed_moment = legs + nominal.trunk_mass * np.asarray(nominal.trunk_com_B, float)
         self._total_mass = nominal.total_mass()
+        # Each link's CoM as the kinematics sees it (``NominalModel.com_scales``).
+        scales, self._link_residuals = nominal.com_scales()
+        self._link_lengths = nominal.theta()[:, None, :] * scales
+        self._p_BH = p_BH
+        self.link_masses = nominal.leg_masses()
 
     def __call__(self, q) -> np.ndarray:
         q = np.asarray(q, dtype=float).reshape(NUM_JOINTS)
@@ -47,6 +52,23 @@ class NominalCom:
         if self._off_axis is not None:
             legs = legs + leg_kinematics(q, self._off_axis)[0].sum(axis=0)
         return (self._fixed_moment + legs) / self._total_mass
+
+    def link_positions(self, q) -> np.ndarray:
+        """Each leg link's CoM in B (n, 4, 3, 3) (m; legs, links ab/ad,
+        thigh, shank) at the leg joint angles q (n, 12) (rad)."""
+        q = np.asarray(q, dtype=float).reshape(-1, NUM_JOINTS)
+        n = len(q)
+        rows = q.reshape(-1, 3)
+        out = np.empty((n, NUM_LEGS, 3, 3))
+        for k in range(3):
+            out[:, :, k] = self._p_BH + foot_position(
+                rows, np.tile(self._link_lengths[:, k], (n, 1)),
+                np.tile(LEG_SIDES, n)).reshape(n, NUM_LEGS, 3)
+            if np.any(self._link_residuals[:, k]):
+                offsets = np.zeros((NUM_LEGS, 4, 3))
+                offsets[:, k + 1] = self._link_residuals[:, k]
+                out[:, :, k] += [leg_kinematics(q_i, offsets)[0] for q_i in q]
+        return out
 
 
 def contact_points_C(p_BH, x_foot, p_BC, foot_bottom, R_WB=None) -> np.ndarray:
@@ -65,7 +87,8 @@ PUSH_KNOWLEDGE = ("measured", "estimated", "unknown")
 
 class DesiredWrench(WitnessFreeLeafSystem):
     """W = m a_d − (gravity wrench + push wrench) about the nominal CoM C,
-    with m the nominal mass and a_d the trunk's planned acceleration.
+    with m the nominal mass and a_d the trunk's planned acceleration, plus
+    the swinging legs' planned momentum rate.
 
     What the push wrench is depends on ``push_knowledge``: ``measured`` (the
     paper's assumption) takes the force from a sensor at the push's point
@@ -76,6 +99,9 @@ class DesiredWrench(WitnessFreeLeafSystem):
       q (rad): measured joint positions (12).
       x_foot (m): measured foot centres in the hip frames (12).
       a_WB_des (m/s²): the trunk's planned acceleration (3), the motion's.
+      w_legs_des: the rate of the legs' planned momentum beyond the
+        trunk's acceleration, [force (N); moment about C (N·m)] (the
+        motion's; zero but for the crawl), added to W.
       rpy_WB_est (rad, ``attitude_source`` imu only): the trunk estimate's
         roll and pitch (``BeliefAttitude``).
       f_ext_W (N, measured only): the measured push force at ``p_BQ``.
@@ -139,9 +165,12 @@ class DesiredWrench(WitnessFreeLeafSystem):
             "w_ext_C", 6, lambda context, output: output.SetFromVector(
                 self._push_cache.Eval(context)),
             prerequisites_of_calc={self._push_cache.ticket()})
+        # The legs' planned momentum rate: what the feet supply to swing the
+        # legs, beyond m a_d.
+        self.w_legs_input = self.DeclareVectorInputPort("w_legs_des", 6)
         self.W_output = self.DeclareVectorOutputPort(
-            "W", 6, self._calc_W, prerequisites_of_calc={self._push_cache.ticket(),
-                                                          self.a_WB_input.ticket()})
+            "W", 6, self._calc_W, prerequisites_of_calc={
+                self._push_cache.ticket(), self.a_WB_input.ticket(), self.w_legs_input.ticket()})
         self.G_output = self.DeclareVectorOutputPort(
             "G", 6 * NUM_JOINTS, self._calc_G, prerequisites_of_calc=geometry)
         self.p_CF_output = self.DeclareVectorOutputPort(
@@ -178,7 +207,8 @@ class DesiredWrench(WitnessFreeLeafSystem):
     def _calc_W(self, context, output):
         w_ext = self._push_cache.Eval(context)
         force = self._mass * self.a_WB_input.Eval(context) - self._weight - w_ext[:3]
-        output.SetFromVector(np.concatenate([force, -w_ext[3:]]))
+        output.SetFromVector(np.concatenate([force, -w_ext[3:]])
+                             + self.w_legs_input.Eval(context))
 
     def _calc_G(self, context, output):
         output.SetFromVector(self._geometry_cache.Eval(context)[1].ravel())

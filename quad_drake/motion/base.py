@@ -11,7 +11,7 @@ from quad_drake.conventions import NUM_JOINTS, NUM_LEGS
 
 # The output ports of every motion, which a diagram hands on by name.
 MOTION_PORTS = ("x_des", "contact_planned", "load_planned", "a_WB_des", "p_WB_des",
-                "v_WB_des", "yaw_WB_des")
+                "v_WB_des", "yaw_WB_des", "w_legs_des")
 
 
 def motion_signals(motion) -> dict:
@@ -44,6 +44,10 @@ class MotionSample:
     v_WB: np.ndarray
     # Its planned yaw (rad) and yaw rate (rad/s) (2); zero but for a turn.
     yaw_WB: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    # The rate of the legs' planned momentum beyond the trunk's
+    # acceleration, [force (N); moment about the CoM (N·m)] in the world
+    # (6); zero but for the crawl.
+    w_legs: np.ndarray = field(default_factory=lambda: np.zeros(6))
 
 
 class MotionSource(WitnessFreeLeafSystem):
@@ -57,6 +61,8 @@ class MotionSource(WitnessFreeLeafSystem):
       p_WB_des (m, 3): the trunk's planned position.
       v_WB_des (m/s, 3): the trunk's planned velocity.
       yaw_WB_des (2): the trunk's planned yaw (rad) and yaw rate (rad/s).
+      w_legs_des (6): the rate of the legs' planned momentum beyond the
+        trunk's acceleration, [force (N); moment about the CoM (N·m)].
 
     A motion that does not change with time (``time_varying`` false) is
     evaluated once, not at every step. A motion with feedback declares its
@@ -81,7 +87,8 @@ class MotionSource(WitnessFreeLeafSystem):
                                   ("a_WB_des", 3, "a_WB"),
                                   ("p_WB_des", 3, "p_WB"),
                                   ("v_WB_des", 3, "v_WB"),
-                                  ("yaw_WB_des", 2, "yaw_WB")):
+                                  ("yaw_WB_des", 2, "yaw_WB"),
+                                  ("w_legs_des", 6, "w_legs")):
             self.DeclareVectorOutputPort(
                 name, size, lambda context, output, field=field: output.SetFromVector(
                     getattr(self._sample.Eval(context), field)),

@@ -24,12 +24,14 @@ which take the CoM's projection along gravity).
   ground between them by ``step_height``.
 * The trunk's horizontal path is a quadratic program on a 20 ms grid: least
   acceleration and least lag behind x_nom, subject to the whole robot's
-  (nominal) CoM lying inside the support triangle of the three other feet
-  by ``stability_margin`` from ``load_ramp`` before each lift-off until
-  touchdown — the trunk shifts in the four-leg phase before each swing, as
-  free_gait's ``supportMargin`` asks. The CoM of the legs is included
-  (each leg is 12 % of the robot's mass and swings 0.5 m), by fixed-point
-  iteration through the legs' inverse kinematics.
+  (nominal) CoM and its ZMP lying inside the support triangle of the three
+  other feet by ``stability_margin`` from ``load_ramp`` before each
+  lift-off until touchdown — the trunk shifts in the four-leg phase before
+  each swing, as free_gait's ``supportMargin`` asks. The legs are included
+  (each is 12 % of the paper robot's mass and swings 0.5 m; the ZMP with
+  their planned motion and their links' spin), by fixed-point iteration
+  through the legs' inverse kinematics; the force problem's wrench adds
+  their planned momentum rate (``MotionSample.w_legs``).
 * A swing foot moves from lift-off to touchdown along a quintic (zero
   velocity and acceleration at both ends) and rises by
   step_height · 64 τ³(1 − τ)³.
@@ -49,7 +51,7 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from quad_drake.control.kinematics import foot_jacobian, foot_position
 from quad_drake.control.nominal_model import NominalModel
-from quad_drake.conventions import LEG_NAMES, LEG_SIDES, NUM_LEGS
+from quad_drake.conventions import GRAVITY, LEG_NAMES, LEG_SIDES, NUM_LEGS
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.leg_chain import foot_turn
 from quad_drake.motion.base import MotionSample, MotionSource
@@ -63,6 +65,9 @@ LEG_ORDER = tuple(LEG_NAMES.index(name) for name in ("RL", "FL", "RR", "FR"))
 # fixed point of the legs' CoM not iterated to the end.
 GRID_STEP = 0.02
 MARGIN_BUFFER = 0.005
+# The legs' momentum rate's grid (s): a swing's quintic changes its
+# acceleration over a tenth of the swing, 50 ms at the fastest crawls.
+LEGS_GRID_STEP = 0.01
 # The path program's weights on the lag behind x_nom and the lateral
 # excursion, (m/s²)² per m², relative to the squared acceleration.
 # Chosen among five pairs (docs/results.md): a heavier lag weight sways the
@@ -99,8 +104,8 @@ class Crawl:
     step_length: float | None = None
     # Swing foot's rise above the ground (m); 0.1.
     step_height: float | None = None
-    # The CoM's least distance inside the support triangle (m); 0.08 (at
-    # 0.05 the paper robot's third support foot briefly lifts: `crawl`).
+    # The least distance of the CoM and of the ZMP inside the support
+    # triangle (m); 0.08.
     stability_margin: float | None = None
     # Cycles of walking (the trunk advances step_length per cycle).
     cycles: int = 3
@@ -198,6 +203,19 @@ def smoothstep(s):
     return s * s * (3.0 - 2.0 * s)
 
 
+def _inertia_matrix(six):
+    """The 3 × 3 inertia of (Ixx, Iyy, Izz, Ixy, Ixz, Iyz) (kg·m²)."""
+    xx, yy, zz, xy, xz, yz = six
+    return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+
+
+def _second_difference(x, dt):
+    """(x[i-1] − 2 x[i] + x[i+1]) / dt² along the first axis, zero at both ends."""
+    out = np.zeros_like(x)
+    out[1:-1] = (x[:-2] - 2.0 * x[1:-1] + x[2:]) / dt**2
+    return out
+
+
 def _quintic(tau):
     """(s, ds/dτ, d²s/dτ²) of 10τ³ − 15τ⁴ + 6τ⁵."""
     return (tau**3 * (10 - 15 * tau + 6 * tau**2), 30 * tau**2 * (1 - tau)**2,
@@ -248,6 +266,8 @@ class CrawlPlan:
         # at the stance height.
         self._stance_P = self._p_BH + nominal.stance_feet_H() + [0.0, 0.0, self._height]
         self._com = NominalCom(nominal)
+        self._link_inertias = np.array([[_inertia_matrix(i) for i in leg]
+                                        for leg in nominal.leg_inertias()])
         self._plan(T)
         # Off the world's plane z = 0 (a slope planned in its own frame too)
         # the feet's rolling and the search's recentring are on by default.
@@ -273,6 +293,7 @@ class CrawlPlan:
                               else RECENTRE_TIME * Similarity.of(
                                   nominal.description).factor((0, 0, 1))
                               if on_terrain else np.inf)
+        self._legs_wrench = self._plan_legs_wrench()
 
     # -- the schedule --------------------------------------------------------
 
@@ -458,6 +479,73 @@ class CrawlPlan:
             return coms[:, :2]
         return coms[:, :2] - (p_PB3[:, 2] + coms[:, 2])[:, None] * self._slant
 
+    def _bodies(self, times, p_PB3):
+        """The trunk and the twelve leg links as point masses at their
+        nominal CoMs: the masses (13,) (kg), the positions relative to the
+        trunk origin (n, 13, 3) (m), and the links' spin angular momentum
+        about their own CoMs summed (n, 3) (kg·m²/s, by differences on the
+        grid), with the trunk origin at p_PB3 (n, 3) in P and the feet as
+        planned (joint angles by the nominal lengths)."""
+        feet = np.array([self.feet_P(t)[0] for t in times])
+        x_H = feet - p_PB3[:, None, :] - self._p_BH[None]
+        self._check_reach(x_H)
+        q = self._leg_joint_angles(
+            x_H, np.tile(self._nominal.stance_joint_positions(), (len(times), 1)))
+        links = self._com.link_positions(q).reshape(len(times), -1, 3)
+        trunk = np.broadcast_to(np.asarray(self._nominal.trunk_com_B, float), (len(times), 1, 3))
+        return (np.append(self._nominal.trunk_mass, self._com.link_masses.ravel()),
+                np.concatenate([trunk, links], axis=1), self._spin(times, q))
+
+    def _spin(self, times, q):
+        """Σ I_k ω_k over every leg link (n, 3) (kg·m²/s): the ab/ad link
+        turns by q1 about x, the thigh and the shank then by q2 and q2 + q3
+        about the turned y, each link's nominal inertia turned with it."""
+        q = q.reshape(len(times), NUM_LEGS, 3)
+        q_dot = np.gradient(q, times, axis=0)
+        inertias = self._link_inertias
+        total = np.zeros((len(times), 3))
+        for leg in range(NUM_LEGS):
+            q1, q2, q3 = q[:, leg, 0], q[:, leg, 1], q[:, leg, 2]
+            c1, s1 = np.cos(q1), np.sin(q1)
+            R_x = np.zeros((len(times), 3, 3))
+            R_x[:, 0, 0], R_x[:, 1, 1], R_x[:, 1, 2], R_x[:, 2, 1], R_x[:, 2, 2] = 1, c1, -s1, s1, c1
+            axis_y = np.stack([np.zeros_like(q1), c1, s1], axis=1)
+            for k, (angle, rate) in enumerate(((0.0 * q1, 0.0 * q1),
+                                               (q2, q_dot[:, leg, 1]),
+                                               (q2 + q3, q_dot[:, leg, 1] + q_dot[:, leg, 2]))):
+                c, s_ = np.cos(angle), np.sin(angle)
+                R_y = np.zeros((len(times), 3, 3))
+                R_y[:, 0, 0], R_y[:, 0, 2], R_y[:, 1, 1], R_y[:, 2, 0], R_y[:, 2, 2] = c, s_, 1, -s_, c
+                R = R_x @ R_y
+                omega = q_dot[:, leg, 0, None] * [1.0, 0.0, 0.0] + rate[:, None] * axis_y
+                total += np.einsum("nij,jk,nlk,nl->ni", R, inertias[leg, k], R, omega)
+        return total
+
+    def _zmp_terms(self, times, p_PB):
+        """(o (n, 2), s (n, 2), k (n,)): the CoM's projection along gravity
+        onto the plane z = 0 of P at p + o (``_com_offsets``), and the ZMP on it at
+        p + s − k p̈ for the trunk origin's horizontal path p (n, 2) on the
+        grid ``times``: the ZMP of the point masses (``_bodies``),
+        (Σ m (x (z̈ + g) − z ẍ) ∓ L̇_spin) / Σ m (z̈ + g) (L̇_y for x, L̇_x for
+        y), with the legs' motion and the trunk's height as planned around
+        ``p_PB`` and the static part taken along gravity where P leans
+        (``_slant``)."""
+        p_PB3 = np.column_stack([p_PB, [self._z(t)[0] for t in times]])
+        masses, r, spin = self._bodies(times, p_PB3)
+        spin_rate = np.gradient(spin, times, axis=0)
+        z = p_PB3[:, 2, None] + r[:, :, 2]
+        z_ddot = _second_difference(z, GRID_STEP) + GRAVITY
+        total = z_ddot @ masses
+        s = (np.einsum("b,nbi,nb->ni", masses, r[:, :, :2], z_ddot)
+             - np.einsum("b,nb,nbi->ni", masses, z, _second_difference(r[:, :, :2], GRID_STEP))
+             + np.column_stack([-spin_rate[:, 1], spin_rate[:, 0]]))
+        s /= total[:, None]
+        offsets = np.einsum("b,nbi->ni", masses, r[:, :, :2]) / masses.sum()
+        if self._slant is not None:
+            lean = (z @ masses / masses.sum())[:, None] * self._slant
+            offsets, s = offsets - lean, s - lean
+        return offsets, s, (z @ masses) / total
+
     def _grid(self):
         t0, t1 = self.config.start_time, self.end_time
         return np.linspace(t0, t1, int(np.ceil((t1 - t0) / GRID_STEP)) + 1)
@@ -511,15 +599,16 @@ class CrawlPlan:
                 feet, _ = self.footholds_at(times[i])
                 others = [leg for leg in range(NUM_LEGS) if leg != step.leg]
                 windows.append((i, feet[others, :2]))
-        # The legs' CoM offset depends on the path: a fixed point, from none.
-        offsets = np.zeros((count, 2))
+        # The ZMP's offset from the trunk origin depends on the path through
+        # the legs' joint angles: a fixed point, from none.
+        offsets, shift, k = np.zeros((count, 2)), np.zeros((count, 2)), np.zeros(count)
         for _ in range(3):
-            path = self._solve_path(times, x_nom, windows, offsets)
-            offsets = self._com_offsets(times, path)
+            path = self._solve_path(times, x_nom, windows, offsets, shift, k)
+            offsets, shift, k = self._zmp_terms(times, path)
         return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
             times, path.T, np.zeros(2), np.zeros(2))
 
-    def _solve_path(self, times, x_nom, windows, offsets):
+    def _solve_path(self, times, x_nom, windows, offsets, shift, k):
         n = len(times)
         prog = MathematicalProgram()
         p = prog.NewContinuousVariables(n, 2, "p")
@@ -537,17 +626,30 @@ class CrawlPlan:
             for axis in range(2):
                 prog.AddBoundingBoxConstraint(value[axis], value[axis], p[rows, axis])
         margin = self.config.stability_margin + MARGIN_BUFFER
+        # The CoM p + o inside (the crawl stays statically stable), and the
+        # ZMP p + s − k p̈ (``_zmp_terms``) too: a CoM inside by the margin
+        # tips the robot over the edge when the trunk accelerates toward it
+        # or a swinging leg's momentum changes.
         for i, triangle in windows:
+            if 0 < i < n - 1:
+                c = k[i] / GRID_STEP**2
+                rows, weights = p[i - 1:i + 2], np.array([-c, 1.0 + 2.0 * c, -c])
+            else:
+                rows, weights = p[i:i + 1], np.ones(1)
             for a, normal in _inward_edges(triangle):
                 # normal · (p_i + o_i − a) ≥ margin
                 prog.AddLinearConstraint(
                     normal.reshape(1, 2), [margin + normal @ (a - offsets[i])], [np.inf],
                     p[i])
+                # normal · (p_i − k_i p̈_i + s_i − a) ≥ margin
+                prog.AddLinearConstraint(
+                    np.outer(weights, normal).reshape(1, -1),
+                    [margin + normal @ (a - shift[i])], [np.inf], rows.ravel())
         result = ClarabelSolver().Solve(prog)
         if not result.is_success():
             raise ValueError(
-                "crawl: no trunk path keeps the CoM inside the support triangles by "
-                f"stability_margin = {self.config.stability_margin} m; lower it, or "
+                "crawl: no trunk path keeps the CoM and the ZMP inside the support "
+                f"triangles by stability_margin = {self.config.stability_margin} m; lower it, or "
                 "lengthen the cycle (step_length / forward_speed)")
         return result.GetSolution(p)
 
@@ -585,6 +687,38 @@ class CrawlPlan:
         rate = (traj.EvalDerivative(t, 1)[:, 0].reshape(NUM_LEGS, 3)
                 if traj.start_time() < t < traj.end_time() else np.zeros((NUM_LEGS, 3)))
         return traj.value(t)[:, 0].reshape(NUM_LEGS, 3), rate
+
+    def _plan_legs_wrench(self):
+        """The rate of the legs' planned momentum beyond the trunk's
+        acceleration, [force; moment about the CoM] (N, N·m) in P, as a
+        trajectory: the trunk and each leg a point mass at its nominal CoM
+        (with the links' spin, ``_spin``),
+        the joint angles from the planned feet by the nominal lengths, the
+        accelerations by second differences on a ``LEGS_GRID_STEP`` grid.
+        A swing's start lifts its leg and its end stops it: the stance
+        feet must supply both, and a force problem that does not plan for
+        them rocks the trunk about the support triangle's edge."""
+        c, dt = self.config, LEGS_GRID_STEP
+        times = np.arange(c.start_time - dt, self.end_time + 1.5 * dt, dt)
+        p_B = np.array([self.trunk_P(t)[0] for t in times])
+        masses, r, spin = self._bodies(times, p_B)
+        bodies = p_B[:, None, :] + r
+        force = np.einsum("l,nli->ni", masses[1:], _second_difference(r[:, 1:], dt))
+        com = np.einsum("b,nbi->ni", masses, bodies) / masses.sum()
+        moment = (np.einsum("b,nbi->ni", masses,
+                            np.cross(bodies - com[:, None, :], _second_difference(bodies, dt)))
+                  + np.gradient(spin, times, axis=0))
+        return PiecewisePolynomial.FirstOrderHold(times, np.hstack([force, moment]).T)
+
+    def legs_wrench(self, t) -> np.ndarray:
+        """``_plan_legs_wrench`` at t, in the world (6); zero outside the walk."""
+        traj = self._legs_wrench
+        if not traj.start_time() <= t <= traj.end_time():
+            return np.zeros(6)
+        w = traj.value(t)[:, 0]
+        if self._R_WP is not None:
+            w = np.concatenate([self._R_WP @ w[:3], self._R_WP @ w[3:]])
+        return w
 
     # -- evaluation ----------------------------------------------------------
 
@@ -659,7 +793,7 @@ class CrawlPlan:
             # The trunk's path in the world (P's origin is the world's).
             p_B, v_B, a_B = self._R_WP @ p_B, self._R_WP @ v_B, self._R_WP @ a_B
         return MotionSample(x=x, xdot=xdot, xddot=xddot, contact=contact, load=self.load(t),
-                            a_WB=a_B, p_WB=p_B, v_WB=v_B)
+                            a_WB=a_B, p_WB=p_B, v_WB=v_B, w_legs=self.legs_wrench(t))
 
 
 def _inward_edges(triangle):

@@ -75,7 +75,7 @@ def test_the_planned_com_is_inside_every_three_leg_support_by_the_margin(plan):
 
 def test_the_planned_zmp_is_inside_every_three_leg_support_by_the_margin():
     # A fast swing (0.51 s; the swinging leg alone moves the ZMP by up to
-    # 9 cm): the ZMP of the legs' planned motion, from Drake's momentum
+    # 14 cm): the ZMP of the legs' planned motion, from Drake's momentum
     # below, and the trunk's path, on the path's grid within each window.
     config = Crawl(forward_speed=0.104, step_length=0.397, duty_factor=0.867,
                    load_ramp=0.131, cycles=1, stability_margin=0.08).for_robot(

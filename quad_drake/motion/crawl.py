@@ -464,17 +464,23 @@ class CrawlPlan:
                 f"{x_H[..., 2].max():+.2f} m from the hip height); shorten step_length "
                 f"or step_height")
 
+    def _planned_joint_angles(self, times, p_PB3):
+        """The leg joint angles (n, 12) that put the feet where planned at
+        ``times`` with the trunk origin at p_PB3 (n, 3) in P, by the nominal
+        lengths; raises ValueError for a foot out of reach."""
+        feet = np.array([self.feet_P(t)[0] for t in times])
+        x_H = feet - p_PB3[:, None, :] - self._p_BH[None]
+        self._check_reach(x_H)
+        q0 = np.tile(self._nominal.stance_joint_positions(), (len(times), 1))
+        return self._leg_joint_angles(x_H, q0)
+
     def _com_offsets(self, times, p_PB):
         """The offset from the trunk origin (n, 2) of the nominal CoM's
         projection along gravity onto the plane z = 0 of P (its horizontal
         offset where P is level), with the trunk at p_PB (n, 2) and the feet
         as planned."""
-        feet = np.array([self.feet_P(t)[0] for t in times])
         p_PB3 = np.column_stack([p_PB, [self._z(t)[0] for t in times]])
-        x_H = feet - p_PB3[:, None, :] - self._p_BH[None]
-        self._check_reach(x_H)
-        q0 = np.tile(self._nominal.stance_joint_positions(), (len(times), 1))
-        coms = np.array([self._com(q_i) for q_i in self._leg_joint_angles(x_H, q0)])
+        coms = np.array([self._com(q_i) for q_i in self._planned_joint_angles(times, p_PB3)])
         if self._slant is None:
             return coms[:, :2]
         return coms[:, :2] - (p_PB3[:, 2] + coms[:, 2])[:, None] * self._slant
@@ -485,12 +491,8 @@ class CrawlPlan:
         trunk origin (n, 13, 3) (m), and the links' spin angular momentum
         about their own CoMs summed (n, 3) (kg·m²/s, by differences on the
         grid), with the trunk origin at p_PB3 (n, 3) in P and the feet as
-        planned (joint angles by the nominal lengths)."""
-        feet = np.array([self.feet_P(t)[0] for t in times])
-        x_H = feet - p_PB3[:, None, :] - self._p_BH[None]
-        self._check_reach(x_H)
-        q = self._leg_joint_angles(
-            x_H, np.tile(self._nominal.stance_joint_positions(), (len(times), 1)))
+        planned (``_planned_joint_angles``)."""
+        q = self._planned_joint_angles(times, p_PB3)
         links = self._com.link_positions(q).reshape(len(times), -1, 3)
         trunk = np.broadcast_to(np.asarray(self._nominal.trunk_com_B, float), (len(times), 1, 3))
         return (np.append(self._nominal.trunk_mass, self._com.link_masses.ravel()),
@@ -509,7 +511,6 @@ class CrawlPlan:
             c1, s1 = np.cos(q1), np.sin(q1)
             R_x = np.zeros((len(times), 3, 3))
             R_x[:, 0, 0], R_x[:, 1, 1], R_x[:, 1, 2], R_x[:, 2, 1], R_x[:, 2, 2] = 1, c1, -s1, s1, c1
-            axis_y = np.stack([np.zeros_like(q1), c1, s1], axis=1)
             for k, (angle, rate) in enumerate(((0.0 * q1, 0.0 * q1),
                                                (q2, q_dot[:, leg, 1]),
                                                (q2 + q3, q_dot[:, leg, 1] + q_dot[:, leg, 2]))):
@@ -517,7 +518,7 @@ class CrawlPlan:
                 R_y = np.zeros((len(times), 3, 3))
                 R_y[:, 0, 0], R_y[:, 0, 2], R_y[:, 1, 1], R_y[:, 2, 0], R_y[:, 2, 2] = c, s_, 1, -s_, c
                 R = R_x @ R_y
-                omega = q_dot[:, leg, 0, None] * [1.0, 0.0, 0.0] + rate[:, None] * axis_y
+                omega = foot_turn(q1, q_dot[:, leg, 0], rate)
                 total += np.einsum("nij,jk,nlk,nl->ni", R, inertias[leg, k], R, omega)
         return total
 

@@ -8,8 +8,8 @@ base:
     {duration: 9.0, motion: !Crawl {cycles: 1},
      terrain: !Slope {angle_deg: 0.0, heading_deg: 0.0}}
 random:
-  samples: 300
-  seed: 0
+  samples: 600
+  seed: 1
   skip_invalid: true
   paths:
     motion.forward_speed: {uniform: [0.0268, 0.0537]}

@@ -92,7 +92,8 @@ class Crawl:
     SCALED = {"forward_speed": (0.1, (0, 1, -1)), "step_length": (0.5, (0, 1, 0)),
               "step_height": (0.1, (0, 1, 0)), "stability_margin": (0.08, (0, 1, 0)),
               "load_ramp": (0.15, (0, 0, 1)), "search_speed": (0.05, (0, 1, -1)),
-              "search_depth": (0.02, (0, 1, 0)), "edge_margin": (0.05, (0, 1, 0))}
+              "search_depth": (0.02, (0, 1, 0)), "edge_margin": (0.05, (0, 1, 0)),
+              "min_swing_time": (0.5, (0, 0, 1)), "min_crossing_time": (0.35, (0, 0, 1))}
 
     # Average forward speed of the trunk while walking (m/s); 0.1.
     forward_speed: float | None = None
@@ -137,9 +138,18 @@ class Crawl:
     # and the trunk keeps to its path; false: the plan holds the centres
     # still, and the trunk runs ahead of its path by the rolling (≈ 3 % of
     # the distance for the paper robot, 6 cm up three steps).
-    foot_rolling: bool | None = None
     # Unset, both corrections are on off the plane z = 0 (recentring over
     # 0.3 s) and off on it, where the crawl's results stay as they were.
+    foot_rolling: bool | None = None
+    # The gait's measured envelope (docs/results.md, "The crawl's own
+    # fields"): the shortest swing, (1 − duty_factor) · cycle, and the
+    # shortest four-leg phase the trunk crosses between the sides in,
+    # ``CrawlPlan.phases``' long one, that the crawl is held to (s); 0.5 and
+    # 0.35. Faster, a foot touching down early or late with the trunk
+    # moving fast tips the robot off its three feet; validation refuses a
+    # crawl outside them with the values that would fit (0: unchecked).
+    min_swing_time: float | None = None
+    min_crossing_time: float | None = None
 
     def validate(self):
         """Raises ValueError naming the first unusable field (unset fields
@@ -149,6 +159,11 @@ class Crawl:
             value = getattr(self, name)
             if value is not None and not (np.isfinite(value) and value > 0):
                 raise ValueError(f"{name}: must be a finite number > 0, got {value}")
+        for name in ("min_swing_time", "min_crossing_time"):
+            value = getattr(self, name)
+            if value is not None and not (np.isfinite(value) and value >= 0):
+                raise ValueError(f"{name}: must be a finite number >= 0 (0: unchecked), "
+                                 f"got {value}")
         if self.search_recentre_time is not None and not self.search_recentre_time > 0:
             raise ValueError(f"search_recentre_time: must be > 0 (.inf: never), got "
                              f"{self.search_recentre_time}")
@@ -169,7 +184,33 @@ class Crawl:
                     f"load_ramp: four times it ({4 * self.load_ramp:g} s) must fit in the "
                     f"four-leg phases of a half cycle, (duty_factor − 0.75) · 2 · cycle = "
                     f"{four_leg:g} s")
+            self._check_envelope()
         return self
+
+    def _check_envelope(self):
+        """The swing and the crossing phase against ``min_swing_time`` and
+        ``min_crossing_time`` (once set): a ValueError naming the fields,
+        with the speed, duty factor or step length (and load ramp) that fit."""
+        v, L, D, r = self.forward_speed, self.step_length, self.duty_factor, self.load_ramp
+        T = self.cycle_time()
+        if self.min_swing_time is not None and (1 - D) * T < self.min_swing_time:
+            need = self.min_swing_time
+            raise ValueError(
+                f"forward_speed, step_length, duty_factor: the swing (1 − duty_factor) · "
+                f"step_length / forward_speed = {(1 - D) * T:.3g} s is shorter than "
+                f"min_swing_time = {need:.3g} s, faster than the crawl holds its support; "
+                f"forward_speed <= {(1 - D) * L / need:.4g}, duty_factor <= "
+                f"{1 - need * v / L:.4g} or step_length >= {need * v / (1 - D):.4g} fits")
+        crossing = (4 * D - 3) * T / 2 - 2 * r
+        if self.min_crossing_time is not None and crossing < self.min_crossing_time:
+            need = self.min_crossing_time
+            raise ValueError(
+                f"forward_speed, step_length, duty_factor, load_ramp: the four-leg phase "
+                f"the trunk crosses in, (4 duty_factor − 3) · cycle / 2 − 2 load_ramp = "
+                f"{crossing:.3g} s, is shorter than min_crossing_time = {need:.3g} s; "
+                f"forward_speed <= {(4 * D - 3) * L / (2 * (need + 2 * r)):.4g}, duty_factor >= "
+                f"{(3 + 2 * v * (need + 2 * r) / L) / 4:.4g} or load_ramp <= "
+                f"{max(0.0, ((4 * D - 3) * T / 2 - need) / 2):.4g} fits")
 
     def for_robot(self, description) -> "Crawl":
         """This crawl with its unset fields scaled to ``description``'s robot, checked."""

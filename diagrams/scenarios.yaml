@@ -748,6 +748,11 @@ erd_laikago_stand_push:
   robot: {model: erd_laikago}
   disturbance: {amplitude: 10.2, frequency: 1.0}
 
+erd_solo12_stand_push:
+  <<: *erd_stand_push
+  robot: {model: erd_solo12}
+  disturbance: {amplitude: 1.0, frequency: 1.0}
+
 # The A1's published file has no rotors (its lightest leg inertia 4.1e-3
 # kg·m², the shipped A1's 1.4e-2): at a 1 ms step its ab/ad mode under the
 # rule's gains diverges within 0.05 s; at 0.5 ms it stands
@@ -785,6 +790,10 @@ erd_laikago_crawl:
   <<: *erd_crawl
   robot: {model: erd_laikago}
   motion: !Crawl {stability_margin: 0.03}
+
+erd_solo12_crawl:
+  <<: *erd_crawl
+  robot: {model: erd_solo12}
 
 erd_a1_crawl:
   <<: *erd_crawl

@@ -2,6 +2,7 @@
 load weights, the load-bounded force problem, and one cycle in closed loop."""
 
 import dataclasses
+import re
 import subprocess
 import sys
 
@@ -19,6 +20,7 @@ from quad_drake.forces.distribution import ForceDistributionProblem, ReferenceSo
 from quad_drake.forces.network import network_simulator, weighted_cost
 from quad_drake.forces.wrench import NominalCom
 from quad_drake.motion.crawl import LEG_ORDER, Crawl, CrawlPlan
+from quad_drake.robot.similarity import Similarity
 from quad_drake.simulation import simulate
 from quad_drake.statics import grasp_matrix, support_margin
 
@@ -206,6 +208,66 @@ def test_an_unreachable_margin_and_bad_fields_are_clear_errors():
         Crawl(load_ramp=0.5).for_robot(NOMINAL.description)
     with pytest.raises(ValueError, match="cycles"):
         Crawl(cycles=0).validate()
+
+
+def _offered(message):
+    """{field: (low, high)} of the values a refusal offers for each field."""
+    out = {}
+    for name, sense, value in re.findall(r"(\w+) (<=|>=) ([0-9.e+-]+)", message):
+        out[name] = (0.0, float(value)) if sense == "<=" else (float(value), np.inf)
+    for name, low, high in re.findall(r"(\w+) in \[([0-9.e+-]+), ([0-9.e+-]+)\]", message):
+        out[name] = (float(low), float(high))
+    return out
+
+
+@pytest.mark.parametrize("fields, broken", [
+    # The swing (1 − 0.9) · 0.3 / 0.1 = 0.3 s, under 0.5 s.
+    (dict(forward_speed=0.1, step_length=0.3, duty_factor=0.9, load_ramp=0.1), ["swing"]),
+    # (4 · 0.8 − 3) · 5 / 2 − 0.2 = 0.3 s to cross in, under 0.35 s.
+    (dict(forward_speed=0.06, step_length=0.3, duty_factor=0.8, load_ramp=0.1),
+     ["crossing"]),
+    # Both: a 0.4 s swing, 0.2 s to cross in.
+    (dict(forward_speed=0.1, step_length=0.25, duty_factor=0.84, load_ramp=0.1),
+     ["swing", "crossing"]),
+])
+def test_a_crawl_outside_the_gaits_envelope_is_refused_with_values_that_fit(fields, broken):
+    def refusal(**changes):
+        try:
+            Crawl(**fields | changes).for_robot(NOMINAL.description)
+        except ValueError as e:
+            return str(e)
+        return None
+
+    message = refusal()
+    assert "\n" not in message
+    assert message.startswith("forward_speed, step_length, duty_factor, load_ramp:")
+    assert all(f"min_{phase}_time" in message for phase in broken)
+    offered = _offered(message)
+    # The cycle's fields always; the ramp where the swing fits.
+    assert {"forward_speed", "step_length"} <= set(offered)
+    assert ("load_ramp" in offered) == (broken == ["crossing"])
+    # Each value offered fits, alone, at its end; 1 % beyond it does not.
+    for name, (low, high) in offered.items():
+        for end, beyond in ((low, 0.99), (high, 1.01)):
+            if 0.0 < end < np.inf:
+                assert refusal(**{name: end}) is None, (name, end)
+                assert "min_" in refusal(**{name: end * beyond}), (name, end)
+    # The envelope unchecked when asked.
+    assert refusal(min_swing_time=0.0, min_crossing_time=0.0) is None
+
+
+def test_the_gaits_envelope_scales_with_the_robot():
+    # On the A1 (ℓ = 0.2) times scale by √ℓ: its 0.3 s swing is the paper
+    # robot's 0.67 s, inside the envelope.
+    a1 = named_scenario("a1_crawl").description()
+    scale = np.sqrt(Similarity.of(a1).length)
+    crawl = Crawl(forward_speed=0.05, step_length=0.1).for_robot(a1)
+    assert crawl.min_swing_time == pytest.approx(0.5 * scale)
+    assert crawl.min_crossing_time == pytest.approx(0.35 * scale)
+    assert (1 - crawl.duty_factor) * crawl.cycle_time() == pytest.approx(0.3)
+    with pytest.raises(ValueError, match="min_swing_time"):
+        Crawl(forward_speed=0.05, step_length=0.1, load_ramp=0.05).for_robot(
+            NOMINAL.description)
 
 
 @pytest.mark.parametrize("crawl, field", [

@@ -188,29 +188,45 @@ class Crawl:
         return self
 
     def _check_envelope(self):
-        """The swing and the crossing phase against ``min_swing_time`` and
-        ``min_crossing_time`` (once set): a ValueError naming the fields,
-        with the speed, duty factor or step length (and load ramp) that fit."""
+        """The swing (1 − duty_factor) T and the crossing phase (4 duty_factor
+        − 3) T / 2 − 2 load_ramp (T = step_length / forward_speed,
+        ``CrawlPlan.phases``) against ``min_swing_time`` and
+        ``min_crossing_time`` (unset: unchecked): a one-line ValueError
+        naming the fields, with each field's values that fit both, the
+        others as they are."""
         v, L, D, r = self.forward_speed, self.step_length, self.duty_factor, self.load_ramp
+        swing_min, crossing_min = self.min_swing_time or 0.0, self.min_crossing_time or 0.0
         T = self.cycle_time()
-        if self.min_swing_time is not None and (1 - D) * T < self.min_swing_time:
-            need = self.min_swing_time
-            raise ValueError(
-                f"forward_speed, step_length, duty_factor: the swing (1 − duty_factor) · "
-                f"step_length / forward_speed = {(1 - D) * T:.3g} s is shorter than "
-                f"min_swing_time = {need:.3g} s, faster than the crawl holds its support; "
-                f"forward_speed <= {(1 - D) * L / need:.4g}, duty_factor <= "
-                f"{1 - need * v / L:.4g} or step_length >= {need * v / (1 - D):.4g} fits")
-        crossing = (4 * D - 3) * T / 2 - 2 * r
-        if self.min_crossing_time is not None and crossing < self.min_crossing_time:
-            need = self.min_crossing_time
-            raise ValueError(
-                f"forward_speed, step_length, duty_factor, load_ramp: the four-leg phase "
-                f"the trunk crosses in, (4 duty_factor − 3) · cycle / 2 − 2 load_ramp = "
-                f"{crossing:.3g} s, is shorter than min_crossing_time = {need:.3g} s; "
-                f"forward_speed <= {(4 * D - 3) * L / (2 * (need + 2 * r)):.4g}, duty_factor >= "
-                f"{(3 + 2 * v * (need + 2 * r) / L) / 4:.4g} or load_ramp <= "
-                f"{max(0.0, ((4 * D - 3) * T / 2 - need) / 2):.4g} fits")
+        swing, crossing = (1 - D) * T, (4 * D - 3) * T / 2 - 2 * r
+        # A bound met to rounding fits (the values offered below are on it).
+        swing_fits = swing >= swing_min * (1 - 1e-9)
+        crossing_fits = crossing >= crossing_min * (1 - 1e-9)
+        if swing_fits and crossing_fits:
+            return
+        short = []
+        if not swing_fits:
+            short.append(f"the swing (1 − duty_factor) · step_length / forward_speed = "
+                         f"{swing:.3g} s is shorter than min_swing_time = {swing_min:.3g} s")
+        if not crossing_fits:
+            short.append(f"the four-leg phase the trunk crosses in, (4 duty_factor − 3) · "
+                         f"step_length / forward_speed / 2 − 2 load_ramp = {crossing:.3g} s, "
+                         f"is shorter than min_crossing_time = {crossing_min:.3g} s")
+        # Both phases grow with the cycle; the duty factor trades the swing
+        # for the crossing; the ramps take from the crossing alone.
+        crossing_cycles = 2 * (crossing_min + 2 * r) / (4 * D - 3)
+        fits = [f"forward_speed <= {_fit(L / max(swing_min / (1 - D), crossing_cycles), -1)}",
+                f"step_length >= {_fit(v * max(swing_min / (1 - D), crossing_cycles), 1)}"]
+        low, high = _fit((3 + 2 * v * (crossing_min + 2 * r) / L) / 4, 1), _fit(
+            1 - swing_min * v / L, -1)
+        if 0.75 < float(low) <= float(high) < 1:
+            fits.append(f"duty_factor in [{low}, {high}]")
+        ramp = (crossing + 2 * r - crossing_min) / 2
+        if swing_fits and ramp > 0:
+            fits.append(f"load_ramp <= {_fit(ramp, -1)}")
+        raise ValueError(
+            f"forward_speed, step_length, duty_factor, load_ramp: {' and '.join(short)}, "
+            f"faster than the crawl keeps its support; {', '.join(fits[:-1])} or {fits[-1]} "
+            f"fits")
 
     def for_robot(self, description) -> "Crawl":
         """This crawl with its unset fields scaled to ``description``'s robot, checked."""
@@ -221,6 +237,16 @@ class Crawl:
 
     def make_motion(self, nominal, period):
         return CrawlMotion(CrawlPlan(self, nominal), period)
+
+
+def _fit(value, direction) -> str:
+    """``value`` to four significant digits, rounded down (``direction``
+    −1, a bound from above) or up (+1), so that the number shown fits too."""
+    if value <= 0:
+        return "0"
+    scale = 10.0 ** (np.floor(np.log10(value)) - 3)
+    rounded = (np.floor if direction < 0 else np.ceil)(value / scale - direction * 1e-9)
+    return f"{rounded * scale:.4g}"
 
 
 @dataclass(frozen=True)

@@ -141,4 +141,13 @@ PUBLISHED = {
                     legs=_unitree_legs(), knees="backward"),
     "erd_laikago": Robot(model=_ERD + "laikago_description/urdf/laikago.urdf",
                          trunk="trunk", legs=_unitree_legs(), knees="backward"),
+    # Solo-12: hind legs H*, knees as its SRDF's standing pose bends them,
+    # its feet meshes (a 0.016 m wheel about the foot frame), its limits
+    # placeholders (1000 N·m): the actuator's 2.7 N·m peak (Grimminger et
+    # al., IEEE RA-L 2020).
+    "erd_solo12": Robot(
+        model=_ERD + "solo_description/robots/solo12.urdf", trunk="base_link",
+        legs={leg: [f"{hip}_HAA", f"{hip}_HFE", f"{hip}_KFE", f"{hip}_FOOT"]
+              for leg, hip in zip(LEG_NAMES, ("FL", "FR", "HL", "HR"))},
+        knees="inward", foot_radius=0.016, effort_limits=[2.7] * 12),
 }

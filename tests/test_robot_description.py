@@ -292,6 +292,20 @@ def test_a_joint_without_a_transmission_is_actuated_within_its_limit_and_a_mesh_
     np.testing.assert_allclose(d.theta, unseen_d.theta, atol=1e-12)
 
 
+def test_a_visual_colour_redefining_a_material_name_is_read(tmp_path):
+    # HyQ's way: a top-level "black" and a visual's own "black" of another
+    # alpha; Drake's parser refuses the file as it is.
+    edits = [('<link name="root"/>',
+              '<material name="black"><color rgba="0 0 0 1"/></material><link name="root"/>'),
+             ('<box size="0.6 0.2 0.12"/></geometry>',
+              '<box size="0.6 0.2 0.12"/></geometry><material name="black">'
+              '<color rgba="0 0 0 0.9"/></material>')]
+    path = unseen_urdf(tmp_path / "colours.urdf", edits)
+    d = describe(Robot(**unseen_robot_field(path)))
+    unseen_d = describe(Robot(**unseen_robot_field(unseen_urdf(tmp_path / "u.urdf"))))
+    np.testing.assert_array_equal(d.theta, unseen_d.theta)
+
+
 @pytest.mark.parametrize("edits, message", BAD_MODELS)
 def test_a_model_that_does_not_fit_is_a_one_line_error_naming_leg_and_joint(
         tmp_path, edits, message):

@@ -22,7 +22,7 @@ class Robot:
     """A quadruped of this project's leg class (docs/design.md, "Robots")."""
 
     # A shipped robot by name (paper, a1, go1), a published one (erd_a1,
-    # erd_go1, erd_go2, erd_b1, erd_laikago: example-robot-data's, by name
+    # erd_go1, erd_go2, erd_b1, erd_laikago, erd_solo12: example-robot-data's, by name
     # or by its package URL), or a model's file path or package URL
     # (package://quad_drake/... for the shipped files).
     model: str = "paper"

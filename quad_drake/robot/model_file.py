@@ -240,6 +240,7 @@ def filtered_urdf(path, robot, package_map=None):
         if filename and "://" not in filename:
             # Parsed from a string, Drake takes a mesh by URI only.
             mesh.set("filename", (path.parent / filename).resolve().as_uri())
+    _unique_materials(root)
     links = {link.get("name"): link for link in root.findall("link")}
     groups = _foot_groups(root, robot)
     feet = {link for group in groups.values() for link in group}
@@ -264,6 +265,25 @@ def filtered_urdf(path, robot, package_map=None):
         links[foot].append(_sphere_collision(f"{foot}_sphere", robot.foot_radius))
     _add_actuators(root, robot)
     return root
+
+
+def _unique_materials(root):
+    """Renames each visual's material that defines a colour under a name
+    already defined (HyQ's file redefines "black"; Drake's parser refuses
+    it): the visuals keep their own colours."""
+    defined = {material.get("name") for material in root.findall("material")}
+    for visual in root.iter("visual"):
+        material = visual.find("material")
+        if material is None or material.find("color") is None and material.find(
+                "texture") is None:
+            continue
+        name, k = material.get("name"), 1
+        if name in defined:
+            while f"{name}_{k}" in defined:
+                k += 1
+            name = f"{name}_{k}"
+            material.set("name", name)
+        defined.add(name)
 
 
 # The mesh formats Drake's point contact takes (as convex hulls).

@@ -753,6 +753,21 @@ erd_solo12_stand_push:
   robot: {model: erd_solo12}
   disturbance: {amplitude: 1.0, frequency: 1.0}
 
+erd_anymal_b_stand_push:
+  <<: *erd_stand_push
+  robot: {model: erd_anymal_b}
+  disturbance: {amplitude: 12.2, frequency: 1.0}
+
+erd_anymal_c_stand_push:
+  <<: *erd_stand_push
+  robot: {model: erd_anymal_c}
+  disturbance: {amplitude: 20.9, frequency: 1.0}
+
+erd_hyq_stand_push:
+  <<: *erd_stand_push
+  robot: {model: erd_hyq}
+  disturbance: {amplitude: 34.7, frequency: 1.0}
+
 # The A1's published file has no rotors (its lightest leg inertia 4.1e-3
 # kg·m², the shipped A1's 1.4e-2): at a 1 ms step its ab/ad mode under the
 # rule's gains diverges within 0.05 s; at 0.5 ms it stands
@@ -794,6 +809,18 @@ erd_laikago_crawl:
 erd_solo12_crawl:
   <<: *erd_crawl
   robot: {model: erd_solo12}
+
+erd_anymal_b_crawl:
+  <<: *erd_crawl
+  robot: {model: erd_anymal_b}
+
+erd_anymal_c_crawl:
+  <<: *erd_crawl
+  robot: {model: erd_anymal_c}
+
+erd_hyq_crawl:
+  <<: *erd_crawl
+  robot: {model: erd_hyq}
 
 erd_a1_crawl:
   <<: *erd_crawl

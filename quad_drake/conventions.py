@@ -49,6 +49,21 @@ GRAVITY = 9.8  # m/s², the paper's g (Sec. V).
 PAPER_LINK_LENGTHS = (0.4, 1.0, 1.0)
 
 
+# θ's columns, the widened leg class's six (``THETA_COLUMNS``): w, the
+# lateral offsets' sum, turning with q1 alone; p1z, the pitch joint's
+# height below the ab/ad axis; p2x and L2 = −p2z, the knee's offset from
+# the pitch joint turning with q2; p3x and L3 = −p3z, the foot's from the
+# knee turning with q23. A robot whose p1z, p2x and p3x are all zero has
+# the paper's θ = (w, L2, L3), its columns ``REDUCED_COLUMNS`` of these.
+THETA_COLUMNS = ("w", "p1z", "p2x", "L2", "p3x", "L3")
+REDUCED_COLUMNS = (0, 3, 5)
+# The columns that are lengths (> 0), per θ width: the paper's θ all; a
+# widened one's L2 and L3 (its w may be 0, its offsets any sign).
+LENGTH_COLUMNS = {3: (0, 1, 2), 6: (3, 5)}
+# Each link's first column (the ab/ad link's, the thigh's, the shank's).
+LINK_COLUMNS = {3: (0, 1, 2), 6: (0, 2, 4)}
+
+
 def stance_joint_positions(link_lengths=PAPER_LINK_LENGTHS,
                            foot_radius=FOOT_RADIUS, stance_height=STANCE_HEIGHT,
                            knees=KNEE_DIRECTIONS, hip_height=0.0) -> np.ndarray:

@@ -70,3 +70,32 @@ def foot_turn(q1, roll, pitch) -> np.ndarray:
     q1 = np.asarray(q1, dtype=float)
     return (np.asarray(roll)[..., None] * [1.0, 0.0, 0.0] + np.asarray(pitch)[..., None]
             * np.stack([np.zeros_like(q1), np.cos(q1), np.sin(q1)], axis=-1))
+
+
+def inverse_kinematics(x, offsets, knees) -> np.ndarray:
+    """Joint angles q (n, 3) (rad) that put each foot at ``x`` (n, 3) (m, in
+    its hip frame) for ``offsets`` (n, 3, 3) = p₁, p₂, p₃ (p₀ = 0), each
+    knee on the side ``knees`` (n,) says: +1 behind the line from the
+    pitch joint to the foot. With u = R_y(q2) v, v = p₂ + R_y(q3) p₃ in the
+    sagittal plane, the foot is R_x(q1) (u_x, w, p1z + u_z), w the lateral
+    parts' sum; |v|² = |p₂|² + |p₃|² + 2 |p₂| |p₃| cos(q3 − φ) gives the
+    knee, the angles of u and v the pitch. A foot out of reach gets the
+    nearest reachable posture."""
+    x, offsets = np.asarray(x, dtype=float), np.asarray(offsets, dtype=float)
+    lateral, p1z = offsets[:, :, 1].sum(axis=1), offsets[:, 0, 2]
+    p2, p3 = offsets[:, 1][:, [0, 2]], offsets[:, 2][:, [0, 2]]
+    c = -np.sqrt(np.maximum(x[:, 1] ** 2 + x[:, 2] ** 2 - lateral ** 2, 0.0))
+    q1 = np.arctan2(x[:, 2], x[:, 1]) - np.arctan2(c, lateral)
+    q1 = np.arctan2(np.sin(q1), np.cos(q1))
+    u = np.stack([x[:, 0], c - p1z], axis=1)
+    n2, n3 = np.linalg.norm(p2, axis=1), np.linalg.norm(p3, axis=1)
+    phi = np.arctan2(p2[:, 0] * p3[:, 1] - p2[:, 1] * p3[:, 0],
+                     p2[:, 0] * p3[:, 0] + p2[:, 1] * p3[:, 1])
+    cos_knee = ((u ** 2).sum(axis=1) - n2 ** 2 - n3 ** 2) / (2.0 * n2 * n3)
+    q3 = phi - np.arccos(np.clip(cos_knee, -1.0, 1.0)) * np.asarray(knees, dtype=float)
+    q3 = np.arctan2(np.sin(q3), np.cos(q3))
+    s3, c3 = np.sin(q3), np.cos(q3)
+    v = p2 + np.stack([c3 * p3[:, 0] + s3 * p3[:, 1], -s3 * p3[:, 0] + c3 * p3[:, 1]], axis=1)
+    q2 = np.arctan2(u[:, 0], u[:, 1]) - np.arctan2(v[:, 0], v[:, 1])
+    q2 = np.arctan2(np.sin(q2), np.cos(q2))
+    return np.stack([q1, q2, q3], axis=1)

@@ -24,6 +24,9 @@ class Signal:
     meaning: str
     # "system.port" of the diagram, or None for a signal derived after the run.
     source: str | None
+    # The port's whole width where it depends on the robot (θ̂: 4 K,
+    # ``control.kinematics.THETA_COLUMNS``); ``width`` is the paper robot's.
+    per_robot: bool = False
 
 
 SIGNALS = (
@@ -109,8 +112,9 @@ SIGNALS = (
            "command within its acceleration bound)", "motion.v_WB_des"),
     Signal("yaw_WB_des", 2, "rad, rad/s", "the motion's planned trunk yaw and yaw rate (a "
            "gait's turn; zero otherwise)", "motion.yaw_WB_des"),
-    Signal("theta_hat", 12, "m", "the controller's link lengths θ̂, leg-major (L1, L2, L3)",
-           "controller.theta_hat"),
+    Signal("theta_hat", 12, "m", "the controller's link lengths θ̂, leg-major (w, L2, L3; "
+           "a widened leg's (w, p1z, p2x, L2, p3x, L3): n × 24)", "controller.theta_hat",
+           per_robot=True),
     Signal("tau_contact", 12, "N·m", "joint-torque-sensor reading Jᵀ F_meas",
            "station.tau_contact"),
     Signal("e_J", 12, "N·m", "force projection error Ĵ(q; θ̂)ᵀ F_meas − Jᵀ F_meas, eq. (31)",
@@ -137,8 +141,8 @@ def add_logger(builder, period, sources=None):
             raise ValueError(f"signal {signal.key}: {signal.source} has {port.size()} "
                              f"entries, fewer than its width {signal.width}")
         ports.append(port)
-        log_columns[signal.key] = (slice(start, start + signal.width) if signal.width
-                                   else start)
+        width = port.size() if signal.per_robot else signal.width
+        log_columns[signal.key] = slice(start, start + width) if width else start
         start += port.size()
     stack = builder.AddNamedSystem(
         "logged_signals", Multiplexer([port.size() for port in ports]))

@@ -198,7 +198,7 @@ def _one_line(error, limit=300) -> str:
 def force_projection_error(q, theta_hat, F, tau_contact) -> np.ndarray:
     """e_J = Ĵᵀ F − Jᵀ F of eq. (31) for logged samples (n × 12, N·m)."""
     n = len(q)
-    J_hat = foot_jacobian(q.reshape(-1, 3), theta_hat.reshape(-1, 3),
+    J_hat = foot_jacobian(q.reshape(-1, 3), theta_hat.reshape(-1, theta_hat.shape[-1] // 4),
                           np.tile(LEG_SIDES, n))
     projected = np.einsum("kji,kj->ki", J_hat, F.reshape(-1, 3))
     return projected.reshape(n, 12) - tau_contact

@@ -6,9 +6,12 @@ from pydrake.systems.framework import DiagramBuilder
 
 from conftest import plant_foot_in_hip
 from quad_drake.control.kinematics import (
-    foot_jacobian, foot_position, kinematic_regressor, leg_gravity_torque)
+    JACOBIAN_TABLES, POSITION_TABLES, foot_jacobian, foot_position, inverse_kinematics,
+    kinematic_regressor, leg_gravity_torque, leg_lengths, link_vectors)
 from quad_drake.conventions import (
-    FOOT_RADIUS, JOINT_NAMES, LEG_NAMES, P_BH, STANCE_HEIGHT, stance_joint_positions)
+    FOOT_RADIUS, JOINT_NAMES, LEG_NAMES, LEG_SIDES, P_BH, REDUCED_COLUMNS, STANCE_HEIGHT,
+    stance_joint_positions)
+from quad_drake.leg_chain import leg_kinematics
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.plant.model import add_quadruped
 
@@ -123,6 +126,69 @@ def test_kinematics_module_matches_the_plant(seed):
         # Property IV.1: ẋ = J q̇ = Z θ.
         np.testing.assert_allclose(Z[i] @ TRUE_THETA[i], J[i] @ qdot[3 * i:3 * i + 3],
                                    atol=1e-12)
+
+
+def _widened_theta(rng):
+    """A random θ of the widened class (4, 6): offsets of either sign."""
+    return np.column_stack([rng.uniform(0.0, 0.15, 4), rng.uniform(-0.1, 0.1, 4),
+                            rng.uniform(-0.1, 0.1, 4), rng.uniform(0.2, 0.4, 4),
+                            rng.uniform(-0.1, 0.1, 4), rng.uniform(0.2, 0.4, 4)])
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_the_widened_kinematics_is_the_leg_chain_of_its_offsets(seed):
+    # A(q) θ, J and Z of the six columns against the closed-form chain of
+    # the vectors θ stands for (``leg_chain.leg_kinematics``, held to Drake
+    # for the published robots in test_robot_description.py).
+    rng = np.random.default_rng(seed)
+    theta = _widened_theta(rng)
+    q, qdot = rng.uniform(-np.pi, np.pi, (4, 3)), rng.normal(size=(4, 3))
+    offsets = np.concatenate([np.zeros((4, 1, 3)), link_vectors(theta, LEG_SIDES)], axis=1)
+    x_chain, J_chain = leg_kinematics(q.ravel(), offsets)
+    np.testing.assert_allclose(foot_position(q, theta), x_chain, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(foot_jacobian(q, theta), J_chain, rtol=0, atol=1e-15)
+    Z = kinematic_regressor(q, qdot, width=6)
+    np.testing.assert_allclose(np.einsum("lij,lj->li", Z, theta),
+                               np.einsum("lij,lj->li", J_chain, qdot), rtol=0, atol=1e-14)
+
+
+def test_the_paper_theta_is_three_columns_of_the_widened_one():
+    # The reduced tables are the widened tables' columns (w, L2, L3): a
+    # robot without p1z, p2x, p3x computes exactly what it did.
+    for tables in (POSITION_TABLES, JACOBIAN_TABLES):
+        widened = tables[6].reshape(15, -1, 6)
+        np.testing.assert_array_equal(tables[3].reshape(15, -1, 3),
+                                      widened[:, :, list(REDUCED_COLUMNS)])
+    rng = np.random.default_rng(3)
+    theta = np.tile([0.4, 1.0, 1.0], (4, 1))
+    full = np.zeros((4, 6))
+    full[:, list(REDUCED_COLUMNS)] = theta
+    q = rng.uniform(-np.pi, np.pi, (4, 3))
+    np.testing.assert_allclose(foot_position(q, full), foot_position(q, theta), atol=1e-15)
+    np.testing.assert_array_equal(leg_lengths(theta), theta[:, 1:])
+
+
+@pytest.mark.parametrize("knee", [1.0, -1.0])
+def test_the_widened_inverse_kinematics_returns_the_pose_on_its_knees_side(knee):
+    rng = np.random.default_rng(5)
+    theta = _widened_theta(rng)
+    vectors = link_vectors(theta, LEG_SIDES)
+    p2, p3 = vectors[:, 1, ::2], vectors[:, 2, ::2]
+    # φ: p3's angle from p2's direction; the knee behind the pitch–foot
+    # line (knee +1) for q3 < φ.
+    phi = np.arctan2(p2[:, 0] * p3[:, 1] - p2[:, 1] * p3[:, 0], (p2 * p3).sum(axis=1))
+    checked = 0
+    while checked < 200:
+        q = np.column_stack([rng.uniform(-0.5, 0.5, 4), rng.uniform(-1.0, 1.0, 4),
+                             phi - knee * rng.uniform(0.2, 2.5, 4)])
+        x = foot_position(q, theta)
+        # The working range: the foot below the ab/ad axis in the leg's
+        # plane (R_x(q1)ᵀ x has z < 0); above it is the other q1.
+        below = -np.sin(q[:, 0]) * x[:, 1] + np.cos(q[:, 0]) * x[:, 2] < 0
+        knees = np.full(4, knee)
+        np.testing.assert_allclose(inverse_kinematics(x, theta, LEG_SIDES, knees)[below],
+                                   q[below], rtol=0, atol=1e-9)
+        checked += below.sum()
 
 
 def test_leg_gravity_torque_matches_the_plant_on_the_welded_rig():

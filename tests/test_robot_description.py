@@ -57,6 +57,26 @@ def case(request, unseen):
     return description, drake_plant(description)
 
 
+def tolerances(description, plant):
+    """(m, N·m): 1e-12, plus what the file's own joint axes explain where
+    they are canonical only to its printed digits (ANYmal C's and HyQ's
+    frames turned by 1.57079632679 rad, 4.9e-12 from π/2): three axes off
+    by δ move a foot by at most 3 δ times the leg's reach, and a gravity
+    torque by 3 δ times the robot's weight times it. Zero δ for every other
+    file: 1e-12 as it is."""
+    context = plant.CreateDefaultContext()
+    B = plant.GetBodyByName(description.trunk_body).body_frame()
+    delta = 0.0
+    for name, k in zip(description.joint_names, [0, 1, 1] * 4):
+        joint = plant.GetJointByName(name)
+        axis = plant.CalcRelativeTransform(context, B, joint.frame_on_parent()).rotation(
+            ).multiply(joint.revolute_axis())
+        delta = max(delta, float(np.linalg.norm(np.delete(axis, k))))
+    reach = float(np.max(np.linalg.norm(description.offsets, axis=2).sum(axis=1)))
+    weight = description.total_mass * 9.81
+    return 1e-12 + 3 * delta * reach, 1e-12 + 3 * delta * weight * reach
+
+
 def _pose(plant, context, description, q_canonical, rng):
     """Random trunk pose and the model's joints at ``q_canonical``."""
     X_WB = RigidTransform(RotationMatrix.MakeFromOneVector(rng.normal(size=3), 2)
@@ -74,6 +94,7 @@ def _pose(plant, context, description, q_canonical, rng):
 
 def test_feet_and_jacobians_are_drakes_at_random_configurations(case):
     description, plant = case
+    tol, _ = tolerances(description, plant)
     context = plant.CreateDefaultContext()
     B = plant.GetBodyByName(description.trunk_body).body_frame()
     rng = np.random.default_rng(0)
@@ -87,15 +108,15 @@ def test_feet_and_jacobians_are_drakes_at_random_configurations(case):
         for leg in range(4):
             body, p_BodyF = _foot_point(plant, description, leg)
             p_BF = plant.CalcPointsPositions(context, body.body_frame(), p_BodyF, B)[:, 0]
-            np.testing.assert_allclose(description.p_BH[leg] + x[leg], p_BF, rtol=0, atol=1e-12)
+            np.testing.assert_allclose(description.p_BH[leg] + x[leg], p_BF, rtol=0, atol=tol)
             np.testing.assert_allclose(description.p_BH[leg] + x_chain[leg], p_BF, rtol=0,
-                                       atol=1e-12)
+                                       atol=tol)
             J_full = plant.CalcJacobianTranslationalVelocity(
                 context, JacobianWrtVariable.kV, body.body_frame(), p_BodyF, B, B)
             columns = J_full[:, v_start[3 * leg:3 * leg + 3]] * description.joint_signs[
                 3 * leg:3 * leg + 3]
-            np.testing.assert_allclose(J[leg], columns, rtol=0, atol=1e-12)
-            np.testing.assert_allclose(J_chain[leg], columns, rtol=0, atol=1e-12)
+            np.testing.assert_allclose(J[leg], columns, rtol=0, atol=tol)
+            np.testing.assert_allclose(J_chain[leg], columns, rtol=0, atol=tol)
 
 
 def _foot_point(plant, description, leg):
@@ -128,26 +149,28 @@ def gravity_samples(description, plant, seed):
 
 def test_gravity_torques_are_drakes(case):
     description, plant = case
+    _, tol = tolerances(description, plant)
     for q, _, g_B, tau_drake, _ in gravity_samples(description, plant, 1):
         _, J_w = leg_kinematics(q, description.gravity_offsets)
         tau = np.einsum("lij,i->lj", J_w, g_B).ravel()
-        np.testing.assert_allclose(tau, tau_drake, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(tau, tau_drake, rtol=0, atol=tol)
 
 
 def test_the_belief_without_errors_has_drakes_gravity_torques_and_centre_of_mass(case):
     # The belief's own parametrization (links' CoMs as fractions of their
     # lengths plus off-axis parts, NominalModel.gravity_weights) is exact.
     description, plant = case
+    position_tol, torque_tol = tolerances(description, plant)
     nominal = NominalModel().resolve(description)
     weights, off_axis = nominal.gravity_weights()
     com = NominalCom(nominal)
     for q, X_WB, g_B, tau_drake, context in gravity_samples(description, plant, 3):
         tau = leg_gravity_torque(q.reshape(4, 3), nominal.theta(), weights, g_B,
                                  off_axis=off_axis)
-        np.testing.assert_allclose(tau.ravel(), tau_drake, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(tau.ravel(), tau_drake, rtol=0, atol=torque_tol)
         np.testing.assert_allclose(X_WB.multiply(com(q)),
                                    plant.CalcCenterOfMassPositionInWorld(context),
-                                   rtol=0, atol=1e-12)
+                                   rtol=0, atol=position_tol)
 
 
 def test_the_belief_s_composite_inertia_is_drakes_at_the_stance(case):

@@ -21,7 +21,7 @@ import numpy as np
 
 from quad_drake.analysis.gait import write_gait_figures
 from quad_drake.analysis.plotting import LEG_TITLES, plt, save_figure
-from quad_drake.conventions import JOINT_SUFFIXES, LEG_NAMES
+from quad_drake.conventions import JOINT_SUFFIXES, LEG_NAMES, THETA_COLUMNS
 from quad_drake.robot.config import Robot
 from quad_drake.robot.description import RobotDescription, described
 
@@ -99,14 +99,17 @@ def desired_joint_angles(log, robot: RobotDescription) -> np.ndarray:
 
 def theta_figure(log, path, robot: RobotDescription):
     t = log["t"]
-    fig, axes = plt.subplots(1, 3, figsize=(15, 3.5))
+    width = robot.theta.shape[1]
+    # The paper's names for its θ; a widened leg's columns by THETA_COLUMNS.
+    titles = ("L1", "L2", "L3") if width == 3 else THETA_COLUMNS
+    fig, axes = plt.subplots(1, width, figsize=(5 * width, 3.5))
     fig.suptitle("Link-length estimates θ̂(t) against the robot's true lengths")
     for k, ax in enumerate(axes):
         for leg, name in enumerate(LEG_NAMES):
-            ax.plot(t, log["theta_hat"][:, 3 * leg + k], f"C{leg}", label=name)
+            ax.plot(t, log["theta_hat"][:, width * leg + k], f"C{leg}", label=name)
             ax.axhline(robot.theta[leg, k], color=f"C{leg}", ls="--", lw=0.8)
         ax.plot([], [], "k--", lw=0.8, label="true")
-        ax.set_title(f"L{k + 1}")
+        ax.set_title(titles[k])
         ax.set_xlabel("time (s)")
         ax.set_ylabel("length (m)")
         ax.legend(fontsize="small")

@@ -29,7 +29,7 @@ from pydrake.systems.framework import ValueProducer
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.trunk_attitude import BeliefAttitude
 from quad_drake.conventions import LEG_NAMES, LEG_SIDES, NUM_JOINTS, NUM_LEGS
-from quad_drake.control.kinematics import leg_gravity_torque
+from quad_drake.control.kinematics import LINK_COLUMNS, leg_gravity_torque, link_vectors
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.robot.similarity import Similarity, scaled
 from quad_drake.wiring import declare_constant_output
@@ -67,12 +67,16 @@ def believed_legs(nominal: NominalModel, theta):
     continuous ``MultibodyPlant`` whose hip frames ``<leg>_hip_frame`` sit at
     the hips (trunk-aligned, the trunk welded to the world), joints
     ``<leg>_hip_abad`` (x), ``_hip_pitch`` and ``_knee`` (y), leg-major in
-    q, link k of length θ_k (``theta`` (4, 3), m) with the nominal mass,
+    q, link k the vector θ stands for (``theta`` (4, K), m;
+    ``kinematics.link_vectors``) with the nominal mass,
     inertia and its believed CoM (``NominalModel.com_scales``:
     along the link at its fraction of the length θ_k, plus its off-axis
     part), and a ``<leg>_foot`` frame at the shank's end; gravity
     −``nominal.gravity`` along z."""
-    theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
+    theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, -1)
+    vectors = link_vectors(theta, LEG_SIDES)
+    # Each link's fraction sits in the scales' columns of its own link.
+    first = LINK_COLUMNS[theta.shape[1]]
     inertias = nominal.leg_inertias()
     masses = nominal.leg_masses()
     scales, off_axis = nominal.com_scales()
@@ -81,15 +85,14 @@ def believed_legs(nominal: NominalModel, theta):
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -nominal.gravity])
     for leg, (name, side) in enumerate(zip(LEG_NAMES, LEG_SIDES)):
         # Each joint's offset to the next (m) and its axis.
-        ends = [(0.0, side * theta[leg, 0], 0.0), (0.0, 0.0, -theta[leg, 1]),
-                (0.0, 0.0, -theta[leg, 2])]
+        ends = vectors[leg]
         parent = plant.AddFrame(FixedOffsetFrame(
             f"{name}_hip_frame", plant.world_frame(), RigidTransform(p_BH[leg])))
         for k, (link, joint, axis) in enumerate(zip(
                 ("hip", "thigh", "shank"), ("hip_abad", "hip_pitch", "knee"),
                 ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0]))):
             body = plant.AddRigidBody(f"{name}_{link}", SpatialInertia.MakeFromCentralInertia(
-                masses[leg, k], scales[leg, k, k] * np.array(ends[k]) + off_axis[leg, k],
+                masses[leg, k], scales[leg, k, first[k]] * ends[k] + off_axis[leg, k],
                 RotationalInertia(*inertias[leg, k])))
             plant.AddJoint(RevoluteJoint(f"{name}_{joint}", parent, body.body_frame(), axis))
             parent = plant.AddFrame(FixedOffsetFrame(
@@ -105,7 +108,7 @@ class ComputedTorqueController(WitnessFreeLeafSystem):
     Input ports: q, v, x_foot, xdot_foot, F_des (12 each), x_des (36);
     rpy_WB_est (3) with ``attitude_source`` imu, for gravity in the hip
     frames (``BeliefAttitude``).
-    Output ports: tau (N·m, 12); theta_hat (m, 12), the model's link lengths.
+    Output ports: tau (N·m, 12); theta_hat (m, 4 K), the model's link lengths.
     """
 
     def __init__(self, nominal: NominalModel, theta, gains: ComputedTorque = ComputedTorque()):
@@ -123,7 +126,7 @@ class ComputedTorqueController(WitnessFreeLeafSystem):
         self.F_des_input = self.DeclareVectorInputPort("F_des", NUM_JOINTS)
         self.x_des_input = self.DeclareVectorInputPort("x_des", 3 * NUM_JOINTS)
         self._attitude = BeliefAttitude(self, nominal)
-        self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
+        self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, -1)
         self._weights, self._off_axis = nominal.gravity_weights()
         self._g_W = np.array([0.0, 0.0, -nominal.gravity])
         self._model_context = self.DeclareCacheEntry(

@@ -82,10 +82,9 @@ from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
 from quad_drake.control.kernels import (
     measured_terms, state_derivatives, torque, torque_terms)
-from quad_drake.control.kinematics import JACOBIAN_TABLE
+from quad_drake.control.kinematics import JACOBIAN_TABLES
 from quad_drake.control.nominal_model import NominalModel
-from quad_drake.conventions import (
-    LEG_SIDES, NUM_JOINTS, NUM_LEGS, P_BH)
+from quad_drake.conventions import LEG_SIDES, LENGTH_COLUMNS, NUM_JOINTS, NUM_LEGS, P_BH
 from quad_drake.robot.similarity import Similarity, scaled
 from quad_drake.statics import null_space_projector
 
@@ -230,7 +229,7 @@ class ControllerTerms:
 
     J_hat: np.ndarray     # (4, 3, 3)
     s: np.ndarray         # (12,) joint sliding variable (rad/s)
-    theta_dot: np.ndarray  # (4, 3) θ̂̇ of (41) (m/s)
+    theta_dot: np.ndarray  # (4, K) θ̂̇ of (41) (m/s)
     xi: np.ndarray        # (2, 12, ν²) the bases [ξ¹; ξ²] of (27)–(28)
     rates: np.ndarray     # (2, 12) [q̈_r (rad/s²); q̇_r (rad/s)], (24) and its derivative
     S_hat: np.ndarray     # (4, 3) task sliding variable (m/s)
@@ -307,8 +306,11 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         # η̇ without the extension.
         self._zero_eta = np.zeros(NUM_JOINTS)
         self._fuzzy = FuzzyApproximator(gains.fuzzy, np.asarray(q_middle, float))
-        theta_hat0 = np.asarray(theta_hat0, dtype=float).reshape(NUM_LEGS, 3)
-        if not np.all(theta_hat0 > 0):
+        theta_hat0 = np.asarray(theta_hat0, dtype=float).reshape(NUM_LEGS, -1)
+        # θ's width K (``kinematics.THETA_COLUMNS``): its lengths must be > 0.
+        self._width = theta_hat0.shape[1]
+        self._table = JACOBIAN_TABLES[self._width]
+        if not np.all(theta_hat0[:, list(LENGTH_COLUMNS[self._width])] > 0):
             raise ValueError("theta_hat0: link lengths must be > 0")
         rules = self._fuzzy.nu ** 2
         self._num_theta = NUM_JOINTS * rules
@@ -317,9 +319,9 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
                                  theta_hat0.ravel()])
         self._theta_start = 2 * self._num_theta + NUM_JOINTS
         # The projection's box of θ̂ (m, 12 each), None if unbounded.
-        self._theta_box = None if gains.theta_bound is None else (
-            theta_hat0.ravel() * (1.0 - gains.theta_bound),
-            theta_hat0.ravel() * (1.0 + gains.theta_bound))
+        ends = (theta_hat0.ravel() * (1.0 - gains.theta_bound),
+                theta_hat0.ravel() * (1.0 + gains.theta_bound)) if gains.theta_bound else None
+        self._theta_box = None if ends is None else (np.minimum(*ends), np.maximum(*ends))
         self.DeclareContinuousState(BasicVector(state0))
         # Every leg's Λ and K_x, where no stance gains are set.
         self._Lambda = np.full(NUM_LEGS, float(gains.Lambda))
@@ -347,7 +349,7 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
             "tau", NUM_JOINTS, self._calc_tau,
             prerequisites_of_calc={self.all_input_ports_ticket(), self.xc_ticket()})
         self.theta_hat_output = self.DeclareVectorOutputPort(
-            "theta_hat", NUM_JOINTS, self._calc_theta_hat,
+            "theta_hat", theta_hat0.size, self._calc_theta_hat,
             prerequisites_of_calc={self.xc_ticket()})
         # e_J = Ĵᵀ F − Jᵀ F = F_B θ̂ − Jᵀ F needs the measurements and θ̂ only.
         self.e_J_output = self.DeclareVectorOutputPort(
@@ -359,11 +361,11 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         return self._fuzzy
 
     def split_state(self, x):
-        """(Θ¹ (12, ν²), Θ² (12, ν²), η (4, 3), θ̂ (4, 3)) views of a state."""
+        """(Θ¹ (12, ν²), Θ² (12, ν²), η (4, 3), θ̂ (4, K)) views of a state."""
         n = self._num_theta
         return (x[:n].reshape(NUM_JOINTS, -1), x[n:2 * n].reshape(NUM_JOINTS, -1),
                 x[2 * n:2 * n + NUM_JOINTS].reshape(NUM_LEGS, 3),
-                x[2 * n + NUM_JOINTS:].reshape(NUM_LEGS, 3))
+                x[2 * n + NUM_JOINTS:].reshape(NUM_LEGS, -1))
 
     def compute_terms(self, context) -> ControllerTerms:
         """The control law's intermediate quantities at ``context``.
@@ -394,7 +396,7 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         state x: q̇_r = Ĵ⁻¹ (ẋ_d − Λ e) and q̈_r = Ĵ⁻¹ (ẍ_d − Λ ė − dĴ/dt
         q̇_r), where dĴ/dt also moves with θ̂ (θ̂̇ of (41) depends on s, so on
         q̇_r but not on q̈_r)."""
-        return (m.B, x[self._theta_start:].reshape(NUM_LEGS, 3), self.x_des_input.Eval(context),
+        return (m.B, x[self._theta_start:].reshape(NUM_LEGS, -1), self.x_des_input.Eval(context),
                 m.Lambda_x, m.qdot, m.F_B, self._theta_rate, m.Lambda,
                 self._fuzzy.rate_centres, self._fuzzy.rate_widths, m.q_grades)
 
@@ -413,7 +415,7 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
             K_x = np.where(feet, g.K_x if g.K_x_stance is None else g.K_x_stance, g.K_x)
         B, q_grades, F_B, Lambda_x = measured_terms(
             q, qdot, x_foot, self.xdot_foot_input.Eval(context), F, LEG_SIDES,
-            Lambda, fuzzy.angle_centres, fuzzy.angle_width, _JDOT_STEP, JACOBIAN_TABLE)
+            Lambda, fuzzy.angle_centres, fuzzy.angle_width, _JDOT_STEP, self._table)
         stance = N = None
         if self._gains.K_force_integral > 0:
             feet = self.load_input.Eval(context) > 0
@@ -440,7 +442,7 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
             return
         m = self._measured.Eval(context)
         theta_hat = context.get_continuous_state_vector().CopyToVector()[self._theta_start:]
-        output.SetFromVector((np.einsum("ljk,lk->lj", m.F_B, theta_hat.reshape(NUM_LEGS, 3))
+        output.SetFromVector((np.einsum("ljk,lk->lj", m.F_B, theta_hat.reshape(NUM_LEGS, -1))
                               - m.tau_contact).ravel())
 
     def DoCalcTimeDerivatives(self, context, derivatives):
@@ -455,7 +457,7 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         rates = state_derivatives(*self._sliding_arguments(context, m, x), self._gammas,
                                   eta_dot)
         if g.omega_J > 0:
-            theta_hat = x[self._theta_start:].reshape(NUM_LEGS, 3)
+            theta_hat = x[self._theta_start:].reshape(NUM_LEGS, -1)
             e_J = np.einsum("ljk,lk->lj", m.F_B, theta_hat) - m.tau_contact
             scale = g.omega_J / (1.0 + np.einsum("ljk,ljk->l", m.F_B, m.F_B))
             rates[self._theta_start:] -= (scale[:, None] * np.einsum(

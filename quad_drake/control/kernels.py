@@ -11,13 +11,14 @@ compiles them), one call per callback: ``measured_terms``, ``torque`` (or
 has a ``*_reference``, the numpy statement of the same math, which the
 tests hold it to (1e-12).
 
-Shapes: B (2, 4, 3, 3, 3) = [B; dB/dt] with J = Σ_k θ_k B[..., k];
-θ̂ (4, 3); x_des (36) = [x_d; ẋ_d; ẍ_d]; Λ and K_x per leg (4,: a
+Shapes (K = 3 or 6, θ's width: ``kinematics.THETA_COLUMNS``): B (2, 4,
+3, 3, K) = [B; dB/dt] with J = Σ_k θ_k B[..., k]; θ̂ (4, K); x_des (36)
+= [x_d; ẋ_d; ẍ_d]; Λ and K_x per leg (4,: a
 foot in stance may take its own, ``FuzzyAdaptive.K_x_stance``);
 Λx (2, 4, 3) = Λ [x; ẋ] measured;
-q̇ (4, 3); F_B (4, 3, 3) with Z(q, s)ᵀ F = sᵀ F_B; the rate memberships'
+q̇ (4, 3); F_B (4, 3, K) with Z(q, s)ᵀ F = sᵀ F_B; the rate memberships'
 centres (2, 12, ν) and widths (2,) for [q̈_r; q̇_r]; the normalized grades
-of q (12, ν). Returns Ĵ (4, 3, 3), s (12), θ̂̇ (4, 3), [q̈_r; q̇_r] (2, 12),
+of q (12, ν). Returns Ĵ (4, 3, 3), s (12), θ̂̇ (4, K), [q̈_r; q̇_r] (2, 12),
 ξ (2, 12, ν²); see ``FuzzyAdaptiveController`` for the equations.
 """
 
@@ -32,10 +33,11 @@ def measured_terms_reference(q, qdot, x_foot, xdot_foot, F, sides, Lambda, q_cen
                              q_width, step, table):
     """The numpy statement of ``measured_terms`` (``jacobian_basis`` holds
     its own ``table``)."""
+    width = table.shape[1] // 9
     B = jacobian_basis(np.concatenate([q, q + step * qdot]).reshape(8, 3),
-                       np.tile(sides, 2)).reshape(2, 4, 3, 3, 3)
+                       np.tile(sides, 2), width).reshape(2, 4, 3, 3, width)
     B[1] = (B[1] - B[0]) / step
-    F_B = (F.reshape(4, 1, 3) @ B[0].reshape(4, 3, 9)).reshape(4, 3, 3)
+    F_B = (F.reshape(4, 1, 3) @ B[0].reshape(4, 3, 3 * width)).reshape(4, 3, width)
     Lambda_x = np.asarray(Lambda)[None, :, None] * np.concatenate(
         [x_foot, xdot_foot]).reshape(2, 4, 3)
     return B, normalized_memberships(q, q_centres, q_width), F_B, Lambda_x
@@ -126,9 +128,10 @@ def sliding_terms(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
     """Ĵ, s, θ̂̇, [q̈_r; q̇_r] and ξ; compiled (module docstring). Its
     scratch arrays are allocated once per call, not per leg."""
     nu = q_grades.shape[1]
+    width = theta_hat.shape[1]
     J_hat = np.zeros((4, 3, 3))
     s = np.empty(12)
-    theta_dot = np.empty((4, 3))
+    theta_dot = np.empty((4, width))
     rates = np.empty((2, 12))
     J_dot = np.empty((3, 3))
     J_inv = np.empty((3, 3))
@@ -142,7 +145,7 @@ def sliding_terms(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
         for i in range(3):
             for j in range(3):
                 J_dot[i, j] = 0.0
-                for k in range(3):
+                for k in range(width):
                     J[i, j] += B[0, leg, i, j, k] * theta_hat[leg, k]
                     J_dot[i, j] += B[1, leg, i, j, k] * theta_hat[leg, k]
         _inverse3(J, J_inv)
@@ -154,14 +157,14 @@ def sliding_terms(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
         _mv3(J_inv, t0, qdot_r)
         for i in range(3):
             s[3 * leg + i] = qdot[leg, i] - qdot_r[i]
-        for k in range(3):
+        for k in range(width):
             acc = 0.0
             for j in range(3):
                 acc += s[3 * leg + j] * F_B[leg, j, k]
             theta_dot[leg, k] = theta_rate * acc
         for i in range(3):
             for j in range(3):
-                for k in range(3):
+                for k in range(width):
                     J_dot[i, j] += B[0, leg, i, j, k] * theta_dot[leg, k]
         _mv3(J_dot, qdot_r, product)
         for i in range(3):
@@ -224,8 +227,8 @@ def _tabulated(q1, q2, q3, table, out):
 
 @numba.njit(cache=True)
 def _leg_basis(q1, q2, q3, side, table, B):
-    """B (3, 3, 3) of one leg from ``kinematics.JACOBIAN_TABLE``, L1's
-    column times the side."""
+    """B (3, 3, K) of one leg from a ``kinematics.JACOBIAN_TABLES`` entry,
+    w's column times the side."""
     _tabulated(q1, q2, q3, table, B)
     for i in range(3):
         B[i, 0, 0] *= side
@@ -239,15 +242,16 @@ def foot_positions_reference(q, theta, sides, table):
 
 @numba.njit(cache=True)
 def foot_positions(q, theta, sides, table):
-    """x_i = A(q_i) θ_i (4, 3) (m) for the joints ``q`` (12), lengths θ
-    (4, 3), ``sides`` (4,) and ``kinematics.POSITION_TABLE``; compiled."""
+    """x_i = A(q_i) θ_i (4, 3) (m) for the joints ``q`` (12), θ (4, K),
+    ``sides`` (4,) and ``kinematics.POSITION_TABLES[K]``; compiled."""
+    width = theta.shape[1]
     x = np.zeros((4, 3))
-    A = np.empty((3, 3))
+    A = np.empty((3, width))
     for leg in range(4):
         _tabulated(q[3 * leg], q[3 * leg + 1], q[3 * leg + 2], table, A)
         for i in range(3):
             A[i, 0] *= sides[leg]
-            for k in range(3):
+            for k in range(width):
                 x[leg, i] += A[i, k] * theta[leg, k]
     return x
 
@@ -256,26 +260,27 @@ def foot_positions(q, theta, sides, table):
 def measured_terms(q, qdot, x_foot, xdot_foot, F, sides, Lambda, q_centres, q_width, step,
                    table):
     """What the control law needs from the measurements alone: B and dB/dt
-    by a forward difference along q̇ (2, 4, 3, 3, 3), the normalized grades
-    of q (12, ν), F_B (4, 3, 3) and Λ [x; ẋ] (2, 4, 3). ``sides`` (4,),
+    by a forward difference along q̇ (2, 4, 3, 3, K), the normalized grades
+    of q (12, ν), F_B (4, 3, K) and Λ [x; ẋ] (2, 4, 3). ``sides`` (4,),
     ``q_centres`` (12, ν), ``q_width`` the Gaussian width (rad), ``step``
-    that of the difference, ``table`` ``kinematics.JACOBIAN_TABLE`` (an
+    that of the difference, ``table`` ``kinematics.JACOBIAN_TABLES[K]`` (an
     argument, not a global, so that numba's cache cannot keep an old one);
     compiled."""
-    B = np.empty((2, 4, 3, 3, 3))
-    shifted = np.empty((3, 3, 3))
+    width = table.shape[1] // 9
+    B = np.empty((2, 4, 3, 3, width))
+    shifted = np.empty((3, 3, width))
     for leg in range(4):
         j = 3 * leg
         _leg_basis(q[j], q[j + 1], q[j + 2], sides[leg], table, B[0, leg])
         _leg_basis(q[j] + step * qdot[j], q[j + 1] + step * qdot[j + 1],
                    q[j + 2] + step * qdot[j + 2], sides[leg], table, shifted)
-        for e in range(27):
+        for e in range(9 * width):
             B[1, leg].flat[e] = (shifted.flat[e] - B[0, leg].flat[e]) / step
-    F_B = np.zeros((4, 3, 3))
+    F_B = np.zeros((4, 3, width))
     for leg in range(4):
         for i in range(3):
             for j in range(3):
-                for k in range(3):
+                for k in range(width):
                     F_B[leg, j, k] += F[3 * leg + i] * B[0, leg, i, j, k]
     q_grades = np.empty((12, q_centres.shape[1]))
     for joint in range(12):
@@ -314,7 +319,7 @@ def torque_terms(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lambda,
         for i in range(3):
             force[i] = K_x[leg] * S_hat[leg, i] + F_d[leg, i] + eta[leg, i]
             projected = 0.0
-            for k in range(3):
+            for k in range(theta_hat.shape[1]):
                 projected += F_B[leg, i, k] * theta_hat[leg, k]
             e_J[leg, i] = projected - tau_contact[leg, i]
         for j in range(3):
@@ -346,12 +351,13 @@ def state_derivatives(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lamb
         rate_widths, q_grades)
     rules = xi.shape[2]
     n = 2 * 12 * rules
-    out = np.empty(n + 24)
+    out = np.empty(n + 12 + theta_dot.size)
     for r in range(2):
         for joint in range(12):
             for a in range(rules):
                 out[(r * 12 + joint) * rules + a] = -gammas[r] * xi[r, joint, a] * s[joint]
     for e in range(12):
         out[n + e] = eta_dot[e]
+    for e in range(theta_dot.size):
         out[n + 12 + e] = theta_dot.flat[e]
     return out

@@ -17,6 +17,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from quad_drake.control.kinematics import inverse_kinematics, link_vectors
 from quad_drake.conventions import GRAVITY, NUM_LEGS, stance_feet_H, stance_joint_positions
 from quad_drake.robot.config import Robot
 from quad_drake.robot.description import RobotDescription, described
@@ -40,6 +41,11 @@ _COM_MIRROR[:, :, 1] = np.array([1.0, -1.0, 1.0, -1.0])[:, None]
 _INERTIA_MIRROR = np.ones((NUM_LEGS, 3, 6))
 _INERTIA_MIRROR[1::2, :, [3, 5]] = -1.0
 
+# Each θ column's link (0: ab/ad, 1: thigh, 2: calf), per θ width, and the
+# widened θ's L2 and L3 (``control.kinematics.THETA_COLUMNS``).
+_LINK_OF_COLUMN = {3: (0, 1, 2), 6: (0, 0, 1, 1, 2, 2)}
+_L2, _L3 = 3, 5
+
 DATASHEETS = {"package://quad_drake/quadruped.urdf": {"trunk_size": [1.5, 0.5, 0.2]}}
 
 
@@ -49,7 +55,9 @@ class NominalModel:
     description's."""
 
     # Link lengths θ = (w, L2, L3) (m): the ab/ad-to-foot lateral offset,
-    # thigh and calf; 3 or 12 entries.
+    # thigh and calf; 3 or 12 entries. A robot of the widened class
+    # (``control.kinematics.THETA_COLUMNS``): θ = (w, p1z, p2x, L2, p3x,
+    # L3), 6 or 24.
     link_lengths: list[float] | None = None
     # Link masses (m1, m2, m3) (kg), each with what is welded to it; 3 or 12.
     link_masses: list[float] | None = None
@@ -93,10 +101,6 @@ class NominalModel:
         if getattr(self, "_description", None) is description:
             return self
         d = description
-        # The description's sides are the paper robot's: left legs +y.
-        if not np.array_equal(d.sides, [1.0, -1.0, 1.0, -1.0]):
-            raise ValueError(f"robot: the legs' lateral offsets must point outward (left "
-                             f"legs +y), got sides {d.sides.tolist()}")
         datasheet = DATASHEETS.get(d.robot.model, {})
         values = dict(
             link_lengths=_per_leg(d.theta), link_masses=_per_leg(d.link_masses),
@@ -127,13 +131,15 @@ class NominalModel:
 
     def validate(self):
         """Raises ValueError naming the first unusable field (of a resolved model)."""
-        for name, size in (("link_lengths", 3), ("link_masses", 3), ("link_coms", 9),
-                           ("hip_positions", 3), ("effort_limits", 3)):
+        for name, size in (("link_lengths", self.theta_width()), ("link_masses", 3),
+                           ("link_coms", 9), ("hip_positions", 3), ("effort_limits", 3)):
             n = len(getattr(self, name))
             if n not in (size, NUM_LEGS * size):
                 raise ValueError(f"{name}: must have {size} entries (every leg) or "
                                  f"{NUM_LEGS * size} (per leg), got {n}")
-        if not min(self.link_lengths) > 0:
+        lengths = (self.link_lengths if self.theta_width() == 3
+                   else self.theta()[:, [_L2, _L3]].ravel())
+        if not min(lengths) > 0:
             raise ValueError(f"link_lengths: must be > 0, got {self.link_lengths}")
         if not min(self.link_masses) > 0:
             raise ValueError(f"link_masses: must be > 0, got {self.link_masses}")
@@ -173,11 +179,15 @@ class NominalModel:
         return self
 
     def believed_lengths(self, kinematic_error) -> np.ndarray:
-        """The link lengths (4, 3) (m) a controller with this kinematic
+        """The link lengths (4, K) (m) a controller with this kinematic
         uncertainty believes: each leg's (w, L2, L3) × (1 + error), the
         error (relative, per link) given for all legs (3) or per leg and
-        link, leg-major (12)."""
-        return self.theta() * (1.0 + check_kinematic_error(kinematic_error))
+        link, leg-major (12); a widened θ's columns of link k (w and p1z,
+        p2x and L2, p3x and L3) × (1 + error_k), each link's vector scaled."""
+        error = check_kinematic_error(kinematic_error)
+        if self.theta_width() != 3:
+            error = error[:, list(_LINK_OF_COLUMN[6])]
+        return self.theta() * (1.0 + error)
 
     def total_mass(self) -> float:
         """Whole-robot mass (kg)."""
@@ -185,10 +195,15 @@ class NominalModel:
         legs = NUM_LEGS * float(np.sum(masses)) if masses.size == 3 else float(np.sum(masses))
         return self.trunk_mass + legs
 
+    def theta_width(self) -> int:
+        """θ's columns per leg K: 3 (w, L2, L3) or 6 (the widened class)."""
+        return 6 if len(self.link_lengths) in (6, 6 * NUM_LEGS) else 3
+
     def theta(self) -> np.ndarray:
-        """Link lengths of all legs, shape (4, 3) (m)."""
-        return np.broadcast_to(np.asarray(self.link_lengths, dtype=float).reshape(-1, 3),
-                               (NUM_LEGS, 3)).copy()
+        """Link lengths of all legs, shape (4, K) (m)."""
+        width = self.theta_width()
+        return np.broadcast_to(np.asarray(self.link_lengths, dtype=float).reshape(-1, width),
+                               (NUM_LEGS, width)).copy()
 
     def leg_effort_limits(self) -> np.ndarray:
         """The believed effort limits of all joints, (4, 3) (N·m)."""
@@ -233,13 +248,16 @@ class NominalModel:
         canonical direction ê_k (lateral for the hip, −z below it), so
         that a link's CoM follows its believed length."""
         coms, theta = self.leg_coms(), self.theta()
-        sides = self.description.sides
-        directions = np.zeros((NUM_LEGS, 3, 3))
-        directions[:, 0, 1] = sides
-        directions[:, 1:, 2] = -1.0
+        vectors = link_vectors(theta, self.description.sides)
+        lengths = np.linalg.norm(vectors, axis=2)
+        directions = vectors / lengths[:, :, None]
         along = np.einsum("lki,lki->lk", coms, directions)
-        fractions = along / theta
-        S = np.tril(np.ones((3, 3)), -1)[None] + np.einsum("lk,kj->lkj", fractions, np.eye(3))
+        fractions = along / lengths
+        # S[:, k, j]: 1 for the columns of the links before k, the fraction
+        # for link k's own.
+        link = np.array(_LINK_OF_COLUMN[theta.shape[1]])
+        S = ((link[None, :] < np.arange(3)[:, None]).astype(float)[None]
+             + fractions[:, :, None] * (link[None, :] == np.arange(3)[:, None]))
         residual = coms - along[:, :, None] * directions
         return S, residual
 
@@ -318,13 +336,17 @@ class NominalModel:
                               self.foot_radius, self.stance_height, self.trunk_attitude)
 
     def _lengths(self, link_lengths):
+        width = self.theta_width()
         return self.theta() if link_lengths is None else np.broadcast_to(
-            np.asarray(link_lengths, dtype=float).reshape(-1, 3), (NUM_LEGS, 3))
+            np.asarray(link_lengths, dtype=float).reshape(-1, width), (NUM_LEGS, width))
 
     def stance_joint_positions(self, link_lengths=None) -> np.ndarray:
         """The stance's joint angles (rad, 12) for the believed lengths (or
-        ``link_lengths``, 3 or (4, 3)), every foot on the believed terrain."""
+        ``link_lengths``, K or (4, K)), every foot on the believed terrain."""
         theta = self._lengths(link_lengths)
+        if theta.shape[1] != 3:
+            return inverse_kinematics(self.stance_feet_H(link_lengths), theta,
+                                      self.description.sides, self.knee_directions).ravel()
         return stance_joint_positions(
             self.link_lengths if link_lengths is None else link_lengths, self.foot_radius,
             self._stance_heights(theta), self.knee_directions, self.p_BH()[:, 2])
@@ -397,9 +419,10 @@ def _coms_from_link_starts(d: RobotDescription) -> np.ndarray:
     """The description's link CoMs (from each link's joint) from where
     A(q) θ starts each link instead (``NominalModel.link_coms``)."""
     joints = np.cumsum(d.offsets[:, :3], axis=1)  # ab/ad, pitch, knee from the ab/ad joint
+    vectors = link_vectors(d.theta, d.sides)
     starts = np.zeros((NUM_LEGS, 3, 3))
-    starts[:, 1:, 1] = (d.sides * d.theta[:, 0])[:, None]
-    starts[:, 2, 2] = -d.theta[:, 1]
+    starts[:, 1] = vectors[:, 0]
+    starts[:, 2] = vectors[:, 0] + vectors[:, 1]
     return d.link_coms + joints - starts
 
 

@@ -74,7 +74,7 @@ class JointPdGravityController(WitnessFreeLeafSystem):
         super().__init__()
         gains = scaled(gains, Similarity.of(nominal.description, plant_step)).validate()
         self._gains = gains
-        self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
+        self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, -1)
         self._weights, self._off_axis = nominal.gravity_weights()
         self._g_H = np.array([0.0, 0.0, -nominal.gravity])
         self._knees = nominal.knee_directions

@@ -77,7 +77,7 @@ class TaskSpacePdController(WitnessFreeLeafSystem):
                  plant_step=None):
         super().__init__()
         self._gains = scaled(gains, Similarity.of(nominal.description, plant_step)).validate()
-        self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
+        self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, -1)
         self._weights, self._off_axis = nominal.gravity_weights()
         self._g_H = np.array([0.0, 0.0, -nominal.gravity])
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)

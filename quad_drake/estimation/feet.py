@@ -23,7 +23,7 @@ import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import PassThrough
 
-from quad_drake.conventions import LEG_SIDES, NUM_JOINTS
+from quad_drake.conventions import LEG_SIDES, LENGTH_COLUMNS, NUM_JOINTS, NUM_LEGS
 from quad_drake.framework import SplitVector, WitnessFreeLeafSystem
 from quad_drake.leg_chain import leg_kinematics
 
@@ -35,13 +35,23 @@ FEET = (("x_foot", NUM_JOINTS), ("xdot_foot", NUM_JOINTS))
 @numba.njit(cache=True)
 def encoder_feet(q, v, theta, sides):
     """[x̂; ẋ̂] (24): each foot p_HF = A(q) θ (m) and J(q; θ) q̇ (m/s),
-    leg-major, for link lengths ``theta`` (12, leg-major (L1, L2, L3)) and
-    the legs' sides (+1 left); compiled."""
+    leg-major, for link lengths ``theta`` (12, leg-major (w, L2, L3), or
+    24 of a widened leg's (w, p1z, p2x, L2, p3x, L3)) and the legs' sides
+    (+1 left); compiled."""
+    width = theta.size // 4
     offsets = np.zeros((4, 4, 3))
     for leg in range(4):
-        offsets[leg, 1, 1] = sides[leg] * theta[3 * leg]
-        offsets[leg, 2, 2] = -theta[3 * leg + 1]
-        offsets[leg, 3, 2] = -theta[3 * leg + 2]
+        t = theta[width * leg:width * (leg + 1)]
+        offsets[leg, 1, 1] = sides[leg] * t[0]
+        if width == 3:
+            offsets[leg, 2, 2] = -t[1]
+            offsets[leg, 3, 2] = -t[2]
+        else:
+            offsets[leg, 1, 2] = t[1]
+            offsets[leg, 2, 0] = t[2]
+            offsets[leg, 2, 2] = -t[3]
+            offsets[leg, 3, 0] = t[4]
+            offsets[leg, 3, 2] = -t[5]
     x, J = leg_kinematics(q, offsets)
     out = np.empty(24)
     for leg in range(4):
@@ -68,11 +78,14 @@ class EncoderFeet(WitnessFreeLeafSystem):
     def __init__(self, theta_belief, adapted=False):
         super().__init__()
         self._theta = np.asarray(theta_belief, dtype=float).ravel().copy()
-        if self._theta.shape != (NUM_JOINTS,) or not np.all(self._theta > 0):
-            raise ValueError("theta_belief: 12 link lengths > 0, leg-major")
+        width = self._theta.size // NUM_LEGS
+        if (self._theta.size not in (3 * NUM_LEGS, 6 * NUM_LEGS) or not np.all(
+                self._theta.reshape(NUM_LEGS, width)[:, list(LENGTH_COLUMNS[width])] > 0)):
+            raise ValueError("theta_belief: 12 link lengths > 0 (or a widened leg's 24, "
+                             "its L2, L3 > 0), leg-major")
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
         self.v_input = self.DeclareVectorInputPort("v", NUM_JOINTS)
-        self.theta_input = (self.DeclareVectorInputPort("theta_hat", NUM_JOINTS)
+        self.theta_input = (self.DeclareVectorInputPort("theta_hat", self._theta.size)
                             if adapted else None)
         self.feet_output = self.DeclareVectorOutputPort(
             "feet", 2 * NUM_JOINTS, self._calc_feet,

@@ -185,7 +185,7 @@ class BalanceQpController(WitnessFreeLeafSystem):
         super().__init__()
         gains = scaled(gains, Similarity.of(nominal.description, plant_step)).validate()
         self._gains = gains
-        self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, 3)
+        self._theta = np.asarray(theta, dtype=float).reshape(NUM_LEGS, -1)
         self._weights, self._off_axis = nominal.gravity_weights()
         self._p_BH = nominal.p_BH()
         self._mass = nominal.total_mass()

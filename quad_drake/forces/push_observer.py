@@ -50,7 +50,8 @@ import numpy as np
 from pydrake.systems.framework import BasicVector
 
 from quad_drake.framework import WitnessFreeLeafSystem
-from quad_drake.control.kinematics import foot_position, jacobian_basis, kinematic_basis
+from quad_drake.control.kinematics import (foot_position, jacobian_basis, kinematic_basis,
+                                           link_vectors)
 from quad_drake.conventions import LEG_SIDES, NUM_JOINTS, NUM_LEGS
 from quad_drake.leg_chain import leg_kinematics
 from quad_drake.forces.wrench import NominalCom, contact_points_C
@@ -95,12 +96,13 @@ def nominal_inertia(nominal) -> np.ndarray:
 def momentum_reference(omega, x, xdot, stance, q, qdot, p_BH, link_lengths, link_masses,
                        inertia, mass, p_BC):
     """The numpy statement of ``momentum_kernel`` (``PushObserver.momentum``
-    in the trunk frame): link k's lengths (3, 4, 3), its mass per leg (3, 4)."""
+    in the trunk frame): link k's θ columns (3, 4, K), its mass per leg (3, 4)."""
     v_B = np.zeros(3)
     if stance.any():
         v_B = -(xdot + np.cross(omega, p_BH + x))[stance].mean(axis=0)
     legs, rates = q.reshape(NUM_LEGS, 3), qdot.reshape(NUM_LEGS, 3)
-    A, B = kinematic_basis(legs), jacobian_basis(legs)
+    width = np.shape(link_lengths)[-1]
+    A, B = kinematic_basis(legs, width=width), jacobian_basis(legs, width=width)
     linear, angular = mass * v_B, inertia @ omega
     for masses, lengths in zip(link_masses, link_lengths):
         v_k = np.einsum("lijk,lk,lj->li", B, lengths, rates)
@@ -112,12 +114,13 @@ def momentum_reference(omega, x, xdot, stance, q, qdot, p_BH, link_lengths, link
 
 def link_offsets(link_lengths, sides=LEG_SIDES) -> np.ndarray:
     """(3, 4, 4, 3): each link CoM's chain ``leg_chain.leg_kinematics``
-    takes, from its lengths (w, L2, L3) per leg (3, 4, 3): the lateral
-    offset s w at the pitch joint, −L2 and −L3 down."""
+    takes, from its θ columns per leg (3, 4, K): p0 = 0 and the vectors
+    ``kinematics.link_vectors`` makes of them."""
+    link_lengths = np.asarray(link_lengths, dtype=float)
     offsets = np.zeros((3, NUM_LEGS, 4, 3))
-    offsets[:, :, 1, 1] = np.asarray(sides, dtype=float) * link_lengths[:, :, 0]
-    offsets[:, :, 2, 2] = -link_lengths[:, :, 1]
-    offsets[:, :, 3, 2] = -link_lengths[:, :, 2]
+    offsets[:, :, 1:] = link_vectors(
+        link_lengths.reshape(-1, link_lengths.shape[-1]),
+        np.tile(np.asarray(sides, dtype=float), 3)).reshape(3, NUM_LEGS, 3, 3)
     return offsets
 
 
@@ -170,8 +173,8 @@ class PushObserver(WitnessFreeLeafSystem):
                  theta_belief=None):
         super().__init__()
         theta = nominal.theta() if theta_belief is None else np.asarray(
-            theta_belief, dtype=float).reshape(NUM_LEGS, 3)
-        # Link k's CoM is A(q) (θ ∘ s_k): (3 links, 4 legs, 3 lengths).
+            theta_belief, dtype=float).reshape(NUM_LEGS, -1)
+        # Link k's CoM is A(q) (θ ∘ s_k): (3 links, 4 legs, K columns).
         scales, _ = nominal.com_scales()
         self._link_lengths = theta[None, :, :] * scales.transpose(1, 0, 2)
         self._link_offsets = link_offsets(self._link_lengths)

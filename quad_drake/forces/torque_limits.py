@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from quad_drake.conventions import NUM_LEGS
-from quad_drake.control.kinematics import foot_jacobian, leg_gravity_torque
+from quad_drake.control.kinematics import foot_jacobian, leg_gravity_torque, link_vectors
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.trunk_attitude import BeliefAttitude
 
@@ -102,11 +102,13 @@ class TorqueLimits:
 def worst_torques(nominal, f_max_norm) -> np.ndarray:
     """An upper bound (4, 3) (N·m) on |τ_g + Ĵᵀ f| over every q, |f| ≤
     ``f_max_norm`` and θ̂ ≤ THETA_MARGIN θ: each joint's largest distance
-    to the foot (the ab/ad axis: √(w² + (L2 + L3)²); the pitch: L2 + L3; the
-    knee: L3) times the force plus the weight of the links beyond it."""
-    theta = THETA_MARGIN * nominal.theta()
-    w, L2, L3 = theta.T
-    reach = np.stack([np.hypot(w, L2 + L3), L2 + L3, L3], axis=1)
+    to the foot (the ab/ad axis: √(w² + (|p1z| + |p2| + |p3|)²); the pitch:
+    |p2| + |p3|; the knee: |p3|; |p2| = L2 and |p3| = L3 for the paper's
+    θ) times the force plus the weight of the links beyond it."""
+    vectors = link_vectors(THETA_MARGIN * nominal.theta())
+    w, p1z = np.abs(vectors[:, 0, 1]), np.abs(vectors[:, 0, 2])
+    thigh, shank = np.linalg.norm(vectors[:, 1], axis=1), np.linalg.norm(vectors[:, 2], axis=1)
+    reach = np.stack([np.hypot(w, p1z + thigh + shank), thigh + shank, shank], axis=1)
     masses = nominal.leg_masses()
     beyond = np.cumsum(masses[:, ::-1], axis=1)[:, ::-1]
     return reach * (f_max_norm + nominal.gravity * beyond)
@@ -119,7 +121,7 @@ class LegStatics(WitnessFreeLeafSystem):
 
     Input ports:
       q (rad): measured joint positions (12), leg-major.
-      theta_hat (m): the controller's link lengths θ̂ (12).
+      theta_hat (m): the controller's link lengths θ̂ (4 K).
       rpy_WB_est (rad, ``attitude_source`` imu only): the trunk estimate.
     Output ports:
       statics: (48) per leg R_WB Ĵ(q; θ̂), the foot's world-frame Jacobian
@@ -133,7 +135,7 @@ class LegStatics(WitnessFreeLeafSystem):
         self._sides = nominal.description.sides
         self._g_H = np.array([0.0, 0.0, -nominal.gravity])
         self.q_input = self.DeclareVectorInputPort("q", 3 * NUM_LEGS)
-        self.theta_hat_input = self.DeclareVectorInputPort("theta_hat", 3 * NUM_LEGS)
+        self.theta_hat_input = self.DeclareVectorInputPort("theta_hat", nominal.theta().size)
         self._attitude = BeliefAttitude(self, nominal)
         self.statics_output = self.DeclareVectorOutputPort(
             "statics", STATICS_PER_LEG * NUM_LEGS, self._calc_statics,
@@ -142,9 +144,9 @@ class LegStatics(WitnessFreeLeafSystem):
 
     def statics(self, q, theta_hat, R_WB=None) -> np.ndarray:
         """The output for joint positions ``q`` (12), lengths ``theta_hat``
-        (12) and the trunk's attitude ``R_WB`` (None: level)."""
+        (4 K) and the trunk's attitude ``R_WB`` (None: level)."""
         q = np.asarray(q, dtype=float).reshape(NUM_LEGS, 3)
-        theta = np.asarray(theta_hat, dtype=float).reshape(NUM_LEGS, 3)
+        theta = np.asarray(theta_hat, dtype=float).reshape(NUM_LEGS, -1)
         J = foot_jacobian(q, theta, self._sides)
         g_H = self._g_H
         if R_WB is not None:

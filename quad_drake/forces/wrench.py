@@ -14,7 +14,7 @@ from pydrake.systems.framework import ValueProducer
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.statics import flat_grasp_matrix, grasp_matrix
 from quad_drake.control.kernels import foot_positions
-from quad_drake.control.kinematics import POSITION_TABLE, foot_position
+from quad_drake.control.kinematics import POSITION_TABLES, foot_position
 from quad_drake.conventions import LEG_SIDES, NUM_JOINTS, NUM_LEGS
 from quad_drake.leg_chain import leg_kinematics
 from quad_drake.control.nominal_model import NominalModel
@@ -34,6 +34,7 @@ class NominalCom:
         masses = np.asarray(nominal.link_masses, dtype=float)
         weights, self._off_axis = nominal.gravity_weights()
         self._weighted = nominal.theta() * weights
+        self._table = POSITION_TABLES[self._weighted.shape[1]]
         # The hips' share of the legs' first moment, and the trunk's own.
         p_BH = nominal.p_BH()
         legs = (masses.sum() * p_BH.sum(axis=0) if masses.size == 3
@@ -48,7 +49,7 @@ class NominalCom:
 
     def __call__(self, q) -> np.ndarray:
         q = np.asarray(q, dtype=float).reshape(NUM_JOINTS)
-        legs = foot_positions(q, self._weighted, LEG_SIDES, POSITION_TABLE).sum(axis=0)
+        legs = foot_positions(q, self._weighted, LEG_SIDES, self._table).sum(axis=0)
         if self._off_axis is not None:
             legs = legs + leg_kinematics(q, self._off_axis)[0].sum(axis=0)
         return (self._fixed_moment + legs) / self._total_mass

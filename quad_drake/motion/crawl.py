@@ -49,7 +49,7 @@ import numpy as np
 from pydrake.solvers import ClarabelSolver, MathematicalProgram
 from pydrake.trajectories import PiecewisePolynomial
 
-from quad_drake.control.kinematics import foot_jacobian, foot_position
+from quad_drake.control.kinematics import foot_jacobian, foot_position, leg_lengths, link_vectors
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import GRAVITY, LEG_NAMES, LEG_SIDES, NUM_LEGS
 from quad_drake.forces.wrench import NominalCom
@@ -522,8 +522,8 @@ class CrawlPlan:
         the hip frames) is below its hip and within 20–95 % of its leg's
         length L2 + L3 from the hip link's end."""
         theta = self._nominal.theta()
-        end = np.column_stack([np.zeros(NUM_LEGS), LEG_SIDES * theta[:, 0], np.zeros(NUM_LEGS)])
-        reach = np.linalg.norm(x_H - end, axis=2) / (theta[:, 1] + theta[:, 2])
+        end = link_vectors(theta)[:, 0]
+        reach = np.linalg.norm(x_H - end, axis=2) / leg_lengths(theta).sum(axis=1)
         if x_H[..., 2].max() >= 0 or not 0.2 <= reach.min() <= reach.max() <= 0.95:
             raise ValueError(
                 f"crawl: a planned foot leaves its leg's reach (from the hip link's end "

@@ -22,7 +22,8 @@ class Robot:
     """A quadruped of this project's leg class (docs/design.md, "Robots")."""
 
     # A shipped robot by name (paper, a1, go1), a published one (erd_a1,
-    # erd_go1, erd_go2, erd_b1, erd_laikago, erd_solo12: example-robot-data's, by name
+    # erd_go1, erd_go2, erd_b1, erd_laikago, erd_solo12, erd_anymal_b,
+    # erd_anymal_c, erd_hyq: example-robot-data's, by name
     # or by its package URL), or a model's file path or package URL
     # (package://quad_drake/... for the shipped files).
     model: str = "paper"
@@ -108,6 +109,11 @@ def _unitree_legs():
                   f"{leg}_foot"] for leg in LEG_NAMES}
 
 
+def _anybotics_legs():
+    return {leg: [f"{hip}_HAA", f"{hip}_HFE", f"{hip}_KFE", f"{hip}_FOOT"]
+            for leg, hip in zip(LEG_NAMES, ("LF", "RF", "LH", "RH"))}
+
+
 SHIPPED = {
     # The paper's robot (models/quadruped.urdf).
     "paper": Robot(
@@ -150,4 +156,16 @@ PUBLISHED = {
         legs={leg: [f"{hip}_HAA", f"{hip}_HFE", f"{hip}_KFE", f"{hip}_FOOT"]
               for leg, hip in zip(LEG_NAMES, ("FL", "FR", "HL", "HR"))},
         knees="inward", foot_radius=0.016, effort_limits=[2.7] * 12),
+    # ANYbotics' ANYmal B and C, IIT's HyQ: legs of the widened class (the
+    # pitch joint ahead of or below the ab/ad axis, the foot ahead of or
+    # behind the knee), knees as their SRDFs' standing poses bend them.
+    "erd_anymal_b": Robot(model=_ERD + "anymal_b_simple_description/robots/anymal.urdf",
+                          trunk="base", legs=_anybotics_legs(), knees="inward"),
+    "erd_anymal_c": Robot(model=_ERD + "anymal_c_simple_description/urdf/anymal.urdf",
+                          trunk="base", legs=_anybotics_legs(), knees="inward"),
+    "erd_hyq": Robot(
+        model=_ERD + "hyq_description/robots/hyq_no_sensors.urdf", trunk="base_link",
+        legs={leg: [f"{hip}_haa_joint", f"{hip}_hfe_joint", f"{hip}_kfe_joint", f"{hip}_foot"]
+              for leg, hip in zip(LEG_NAMES, ("lf", "rf", "lh", "rh"))},
+        knees="inward"),
 }

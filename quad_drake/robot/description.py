@@ -37,7 +37,9 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.multibody.tree import JacobianWrtVariable, JointActuatorIndex
 from pydrake.systems.framework import DiagramBuilder
 
-from quad_drake.conventions import KNEE_DIRECTIONS, LEG_NAMES, NUM_LEGS, stance_joint_positions
+from quad_drake.conventions import (KNEE_DIRECTIONS, LEG_NAMES, LEG_SIDES, NUM_LEGS,
+                                    stance_feet_H, stance_joint_positions)
+from quad_drake.leg_chain import inverse_kinematics
 from quad_drake.robot.config import Robot
 from quad_drake.robot.model_file import add_robot_model
 from quad_drake.terrain import stance_heights
@@ -145,8 +147,8 @@ class RobotDescription:
             terrain, self.p_BH, self.theta[:, 0], self.sides, self.foot_radii,
             self.stance_height, trunk_attitude)
         try:
-            return stance_joint_positions(self.theta, self.foot_radii, height,
-                                          self.knee_directions, self.p_BH[:, 2])
+            return _stance(self.theta, self.offsets, self.foot_radii, height,
+                           self.knee_directions, self.p_BH[:, 2])
         except ValueError as e:
             raise ValueError(f"robot.{e}") from None
 
@@ -154,6 +156,12 @@ class RobotDescription:
         """Canonical joint quantities (12,) as the model's (q, v or τ): each
         times its joint's sign (its own inverse)."""
         return self.joint_signs * np.asarray(q, dtype=float)
+
+    def leg_lengths(self) -> np.ndarray:
+        """Each leg's thigh and calf lengths (4, 2) (m): the pitch joint to
+        the knee, the knee to the foot centre, in the leg's plane (L2, L3
+        of the paper's θ)."""
+        return np.hypot(self.offsets[:, 2:, 0], self.offsets[:, 2:, 2])
 
     @property
     def gravity_offsets(self) -> np.ndarray:
@@ -190,6 +198,36 @@ def described(robot: Robot) -> RobotDescription:
     if key not in _DESCRIPTIONS:
         _DESCRIPTIONS[key] = describe(robot)
     return _DESCRIPTIONS[key]
+
+
+def _theta(offsets, sides) -> np.ndarray:
+    """θ per leg (4, 3) = (w, L2, L3), or (4, 6) = (w, p1z, p2x, L2, p3x,
+    L3) (``control.kinematics.THETA_COLUMNS``) where some p1z, p2x or p3x
+    is not zero, of the offsets (4, 4, 3) (p1x moved into H): w = s Σ p_ky,
+    L2 = −p2z, L3 = −p3z."""
+    w = sides * offsets[:, 1:, 1].sum(axis=1)
+    full = np.column_stack([w, offsets[:, 1, 2], offsets[:, 2, 0], -offsets[:, 2, 2],
+                            offsets[:, 3, 0], -offsets[:, 3, 2]])
+    widened = np.abs(full[:, [1, 2, 4]]).max() > _OFFSET_TOLERANCE
+    return full if widened else full[:, [0, 3, 5]]
+
+
+def _stance(theta, offsets, foot_radii, stance_height, knees, hip_heights) -> np.ndarray:
+    """The stance's joint angles (12): each foot centre below its hip's
+    lateral offset a radius above flat ground, the level trunk at
+    ``stance_height`` (``conventions.stance_joint_positions`` for the
+    paper's θ; the leg chain's inverse kinematics for a widened one)."""
+    if theta.shape[1] == 3:
+        return stance_joint_positions(theta, foot_radii, stance_height, knees, hip_heights)
+    feet = stance_feet_H(theta[:, 0], foot_radii, stance_height, hip_heights)
+    reach = np.linalg.norm(feet[:, ::2] - offsets[:, 1, ::2], axis=1)
+    longest = np.linalg.norm(offsets[:, 2, ::2], axis=1) + np.linalg.norm(offsets[:, 3, ::2],
+                                                                           axis=1)
+    if np.any(reach > longest):
+        raise ValueError(f"stance_height: {stance_height} m is out of the legs' reach "
+                         f"(the feet {np.round(reach, 4).tolist()} m from the pitch joints, "
+                         f"legs {np.round(longest, 4).tolist()} m long)")
+    return inverse_kinematics(feet, offsets[:, 1:], knees).ravel()
 
 
 def _model_error(leg, message):
@@ -249,22 +287,21 @@ def describe(robot: Robot) -> RobotDescription:
     offsets[:, 2] = origins[:, 2] - origins[:, 1]
     offsets[:, 3] = p_BF - origins[:, 2]
     offsets = np.array([_decimals(leg) for leg in offsets])
+    # The pitch joint's forward offset p1x lies along the ab/ad axis, which
+    # R_x(q1) leaves alone: H's origin moves to it (still on the axis), and
+    # p1 keeps its lateral and vertical parts.
+    p1x = offsets[:, 1, 0].copy()
+    offsets[:, 1, 0] = 0.0
+    p_BH = origins[:, 0] + p1x[:, None] * [1.0, 0.0, 0.0]
+    sides = LEG_SIDES.astype(float)
+    theta = _theta(offsets, sides)
     for leg_index, leg in enumerate(LEG_NAMES):
-        for k, name in ((1, joints[leg_index][1].name()), (2, joints[leg_index][2].name()),
-                        (3, feet[leg_index][0])):
-            outside = offsets[leg_index, k, [0, 2]] if k == 1 else offsets[leg_index, k, [0]]
-            if np.any(np.abs(outside) > _OFFSET_TOLERANCE):
-                raise _model_error(leg, f"{name} sits {np.round(offsets[leg_index, k], 6).tolist()} "
-                                        f"m from the joint before it: this leg class allows a "
-                                        f"lateral offset there and, below the hip, a vertical "
-                                        f"one only")
-    lateral = offsets[:, 1:, 1].sum(axis=1)
-    theta = np.column_stack([np.abs(lateral), -offsets[:, 2, 2], -offsets[:, 3, 2]])
-    for leg_index, leg in enumerate(LEG_NAMES):
-        if not (abs(lateral[leg_index]) > _OFFSET_TOLERANCE and np.all(theta[leg_index, 1:] > 0)):
+        lengths = -offsets[leg_index, 2:, 2]
+        if not np.all(lengths > 0):
             raise _model_error(leg, f"at q = 0 its thigh and calf must hang below their joints "
-                                    f"(L2, L3 > 0) with a lateral offset w ≠ 0, got "
-                                    f"(w, L2, L3) = {np.round(theta[leg_index], 6).tolist()}")
+                                    f"(−p2z, −p3z > 0), got p2 = "
+                                    f"{np.round(offsets[leg_index, 2], 6).tolist()}, p3 = "
+                                    f"{np.round(offsets[leg_index, 3], 6).tolist()}")
 
     link_bodies = tuple(tuple(j.child_body().name() for j in leg_joints) for leg_joints in joints)
     masses, coms, inertias = (np.empty((NUM_LEGS, 3)), np.empty((NUM_LEGS, 3, 3)),
@@ -273,6 +310,8 @@ def describe(robot: Robot) -> RobotDescription:
         for k, joint in enumerate(leg_joints):
             masses[leg_index, k], coms[leg_index, k], inertias[leg_index, k] = _lumped(
                 plant, context, B, joint.child_body(), joint.frame_on_child())
+    # The ab/ad link's CoM from H, which sits p1x ahead of its joint.
+    coms[:, 0, 0] -= p1x
     trunk_mass, trunk_com, trunk_inertia = _lumped(plant, context, B, trunk, B)
 
     actuators = _actuators(plant, robot, joints)
@@ -286,10 +325,11 @@ def describe(robot: Robot) -> RobotDescription:
     knee_directions = _KNEE_DIRECTIONS[robot.knees]
     stance_height = robot.stance_height
     if stance_height is None:
-        stance_height = float(np.max(foot_radii + np.hypot(theta[:, 1], theta[:, 2])))
+        thigh, calf = (np.linalg.norm(offsets[:, k, ::2], axis=1) for k in (2, 3))
+        stance_height = float(np.max(foot_radii - offsets[:, 1, 2] + np.hypot(thigh, calf)))
     try:
-        q_stance = stance_joint_positions(theta, foot_radii, stance_height, knee_directions,
-                                          origins[:, 0, 2]).reshape(NUM_LEGS, 3)
+        q_stance = _stance(theta, offsets, foot_radii, stance_height, knee_directions,
+                           p_BH[:, 2]).reshape(NUM_LEGS, 3)
     except ValueError as e:
         raise ValueError(f"robot.{e}") from None
     outside = (q_stance.ravel() < position_lower) | (q_stance.ravel() > position_upper)
@@ -309,8 +349,8 @@ def describe(robot: Robot) -> RobotDescription:
         foot_frames=tuple(robot.legs[leg][3] for leg in LEG_NAMES),
         foot_bodies=tuple(body for body, _, _ in feet),
         p_foot_in_body=np.array([centre for _, centre, _ in feet]),
-        link_bodies=link_bodies, joint_signs=flat_signs, p_BH=origins[:, 0].copy(),
-        offsets=offsets, theta=theta, sides=np.sign(lateral),
+        link_bodies=link_bodies, joint_signs=flat_signs, p_BH=p_BH,
+        offsets=offsets, theta=theta, sides=sides,
         link_masses=masses, link_coms=coms, link_inertias=inertias,
         trunk_mass=trunk_mass, trunk_com_B=trunk_com, trunk_inertia_B=trunk_inertia,
         foot_radii=foot_radii,

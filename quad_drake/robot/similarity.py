@@ -36,7 +36,7 @@ from quad_drake.robot.description import RobotDescription, described
 
 
 def _leg_length(description: RobotDescription) -> float:
-    return float((description.theta[:, 1] + description.theta[:, 2]).mean())
+    return float(description.leg_lengths().sum(axis=1).mean())
 
 
 @dataclass(frozen=True)

@@ -386,3 +386,38 @@ def test_each_knee_bend_stands_its_knees_where_it_says(knees, ahead, tmp_path):
         assert p_foot[0] == pytest.approx(p_hip[0], abs=1e-9), leg
         assert p_foot[2] < p_knee[2] < p_hip[2], leg
         assert (p_knee[0] > p_hip[0]) == knee_ahead, leg
+
+
+@pytest.mark.parametrize("knees", ["backward", "outward", "inward", "forward"])
+def test_an_srdf_standing_pose_gives_the_knees_bend(knees, tmp_path):
+    # The SRDF's standing pose in the model's own angles (the unseen
+    # model's knees negate their axes and bend either way), read back as
+    # the bend it stands in.
+    path = tmp_path / "either_way.urdf"
+    path.write_text(unseen_urdf_text().replace('lower="-2.7" upper="-0.5"',
+                                               'lower="-2.7" upper="2.7"'))
+    field = unseen_robot_field(path)
+    stood = describe(Robot(**{**field, "knees": knees}))
+    angles = stood.to_model(stood.stance_joint_positions())
+    joints = "".join(f'<joint name="{name}" value="{float(angle)!r}"/>'
+                     for name, angle in zip(stood.joint_names, angles))
+    srdf = tmp_path / "either_way.srdf"
+    srdf.write_text(f'<robot name="u"><group_state name="other" group="g"/>'
+                    f'<group_state name="standing" group="all">{joints}</group_state></robot>')
+    field.pop("knees")
+    described_from_srdf = describe(Robot(**field, srdf=str(srdf)))
+    assert described_from_srdf.robot.knees == knees
+    np.testing.assert_array_equal(described_from_srdf.knee_directions, stood.knee_directions)
+    srdf.write_text(srdf.read_text().replace(f'<joint name="{stood.joint_names[2]}"', '<x '))
+    with pytest.raises(ValueError, match=f"robot.srdf: its standing pose does not set "
+                                         f"{stood.joint_names[2]}"):
+        describe(Robot(**field, srdf=str(srdf)))
+
+
+@pytest.mark.parametrize("name", published_robot_params())
+def test_the_published_knees_are_their_srdfs(name):
+    # ANYmal, HyQ and Solo-12 stand with the front knees behind and the hind
+    # ones ahead; the Unitree robots with every knee behind.
+    expected = "inward" if name in ("erd_solo12", "erd_anymal_b", "erd_anymal_c",
+                                    "erd_hyq") else "backward"
+    assert describe(Robot(model=name)).robot.knees == expected

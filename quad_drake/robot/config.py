@@ -40,8 +40,12 @@ class Robot:
     # backward: every knee behind its hip-foot line (as Unitree robots
     # stand, the default); outward: the front knees ahead, the rear behind
     # (the paper robot's); inward: the front knees behind, the rear ahead
-    # (as ANYmal, HyQ and Solo-12 stand); forward: every knee ahead.
+    # (as ANYmal, HyQ and Solo-12 stand); forward: every knee ahead. Unset
+    # with ``srdf``: as its standing pose bends them.
     knees: str | None = None
+    # An SRDF (path or package URL) whose group_state "standing" (else its
+    # first) gives the knees' bend where ``knees`` is unset.
+    srdf: str | None = None
     # Packages the model's package:// URLs name: {name: folder}, beside the
     # shipped models, ROS_PACKAGE_PATH and installed robot data
     # (example-robot-data).
@@ -69,7 +73,7 @@ class Robot:
                      if value is not None and name != "model"})
         if robot.trunk is None:
             robot = replace(robot, trunk="trunk")
-        if robot.knees is None:
+        if robot.knees is None and robot.srdf is None:
             robot = replace(robot, knees="backward")
         if robot.collision is None:
             robot = replace(robot, collision="feet")
@@ -84,7 +88,7 @@ class Robot:
                 or not all(0 < e < float("inf") for e in robot.effort_limits)):
             raise ValueError(f"robot.effort_limits: must be 12 finite numbers > 0 (N·m, "
                              f"leg-major), got {robot.effort_limits}")
-        if robot.knees not in KNEE_BENDS:
+        if robot.knees not in KNEE_BENDS and not (robot.knees is None and robot.srdf):
             raise ValueError(f"robot.knees: must be one of {', '.join(KNEE_BENDS)}, "
                              f"got {robot.knees!r}")
         if robot.legs is None:
@@ -133,39 +137,44 @@ SHIPPED = {
 # The quadrupeds of example-robot-data (``pip install quad_drake[robots]``)
 # read from their makers' published files as the package installs them
 # (quad_drake/robot/model_file.py): robot.model "erd_<name>", or the
-# file's package URL alone. Names, trunks and feet are the files'; Go2's
-# feet are meshes, given the sphere of mujoco_menagerie's go2 (0.022 m).
+# file's package URL alone. Names, trunks and feet are the files', knees
+# as their SRDFs' standing poses bend them (Laikago ships none: backward);
+# Go2's feet are meshes, given the sphere of mujoco_menagerie's go2 (0.022 m).
 _ERD = "package://example-robot-data/robots/"
 PUBLISHED = {
     "erd_a1": Robot(model=_ERD + "a1_description/urdf/a1.urdf", trunk="trunk",
-                    legs=_unitree_legs(), knees="backward"),
+                    legs=_unitree_legs(), srdf=_ERD + "a1_description/srdf/a1.srdf"),
     "erd_go1": Robot(model=_ERD + "go1_description/urdf/go1.urdf", trunk="trunk",
-                     legs=_unitree_legs(), knees="backward"),
+                     legs=_unitree_legs(), srdf=_ERD + "go1_description/srdf/go1.srdf"),
     "erd_go2": Robot(model=_ERD + "go2_description/urdf/go2.urdf", trunk="base",
-                     legs=_unitree_legs(), knees="backward", foot_radius=0.022),
+                     legs=_unitree_legs(), srdf=_ERD + "go2_description/srdf/go2.srdf",
+                     foot_radius=0.022),
     "erd_b1": Robot(model=_ERD + "b1_description/urdf/b1.urdf", trunk="trunk",
-                    legs=_unitree_legs(), knees="backward"),
+                    legs=_unitree_legs(), srdf=_ERD + "b1_description/srdf/b1.srdf"),
     "erd_laikago": Robot(model=_ERD + "laikago_description/urdf/laikago.urdf",
                          trunk="trunk", legs=_unitree_legs(), knees="backward"),
-    # Solo-12: hind legs H*, knees as its SRDF's standing pose bends them,
-    # its feet meshes (a 0.016 m wheel about the foot frame), its limits
+    # Solo-12: hind legs H*, its feet meshes (a 0.016 m wheel about the
+    # foot frame), its limits
     # placeholders (1000 N·m): the actuator's 2.7 N·m peak (Grimminger et
     # al., IEEE RA-L 2020).
     "erd_solo12": Robot(
         model=_ERD + "solo_description/robots/solo12.urdf", trunk="base_link",
         legs={leg: [f"{hip}_HAA", f"{hip}_HFE", f"{hip}_KFE", f"{hip}_FOOT"]
               for leg, hip in zip(LEG_NAMES, ("FL", "FR", "HL", "HR"))},
-        knees="inward", foot_radius=0.016, effort_limits=[2.7] * 12),
+        srdf=_ERD + "solo_description/srdf/solo.srdf", foot_radius=0.016,
+        effort_limits=[2.7] * 12),
     # ANYbotics' ANYmal B and C, IIT's HyQ: legs of the widened class (the
     # pitch joint ahead of or below the ab/ad axis, the foot ahead of or
-    # behind the knee), knees as their SRDFs' standing poses bend them.
+    # behind the knee).
     "erd_anymal_b": Robot(model=_ERD + "anymal_b_simple_description/robots/anymal.urdf",
-                          trunk="base", legs=_anybotics_legs(), knees="inward"),
+                          trunk="base", legs=_anybotics_legs(),
+                          srdf=_ERD + "anymal_b_simple_description/srdf/anymal.srdf"),
     "erd_anymal_c": Robot(model=_ERD + "anymal_c_simple_description/urdf/anymal.urdf",
-                          trunk="base", legs=_anybotics_legs(), knees="inward"),
+                          trunk="base", legs=_anybotics_legs(),
+                          srdf=_ERD + "anymal_c_simple_description/srdf/anymal.srdf"),
     "erd_hyq": Robot(
         model=_ERD + "hyq_description/robots/hyq_no_sensors.urdf", trunk="base_link",
         legs={leg: [f"{hip}_haa_joint", f"{hip}_hfe_joint", f"{hip}_kfe_joint", f"{hip}_foot"]
               for leg, hip in zip(LEG_NAMES, ("lf", "rf", "lh", "rh"))},
-        knees="inward"),
+        srdf=_ERD + "hyq_description/srdf/hyq.srdf"),
 }

@@ -28,11 +28,11 @@ w_j = (Σ_{k>j} m_k) p_j + m_j c_j, c_j link j's CoM from its joint, so
 τ_g = J(q; w)ᵀ m g with ``quad_drake.leg_chain.leg_kinematics``.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from pydrake.geometry import Sphere
-from pydrake.multibody.parsing import Parser
+from pydrake.multibody.parsing import PackageMap, Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.multibody.tree import JacobianWrtVariable, JointActuatorIndex
 from pydrake.systems.framework import DiagramBuilder
@@ -41,7 +41,7 @@ from quad_drake.conventions import (KNEE_DIRECTIONS, LEG_NAMES, LEG_SIDES, NUM_L
                                     stance_feet_H, stance_joint_positions)
 from quad_drake.leg_chain import inverse_kinematics
 from quad_drake.robot.config import Robot
-from quad_drake.robot.model_file import add_robot_model
+from quad_drake.robot.model_file import add_robot_model, configure_packages, standing_pose
 from quad_drake.terrain import stance_heights
 
 # Offsets outside θ below this are taken as zero (m): a model file's
@@ -230,6 +230,30 @@ def _stance(theta, offsets, foot_radii, stance_height, knees, hip_heights) -> np
     return inverse_kinematics(feet, offsets[:, 1:], knees).ravel()
 
 
+def _srdf_knees(plant, robot, signs, offsets) -> str:
+    """The ``knees`` bend of the SRDF's standing pose: each knee on the side
+    of the line from its pitch joint to its foot that the pose puts it,
+    behind (+1) where the canonical knee angle is below φ, p3's angle from
+    p2 in the leg's plane (0 for the paper's θ)."""
+    package_map = PackageMap()
+    configure_packages(package_map, robot)
+    pose = standing_pose(package_map, robot.srdf)
+    p2, p3 = offsets[:, 2, ::2], offsets[:, 3, ::2]
+    phi = np.arctan2(p2[:, 0] * p3[:, 1] - p2[:, 1] * p3[:, 0], (p2 * p3).sum(axis=1))
+    bends = np.empty(NUM_LEGS)
+    for leg_index, leg in enumerate(LEG_NAMES):
+        knee = robot.legs[leg][2]
+        if knee not in pose:
+            raise ValueError(f"robot.srdf: its standing pose does not set {knee}")
+        q3 = signs[leg_index, 2] * pose[knee]
+        bends[leg_index] = 1.0 if q3 < phi[leg_index] else -1.0
+    for name, directions in _KNEE_DIRECTIONS.items():
+        if np.array_equal(directions, bends):
+            return name
+    raise ValueError(f"robot.srdf: its standing pose bends the knees {bends.tolist()} "
+                     f"(+1 behind; FL, FR, RL, RR), which no robot.knees names")
+
+
 def _model_error(leg, message):
     return ValueError(f"robot.legs.{leg}: {message}")
 
@@ -322,6 +346,8 @@ def describe(robot: Robot) -> RobotDescription:
     position_lower = np.where(flat_signs > 0, lower, -upper)
     position_upper = np.where(flat_signs > 0, upper, -lower)
     foot_radii = np.array([radius for _, _, radius in feet])
+    if robot.knees is None:
+        robot = replace(robot, knees=_srdf_knees(plant, robot, signs, offsets))
     knee_directions = _KNEE_DIRECTIONS[robot.knees]
     stance_height = robot.stance_height
     if stance_height is None:

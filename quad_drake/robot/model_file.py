@@ -88,24 +88,40 @@ def configure_packages(package_map, robot):
             package_map.Add(name, str(path))
 
 
-def model_path(package_map, model) -> Path:
-    """The file a ``robot.model`` path or package URL names; ValueError if
-    it does not resolve or does not exist."""
+def model_path(package_map, model, field="robot.model") -> Path:
+    """The file a ``robot.model`` (or ``field``) path or package URL names;
+    ValueError if it does not resolve or does not exist."""
     if model.startswith("package://"):
         package, _, rest = model[len("package://"):].partition("/")
         if not package_map.Contains(package):
-            raise ValueError(f"robot.model: cannot read {model!r}: unknown package {package!r} "
+            raise ValueError(f"{field}: cannot read {model!r}: unknown package {package!r} "
                              f"(known: {', '.join(sorted(package_map.GetPackageNames()))}; add "
                              f"it with robot.packages or ROS_PACKAGE_PATH)")
         path = Path(package_map.GetPath(package)) / rest
     elif "://" in model:
-        raise ValueError(f"robot.model: cannot read {model!r}: only file paths and "
+        raise ValueError(f"{field}: cannot read {model!r}: only file paths and "
                          f"package:// URLs are read")
     else:
         path = Path(model)
     if not path.is_file():
-        raise ValueError(f"robot.model: cannot read {model!r}: no file {str(path)!r}")
+        raise ValueError(f"{field}: cannot read {model!r}: no file {str(path)!r}")
     return path
+
+
+def standing_pose(package_map, srdf) -> dict:
+    """{joint name: angle (rad, the model's)} of the SRDF's group_state
+    "standing", else its first; ValueError naming ``robot.srdf``."""
+    path = model_path(package_map, srdf, "robot.srdf")
+    try:
+        states = ET.parse(path).getroot().findall("group_state")
+    except ET.ParseError as e:
+        raise ValueError(f"robot.srdf: cannot read {srdf!r}: {e}") from None
+    state = next((s for s in states if s.get("name") == "standing"), states[0] if states
+                 else None)
+    if state is None:
+        raise ValueError(f"robot.srdf: {srdf!r} has no group_state to stand in")
+    return {joint.get("name"): float(joint.get("value").split()[0])
+            for joint in state.findall("joint") if joint.get("value")}
 
 
 def add_robot_model(parser, robot):

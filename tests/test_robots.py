@@ -172,8 +172,10 @@ def test_the_published_robots_stand_their_push_from_their_own_files(name):
 
 
 @pytest.mark.parametrize("name", [p for p in published_robot_params()
-                                  if p.values[0] == "erd_go2"])
-def test_a_published_robot_with_mesh_feet_crawls_its_first_cycle(name):
+                                  if p.values[0] in ("erd_go2", "erd_anymal_b")])
+def test_a_published_robot_with_mesh_feet_or_widened_legs_crawls_its_first_cycle(name):
+    # The Go2's feet are meshes (a sphere given), ANYmal B's legs of the
+    # widened class (its θ̂ 24 wide, boxed by default).
     from quad_drake.analysis.metrics import contact_lost
 
     scenario = named_scenario(f"{name}_crawl", "{duration: 6.0}")

@@ -88,6 +88,10 @@ from quad_drake.conventions import LEG_SIDES, LENGTH_COLUMNS, NUM_JOINTS, NUM_LE
 from quad_drake.robot.similarity import Similarity, scaled
 from quad_drake.statics import null_space_projector
 
+# A widened θ's box about θ̂(0) where ``theta_bound`` is unset: twice the
+# largest kinematic error the scenarios give (10 %), so that the truth lies
+# inside.
+WIDENED_THETA_BOUND = 0.2
 # Step of the forward difference for dĴ/dt q̇_r along q̇ (s).
 _JDOT_STEP = 1e-6
 
@@ -140,7 +144,12 @@ class FuzzyAdaptive:
     # The truth must lie inside: θ̂(0) = (1 + kinematic_error) θ. Unset:
     # unbounded, as printed. On a slope (41) drifts under the steady
     # tangential load: in `a1_slope_stand` a shank's estimate moves 4 cm in
-    # 9.5 s and the loop goes unstable at 11 s (docs/results.md).
+    # 9.5 s and the loop goes unstable at 11 s (docs/results.md). A widened
+    # θ (six columns a leg, ``conventions.THETA_COLUMNS``) is bounded by
+    # ``WIDENED_THETA_BOUND`` when unset: three torque readings per leg do
+    # not pin six parameters, and unbounded the estimates drift off (HyQ's
+    # thigh 0.385 → 1.1 m in 10 s of standing; docs/results.md); an entry
+    # believed zero stays zero.
     theta_bound: float | None = None
     # Not in the paper: K_x (N·s/m, > 1/2) and Λ (1/s) of a foot in the
     # force problem (load weight > 0), as given (not scaled); unset: K_x and
@@ -318,9 +327,12 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         state0 = np.concatenate([np.zeros(2 * self._num_theta + NUM_JOINTS),
                                  theta_hat0.ravel()])
         self._theta_start = 2 * self._num_theta + NUM_JOINTS
-        # The projection's box of θ̂ (m, 12 each), None if unbounded.
-        ends = (theta_hat0.ravel() * (1.0 - gains.theta_bound),
-                theta_hat0.ravel() * (1.0 + gains.theta_bound)) if gains.theta_bound else None
+        # The projection's box of θ̂ (m, 4 K each), None if unbounded.
+        bound = gains.theta_bound
+        if bound is None and self._width != 3:
+            bound = WIDENED_THETA_BOUND
+        ends = (theta_hat0.ravel() * (1.0 - bound),
+                theta_hat0.ravel() * (1.0 + bound)) if bound else None
         self._theta_box = None if ends is None else (np.minimum(*ends), np.maximum(*ends))
         self.DeclareContinuousState(BasicVector(state0))
         # Every leg's Λ and K_x, where no stance gains are set.

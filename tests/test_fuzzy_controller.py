@@ -269,6 +269,36 @@ def test_the_compiled_kernels_are_the_numpy_references_to_1e_12(seed):
                                        atol=1e-12 * np.abs(expected).max(), err_msg=name)
 
 
+@pytest.mark.parametrize("seed", range(10))
+def test_the_hybrid_laws_compiled_extensions_are_their_numpy_statements(seed):
+    from quad_drake.control import kernels
+
+    rng = np.random.default_rng(seed)
+    # Some feet unloaded (the stance set varies), never all of them.
+    load = rng.uniform(0.1, 1.0, 4) * (rng.uniform(size=4) < 0.7)
+    load[seed % 4] = 0.5
+    np.testing.assert_array_equal(kernels.stance_values(load, 100.0, 40.0),
+                                  kernels.stance_values_reference(load, 100.0, 40.0))
+    x_foot, p_BH = rng.normal(0, 0.1, 12) + [0, 0, -1] * 4, rng.normal(0, 0.4, (4, 3))
+    stance, N = kernels.force_integral_terms(x_foot, p_BH, load)
+    stance_ref, N_ref = kernels.force_integral_terms_reference(x_foot, p_BH, load)
+    np.testing.assert_array_equal(stance, stance_ref)
+    np.testing.assert_array_equal(N, N_ref)
+    eta, F_des, F = rng.normal(size=12), rng.normal(0, 50, 12), rng.normal(0, 50, 12)
+    np.testing.assert_allclose(kernels.force_integral_rate(eta, N, F_des, F, stance, 30.0),
+                               kernels.force_integral_rate_reference(eta, N, F_des, F,
+                                                                     stance, 30.0),
+                               rtol=1e-12, atol=1e-12 * 30.0 * 100.0)
+    theta_hat, rate = rng.uniform(0.5, 1.5, 12), rng.normal(size=12)
+    low, high = np.full(12, 0.8), np.full(12, 1.2)
+    held = kernels.held_at_box(theta_hat, rate, low, high)
+    np.testing.assert_array_equal(held, kernels.held_at_box_reference(theta_hat, rate, low, high))
+    # Only the entries pushing out of the box at its faces are held.
+    outward = ((theta_hat >= high) & (rate > 0)) | ((theta_hat <= low) & (rate < 0))
+    assert outward.any() and not outward.all()
+    np.testing.assert_array_equal(held, np.where(outward, 0.0, rate))
+
+
 @pytest.mark.parametrize("seed", [11, 12])
 def test_omega_J_adds_the_descent_of_the_force_projection_error_to_theta_hat(seed):
     controller, context, u = fixed_controller(seed)

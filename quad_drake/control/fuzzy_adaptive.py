@@ -81,12 +81,12 @@ from pydrake.systems.framework import BasicVector, ValueProducer
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.control.fuzzy import FuzzyApproximator, FuzzyConfig
 from quad_drake.control.kernels import (
-    measured_terms, state_derivatives, torque, torque_terms)
+    force_integral_rate, force_integral_terms, held_at_box, measured_terms, stance_values,
+    state_derivatives, torque, torque_terms)
 from quad_drake.control.kinematics import JACOBIAN_TABLES
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.conventions import LEG_SIDES, LENGTH_COLUMNS, NUM_JOINTS, NUM_LEGS, P_BH
 from quad_drake.robot.similarity import Similarity, scaled
-from quad_drake.statics import null_space_projector
 
 # A widened θ's box about θ̂(0) where ``theta_bound`` is unset: twice the
 # largest kinematic error the scenarios give (10 %), so that the truth lies
@@ -338,6 +338,13 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         # Every leg's Λ and K_x, where no stance gains are set.
         self._Lambda = np.full(NUM_LEGS, float(gains.Lambda))
         self._K_x = np.full(NUM_LEGS, float(gains.K_x))
+        # (Λ, K_x) of a foot in the force problem, where either is set.
+        self._stance_gains = None
+        if gains.K_x_stance is not None or gains.Lambda_stance is not None:
+            self._stance_gains = (
+                float(gains.Lambda if gains.Lambda_stance is None else gains.Lambda_stance),
+                float(gains.K_x if gains.K_x_stance is None else gains.K_x_stance))
+        self._reads_load = self._stance_gains is not None or gains.K_force_integral > 0
 
         self.q_input = self.DeclareVectorInputPort("q", NUM_JOINTS)
         self.v_input = self.DeclareVectorInputPort("v", NUM_JOINTS)
@@ -418,21 +425,18 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         F = self.F_meas_input.Eval(context)
         x_foot = self.x_foot_input.Eval(context)
         fuzzy = self._fuzzy
-        g = self._gains
         Lambda, K_x = self._Lambda, self._K_x
-        if g.K_x_stance is not None or g.Lambda_stance is not None:
-            feet = self.load_input.Eval(context) > 0
-            Lambda = np.where(feet, g.Lambda if g.Lambda_stance is None else g.Lambda_stance,
-                              g.Lambda)
-            K_x = np.where(feet, g.K_x if g.K_x_stance is None else g.K_x_stance, g.K_x)
+        stance = N = None
+        if self._reads_load:
+            load = self.load_input.Eval(context)
+            if self._stance_gains is not None:
+                Lambda = stance_values(load, Lambda[0], self._stance_gains[0])
+                K_x = stance_values(load, K_x[0], self._stance_gains[1])
+            if self._gains.K_force_integral > 0:
+                stance, N = force_integral_terms(x_foot, self._p_BH, load)
         B, q_grades, F_B, Lambda_x = measured_terms(
             q, qdot, x_foot, self.xdot_foot_input.Eval(context), F, LEG_SIDES,
             Lambda, fuzzy.angle_centres, fuzzy.angle_width, _JDOT_STEP, self._table)
-        stance = N = None
-        if self._gains.K_force_integral > 0:
-            feet = self.load_input.Eval(context) > 0
-            stance = np.repeat(feet, 3)
-            N = null_space_projector((self._p_BH + x_foot.reshape(NUM_LEGS, 3))[feet])
         abstract_value.set_value(Measured(
             stance=stance, N=N, B=B, q_grades=q_grades, qdot=qdot.reshape(NUM_LEGS, 3),
             Lambda_x=Lambda_x, F=F, F_B=F_B, Lambda=Lambda, K_x=K_x,
@@ -463,9 +467,9 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         x = context.get_continuous_state_vector().CopyToVector()
         eta_dot = self._zero_eta
         if g.K_force_integral > 0:
-            eta_dot = -g.K_force_integral * x[2 * self._num_theta:self._theta_start]
-            eta_dot[m.stance] = g.K_force_integral * (
-                m.N @ (self.F_des_input.Eval(context) - m.F)[m.stance])
+            eta_dot = force_integral_rate(x[2 * self._num_theta:self._theta_start], m.N,
+                                          self.F_des_input.Eval(context), m.F, m.stance,
+                                          g.K_force_integral)
         rates = state_derivatives(*self._sliding_arguments(context, m, x), self._gammas,
                                   eta_dot)
         if g.omega_J > 0:
@@ -475,8 +479,7 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
             rates[self._theta_start:] -= (scale[:, None] * np.einsum(
                 "ljk,lj->lk", m.F_B, e_J)).ravel()
         if self._theta_box is not None:
-            theta_hat, theta_rate = x[self._theta_start:], rates[self._theta_start:]
-            low, high = self._theta_box
-            theta_rate[((theta_hat >= high) & (theta_rate > 0))
-                       | ((theta_hat <= low) & (theta_rate < 0))] = 0.0
+            rates[self._theta_start:] = held_at_box(x[self._theta_start:],
+                                                    rates[self._theta_start:],
+                                                    *self._theta_box)
         derivatives.get_mutable_vector().SetFromVector(rates)

@@ -27,6 +27,7 @@ import numpy as np
 
 from quad_drake.control.fuzzy import normalized_memberships
 from quad_drake.control.kinematics import foot_position, jacobian_basis
+from quad_drake.statics import null_space_projector
 
 
 def measured_terms_reference(q, qdot, x_foot, xdot_foot, F, sides, Lambda, q_centres,
@@ -361,3 +362,76 @@ def state_derivatives(B, theta_hat, x_des, Lambda_x, qdot, F_B, theta_rate, Lamb
     for e in range(theta_dot.size):
         out[n + 12 + e] = theta_dot.flat[e]
     return out
+
+
+# The hybrid law's extensions (``FuzzyAdaptive``: the stance gains, the
+# force integral, θ̂'s box): the same few numpy statements per evaluation,
+# compiled, each beside its numpy statement.
+
+
+def stance_values_reference(load, free, stance):
+    """The numpy statement of ``stance_values``."""
+    return np.where(np.asarray(load) > 0, stance, free)
+
+
+@numba.njit(cache=True)
+def stance_values(load, free, stance):
+    """Per leg (4) ``stance`` where its foot carries load (> 0) in the
+    force problem, else ``free``; compiled."""
+    out = np.empty(4)
+    for leg in range(4):
+        out[leg] = stance if load[leg] > 0 else free
+    return out
+
+
+def force_integral_terms_reference(x_foot, p_BH, load):
+    """The numpy statement of ``force_integral_terms``."""
+    feet = np.asarray(load) > 0
+    return (np.repeat(feet, 3),
+            null_space_projector((p_BH + np.reshape(x_foot, (4, 3)))[feet]))
+
+
+@numba.njit(cache=True)
+def force_integral_terms(x_foot, p_BH, load):
+    """The force integral's stance columns (12, bool: the feet with load >
+    0) and their N = I − G⁺G (3k × 3k, ``statics.null_space_projector``)
+    for the feet p_BH + x_foot (4, 3, m, trunk frame); compiled."""
+    feet = load > 0
+    return np.repeat(feet, 3), null_space_projector((p_BH + x_foot.reshape(4, 3))[feet])
+
+
+def force_integral_rate_reference(eta, N, F_des, F, stance, K):
+    """The numpy statement of ``force_integral_rate``."""
+    rate = -K * np.asarray(eta)
+    rate[stance] = K * (N @ (F_des - F)[stance])
+    return rate
+
+
+@numba.njit(cache=True)
+def force_integral_rate(eta, N, F_des, F, stance, K):
+    """η̇ (12, N/s) = k_I N (F_d − F) on the stance columns, −k_I η on the
+    others (the integral of a lifted foot decays), for k_I = ``K`` (1/s);
+    compiled."""
+    rate = -K * eta
+    rate[stance] = K * (N @ (F_des - F)[stance])
+    return rate
+
+
+def held_at_box_reference(theta_hat, theta_rate, low, high):
+    """The numpy statement of ``held_at_box``."""
+    rate = np.array(theta_rate, dtype=float)
+    rate[((theta_hat >= high) & (rate > 0)) | ((theta_hat <= low) & (rate < 0))] = 0.0
+    return rate
+
+
+@numba.njit(cache=True)
+def held_at_box(theta_hat, theta_rate, low, high):
+    """θ̂̇ with the entries that would leave the box [low, high] at its
+    faces set to zero (the projection of θ̂'s law onto the box); a copy,
+    compiled."""
+    rate = theta_rate.copy()
+    for e in range(rate.size):
+        if ((theta_hat[e] >= high[e] and rate[e] > 0.0)
+                or (theta_hat[e] <= low[e] and rate[e] < 0.0)):
+            rate[e] = 0.0
+    return rate

@@ -807,13 +807,9 @@ erd_solo12_crawl:
   <<: *erd_crawl
   robot: {model: erd_solo12}
 
-# At the rule's 2.3 cm margin ANYmal B loses its support for 10 ms (a
-# front foot landing 45 ms late, the CoM 1.8 cm outside the other three:
-# docs/results.md); at 4 cm it keeps it.
 erd_anymal_b_crawl:
   <<: *erd_crawl
   robot: {model: erd_anymal_b}
-  motion: !Crawl {stability_margin: 0.04}
 
 erd_anymal_c_crawl:
   <<: *erd_crawl

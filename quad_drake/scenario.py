@@ -219,7 +219,11 @@ class Scenario:
                 ("motion", Similarity.of(description))):
             config = getattr(self, name)
             if hasattr(type(config), "SCALED"):
-                out |= filled_in(config, scaled(config, similarity), f"{name}.")
+                # A controller with a rule of its own beyond the scaling.
+                chosen = (config.for_robot(description, self.plant_step())
+                          if name == "controller" and hasattr(config, "for_robot")
+                          else scaled(config, similarity))
+                out |= filled_in(config, chosen, f"{name}.")
         # The force problem's own rule (``for_robot``: the MPC's scaled
         # times, the network's bounds).
         return out | filled_in(self.force_optimizer, self.force_problem(), "force_optimizer.")

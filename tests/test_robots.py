@@ -172,10 +172,10 @@ def test_the_published_robots_stand_their_push_from_their_own_files(name):
 
 
 @pytest.mark.parametrize("name", [p for p in published_robot_params()
-                                  if p.values[0] in ("erd_go2", "erd_anymal_b")])
+                                  if p.values[0] in ("erd_go2", "erd_anymal_c")])
 def test_a_published_robot_with_mesh_feet_or_widened_legs_crawls_its_first_cycle(name):
-    # The Go2's feet are meshes (a sphere given), ANYmal B's legs of the
-    # widened class (its θ̂ 24 wide, boxed by default).
+    # The Go2's feet are meshes (a sphere given), ANYmal C's legs of the
+    # widened class (its θ̂ 24 wide; the rule's Ω 0 there).
     from quad_drake.analysis.metrics import contact_lost
 
     scenario = named_scenario(f"{name}_crawl", "{duration: 6.0}")
@@ -188,6 +188,33 @@ def test_a_published_robot_with_mesh_feet_or_widened_legs_crawls_its_first_cycle
     crawl = scenario.motion.for_robot(scenario.description())
     # By 6 s at least one cycle is walked (at 90 % of the planned speed).
     assert metrics["distance_m"] > 0.9 * crawl.step_length
+    theta_hat = result.logs["theta_hat"]
+    if scenario.description().theta.shape[1] == 6:
+        # No length adaptation on the widened class: θ̂ holds θ̂(0).
+        assert np.array_equal(theta_hat[-1], theta_hat[0])
+    else:
+        assert not np.array_equal(theta_hat[-1], theta_hat[0])
+
+
+@pytest.mark.parametrize("name", [p for p in published_robot_params()
+                                  if p.values[0] == "erd_anymal_c"])
+def test_the_rule_turns_the_length_adaptation_off_on_legs_of_the_widened_class(name):
+    # Three torque readings a leg do not pin six parameters: under (41)
+    # ANYmal C's estimates ran to their box's edges and its crawl lost its
+    # support (docs/results.md); Ω unset is 0 there, a stated Ω is kept,
+    # and a robot of the paper's θ keeps the scaled Ω.
+    from quad_drake.control.fuzzy_adaptive import FuzzyAdaptive
+
+    widened = named_scenario(f"{name}_crawl")
+    assert widened.description().theta.shape[1] == 6
+    assert widened.filled_in()["controller.omega"] == 0.0
+    stated = FuzzyAdaptive(K_force_integral=20.0, omega=1e-4)
+    assert stated.for_robot(widened.description()).omega == 1e-4
+    reduced = named_scenario("a1_crawl", "{controller: !FuzzyAdaptive {_replace: true}}")
+    description = reduced.description()
+    assert description.theta.shape[1] == 3
+    assert reduced.filled_in()["controller.omega"] == pytest.approx(
+        0.003 * Similarity.of(description).factor((-1, 0, 2)), rel=1e-12)
 
 
 @pytest.mark.parametrize("name", [p for p in published_robot_params()

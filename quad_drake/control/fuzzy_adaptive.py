@@ -121,7 +121,7 @@ class FuzzyAdaptive:
     gamma2: float | None = None
     # Ω, adaptation gain of the link lengths θ̂ (41) (m/N = s²/kg: θ̂̇ in m/s
     # from Z(q, s)ᵀ F in N/s); 0 turns (41) off; unset 0.003 on the paper
-    # robot (printed: 10).
+    # robot (printed: 10), 0 on legs of the widened class (``for_robot``).
     omega: float | None = None
     # K_f, gain of the force projection error e_J (32) (dimensionless;
     # printed: 10).
@@ -205,8 +205,21 @@ class FuzzyAdaptive:
         capped at the control step ``plant_step`` (s)."""
         return FuzzyAdaptiveController(
             nominal.stance_joint_positions(), nominal.believed_lengths(kinematic_error),
-            scaled(self, Similarity.of(nominal.description, plant_step)),
+            self.for_robot(nominal.description, plant_step),
             torque_sensor=torque_sensing == "contact", p_BH=nominal.p_BH())
+
+    def for_robot(self, description, plant_step=None) -> "FuzzyAdaptive":
+        """The gains a run uses on ``description``'s robot: those unset
+        scaled by the similarity rule (K_x capped at the control step
+        ``plant_step``, s), and Ω, unset, 0 on legs of the widened class
+        (six θ columns a leg): three torque readings a leg do not pin six
+        parameters, and under (41) the estimates run to the edges of their
+        box (ANYmal C's shanks −20 % over its crawl), which costs the
+        crawl its support (docs/results.md, "Robots as published")."""
+        gains = scaled(self, Similarity.of(description, plant_step))
+        if self.omega is None and description.theta.shape[1] != 3:
+            gains = dataclasses.replace(gains, omega=0.0)
+        return gains
 
 
 @dataclass

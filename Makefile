@@ -25,9 +25,10 @@ demo: $(STAMP)
 	$(BIN)/quad-drake simulate --out out
 
 # One pytest worker per core (pytest-xdist); a module's tests stay in one
-# worker, so that its module fixtures run once.
+# worker, so that its module fixtures run once. The slowest twenty are
+# listed at the end.
 test: $(STAMP)
-	$(BIN)/python -m pytest -q -n auto --dist loadscope
+	$(BIN)/python -m pytest -q -n auto --dist loadscope --durations=20
 
 bench: $(STAMP)
 	$(BIN)/quad-drake bench --out out/bench

@@ -282,16 +282,23 @@ class TrueKinematics(_PlantKinematics):
         """(slip speeds (4), m/s; 1.0 for a foot with a nonzero contact force
         (4)) from one pass over the contact results."""
         results = self.contact_results_input.Eval(context)
-        speeds, touching = np.zeros(NUM_LEGS), np.zeros(NUM_LEGS)
+        speeds, touching = [0.0] * NUM_LEGS, [0.0] * NUM_LEGS
+        leg_of_body = self._leg_of_body
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
-            for body in (info.bodyA_index(), info.bodyB_index()):
-                leg = self._leg_of_body.get(body)
-                if leg is not None:
-                    speeds[leg] = max(speeds[leg], info.slip_speed())
-                    if np.any(info.contact_force() != 0.0):
-                        touching[leg] = 1.0
-        return speeds, touching
+            legs = [leg for leg in (leg_of_body.get(info.bodyA_index()),
+                                    leg_of_body.get(info.bodyB_index())) if leg is not None]
+            if not legs:
+                continue
+            # Each read of a contact crosses into C++: once per contact.
+            slip = info.slip_speed()
+            f = info.contact_force()
+            pushing = f[0] != 0.0 or f[1] != 0.0 or f[2] != 0.0
+            for leg in legs:
+                speeds[leg] = max(speeds[leg], slip)
+                if pushing:
+                    touching[leg] = 1.0
+        return np.array(speeds), np.array(touching)
 
     def _calc_truth(self, context, output):
         plant = self._plant

@@ -31,6 +31,7 @@ from quad_drake.forces.optimizer import (
 from quad_drake.forces.push_observer import PushObserverConfig
 from quad_drake.forces.wrench import PUSH_KNOWLEDGE
 from quad_drake.forces.balance_qp import BalanceQp
+from quad_drake.motion.crawl import Crawl
 from quad_drake.motion.gait import Gait
 from quad_drake.motion.registry import MotionConfig
 from quad_drake.motion.stance import Stance
@@ -40,7 +41,7 @@ from quad_drake.plant.sensors import SensorNoise
 from quad_drake.robot.config import Robot
 from quad_drake.robot.description import RobotDescription, described
 from quad_drake.robot.similarity import Similarity, filled_in, scaled
-from quad_drake.terrain import Flat, Steps, TerrainConfig
+from quad_drake.terrain import Flat, Slope, Steps, TerrainConfig
 
 
 TORQUE_SENSING = ("contact", "none")
@@ -274,6 +275,20 @@ class Scenario:
                                     f"the first riser, its front feet reaching x = "
                                     f"{front:.3f} m; got start_x {terrain.start_x}")
 
+    def _check_crawl_slope(self):
+        """A crawl on a slope steeper than it is held to
+        (``Crawl.max_slope_deg``), true or believed, is refused naming both
+        fields."""
+        if not isinstance(self.motion, Crawl):
+            return
+        for name in ("terrain", "believed_terrain"):
+            terrain = getattr(self, name)
+            if isinstance(terrain, Slope):
+                try:
+                    self.motion.check_slope(terrain.angle_deg)
+                except ValueError as e:
+                    raise ScenarioError(f"{name}.angle_deg, motion.max_slope_deg: {e}") from None
+
     def validate(self) -> "Scenario":
         """Raises ScenarioError naming the first unusable field; each
         config checks its own fields."""
@@ -342,6 +357,7 @@ class Scenario:
                     getattr(self, name).for_robot(self.description())
             except ValueError as e:
                 raise ScenarioError(f"{name}.{e}") from e
+        self._check_crawl_slope()
         try:
             self.contact_detection.validate(self.sensor_noise.force_std)
         except ValueError as e:

@@ -256,6 +256,28 @@ def test_a_crawl_outside_the_gaits_envelope_is_refused_with_values_that_fit(fiel
     assert refusal(min_swing_time=0.0, min_crossing_time=0.0) is None
 
 
+@pytest.mark.parametrize("terrain", ["terrain", "believed_terrain"])
+def test_a_crawl_on_a_slope_steeper_than_it_is_held_to_is_refused_naming_both_fields(terrain):
+    from quad_drake.scenario import ScenarioError
+
+    # At 20° and its 8 cm margin `crawl` lost its support for 18 ms; at
+    # 17.5° it kept +6.2 cm (docs/results.md): 17.5° is the bound.
+    slope = "!Slope {angle_deg: %s, heading_deg: 0.0}"
+    with pytest.raises(ScenarioError) as refused:
+        named_scenario("crawl", "{%s: %s}" % (terrain, slope % 17.6))
+    message = str(refused.value)
+    assert "\n" not in message
+    assert message.startswith(f"{terrain}.angle_deg, motion.max_slope_deg:")
+    assert "angle_deg <= 17.5 fits" in message
+    assert named_scenario("crawl", "{%s: %s}" % (terrain, slope % 17.5)).motion.max_slope_deg \
+        == 17.5
+    # Unchecked when asked; a bound below zero is not a bound.
+    named_scenario("crawl", "{%s: %s, motion: !Crawl {max_slope_deg: 0.0}}"
+                   % (terrain, slope % 20.0))
+    with pytest.raises(ScenarioError, match=r"motion\.max_slope_deg: must be >= 0"):
+        named_scenario("crawl", "{motion: !Crawl {max_slope_deg: -1.0}}")
+
+
 def test_the_gaits_envelope_scales_with_the_robot():
     # On the A1 (ℓ = 0.2) times scale by √ℓ: its 0.3 s swing is the paper
     # robot's 0.67 s, inside the envelope.

@@ -150,6 +150,13 @@ class Crawl:
     # crawl outside them with the values that would fit (0: unchecked).
     min_swing_time: float | None = None
     min_crossing_time: float | None = None
+    # The steepest slope the crawl is held to (°): the steepest it was
+    # measured to keep its support on at the rule's margin, uphill ahead
+    # with the trunk level, on both the paper robot (17.5°: +6.2 cm; at 20°
+    # it lost 18 ms) and the A1 (20°: +1.9 cm); docs/results.md, "The
+    # crawl's own fields". Validation refuses a steeper slope (0:
+    # unchecked).
+    max_slope_deg: float = 17.5
 
     def validate(self):
         """Raises ValueError naming the first unusable field (unset fields
@@ -167,6 +174,9 @@ class Crawl:
         if self.search_recentre_time is not None and not self.search_recentre_time > 0:
             raise ValueError(f"search_recentre_time: must be > 0 (.inf: never), got "
                              f"{self.search_recentre_time}")
+        if not self.max_slope_deg >= 0:
+            raise ValueError(f"max_slope_deg: must be >= 0 (0: unchecked), got "
+                             f"{self.max_slope_deg}")
         if not 0.75 < self.duty_factor < 1.0:
             raise ValueError(f"duty_factor: must lie in (0.75, 1) so that four-leg "
                              f"phases exist, got {self.duty_factor}")
@@ -227,6 +237,15 @@ class Crawl:
             f"forward_speed, step_length, duty_factor, load_ramp: {' and '.join(short)}, "
             f"faster than the crawl keeps its support; {', '.join(fits[:-1])} or {fits[-1]} "
             f"fits")
+
+    def check_slope(self, angle_deg):
+        """Raises ValueError where a slope of ``angle_deg`` (°) is steeper
+        than ``max_slope_deg``."""
+        if 0 < self.max_slope_deg < angle_deg:
+            raise ValueError(f"a {angle_deg:g}° slope is steeper than the crawl is held to, "
+                             f"max_slope_deg = {self.max_slope_deg:g}° (the steepest "
+                             f"measured to keep its support); angle_deg <= "
+                             f"{self.max_slope_deg:g} fits")
 
     def for_robot(self, description) -> "Crawl":
         """This crawl with its unset fields scaled to ``description``'s robot, checked."""

@@ -72,6 +72,14 @@ def foot_turn(q1, roll, pitch) -> np.ndarray:
             * np.stack([np.zeros_like(q1), np.cos(q1), np.sin(q1)], axis=-1))
 
 
+def knee_phase(p2, p3) -> np.ndarray:
+    """φ (n,) (rad): p₃'s angle from p₂ in the leg's plane, for their (x, z)
+    parts (n, 2) (m); the knee angle at which the leg is straight, 0 for
+    the paper's θ."""
+    return np.arctan2(p2[:, 0] * p3[:, 1] - p2[:, 1] * p3[:, 0],
+                      p2[:, 0] * p3[:, 0] + p2[:, 1] * p3[:, 1])
+
+
 def inverse_kinematics(x, offsets, knees) -> np.ndarray:
     """Joint angles q (n, 3) (rad) that put each foot at ``x`` (n, 3) (m, in
     its hip frame) for ``offsets`` (n, 3, 3) = p₁, p₂, p₃ (p₀ = 0), each
@@ -89,8 +97,7 @@ def inverse_kinematics(x, offsets, knees) -> np.ndarray:
     q1 = np.arctan2(np.sin(q1), np.cos(q1))
     u = np.stack([x[:, 0], c - p1z], axis=1)
     n2, n3 = np.linalg.norm(p2, axis=1), np.linalg.norm(p3, axis=1)
-    phi = np.arctan2(p2[:, 0] * p3[:, 1] - p2[:, 1] * p3[:, 0],
-                     p2[:, 0] * p3[:, 0] + p2[:, 1] * p3[:, 1])
+    phi = knee_phase(p2, p3)
     cos_knee = ((u ** 2).sum(axis=1) - n2 ** 2 - n3 ** 2) / (2.0 * n2 * n3)
     q3 = phi - np.arccos(np.clip(cos_knee, -1.0, 1.0)) * np.asarray(knees, dtype=float)
     q3 = np.arctan2(np.sin(q3), np.cos(q3))

@@ -25,7 +25,7 @@ class Signal:
     # "system.port" of the diagram, or None for a signal derived after the run.
     source: str | None
     # The port's whole width where it depends on the robot (θ̂: 4 K,
-    # ``control.kinematics.THETA_COLUMNS``); ``width`` is the paper robot's.
+    # ``conventions.THETA_COLUMNS``); ``width`` is the paper robot's.
     per_robot: bool = False
 
 

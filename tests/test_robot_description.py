@@ -2,7 +2,6 @@
 every shipped robot and for a URDF the project never shipped; and the
 one-line errors of models that do not fit the leg class."""
 
-from pathlib import Path
 
 import numpy as np
 import pytest

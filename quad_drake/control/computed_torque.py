@@ -28,8 +28,8 @@ from pydrake.systems.framework import ValueProducer
 
 from quad_drake.framework import WitnessFreeLeafSystem
 from quad_drake.trunk_attitude import BeliefAttitude
-from quad_drake.conventions import LEG_NAMES, LEG_SIDES, NUM_JOINTS, NUM_LEGS
-from quad_drake.control.kinematics import LINK_COLUMNS, leg_gravity_torque, link_vectors
+from quad_drake.conventions import LEG_NAMES, LEG_SIDES, LINK_COLUMNS, NUM_JOINTS, NUM_LEGS
+from quad_drake.control.kinematics import leg_gravity_torque, link_vectors
 from quad_drake.control.nominal_model import NominalModel
 from quad_drake.robot.similarity import Similarity, scaled
 from quad_drake.wiring import declare_constant_output

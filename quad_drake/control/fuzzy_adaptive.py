@@ -329,7 +329,7 @@ class FuzzyAdaptiveController(WitnessFreeLeafSystem):
         self._zero_eta = np.zeros(NUM_JOINTS)
         self._fuzzy = FuzzyApproximator(gains.fuzzy, np.asarray(q_middle, float))
         theta_hat0 = np.asarray(theta_hat0, dtype=float).reshape(NUM_LEGS, -1)
-        # θ's width K (``kinematics.THETA_COLUMNS``): its lengths must be > 0.
+        # θ's width K (``conventions.THETA_COLUMNS``): its lengths must be > 0.
         self._width = theta_hat0.shape[1]
         self._table = JACOBIAN_TABLES[self._width]
         if not np.all(theta_hat0[:, list(LENGTH_COLUMNS[self._width])] > 0):

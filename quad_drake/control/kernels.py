@@ -11,7 +11,7 @@ compiles them), one call per callback: ``measured_terms``, ``torque`` (or
 has a ``*_reference``, the numpy statement of the same math, which the
 tests hold it to (1e-12).
 
-Shapes (K = 3 or 6, θ's width: ``kinematics.THETA_COLUMNS``): B (2, 4,
+Shapes (K = 3 or 6, θ's width: ``conventions.THETA_COLUMNS``): B (2, 4,
 3, 3, K) = [B; dB/dt] with J = Σ_k θ_k B[..., k]; θ̂ (4, K); x_des (36)
 = [x_d; ẋ_d; ẍ_d]; Λ and K_x per leg (4,: a
 foot in stance may take its own, ``FuzzyAdaptive.K_x_stance``);

@@ -18,8 +18,7 @@ controller evaluates them with its estimate θ̂, tests with the true lengths.
 
 import numpy as np
 
-from quad_drake.conventions import (GRAVITY, KNEE_DIRECTIONS, LEG_SIDES, LENGTH_COLUMNS,
-                                    LINK_COLUMNS, REDUCED_COLUMNS, THETA_COLUMNS)
+from quad_drake.conventions import GRAVITY, KNEE_DIRECTIONS, LEG_SIDES, REDUCED_COLUMNS
 from quad_drake.leg_chain import inverse_kinematics as chain_inverse_kinematics
 from quad_drake.leg_chain import leg_kinematics
 
@@ -224,4 +223,3 @@ def inverse_kinematics(x, theta, sides=LEG_SIDES, knees=KNEE_DIRECTIONS):
     q3 = -np.arccos(np.clip(cos_knee, -1.0, 1.0)) * np.asarray(knees, dtype=float)
     q2 = np.arctan2(-a, -c) - np.arctan2(L3 * np.sin(q3), L2 + L3 * np.cos(q3))
     return np.stack([q1, q2, q3], axis=1)
-

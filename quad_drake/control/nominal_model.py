@@ -18,7 +18,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from quad_drake.control.kinematics import inverse_kinematics, link_vectors
-from quad_drake.conventions import GRAVITY, NUM_LEGS, stance_feet_H, stance_joint_positions
+from quad_drake.conventions import (GRAVITY, LENGTH_COLUMNS, NUM_LEGS, stance_feet_H,
+                                    stance_joint_positions)
 from quad_drake.robot.config import Robot
 from quad_drake.robot.description import RobotDescription, described
 from quad_drake.terrain import (
@@ -41,10 +42,9 @@ _COM_MIRROR[:, :, 1] = np.array([1.0, -1.0, 1.0, -1.0])[:, None]
 _INERTIA_MIRROR = np.ones((NUM_LEGS, 3, 6))
 _INERTIA_MIRROR[1::2, :, [3, 5]] = -1.0
 
-# Each θ column's link (0: ab/ad, 1: thigh, 2: calf), per θ width, and the
-# widened θ's L2 and L3 (``control.kinematics.THETA_COLUMNS``).
+# Each θ column's link (0: ab/ad, 1: thigh, 2: calf), per θ width
+# (``conventions.THETA_COLUMNS``).
 _LINK_OF_COLUMN = {3: (0, 1, 2), 6: (0, 0, 1, 1, 2, 2)}
-_L2, _L3 = 3, 5
 
 DATASHEETS = {"package://quad_drake/quadruped.urdf": {"trunk_size": [1.5, 0.5, 0.2]}}
 
@@ -56,7 +56,7 @@ class NominalModel:
 
     # Link lengths θ = (w, L2, L3) (m): the ab/ad-to-foot lateral offset,
     # thigh and calf; 3 or 12 entries. A robot of the widened class
-    # (``control.kinematics.THETA_COLUMNS``): θ = (w, p1z, p2x, L2, p3x,
+    # (``conventions.THETA_COLUMNS``): θ = (w, p1z, p2x, L2, p3x,
     # L3), 6 or 24.
     link_lengths: list[float] | None = None
     # Link masses (m1, m2, m3) (kg), each with what is welded to it; 3 or 12.
@@ -137,9 +137,7 @@ class NominalModel:
             if n not in (size, NUM_LEGS * size):
                 raise ValueError(f"{name}: must have {size} entries (every leg) or "
                                  f"{NUM_LEGS * size} (per leg), got {n}")
-        lengths = (self.link_lengths if self.theta_width() == 3
-                   else self.theta()[:, [_L2, _L3]].ravel())
-        if not min(lengths) > 0:
+        if not self.theta()[:, list(LENGTH_COLUMNS[self.theta_width()])].min() > 0:
             raise ValueError(f"link_lengths: must be > 0, got {self.link_lengths}")
         if not min(self.link_masses) > 0:
             raise ValueError(f"link_masses: must be > 0, got {self.link_masses}")

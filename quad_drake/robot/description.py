@@ -39,7 +39,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from quad_drake.conventions import (KNEE_DIRECTIONS, LEG_NAMES, LEG_SIDES, NUM_LEGS,
                                     stance_feet_H, stance_joint_positions)
-from quad_drake.leg_chain import inverse_kinematics
+from quad_drake.leg_chain import inverse_kinematics, knee_phase
 from quad_drake.robot.config import Robot
 from quad_drake.robot.model_file import add_robot_model, configure_packages, standing_pose
 from quad_drake.terrain import stance_heights
@@ -161,7 +161,7 @@ class RobotDescription:
         """Each leg's thigh and calf lengths (4, 2) (m): the pitch joint to
         the knee, the knee to the foot centre, in the leg's plane (L2, L3
         of the paper's θ)."""
-        return np.hypot(self.offsets[:, 2:, 0], self.offsets[:, 2:, 2])
+        return _leg_lengths(self.offsets)
 
     @property
     def gravity_offsets(self) -> np.ndarray:
@@ -200,9 +200,15 @@ def described(robot: Robot) -> RobotDescription:
     return _DESCRIPTIONS[key]
 
 
+def _leg_lengths(offsets) -> np.ndarray:
+    """|p2|, |p3| (n, 2) (m) of the offsets (n, 4, 3): in the leg's
+    plane (x, z), where the pitch and knee joints turn them."""
+    return np.hypot(offsets[:, 2:, 0], offsets[:, 2:, 2])
+
+
 def _theta(offsets, sides) -> np.ndarray:
     """θ per leg (4, 3) = (w, L2, L3), or (4, 6) = (w, p1z, p2x, L2, p3x,
-    L3) (``control.kinematics.THETA_COLUMNS``) where some p1z, p2x or p3x
+    L3) (``conventions.THETA_COLUMNS``) where some p1z, p2x or p3x
     is not zero, of the offsets (4, 4, 3) (p1x moved into H): w = s Σ p_ky,
     L2 = −p2z, L3 = −p3z."""
     w = sides * offsets[:, 1:, 1].sum(axis=1)
@@ -221,8 +227,7 @@ def _stance(theta, offsets, foot_radii, stance_height, knees, hip_heights) -> np
         return stance_joint_positions(theta, foot_radii, stance_height, knees, hip_heights)
     feet = stance_feet_H(theta[:, 0], foot_radii, stance_height, hip_heights)
     reach = np.linalg.norm(feet[:, ::2] - offsets[:, 1, ::2], axis=1)
-    longest = np.linalg.norm(offsets[:, 2, ::2], axis=1) + np.linalg.norm(offsets[:, 3, ::2],
-                                                                           axis=1)
+    longest = _leg_lengths(offsets).sum(axis=1)
     if np.any(reach > longest):
         raise ValueError(f"stance_height: {stance_height} m is out of the legs' reach "
                          f"(the feet {np.round(reach, 4).tolist()} m from the pitch joints, "
@@ -238,8 +243,7 @@ def _srdf_knees(plant, robot, signs, offsets) -> str:
     package_map = PackageMap()
     configure_packages(package_map, robot)
     pose = standing_pose(package_map, robot.srdf)
-    p2, p3 = offsets[:, 2, ::2], offsets[:, 3, ::2]
-    phi = np.arctan2(p2[:, 0] * p3[:, 1] - p2[:, 1] * p3[:, 0], (p2 * p3).sum(axis=1))
+    phi = knee_phase(offsets[:, 2, ::2], offsets[:, 3, ::2])
     bends = np.empty(NUM_LEGS)
     for leg_index, leg in enumerate(LEG_NAMES):
         knee = robot.legs[leg][2]
@@ -351,7 +355,7 @@ def describe(robot: Robot) -> RobotDescription:
     knee_directions = _KNEE_DIRECTIONS[robot.knees]
     stance_height = robot.stance_height
     if stance_height is None:
-        thigh, calf = (np.linalg.norm(offsets[:, k, ::2], axis=1) for k in (2, 3))
+        thigh, calf = _leg_lengths(offsets).T
         stance_height = float(np.max(foot_radii - offsets[:, 1, 2] + np.hypot(thigh, calf)))
     try:
         q_stance = _stance(theta, offsets, foot_radii, stance_height, knee_directions,
